@@ -1,0 +1,98 @@
+// Optimal-cost queries C*(x→g) for inverse planning (paper Eq. 2): the moved
+// object's translation is planned with OMPL's RRT* to a goal *region*, with
+// the other objects as obstacles. Read like OMPL: a query (what the problem
+// is) handed to a planner with a stopping rule (who solves it), returning an
+// outcome as data, a cost and a path.
+#pragma once
+
+#include "reasoning/types.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+/// A closed convex polyhedron (e.g. Qhull's hull of a swept volume), world frame.
+struct ConvexHull3 {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;  ///< outward-facing
+  bool empty() const { return vertices.empty(); }
+};
+
+/// A mesh placed in the world.
+struct PlacedMesh {
+  int obj_id = 0;
+  const TriangleMesh* mesh = nullptr;  ///< not owned; outlives the query
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+};
+
+/// What it means to have reached g.
+struct GoalRegion {
+  enum class Kind {
+    kInsidePolygons,  ///< task predicate R(X): footprint centre inside any polygon
+    kClearOfHulls,    ///< motion predicate m_i: the object intersects none of the hulls
+  };
+  Kind kind = Kind::kInsidePolygons;
+  std::vector<Polygon2> polygons;
+  std::vector<ConvexHull3> hulls;
+};
+
+/// One query: move `moved` from its start pose to any pose satisfying
+/// `goal`, its orientation held, avoiding `obstacles`.
+struct PlanningQuery {
+  int obj_id = 0;
+  const TriangleMesh* moved_mesh = nullptr;  ///< not owned
+  Eigen::Isometry3d X_WO_start = Eigen::Isometry3d::Identity();
+  std::vector<PlacedMesh> obstacles;
+  Eigen::Vector2d bounds_min = Eigen::Vector2d::Zero();  ///< table, world x-y
+  Eigen::Vector2d bounds_max = Eigen::Vector2d::Zero();
+  GoalRegion goal;
+  bool planar = true;          ///< plan x-y at the start height; else x-y-z
+  double max_lift = 0.30;      ///< 3-D mode: highest z above the start, metres
+};
+
+/// Stopping rule and tuning. Deterministic: the same options (seed included)
+/// and query give the same result.
+struct PlannerOptions {
+  int iterations = 1500;              ///< RRT* iterations (no time limits: they are not reproducible)
+  double range = 0.0;                 ///< max extension, metres; 0 = OMPL default
+  double goal_bias = 0.05;
+  double collision_resolution = 0.005;///< motion validation step, metres
+  bool simplify = true;               ///< shortcut and smooth the solution
+  uint64_t seed = 1;                  ///< derive per query, e.g. QuerySeed()
+};
+
+enum class PlanStatus {
+  kAlreadySatisfied,  ///< g holds at the start: cost 0
+  kExactSolution,
+  kApproximateSolution,  ///< goal not reached within the iterations
+  kInvalidStart,         ///< the start is in collision (cost from start is then measured without obstacles)
+  kNoSolution,
+  kInvalidGoal,          ///< the goal region is empty or cannot be sampled
+};
+
+std::string ToString(PlanStatus status);
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoSolution;
+  double cost = std::numeric_limits<double>::infinity();  ///< path length, metres
+  Path3 path;  ///< world positions of the object's origin, start first
+  bool solved() const {
+    return status == PlanStatus::kAlreadySatisfied || status == PlanStatus::kExactSolution;
+  }
+};
+
+/// Plans C*(start→goal) with RRT* and the path-length objective.
+PlanResult PlanOptimalPath(const PlanningQuery& query, const PlannerOptions& options);
+
+/// Whether the moved object at `X_WO` satisfies `goal` (the goal's isSatisfied).
+bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO);
+
+/// A seed for one query from the run's seed and the query's identity
+/// (demo, segment, hypothesis, from start or end): stable across runs and
+/// independent of the order queries are made in.
+uint64_t QuerySeed(uint64_t run_seed, std::string_view demo_id, int segment_index,
+                   int hypothesis_index, bool from_end);
+
+}  // namespace motive

@@ -1,0 +1,175 @@
+// Plain data types shared by every module: the domain, object models, pose
+// tracks, segments and decisions. Units are metres and radians; poses follow
+// Drake's monogram notation (X_WO: pose of object O in world frame W).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace motive {
+
+/// A triangle mesh in the object's frame, metres.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+
+  bool empty() const { return vertices.empty() || triangles.empty(); }
+  /// Axis-aligned bounds of the vertices (empty box for an empty mesh).
+  Eigen::AlignedBox3d Bounds() const;
+};
+
+/// One object of the domain, with its model.
+struct ObjectModel {
+  std::string name;
+  int obj_id = 0;            ///< BOP obj_id.
+  bool ingredient = false;   ///< May be poured into a container.
+  bool container = false;    ///< May receive ingredients.
+  std::string mesh_file;     ///< Path of the mesh as given in the bundle (informational).
+  TriangleMesh mesh;         ///< Metres, object frame.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< Extent of the mesh bounds, metres.
+  double diameter = 0.0;     ///< Largest distance between two vertices, metres.
+};
+
+/// A simple polygon in the table plane (world x, y), counter-clockwise.
+using Polygon2 = std::vector<Eigen::Vector2d>;
+
+struct Region {
+  std::string name;
+  Polygon2 polygon;
+};
+
+/// A region predicate R(X): X rests with its footprint centre inside one of
+/// the named regions.
+struct RegionPredicate {
+  std::string name;                  ///< e.g. "in_storage"
+  std::vector<std::string> regions;  ///< names of Region entries
+};
+
+/// The task domain (domain.json plus the object models).
+struct Domain {
+  std::string name;
+  Eigen::Vector2d table_min = Eigen::Vector2d::Zero();
+  Eigen::Vector2d table_max = Eigen::Vector2d::Zero();
+  std::vector<Region> regions;
+  std::vector<RegionPredicate> region_predicates;
+  std::vector<ObjectModel> objects;
+  double cook_seconds = 0.0;
+
+  const ObjectModel* FindObject(std::string_view name) const;
+  const ObjectModel* FindObjectById(int obj_id) const;
+  const Region* FindRegion(std::string_view name) const;
+  const RegionPredicate* FindRegionPredicate(std::string_view name) const;
+};
+
+/// Whether a pose was seen by the tracker, filled in by interpolation, or
+/// is unknown. Stored as these integers.
+enum class PoseStatus : int { kMissing = 0, kObserved = 1, kInterpolated = 2 };
+
+struct PoseSample {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  double score = 0.0;
+  PoseStatus status = PoseStatus::kMissing;
+
+  bool known() const { return status != PoseStatus::kMissing; }
+};
+
+/// The poses of one object over every frame of a demo (index = frame).
+struct ObjectTrack {
+  int obj_id = 0;
+  std::vector<PoseSample> samples;
+};
+
+/// All pose tracks of a demo.
+struct DemoTracks {
+  int num_frames = 0;
+  double fps = 0.0;
+  std::vector<ObjectTrack> tracks;
+
+  const ObjectTrack* Find(int obj_id) const;
+  ObjectTrack* Find(int obj_id);
+};
+
+/// The camera of one frame: intrinsics and the world's pose in the camera
+/// frame (OpenCV convention: x right, y down, z forward), metres.
+struct CameraFrame {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
+};
+
+/// The camera of a demo: one entry for a static camera, else one per frame.
+struct DemoCamera {
+  std::vector<CameraFrame> frames;
+  int width = 0;
+  int height = 0;
+
+  /// The camera at `frame` (the only one for a static camera).
+  const CameraFrame& At(int frame) const;
+};
+
+/// Ground truth and metadata of a demo (demo.json).
+struct DemoInfo {
+  std::string id;                 ///< the demo folder name, e.g. "000001"
+  std::string task;               ///< may be empty
+  double fps = 0.0;
+  int num_frames = 0;
+  std::vector<std::string> goal;  ///< ground-truth atoms, sorted; may be empty
+  bool has_goal = false;          ///< demo.json had a "goal" key
+  std::string blocking_object;    ///< may be empty
+  std::string video;              ///< path relative to the demo folder; may be empty
+};
+
+enum class SegmentOrigin : int { kAutomatic = 0, kEdited = 1 };
+
+/// A manipulation segment: one object moved over [start_frame, end_frame]
+/// (both inclusive).
+struct Segment {
+  int64_t id = 0;  ///< store id; 0 when not stored
+  int obj_id = 0;
+  int start_frame = 0;
+  int end_frame = 0;
+  SegmentOrigin origin = SegmentOrigin::kAutomatic;
+  int revision = 0;
+};
+
+/// A planned path: world positions of the moved object's origin.
+using Path3 = std::vector<Eigen::Vector3d>;
+
+enum class HypothesisKind : int { kTask = 0, kMotion = 1 };
+
+/// One hypothesis g of a segment with its evidence (paper Eq. 2).
+struct Hypothesis {
+  HypothesisKind kind = HypothesisKind::kTask;
+  std::string atom;  ///< the task predicate; empty for the motion predicate
+  double cost_from_start = std::numeric_limits<double>::quiet_NaN();  ///< C*(s→g)
+  double cost_from_end = std::numeric_limits<double>::quiet_NaN();    ///< C*(q→g)
+  double log_likelihood = std::numeric_limits<double>::quiet_NaN();   ///< log P(ξ|g)
+  double log_prior = 0.0;                                             ///< log P(g)
+  std::string planner_status;  ///< e.g. "exact solution", "not planned (easy case)"
+  Path3 path_from_start;
+  Path3 path_from_end;
+};
+
+/// The judgement of one segment and everything it rests on.
+struct SegmentDecision {
+  int segment_index = 0;
+  std::vector<std::string> task_predicates;  ///< atoms that became true over the segment
+  std::vector<int> blocked;   ///< later segments whose swept hull the object intersected at s
+  std::vector<int> unblocks;  ///< of those, the ones it no longer intersects at q
+  double observed_cost = 0.0;                ///< C(ξ), metres
+  std::vector<Hypothesis> hypotheses;
+  std::string decision;                      ///< "task", "motion" or "none"
+  std::vector<std::string> intended;         ///< the task predicates judged intended
+  double margin = 0.0;                       ///< posterior log-odds of the decision
+  std::string reason;                        ///< one sentence: why (easy case, comparison)
+};
+
+}  // namespace motive
