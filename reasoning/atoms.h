@@ -1,0 +1,59 @@
+// Atoms of the predicate vocabulary (FORMATS.md "Atoms"): `name(arg)` or
+// `name(arg1,arg2)`, no spaces, object names from the domain. Goals and task
+// predicates are sorted, duplicate-free vectors of atom strings.
+#pragma once
+
+#include "reasoning/types.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace motive {
+
+/// A parsed atom: predicate name and arguments.
+struct Atom {
+  std::string name;
+  std::vector<std::string> args;
+
+  bool operator==(const Atom& other) const { return name == other.name && args == other.args; }
+};
+
+/// Parses "name(arg)" or "name(a,b)"; throws std::invalid_argument with the
+/// offending text on anything else (spaces, empty parts, missing parenthesis).
+Atom ParseAtom(std::string_view text);
+/// The text form of `atom`, e.g. "in(tomato_soup_can,bowl)".
+std::string FormatAtom(const Atom& atom);
+std::string MakeAtom(std::string_view name, std::string_view arg);
+std::string MakeAtom(std::string_view name, std::string_view arg1, std::string_view arg2);
+
+/// Whether `object_name` is one of the atom's arguments.
+bool AtomInvolves(std::string_view atom, std::string_view object_name);
+
+inline constexpr std::string_view kInPredicate = "in";
+inline constexpr std::string_view kCookedPredicate = "cooked";
+inline constexpr std::string_view kOnStovePredicate = "on_stove";
+
+/// Every atom the domain can form, sorted: R(X) for each region predicate
+/// and object, in(X,C) for ingredient X and container C, cooked(X) for each
+/// ingredient X.
+std::vector<std::string> AtomVocabulary(const Domain& domain);
+/// Whether `atom` parses and belongs to the domain's vocabulary.
+bool IsValidAtom(const Domain& domain, std::string_view atom);
+/// Throws std::invalid_argument saying why `atom` is not in the vocabulary.
+void ValidateAtom(const Domain& domain, std::string_view atom);
+/// Whether `atom` is a region predicate R(X) of the domain (a spatial goal).
+bool IsRegionAtom(const Domain& domain, std::string_view atom);
+
+/// Sorts and removes duplicates.
+std::vector<std::string> SortedUnique(std::vector<std::string> atoms);
+/// Set operations on sorted, duplicate-free vectors; results are sorted.
+std::vector<std::string> SetUnion(const std::vector<std::string>& a,
+                                  const std::vector<std::string>& b);
+std::vector<std::string> SetDifference(const std::vector<std::string>& a,
+                                       const std::vector<std::string>& b);
+std::vector<std::string> SetIntersection(const std::vector<std::string>& a,
+                                         const std::vector<std::string>& b);
+bool SetContains(const std::vector<std::string>& sorted_atoms, std::string_view atom);
+
+}  // namespace motive
