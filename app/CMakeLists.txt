@@ -6,7 +6,9 @@ motive_add_library(app
   LINK motive_samples motive_exporters motive_store motive_render motive_reasoning
        CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_LINK ${READLINE_LIBRARY})
-target_include_directories(motive_app PRIVATE ${READLINE_INCLUDE_DIR})
+if(TARGET motive_app AND MOTIVE_APP_SOURCES)
+  target_include_directories(motive_app PRIVATE ${READLINE_INCLUDE_DIR})
+endif()
 add_executable(motive main.cc)
 target_link_libraries(motive PRIVATE motive_app)
 motive_set_warnings(motive)

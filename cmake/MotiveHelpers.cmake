@@ -14,6 +14,13 @@ endfunction()
 # "NAME/header.h" from the project root.
 function(motive_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PRIVATE_LINK" ${ARGN})
+  if(NOT ARG_SOURCES)
+    # A module whose sources are still to come: header-only until then.
+    add_library(motive_${name} INTERFACE)
+    target_include_directories(motive_${name} INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+    target_link_libraries(motive_${name} INTERFACE ${ARG_LINK})
+    return()
+  endif()
   add_library(motive_${name} STATIC ${ARG_SOURCES})
   target_include_directories(motive_${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
   target_link_libraries(motive_${name} PUBLIC ${ARG_LINK} PRIVATE ${ARG_PRIVATE_LINK})
