@@ -1,0 +1,849 @@
+#include "store/database.h"
+
+#include "store/schema.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <set>
+#include <unordered_map>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+using sqlite::Statement;
+
+json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+double NumberOrNaN(const json& value) {
+  return value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <typename T>
+std::vector<uint8_t> ToBytes(const std::vector<T>& values) {
+  std::vector<uint8_t> bytes(values.size() * sizeof(T));
+  if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  return bytes;
+}
+
+template <typename T>
+std::vector<T> FromBytes(const std::vector<uint8_t>& bytes) {
+  std::vector<T> values(bytes.size() / sizeof(T));
+  if (!values.empty()) std::memcpy(values.data(), bytes.data(), values.size() * sizeof(T));
+  return values;
+}
+
+std::vector<double> IsometryToDoubles(const Eigen::Isometry3d& X) {
+  std::vector<double> out;
+  out.reserve(12);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.push_back(X.linear()(r, c));
+  for (int i = 0; i < 3; ++i) out.push_back(X.translation()(i));
+  return out;
+}
+
+Eigen::Isometry3d IsometryFromDoubles(const std::vector<double>& v) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (v.size() < 12) return X;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = v[static_cast<size_t>(3 * r + c)];
+  X.translation() = Eigen::Vector3d(v[9], v[10], v[11]);
+  return X;
+}
+
+const char* OriginName(SegmentOrigin origin) {
+  return origin == SegmentOrigin::kEdited ? "edited" : "automatic";
+}
+
+SegmentOrigin OriginFromName(const std::string& name) {
+  return name == "edited" ? SegmentOrigin::kEdited : SegmentOrigin::kAutomatic;
+}
+
+Segment ReadSegmentRow(const Statement& s) {
+  Segment segment;
+  segment.id = s.ColumnInt(0);
+  segment.obj_id = static_cast<int>(s.ColumnInt(1));
+  segment.start_frame = static_cast<int>(s.ColumnInt(2));
+  segment.end_frame = static_cast<int>(s.ColumnInt(3));
+  segment.origin = OriginFromName(s.ColumnText(4));
+  segment.revision = static_cast<int>(s.ColumnInt(5));
+  return segment;
+}
+
+int64_t QueryInt(sqlite3* db, const char* sql) {
+  Statement s(db, sql);
+  return s.Step() ? s.ColumnInt(0) : 0;
+}
+
+std::vector<std::string> AtomsFromJson(const std::string& text) {
+  std::vector<std::string> atoms;
+  if (text.empty()) return atoms;
+  for (const auto& a : json::parse(text)) atoms.push_back(a.get<std::string>());
+  return atoms;
+}
+
+}  // namespace
+
+std::string UtcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return buffer;
+}
+
+// ---------------------------------------------------------------- Transaction
+
+Transaction::Transaction(Database& db) : db_(&db) {
+  sqlite::Exec(db_->db_, "BEGIN IMMEDIATE");
+}
+
+Transaction::~Transaction() {
+  if (open_) sqlite3_exec(db_->db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void Transaction::Commit() {
+  sqlite::Exec(db_->db_, "COMMIT");
+  open_ = false;
+}
+
+// ------------------------------------------------------------------- Opening
+
+Database::Database(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+
+Database::~Database() {
+  statements_.clear();
+  if (db_ != nullptr) sqlite3_close_v2(db_);
+}
+
+std::unique_ptr<Database> Database::Open(const std::string& path, Mode mode) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool exists = fs::exists(path, ec);
+  if (!exists && mode != Mode::kCreate)
+    throw StoreError(path + ": no such project file (run `motive import` first)");
+  if (exists && fs::is_directory(path, ec)) throw StoreError(path + ": is a directory, not a project file");
+
+  int flags = SQLITE_OPEN_NOMUTEX;
+  flags |= mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (mode == Mode::kCreate) flags |= SQLITE_OPEN_CREATE;
+  sqlite3* handle = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &handle, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    std::string message = path + ": cannot open: " + (handle ? sqlite3_errmsg(handle) : sqlite3_errstr(rc));
+    if (handle) sqlite3_close_v2(handle);
+    throw StoreError(message);
+  }
+  std::unique_ptr<Database> db(new Database(handle, path));
+  db->Configure(mode);
+  return db;
+}
+
+void Database::Configure(Mode mode) {
+  sqlite3_busy_timeout(db_, 10000);
+  sqlite3_extended_result_codes(db_, 1);
+  // Read the header before changing anything: a file we refuse must be left
+  // byte-identical (journal_mode=WAL would rewrite its header).
+  int64_t application_id = 0;
+  int64_t user_version = 0;
+  int64_t num_tables = 0;
+  try {
+    application_id = QueryInt(db_, "PRAGMA application_id");
+    user_version = QueryInt(db_, "PRAGMA user_version");
+    num_tables = QueryInt(db_, "SELECT COUNT(*) FROM sqlite_master");
+  } catch (const StoreError& e) {
+    throw StoreError(path_ + ": not a motive project file (" + e.what() + ")");
+  }
+  const bool fresh = application_id == 0 && num_tables == 0;
+  if (!fresh && application_id != kApplicationId)
+    throw StoreError(path_ + ": not a motive project file (SQLite application_id " +
+                     std::to_string(application_id) + ", expected " + std::to_string(kApplicationId) + ")");
+  if (user_version > kSchemaVersion)
+    throw StoreError(path_ + ": written by a newer motive (schema version " + std::to_string(user_version) +
+                     "; this program reads up to version " + std::to_string(kSchemaVersion) + ")");
+  if (fresh && mode == Mode::kReadOnly) throw StoreError(path_ + ": empty file, not a motive project file");
+
+  sqlite::Exec(db_, "PRAGMA foreign_keys = ON");
+  if (mode != Mode::kReadOnly) {
+    sqlite::Exec(db_, "PRAGMA journal_mode = WAL");
+    sqlite::Exec(db_, "PRAGMA synchronous = NORMAL");
+  }
+  if (fresh) {
+    CreateSchema();
+  } else if (user_version < kSchemaVersion) {
+    if (mode == Mode::kReadOnly)
+      throw StoreError(path_ + ": schema version " + std::to_string(user_version) +
+                       " needs migrating; open it for writing once");
+    Migrate(static_cast<int>(user_version));
+  }
+}
+
+void Database::CreateSchema() {
+  Transaction tx(*this);
+  sqlite::Exec(db_, schema::kCreateV1);
+  sqlite::Exec(db_, "PRAGMA application_id = " + std::to_string(kApplicationId));
+  sqlite::Exec(db_, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  Prepared("meta.put", "INSERT OR REPLACE INTO meta(key, value) VALUES (?1, ?2)")
+      .Reset().Bind(1, "created_at").Bind(2, UtcNow()).Run();
+  tx.Commit();
+}
+
+void Database::Migrate(int from_version) {
+  // Each step upgrades one version; all of them run in one transaction, so
+  // a failure leaves the file at its old version. Version 1 is the first
+  // released schema: there is nothing older to upgrade yet.
+  Transaction tx(*this);
+  for (int version = from_version; version < kSchemaVersion; ++version) {
+    throw StoreError(path_ + ": no migration from schema version " + std::to_string(version));
+  }
+  sqlite::Exec(db_, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  tx.Commit();
+}
+
+int Database::SchemaVersion() { return static_cast<int>(QueryInt(db_, "PRAGMA user_version")); }
+
+Statement& Database::Prepared(const char* key, std::string_view sql) {
+  auto it = statements_.find(key);
+  if (it == statements_.end()) it = statements_.emplace(key, Statement(db_, sql)).first;
+  return it->second.Reset();
+}
+
+// -------------------------------------------------------------------- Domain
+
+bool Database::HasDomain() { return QueryInt(db_, "SELECT COUNT(*) FROM domain") > 0; }
+
+std::string Database::ReadDomainSha256() {
+  auto& s = Prepared("domain.sha", "SELECT sha256 FROM domain WHERE id = 1");
+  return s.Step() ? s.ColumnText(0) : std::string();
+}
+
+void Database::WriteDomain(const Domain& domain, const std::string& source_json, const std::string& sha256) {
+  sqlite::Exec(db_, "DELETE FROM regions; DELETE FROM region_predicates; DELETE FROM domain;");
+  Prepared("domain.insert",
+           "INSERT INTO domain(id, name, table_min_x, table_min_y, table_max_x, table_max_y, cook_seconds, "
+           "source_json, sha256) VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
+      .Bind(1, domain.name).Bind(2, domain.table_min.x()).Bind(3, domain.table_min.y())
+      .Bind(4, domain.table_max.x()).Bind(5, domain.table_max.y()).Bind(6, domain.cook_seconds)
+      .Bind(7, source_json).Bind(8, sha256).Run();
+  int ordinal = 0;
+  for (const auto& region : domain.regions) {
+    json polygon = json::array();
+    for (const auto& p : region.polygon) polygon.push_back({p.x(), p.y()});
+    Prepared("region.insert", "INSERT INTO regions(name, ordinal, polygon) VALUES (?1, ?2, ?3)")
+        .Bind(1, region.name).Bind(2, ordinal++).Bind(3, polygon.dump()).Run();
+  }
+  ordinal = 0;
+  for (const auto& predicate : domain.region_predicates) {
+    Prepared("predicate.insert", "INSERT INTO region_predicates(name, ordinal, regions) VALUES (?1, ?2, ?3)")
+        .Bind(1, predicate.name).Bind(2, ordinal++).Bind(3, json(predicate.regions).dump()).Run();
+  }
+  for (const auto& object : domain.objects) {
+    std::vector<double> vertices;
+    for (const auto& v : object.mesh.vertices) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+    std::vector<int32_t> triangles;
+    for (const auto& t : object.mesh.triangles) triangles.insert(triangles.end(), {t.x(), t.y(), t.z()});
+    const auto vertex_bytes = ToBytes(vertices);
+    const auto triangle_bytes = ToBytes(triangles);
+    Prepared("object.upsert",
+             "INSERT INTO objects(obj_id, name, ingredient, container, mesh_file, size_x, size_y, size_z, "
+             "diameter, mesh_vertices, mesh_triangles) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11) "
+             "ON CONFLICT(obj_id) DO UPDATE SET name = excluded.name, ingredient = excluded.ingredient, "
+             "container = excluded.container, mesh_file = excluded.mesh_file, size_x = excluded.size_x, "
+             "size_y = excluded.size_y, size_z = excluded.size_z, diameter = excluded.diameter, "
+             "mesh_vertices = excluded.mesh_vertices, mesh_triangles = excluded.mesh_triangles")
+        .Bind(1, object.obj_id).Bind(2, object.name).Bind(3, object.ingredient ? 1 : 0)
+        .Bind(4, object.container ? 1 : 0).Bind(5, object.mesh_file).Bind(6, object.size.x())
+        .Bind(7, object.size.y()).Bind(8, object.size.z()).Bind(9, object.diameter)
+        .BindBlob(10, vertex_bytes.data(), vertex_bytes.size())
+        .BindBlob(11, triangle_bytes.data(), triangle_bytes.size())
+        .Run();
+  }
+}
+
+Domain Database::ReadDomain() {
+  Domain domain;
+  auto& d = Prepared("domain.read",
+                     "SELECT name, table_min_x, table_min_y, table_max_x, table_max_y, cook_seconds FROM domain "
+                     "WHERE id = 1");
+  if (!d.Step()) throw StoreError(path_ + ": no domain imported yet (run `motive import DATASET`)");
+  domain.name = d.ColumnText(0);
+  domain.table_min = Eigen::Vector2d(d.ColumnDouble(1), d.ColumnDouble(2));
+  domain.table_max = Eigen::Vector2d(d.ColumnDouble(3), d.ColumnDouble(4));
+  domain.cook_seconds = d.ColumnDouble(5);
+
+  auto& r = Prepared("regions.read", "SELECT name, polygon FROM regions ORDER BY ordinal");
+  while (r.Step()) {
+    Region region;
+    region.name = r.ColumnText(0);
+    for (const auto& p : json::parse(r.ColumnText(1)))
+      region.polygon.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    domain.regions.push_back(std::move(region));
+  }
+  auto& p = Prepared("predicates.read", "SELECT name, regions FROM region_predicates ORDER BY ordinal");
+  while (p.Step()) {
+    RegionPredicate predicate;
+    predicate.name = p.ColumnText(0);
+    predicate.regions = json::parse(p.ColumnText(1)).get<std::vector<std::string>>();
+    domain.region_predicates.push_back(std::move(predicate));
+  }
+  auto& o = Prepared("objects.read",
+                     "SELECT obj_id, name, ingredient, container, mesh_file, size_x, size_y, size_z, diameter, "
+                     "mesh_vertices, mesh_triangles FROM objects ORDER BY obj_id");
+  while (o.Step()) {
+    ObjectModel object;
+    object.obj_id = static_cast<int>(o.ColumnInt(0));
+    object.name = o.ColumnText(1);
+    object.ingredient = o.ColumnInt(2) != 0;
+    object.container = o.ColumnInt(3) != 0;
+    object.mesh_file = o.ColumnText(4);
+    object.size = Eigen::Vector3d(o.ColumnDouble(5), o.ColumnDouble(6), o.ColumnDouble(7));
+    object.diameter = o.ColumnDouble(8);
+    const auto vertices = FromBytes<double>(o.ColumnBlob(9));
+    for (size_t i = 0; i + 2 < vertices.size(); i += 3)
+      object.mesh.vertices.emplace_back(vertices[i], vertices[i + 1], vertices[i + 2]);
+    const auto triangles = FromBytes<int32_t>(o.ColumnBlob(10));
+    for (size_t i = 0; i + 2 < triangles.size(); i += 3)
+      object.mesh.triangles.emplace_back(triangles[i], triangles[i + 1], triangles[i + 2]);
+    domain.objects.push_back(std::move(object));
+  }
+  return domain;
+}
+
+// --------------------------------------------------------------------- Demos
+
+namespace {
+constexpr const char* kDemoColumns =
+    "id, name, task, fps, num_frames, goal, blocking_object, video, width, height, source_sha256, pose_source";
+
+DemoRecord ReadDemoRow(const Statement& s) {
+  DemoRecord demo;
+  demo.id = s.ColumnInt(0);
+  demo.info.id = s.ColumnText(1);
+  demo.info.task = s.ColumnText(2);
+  demo.info.fps = s.ColumnDouble(3);
+  demo.info.num_frames = static_cast<int>(s.ColumnInt(4));
+  demo.info.has_goal = !s.ColumnIsNull(5);
+  demo.info.goal = AtomsFromJson(s.ColumnText(5));
+  demo.info.blocking_object = s.ColumnText(6);
+  demo.info.video = s.ColumnText(7);
+  demo.width = static_cast<int>(s.ColumnInt(8));
+  demo.height = static_cast<int>(s.ColumnInt(9));
+  demo.source_sha256 = s.ColumnText(10);
+  demo.pose_source = s.ColumnText(11);
+  return demo;
+}
+}  // namespace
+
+std::vector<DemoRecord> Database::ReadAllDemos() {
+  auto& s = Prepared("demos.all", std::string("SELECT ") + kDemoColumns + " FROM demos ORDER BY name");
+  std::vector<DemoRecord> demos;
+  while (s.Step()) demos.push_back(ReadDemoRow(s));
+  return demos;
+}
+
+std::optional<DemoRecord> Database::ReadDemo(const std::string& name) {
+  auto& s = Prepared("demos.by_name", std::string("SELECT ") + kDemoColumns + " FROM demos WHERE name = ?1");
+  s.Bind(1, name);
+  if (!s.Step()) return std::nullopt;
+  return ReadDemoRow(s);
+}
+
+std::optional<DemoRecord> Database::ReadDemoById(int64_t id) {
+  auto& s = Prepared("demos.by_id", std::string("SELECT ") + kDemoColumns + " FROM demos WHERE id = ?1");
+  s.Bind(1, id);
+  if (!s.Step()) return std::nullopt;
+  return ReadDemoRow(s);
+}
+
+int64_t Database::WriteDemo(const DemoRecord& demo) {
+  auto& s = Prepared("demos.insert",
+                     "INSERT INTO demos(name, task, fps, num_frames, goal, blocking_object, video, width, height, "
+                     "source_sha256, pose_source, imported_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+                     "?11, ?12)");
+  s.Bind(1, demo.info.id).Bind(2, demo.info.task).Bind(3, demo.info.fps).Bind(4, demo.info.num_frames);
+  if (demo.info.has_goal) {
+    std::vector<std::string> goal = demo.info.goal;
+    std::sort(goal.begin(), goal.end());
+    s.Bind(5, json(goal).dump());
+  } else {
+    s.BindNull(5);
+  }
+  s.Bind(6, demo.info.blocking_object).Bind(7, demo.info.video).Bind(8, demo.width).Bind(9, demo.height)
+      .Bind(10, demo.source_sha256).Bind(11, demo.pose_source).Bind(12, UtcNow());
+  s.Run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+void Database::DeleteDemo(int64_t demo_id) {
+  Prepared("demos.delete", "DELETE FROM demos WHERE id = ?1").Bind(1, demo_id).Run();
+}
+
+int64_t Database::NumDemos() { return QueryInt(db_, "SELECT COUNT(*) FROM demos"); }
+
+void Database::WriteCamera(int64_t demo_id, const DemoCamera& camera) {
+  Prepared("cameras.delete", "DELETE FROM cameras WHERE demo_id = ?1").Bind(1, demo_id).Run();
+  for (size_t frame = 0; frame < camera.frames.size(); ++frame) {
+    const auto& c = camera.frames[frame];
+    const auto X = IsometryToDoubles(c.X_CW);
+    const auto bytes = ToBytes(X);
+    Prepared("cameras.insert",
+             "INSERT INTO cameras(demo_id, frame, fx, fy, cx, cy, skew, X_CW) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
+        .Bind(1, demo_id).Bind(2, static_cast<int64_t>(frame)).Bind(3, c.K(0, 0)).Bind(4, c.K(1, 1))
+        .Bind(5, c.K(0, 2)).Bind(6, c.K(1, 2)).Bind(7, c.K(0, 1)).BindBlob(8, bytes.data(), bytes.size())
+        .Run();
+  }
+}
+
+DemoCamera Database::ReadCamera(int64_t demo_id) {
+  DemoCamera camera;
+  auto& s = Prepared("cameras.read",
+                     "SELECT fx, fy, cx, cy, skew, X_CW FROM cameras WHERE demo_id = ?1 ORDER BY frame");
+  s.Bind(1, demo_id);
+  while (s.Step()) {
+    CameraFrame c;
+    c.K << s.ColumnDouble(0), s.ColumnDouble(4), s.ColumnDouble(2), 0, s.ColumnDouble(1), s.ColumnDouble(3), 0, 0, 1;
+    c.X_CW = IsometryFromDoubles(FromBytes<double>(s.ColumnBlob(5)));
+    camera.frames.push_back(c);
+  }
+  if (auto demo = ReadDemoById(demo_id)) {
+    camera.width = demo->width;
+    camera.height = demo->height;
+  }
+  return camera;
+}
+
+void Database::WriteVideo(int64_t demo_id, const VideoRecord& video) {
+  Prepared("videos.upsert",
+           "INSERT OR REPLACE INTO videos(demo_id, path, sha256, frame_count, fps, width, height, codec) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
+      .Bind(1, demo_id).Bind(2, video.path).Bind(3, video.sha256).Bind(4, video.frame_count)
+      .Bind(5, video.fps).Bind(6, video.width).Bind(7, video.height).Bind(8, video.codec).Run();
+}
+
+std::optional<VideoRecord> Database::ReadVideo(int64_t demo_id) {
+  auto& s = Prepared("videos.read",
+                     "SELECT path, sha256, frame_count, fps, width, height, codec FROM videos WHERE demo_id = ?1");
+  s.Bind(1, demo_id);
+  if (!s.Step()) return std::nullopt;
+  VideoRecord v;
+  v.path = s.ColumnText(0);
+  v.sha256 = s.ColumnText(1);
+  v.frame_count = static_cast<int>(s.ColumnInt(2));
+  v.fps = s.ColumnDouble(3);
+  v.width = static_cast<int>(s.ColumnInt(4));
+  v.height = static_cast<int>(s.ColumnInt(5));
+  v.codec = s.ColumnText(6);
+  return v;
+}
+
+// --------------------------------------------------------------------- Poses
+
+void Database::WriteTracks(int64_t demo_id, const DemoTracks& tracks) {
+  Prepared("poses.delete", "DELETE FROM poses WHERE demo_id = ?1").Bind(1, demo_id).Run();
+  auto& s = Prepared("poses.insert",
+                     "INSERT INTO poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, status) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  for (const auto& track : tracks.tracks) {
+    for (size_t frame = 0; frame < track.samples.size(); ++frame) {
+      const auto& sample = track.samples[frame];
+      if (!sample.known()) continue;
+      const Eigen::Quaterniond q(sample.X_WO.linear());
+      const Eigen::Vector3d& t = sample.X_WO.translation();
+      s.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, static_cast<int64_t>(frame))
+          .Bind(4, t.x()).Bind(5, t.y()).Bind(6, t.z())
+          .Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z())
+          .Bind(11, sample.score).Bind(12, static_cast<int>(sample.status));
+      s.Run();
+    }
+  }
+}
+
+DemoTracks Database::ReadTracks(int64_t demo_id) {
+  const auto demo = ReadDemoById(demo_id);
+  if (!demo) throw StoreError(path_ + ": no demo with id " + std::to_string(demo_id));
+  DemoTracks tracks;
+  tracks.num_frames = demo->info.num_frames;
+  tracks.fps = demo->info.fps;
+  std::unordered_map<int, size_t> index;
+  auto& o = Prepared("objects.ids", "SELECT obj_id FROM objects ORDER BY obj_id");
+  while (o.Step()) {
+    ObjectTrack track;
+    track.obj_id = static_cast<int>(o.ColumnInt(0));
+    track.samples.resize(static_cast<size_t>(tracks.num_frames));
+    index[track.obj_id] = tracks.tracks.size();
+    tracks.tracks.push_back(std::move(track));
+  }
+  auto& s = Prepared("poses.read",
+                     "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, status FROM poses WHERE demo_id = ?1");
+  s.Bind(1, demo_id);
+  while (s.Step()) {
+    const auto it = index.find(static_cast<int>(s.ColumnInt(0)));
+    const int64_t frame = s.ColumnInt(1);
+    if (it == index.end() || frame < 0 || frame >= tracks.num_frames) continue;
+    PoseSample& sample = tracks.tracks[it->second].samples[static_cast<size_t>(frame)];
+    Eigen::Quaterniond q(s.ColumnDouble(5), s.ColumnDouble(6), s.ColumnDouble(7), s.ColumnDouble(8));
+    sample.X_WO = Eigen::Isometry3d::Identity();
+    sample.X_WO.linear() = q.normalized().toRotationMatrix();
+    sample.X_WO.translation() = Eigen::Vector3d(s.ColumnDouble(2), s.ColumnDouble(3), s.ColumnDouble(4));
+    sample.score = s.ColumnDouble(9);
+    sample.status = static_cast<PoseStatus>(s.ColumnInt(10));
+  }
+  return tracks;
+}
+
+PoseCounts Database::CountPoses(int64_t demo_id) {
+  PoseCounts counts;
+  auto& s = Prepared("poses.count",
+                     "SELECT (SELECT num_frames FROM demos WHERE id = ?1) * (SELECT COUNT(*) FROM objects), "
+                     "SUM(status = 1), SUM(status = 2) FROM poses WHERE demo_id = ?1");
+  s.Bind(1, demo_id);
+  if (s.Step()) {
+    counts.expected = s.ColumnInt(0);
+    counts.observed = s.ColumnInt(1);
+    counts.interpolated = s.ColumnInt(2);
+  }
+  return counts;
+}
+
+int64_t Database::NumPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM poses"); }
+
+// ------------------------------------------------------------------ Segments
+
+std::vector<Segment> Database::ReadSegments(int64_t demo_id) {
+  auto& s = Prepared("segments.read",
+                     "SELECT id, obj_id, start_frame, end_frame, origin, revision FROM segments WHERE demo_id = ?1 "
+                     "ORDER BY start_frame, obj_id, id");
+  s.Bind(1, demo_id);
+  std::vector<Segment> segments;
+  while (s.Step()) segments.push_back(ReadSegmentRow(s));
+  return segments;
+}
+
+std::optional<Segment> Database::ReadSegmentById(int64_t segment_id) {
+  auto& s = Prepared("segments.by_id",
+                     "SELECT id, obj_id, start_frame, end_frame, origin, revision FROM segments WHERE id = ?1");
+  s.Bind(1, segment_id);
+  if (!s.Step()) return std::nullopt;
+  return ReadSegmentRow(s);
+}
+
+int64_t Database::InsertSegment(int64_t demo_id, const Segment& segment) {
+  auto& s = Prepared("segments.insert",
+                     "INSERT INTO segments(demo_id, obj_id, start_frame, end_frame, origin, revision) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  s.Bind(1, demo_id).Bind(2, segment.obj_id).Bind(3, segment.start_frame).Bind(4, segment.end_frame)
+      .Bind(5, OriginName(segment.origin)).Bind(6, std::max(1, segment.revision));
+  if (segment.id != 0) {
+    // Re-inserting a deleted segment (undo) keeps its id.
+    Prepared("segments.insert_id",
+             "INSERT INTO segments(id, demo_id, obj_id, start_frame, end_frame, origin, revision) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+        .Bind(1, segment.id).Bind(2, demo_id).Bind(3, segment.obj_id).Bind(4, segment.start_frame)
+        .Bind(5, segment.end_frame).Bind(6, OriginName(segment.origin)).Bind(7, std::max(1, segment.revision))
+        .Run();
+    return segment.id;
+  }
+  s.Run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+void Database::UpdateSegment(const Segment& segment) {
+  Prepared("segments.update",
+           "UPDATE segments SET obj_id = ?2, start_frame = ?3, end_frame = ?4, origin = ?5, "
+           "revision = revision + 1 WHERE id = ?1")
+      .Bind(1, segment.id).Bind(2, segment.obj_id).Bind(3, segment.start_frame).Bind(4, segment.end_frame)
+      .Bind(5, OriginName(segment.origin)).Run();
+  if (sqlite3_changes(db_) != 1) throw StoreError("no segment with id " + std::to_string(segment.id));
+}
+
+void Database::DeleteSegment(int64_t segment_id) {
+  Prepared("segments.delete", "DELETE FROM segments WHERE id = ?1").Bind(1, segment_id).Run();
+}
+
+void Database::ReplaceAutomaticSegments(int64_t demo_id, const std::vector<Segment>& segments) {
+  Prepared("segments.delete_auto", "DELETE FROM segments WHERE demo_id = ?1 AND origin = 'automatic'")
+      .Bind(1, demo_id).Run();
+  for (Segment segment : segments) {
+    segment.id = 0;
+    segment.origin = SegmentOrigin::kAutomatic;
+    InsertSegment(demo_id, segment);
+  }
+}
+
+int64_t Database::DemoOfSegment(int64_t segment_id) {
+  auto& s = Prepared("segments.demo", "SELECT demo_id FROM segments WHERE id = ?1");
+  s.Bind(1, segment_id);
+  if (!s.Step()) throw StoreError("no segment with id " + std::to_string(segment_id));
+  return s.ColumnInt(0);
+}
+
+// -------------------------------------------------------------------- Labels
+
+void Database::WriteLabel(const LabelRecord& label) {
+  Prepared("labels.upsert",
+           "INSERT OR REPLACE INTO labels(segment_id, judgement, note, updated_at) VALUES (?1, ?2, ?3, ?4)")
+      .Bind(1, label.segment_id).Bind(2, label.judgement).Bind(3, label.note)
+      .Bind(4, label.updated_at.empty() ? UtcNow() : label.updated_at).Run();
+}
+
+void Database::DeleteLabel(int64_t segment_id) {
+  Prepared("labels.delete", "DELETE FROM labels WHERE segment_id = ?1").Bind(1, segment_id).Run();
+}
+
+std::optional<LabelRecord> Database::ReadLabel(int64_t segment_id) {
+  auto& s = Prepared("labels.read", "SELECT segment_id, judgement, note, updated_at FROM labels WHERE segment_id = ?1");
+  s.Bind(1, segment_id);
+  if (!s.Step()) return std::nullopt;
+  return LabelRecord{s.ColumnInt(0), s.ColumnText(1), s.ColumnText(2), s.ColumnText(3)};
+}
+
+std::vector<LabelRecord> Database::ReadLabels(int64_t demo_id) {
+  auto& s = Prepared("labels.demo",
+                     "SELECT l.segment_id, l.judgement, l.note, l.updated_at FROM labels l JOIN segments s ON "
+                     "s.id = l.segment_id WHERE s.demo_id = ?1 ORDER BY s.start_frame, s.obj_id, s.id");
+  s.Bind(1, demo_id);
+  std::vector<LabelRecord> labels;
+  while (s.Step()) labels.push_back({s.ColumnInt(0), s.ColumnText(1), s.ColumnText(2), s.ColumnText(3)});
+  return labels;
+}
+
+// ---------------------------------------------------------------------- Runs
+
+namespace {
+constexpr const char* kRunColumns =
+    "id, method, params, seed, program_version, started_at, COALESCE(finished_at, ''), status, note";
+RunRecord ReadRunRow(const Statement& s) {
+  RunRecord run;
+  run.id = s.ColumnInt(0);
+  run.method = s.ColumnText(1);
+  run.params_json = s.ColumnText(2);
+  run.seed = static_cast<uint64_t>(s.ColumnInt(3));
+  run.program_version = s.ColumnText(4);
+  run.started_at = s.ColumnText(5);
+  run.finished_at = s.ColumnText(6);
+  run.status = s.ColumnText(7);
+  run.note = s.ColumnText(8);
+  return run;
+}
+}  // namespace
+
+int64_t Database::WriteRun(const RunRecord& run) {
+  Prepared("runs.insert",
+           "INSERT INTO runs(method, params, seed, program_version, started_at, finished_at, status, note) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, NULLIF(?6, ''), ?7, ?8)")
+      .Bind(1, run.method).Bind(2, run.params_json).Bind(3, static_cast<int64_t>(run.seed))
+      .Bind(4, run.program_version).Bind(5, run.started_at.empty() ? UtcNow() : run.started_at)
+      .Bind(6, run.finished_at).Bind(7, run.status).Bind(8, run.note).Run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+void Database::UpdateRun(const RunRecord& run) {
+  Prepared("runs.update",
+           "UPDATE runs SET params = ?2, finished_at = NULLIF(?3, ''), status = ?4, note = ?5 WHERE id = ?1")
+      .Bind(1, run.id).Bind(2, run.params_json).Bind(3, run.finished_at).Bind(4, run.status)
+      .Bind(5, run.note).Run();
+}
+
+std::vector<RunRecord> Database::ReadRuns() {
+  auto& s = Prepared("runs.all", std::string("SELECT ") + kRunColumns + " FROM runs ORDER BY id");
+  std::vector<RunRecord> runs;
+  while (s.Step()) runs.push_back(ReadRunRow(s));
+  return runs;
+}
+
+std::optional<RunRecord> Database::ReadRun(int64_t run_id) {
+  auto& s = Prepared("runs.by_id", std::string("SELECT ") + kRunColumns + " FROM runs WHERE id = ?1");
+  s.Bind(1, run_id);
+  if (!s.Step()) return std::nullopt;
+  return ReadRunRow(s);
+}
+
+std::optional<RunRecord> Database::ReadLatestRun(const std::string& method) {
+  auto& s = Prepared("runs.latest", std::string("SELECT ") + kRunColumns +
+                                        " FROM runs WHERE status = 'complete' AND (?1 = '' OR method = ?1) "
+                                        "ORDER BY id DESC LIMIT 1");
+  s.Bind(1, method);
+  if (!s.Step()) return std::nullopt;
+  return ReadRunRow(s);
+}
+
+int64_t Database::NumRuns() { return QueryInt(db_, "SELECT COUNT(*) FROM runs"); }
+
+// ----------------------------------------------------------------- Decisions
+
+void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_revision,
+                             const SegmentDecision& decision, const std::vector<int64_t>& segment_ids) {
+  auto ids_of = [&](const std::vector<int>& indices) {
+    json ids = json::array();
+    for (int index : indices)
+      if (index >= 0 && index < static_cast<int>(segment_ids.size())) ids.push_back(segment_ids[static_cast<size_t>(index)]);
+    return ids;
+  };
+  json hypotheses = json::array();
+  std::vector<double> paths;
+  for (const auto& h : decision.hypotheses) {
+    hypotheses.push_back({{"kind", h.kind == HypothesisKind::kTask ? "task" : "motion"},
+                          {"atom", h.atom.empty() ? json(nullptr) : json(h.atom)},
+                          {"cost_from_start", NumberOrNull(h.cost_from_start)},
+                          {"cost_from_end", NumberOrNull(h.cost_from_end)},
+                          {"log_likelihood", NumberOrNull(h.log_likelihood)},
+                          {"log_prior", NumberOrNull(h.log_prior)},
+                          {"planner_status", h.planner_status},
+                          {"path_from_start_points", h.path_from_start.size()},
+                          {"path_from_end_points", h.path_from_end.size()}});
+    for (const auto* path : {&h.path_from_start, &h.path_from_end})
+      for (const auto& p : *path) paths.insert(paths.end(), {p.x(), p.y(), p.z()});
+  }
+  const json evidence = {{"task_predicates", decision.task_predicates},
+                         {"blocked", ids_of(decision.blocked)},
+                         {"unblocks", ids_of(decision.unblocks)},
+                         {"hypotheses", hypotheses},
+                         {"intended", decision.intended},
+                         {"reason", decision.reason}};
+  const auto path_bytes = ToBytes(paths);
+  Prepared("decisions.upsert",
+           "INSERT OR REPLACE INTO decisions(run_id, segment_id, segment_revision, decision, margin, "
+           "observed_cost, evidence, paths, stale, computed_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 0, ?9)")
+      .Bind(1, run_id).Bind(2, segment_id).Bind(3, segment_revision).Bind(4, decision.decision)
+      .Bind(5, decision.margin).Bind(6, decision.observed_cost).Bind(7, evidence.dump())
+      .BindBlob(8, path_bytes.data(), path_bytes.size()).Bind(9, UtcNow()).Run();
+}
+
+std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo_id) {
+  const auto segments = ReadSegments(demo_id);
+  std::unordered_map<int64_t, int> index_of;
+  for (size_t i = 0; i < segments.size(); ++i) index_of[segments[i].id] = static_cast<int>(i);
+  auto indices_of = [&](const json& ids) {
+    std::vector<int> indices;
+    for (const auto& id : ids) {
+      const auto it = index_of.find(id.get<int64_t>());
+      if (it != index_of.end()) indices.push_back(it->second);
+    }
+    return indices;
+  };
+  auto& s = Prepared("decisions.read",
+                     "SELECT dec.segment_id, dec.segment_revision, dec.decision, dec.margin, dec.observed_cost, "
+                     "dec.evidence, dec.paths, dec.stale FROM decisions dec JOIN segments s ON s.id = dec.segment_id "
+                     "WHERE dec.run_id = ?1 AND s.demo_id = ?2 ORDER BY s.start_frame, s.obj_id, s.id");
+  s.Bind(1, run_id).Bind(2, demo_id);
+  std::vector<StoredDecision> out;
+  while (s.Step()) {
+    StoredDecision stored;
+    stored.run_id = run_id;
+    stored.segment_id = s.ColumnInt(0);
+    stored.segment_revision = static_cast<int>(s.ColumnInt(1));
+    stored.stale = s.ColumnInt(7) != 0;
+    SegmentDecision& d = stored.decision;
+    d.segment_index = index_of.at(stored.segment_id);
+    d.decision = s.ColumnText(2);
+    d.margin = s.ColumnIsNull(3) ? std::numeric_limits<double>::quiet_NaN() : s.ColumnDouble(3);
+    d.observed_cost = s.ColumnIsNull(4) ? std::numeric_limits<double>::quiet_NaN() : s.ColumnDouble(4);
+    const json evidence = json::parse(s.ColumnText(5));
+    d.task_predicates = evidence.at("task_predicates").get<std::vector<std::string>>();
+    d.blocked = indices_of(evidence.at("blocked"));
+    d.unblocks = indices_of(evidence.at("unblocks"));
+    d.intended = evidence.at("intended").get<std::vector<std::string>>();
+    d.reason = evidence.value("reason", "");
+    const auto paths = FromBytes<double>(s.ColumnBlob(6));
+    size_t cursor = 0;
+    auto take = [&](size_t points) {
+      Path3 path;
+      for (size_t i = 0; i < points && cursor + 2 < paths.size() + 0; ++i, cursor += 3)
+        path.emplace_back(paths[cursor], paths[cursor + 1], paths[cursor + 2]);
+      return path;
+    };
+    for (const auto& h : evidence.at("hypotheses")) {
+      Hypothesis hypothesis;
+      hypothesis.kind = h.at("kind") == "motion" ? HypothesisKind::kMotion : HypothesisKind::kTask;
+      hypothesis.atom = h.at("atom").is_string() ? h.at("atom").get<std::string>() : std::string();
+      hypothesis.cost_from_start = NumberOrNaN(h.at("cost_from_start"));
+      hypothesis.cost_from_end = NumberOrNaN(h.at("cost_from_end"));
+      hypothesis.log_likelihood = NumberOrNaN(h.at("log_likelihood"));
+      hypothesis.log_prior = NumberOrNaN(h.value("log_prior", json(0.0)));
+      hypothesis.planner_status = h.value("planner_status", "");
+      hypothesis.path_from_start = take(h.value("path_from_start_points", size_t{0}));
+      hypothesis.path_from_end = take(h.value("path_from_end_points", size_t{0}));
+      d.hypotheses.push_back(std::move(hypothesis));
+    }
+    out.push_back(std::move(stored));
+  }
+  return out;
+}
+
+void Database::DeleteDecisions(int64_t run_id, int64_t demo_id) {
+  Prepared("decisions.delete_demo",
+           "DELETE FROM decisions WHERE run_id = ?1 AND segment_id IN (SELECT id FROM segments WHERE demo_id = ?2)")
+      .Bind(1, run_id).Bind(2, demo_id).Run();
+}
+
+void Database::WriteGoal(int64_t run_id, int64_t demo_id, const std::vector<std::string>& atoms) {
+  std::vector<std::string> sorted = atoms;
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  Prepared("goals.upsert", "INSERT OR REPLACE INTO goals(run_id, demo_id, atoms, stale) VALUES (?1, ?2, ?3, 0)")
+      .Bind(1, run_id).Bind(2, demo_id).Bind(3, json(sorted).dump()).Run();
+}
+
+std::optional<StoredGoal> Database::ReadGoal(int64_t run_id, int64_t demo_id) {
+  auto& s = Prepared("goals.read", "SELECT atoms, stale FROM goals WHERE run_id = ?1 AND demo_id = ?2");
+  s.Bind(1, run_id).Bind(2, demo_id);
+  if (!s.Step()) return std::nullopt;
+  return StoredGoal{run_id, demo_id, AtomsFromJson(s.ColumnText(0)), s.ColumnInt(1) != 0};
+}
+
+void Database::MarkStale(int64_t demo_id, const std::vector<int64_t>& segment_ids) {
+  for (int64_t id : segment_ids)
+    Prepared("decisions.stale", "UPDATE decisions SET stale = 1 WHERE segment_id = ?1").Bind(1, id).Run();
+  Prepared("goals.stale", "UPDATE goals SET stale = 1 WHERE demo_id = ?1").Bind(1, demo_id).Run();
+}
+
+// --------------------------------------------------------------------- Edits
+
+int64_t Database::WriteEdit(const EditRecord& edit) {
+  Prepared("edits.insert", "INSERT INTO edits(demo_id, kind, before, after, at, undone) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+      .Bind(1, edit.demo_id).Bind(2, edit.kind).Bind(3, edit.before_json).Bind(4, edit.after_json)
+      .Bind(5, edit.at.empty() ? UtcNow() : edit.at).Bind(6, edit.undone ? 1 : 0).Run();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+std::vector<EditRecord> Database::ReadEdits(std::optional<int64_t> demo_id) {
+  auto& s = Prepared("edits.read",
+                     "SELECT id, demo_id, kind, before, after, at, undone FROM edits WHERE ?1 IS NULL OR demo_id = ?1 "
+                     "ORDER BY id");
+  if (demo_id) s.Bind(1, *demo_id);
+  else s.BindNull(1);
+  std::vector<EditRecord> edits;
+  while (s.Step())
+    edits.push_back({s.ColumnInt(0), s.ColumnInt(1), s.ColumnText(2), s.ColumnText(3), s.ColumnText(4),
+                     s.ColumnText(5), s.ColumnInt(6) != 0});
+  return edits;
+}
+
+void Database::SetEditUndone(int64_t edit_id, bool undone) {
+  Prepared("edits.undone", "UPDATE edits SET undone = ?2 WHERE id = ?1").Bind(1, edit_id).Bind(2, undone ? 1 : 0).Run();
+}
+
+void Database::DeleteUndoneEdits() { sqlite::Exec(db_, "DELETE FROM edits WHERE undone = 1"); }
+
+std::vector<std::string> Database::CheckIntegrity() {
+  std::vector<std::string> problems;
+  Statement integrity(db_, "PRAGMA integrity_check");
+  while (integrity.Step()) {
+    const std::string row = integrity.ColumnText(0);
+    if (row != "ok") problems.push_back("integrity_check: " + row);
+  }
+  Statement foreign(db_, "PRAGMA foreign_key_check");
+  while (foreign.Step())
+    problems.push_back("foreign_key_check: table " + foreign.ColumnText(0) + " row " +
+                       std::to_string(foreign.ColumnInt(1)) + " references missing " + foreign.ColumnText(2));
+  return problems;
+}
+
+}  // namespace motive

@@ -1,0 +1,224 @@
+// The project file: one SQLite database per dataset (like COLMAP's), the
+// single source of truth for the domain, demos, videos, poses, segments,
+// labels, runs, decisions, goals and the edit history. Schema: docs/store.md.
+//
+// Every write happens inside a Transaction: a command completes, or leaves
+// the file as it was. Methods are verb-first (ReadX, WriteX, UpdateX,
+// DeleteX, NumX) and throw StoreError on any SQLite failure.
+#pragma once
+
+#include "reasoning/types.h"
+#include "store/sqlite_util.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+/// The schema version this program writes (PRAGMA user_version).
+constexpr int kSchemaVersion = 1;
+/// PRAGMA application_id of a motive project file ("MOTV").
+constexpr int32_t kApplicationId = 0x4D4F5456;
+
+struct DemoRecord {
+  int64_t id = 0;
+  DemoInfo info;
+  int width = 0;
+  int height = 0;
+  std::string source_sha256;  ///< hash of the demo's input files, to detect changes
+  std::string pose_source;    ///< "gt" or "csv"
+};
+
+struct VideoRecord {
+  std::string path;  ///< absolute path at import time
+  std::string sha256;
+  int frame_count = 0;
+  double fps = 0.0;
+  int width = 0;
+  int height = 0;
+  std::string codec;  ///< FourCC as text
+};
+
+struct PoseCounts {
+  int64_t expected = 0;      ///< frames × objects
+  int64_t observed = 0;      ///< reported by the tracker
+  int64_t interpolated = 0;  ///< filled in over short gaps
+  double MissingFraction() const {
+    return expected > 0 ? 1.0 - static_cast<double>(observed) / static_cast<double>(expected) : 0.0;
+  }
+};
+
+struct RunRecord {
+  int64_t id = 0;
+  std::string method;
+  std::string params_json = "{}";
+  uint64_t seed = 0;
+  std::string program_version;
+  std::string started_at;
+  std::string finished_at;
+  std::string status = "running";  ///< "running", "complete", "failed"
+  std::string note;
+};
+
+struct StoredDecision {
+  int64_t run_id = 0;
+  int64_t segment_id = 0;
+  int segment_revision = 0;
+  bool stale = false;
+  SegmentDecision decision;  ///< indices (segment_index, blocked, unblocks) as of now
+};
+
+struct StoredGoal {
+  int64_t run_id = 0;
+  int64_t demo_id = 0;
+  std::vector<std::string> atoms;
+  bool stale = false;
+};
+
+struct LabelRecord {
+  int64_t segment_id = 0;
+  std::string judgement;  ///< "intended", "unintended" or "unsure"
+  std::string note;
+  std::string updated_at;
+};
+
+struct EditRecord {
+  int64_t id = 0;
+  int64_t demo_id = 0;
+  std::string kind;         ///< e.g. "segment.set", "segment.split", "label"
+  std::string before_json;  ///< state before (JSON), for undo
+  std::string after_json;   ///< state after (JSON), for redo
+  std::string at;           ///< ISO 8601 UTC
+  bool undone = false;
+};
+
+class Database;
+
+/// A write transaction (BEGIN IMMEDIATE). Rolls back unless committed.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void Commit();
+
+ private:
+  Database* db_;
+  bool open_ = true;
+};
+
+class Database {
+ public:
+  enum class Mode { kReadOnly, kReadWrite, kCreate };
+
+  /// Opens (and with kCreate, creates) a project file. Refuses a foreign
+  /// SQLite file and one written by a newer motive; migrates an older one in
+  /// one transaction. Throws StoreError with a message naming the file.
+  static std::unique_ptr<Database> Open(const std::string& path, Mode mode = Mode::kCreate);
+  ~Database();
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  const std::string& path() const { return path_; }
+  sqlite3* handle() const { return db_; }
+  int SchemaVersion();
+
+  // Domain and objects.
+  bool HasDomain();
+  /// Writes the domain and its objects (with meshes); replaces any previous one.
+  void WriteDomain(const Domain& domain, const std::string& source_json, const std::string& sha256);
+  Domain ReadDomain();
+  std::string ReadDomainSha256();
+
+  // Demos.
+  std::vector<DemoRecord> ReadAllDemos();
+  std::optional<DemoRecord> ReadDemo(const std::string& name);
+  std::optional<DemoRecord> ReadDemoById(int64_t id);
+  int64_t WriteDemo(const DemoRecord& demo);
+  /// Deletes a demo and everything that hangs off it (poses, segments, ...).
+  void DeleteDemo(int64_t demo_id);
+  int64_t NumDemos();
+
+  void WriteCamera(int64_t demo_id, const DemoCamera& camera);
+  DemoCamera ReadCamera(int64_t demo_id);
+  void WriteVideo(int64_t demo_id, const VideoRecord& video);
+  std::optional<VideoRecord> ReadVideo(int64_t demo_id);
+
+  // Poses: one row per known (demo, object, frame).
+  void WriteTracks(int64_t demo_id, const DemoTracks& tracks);
+  DemoTracks ReadTracks(int64_t demo_id);
+  PoseCounts CountPoses(int64_t demo_id);
+  int64_t NumPoses();
+
+  // Segments, sorted by (start_frame, obj_id, id); a segment's index is its
+  // position in that order.
+  std::vector<Segment> ReadSegments(int64_t demo_id);
+  std::optional<Segment> ReadSegmentById(int64_t segment_id);
+  int64_t InsertSegment(int64_t demo_id, const Segment& segment);
+  /// Updates frames, object and origin, and bumps the revision.
+  void UpdateSegment(const Segment& segment);
+  void DeleteSegment(int64_t segment_id);
+  /// Replaces the demo's automatic segments, keeping those a person edited.
+  void ReplaceAutomaticSegments(int64_t demo_id, const std::vector<Segment>& segments);
+  int64_t DemoOfSegment(int64_t segment_id);
+
+  // Labels.
+  void WriteLabel(const LabelRecord& label);
+  void DeleteLabel(int64_t segment_id);
+  std::optional<LabelRecord> ReadLabel(int64_t segment_id);
+  std::vector<LabelRecord> ReadLabels(int64_t demo_id);
+
+  // Runs.
+  int64_t WriteRun(const RunRecord& run);
+  void UpdateRun(const RunRecord& run);
+  std::vector<RunRecord> ReadRuns();
+  std::optional<RunRecord> ReadRun(int64_t run_id);
+  /// The newest complete run of `method` (any method when empty).
+  std::optional<RunRecord> ReadLatestRun(const std::string& method = "");
+  int64_t NumRuns();
+
+  // Decisions and goals of a run.
+  /// Stores one segment's decision; `segment_ids` maps this demo's segment
+  /// indices to segment ids, so that references survive later edits.
+  void WriteDecision(int64_t run_id, int64_t segment_id, int segment_revision,
+                     const SegmentDecision& decision, const std::vector<int64_t>& segment_ids);
+  /// The run's decisions for a demo, with indices mapped to the demo's
+  /// current segments (references to deleted segments are dropped).
+  std::vector<StoredDecision> ReadDecisions(int64_t run_id, int64_t demo_id);
+  void DeleteDecisions(int64_t run_id, int64_t demo_id);
+  void WriteGoal(int64_t run_id, int64_t demo_id, const std::vector<std::string>& atoms);
+  std::optional<StoredGoal> ReadGoal(int64_t run_id, int64_t demo_id);
+  /// Marks stale the decisions of the given segments and the goals of the demo, in every run.
+  void MarkStale(int64_t demo_id, const std::vector<int64_t>& segment_ids);
+
+  // Edit history.
+  int64_t WriteEdit(const EditRecord& edit);
+  std::vector<EditRecord> ReadEdits(std::optional<int64_t> demo_id = std::nullopt);
+  void SetEditUndone(int64_t edit_id, bool undone);
+  /// Drops undone edits (a new edit after undo discards the redo branch).
+  void DeleteUndoneEdits();
+
+  /// Runs PRAGMA integrity_check and foreign_key_check; empty when healthy.
+  std::vector<std::string> CheckIntegrity();
+
+ private:
+  friend class Transaction;
+  Database(sqlite3* db, std::string path);
+  void Configure(Mode mode);
+  void CreateSchema();
+  void Migrate(int from_version);
+  sqlite::Statement& Prepared(const char* key, std::string_view sql);
+
+  sqlite3* db_ = nullptr;
+  std::string path_;
+  std::map<std::string, sqlite::Statement> statements_;
+};
+
+/// The current time as ISO 8601 UTC ("2026-12-12T20:51:14Z").
+std::string UtcNow();
+
+}  // namespace motive
