@@ -1,0 +1,247 @@
+#include "render/egl_context.h"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GLES3/gl3.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <string_view>
+#include <vector>
+
+namespace motive {
+namespace {
+
+std::string EglErrorName(EGLint code) {
+  switch (code) {
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_CURRENT_SURFACE: return "EGL_BAD_CURRENT_SURFACE";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_NATIVE_PIXMAP: return "EGL_BAD_NATIVE_PIXMAP";
+    case EGL_BAD_NATIVE_WINDOW: return "EGL_BAD_NATIVE_WINDOW";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
+    default: return "EGL error 0x" + [code] {
+      char buffer[16];
+      std::snprintf(buffer, sizeof buffer, "%x", static_cast<unsigned>(code));
+      return std::string(buffer);
+    }();
+  }
+}
+
+bool HasExtension(const char* extensions, std::string_view name) {
+  if (extensions == nullptr) return false;
+  std::string_view list(extensions);
+  std::size_t start = 0;
+  while (start < list.size()) {
+    std::size_t end = list.find(' ', start);
+    if (end == std::string_view::npos) end = list.size();
+    if (list.substr(start, end - start) == name) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// EGL displays are per-process singletons and eglTerminate ends every
+// context on them, so terminate only when the last of our contexts goes.
+std::mutex display_mutex;
+std::map<EGLDisplay, int> display_users;
+
+void AcquireDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  ++display_users[display];
+}
+
+void ReleaseDisplay(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  auto it = display_users.find(display);
+  if (it == display_users.end()) return;
+  if (--it->second == 0) {
+    display_users.erase(it);
+    eglTerminate(display);
+  }
+}
+
+// A display of the EGL device platform, or EGL_NO_DISPLAY with `why` filled.
+// Mesa lists its software rasterizer as a device too; it is taken only when
+// asked for by name, since the surfaceless platform gives the same renderer.
+EGLDisplay DeviceDisplay(const char* client_extensions, bool accept_software, std::string& why) {
+  if (!HasExtension(client_extensions, "EGL_EXT_platform_device") ||
+      !HasExtension(client_extensions, "EGL_EXT_device_enumeration")) {
+    why = "EGL_EXT_platform_device or EGL_EXT_device_enumeration not supported";
+    return EGL_NO_DISPLAY;
+  }
+  auto query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+  if (query_devices == nullptr) {
+    why = "eglQueryDevicesEXT not found";
+    return EGL_NO_DISPLAY;
+  }
+  EGLint count = 0;
+  if (!query_devices(0, nullptr, &count) || count <= 0) {
+    why = "eglQueryDevicesEXT found no device (" + EglErrorName(eglGetError()) + ")";
+    return EGL_NO_DISPLAY;
+  }
+  std::vector<EGLDeviceEXT> devices(static_cast<std::size_t>(count));
+  query_devices(count, devices.data(), &count);
+  for (EGLint i = 0; i < count; ++i) {
+    const char* device_extensions =
+        query_device_string != nullptr ? query_device_string(devices[i], EGL_EXTENSIONS) : nullptr;
+    if (!accept_software && HasExtension(device_extensions, "EGL_MESA_device_software")) continue;
+    EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+    if (display != EGL_NO_DISPLAY) return display;
+  }
+  why = accept_software ? "no EGL device gave a display (" + EglErrorName(eglGetError()) + ")"
+                        : std::to_string(count) + " EGL device(s), none of them a GPU";
+  return EGL_NO_DISPLAY;
+}
+
+}  // namespace
+
+struct EglContext::Impl {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+};
+
+namespace {
+
+// Initializes `display` and makes an ES 3.0 context on it; false with `why`
+// filled when EGL refuses.
+bool CreateOnDisplay(EGLDisplay display, EGLContext& context, std::string& why) {
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(display, &major, &minor)) {
+    why = "eglInitialize failed (" + EglErrorName(eglGetError()) + ")";
+    return false;
+  }
+  AcquireDisplay(display);
+  const char* display_extensions = eglQueryString(display, EGL_EXTENSIONS);
+  if (!HasExtension(display_extensions, "EGL_KHR_surfaceless_context")) {
+    why = "EGL " + std::to_string(major) + "." + std::to_string(minor) +
+          " display lacks EGL_KHR_surfaceless_context";
+    ReleaseDisplay(display);
+    return false;
+  }
+  if (!eglBindAPI(EGL_OPENGL_ES_API)) {
+    why = "eglBindAPI(EGL_OPENGL_ES_API) failed (" + EglErrorName(eglGetError()) + ")";
+    ReleaseDisplay(display);
+    return false;
+  }
+  // A surface-type mask of 0 matches every config, pbuffer-capable or not.
+  const EGLint config_attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT, EGL_SURFACE_TYPE, 0,
+                                      EGL_RED_SIZE,        8,                  EGL_GREEN_SIZE,   8,
+                                      EGL_BLUE_SIZE,       8,                  EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint num_configs = 0;
+  if (!eglChooseConfig(display, config_attributes, &config, 1, &num_configs) || num_configs == 0) {
+    if (!HasExtension(display_extensions, "EGL_KHR_no_config_context")) {
+      why = "no EGL config with EGL_OPENGL_ES3_BIT (" + EglErrorName(eglGetError()) + ")";
+      ReleaseDisplay(display);
+      return false;
+    }
+    config = EGL_NO_CONFIG_KHR;
+  }
+  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0,
+                                       EGL_NONE};
+  context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
+  if (context == EGL_NO_CONTEXT) {
+    why = "eglCreateContext(OpenGL ES 3.0) failed (" + EglErrorName(eglGetError()) + ")";
+    ReleaseDisplay(display);
+    return false;
+  }
+  if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
+    why = "eglMakeCurrent without a surface failed (" + EglErrorName(eglGetError()) + ")";
+    eglDestroyContext(display, context);
+    context = EGL_NO_CONTEXT;
+    ReleaseDisplay(display);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
+  const char* requested = std::getenv("MOTIVE_EGL_PLATFORM");
+  const std::string forced = requested != nullptr ? requested : "";
+  if (!forced.empty() && forced != "device" && forced != "surfaceless" && forced != "default")
+    throw RenderError("MOTIVE_EGL_PLATFORM='" + forced +
+                      "' is not one of device, surfaceless, default");
+
+  const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  std::vector<std::string> platforms;
+  if (forced.empty())
+    platforms = {"device", "surfaceless", "default"};
+  else
+    platforms = {forced};
+
+  std::string attempts;
+  for (const std::string& platform : platforms) {
+    std::string why;
+    EGLDisplay display = EGL_NO_DISPLAY;
+    if (platform == "device") {
+      display = DeviceDisplay(client_extensions, /*accept_software=*/!forced.empty(), why);
+    } else if (platform == "surfaceless") {
+      if (HasExtension(client_extensions, "EGL_MESA_platform_surfaceless")) {
+        display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA,
+                                        reinterpret_cast<void*>(EGL_DEFAULT_DISPLAY), nullptr);
+        if (display == EGL_NO_DISPLAY)
+          why = "eglGetPlatformDisplay failed (" + EglErrorName(eglGetError()) + ")";
+      } else {
+        why = "EGL_MESA_platform_surfaceless not supported";
+      }
+    } else {
+      display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+      if (display == EGL_NO_DISPLAY)
+        why = "eglGetDisplay(EGL_DEFAULT_DISPLAY) failed (" + EglErrorName(eglGetError()) + ")";
+    }
+    EGLContext context = EGL_NO_CONTEXT;
+    if (display != EGL_NO_DISPLAY && CreateOnDisplay(display, context, why)) {
+      impl_->display = display;
+      impl_->context = context;
+      platform_ = platform;
+      break;
+    }
+    attempts += (attempts.empty() ? "" : "; ") + platform + ": " + why;
+  }
+  if (impl_->context == EGL_NO_CONTEXT)
+    throw RenderError("cannot create an OpenGL ES 3 context with EGL (" +
+                      (client_extensions == nullptr ? std::string("no EGL client extensions; ")
+                                                    : std::string()) +
+                      "tried " + attempts + ")");
+
+  const auto gl_string = [](GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s != nullptr ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  description_ = gl_string(GL_RENDERER) + ", " + gl_string(GL_VERSION);
+}
+
+EglContext::~EglContext() {
+  if (impl_->context == EGL_NO_CONTEXT) return;
+  if (eglGetCurrentContext() == impl_->context)
+    eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  eglDestroyContext(impl_->display, impl_->context);
+  ReleaseDisplay(impl_->display);
+}
+
+void EglContext::MakeCurrent() {
+  if (eglGetCurrentContext() == impl_->context) return;
+  eglBindAPI(EGL_OPENGL_ES_API);
+  if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
+    throw RenderError("eglMakeCurrent failed (" + EglErrorName(eglGetError()) +
+                      "); is the context current on another thread?");
+}
+
+}  // namespace motive
