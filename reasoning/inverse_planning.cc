@@ -1,0 +1,289 @@
+#include "reasoning/inverse_planning.h"
+
+#include "reasoning/atoms.h"
+#include "reasoning/tracks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace motive {
+
+namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// log σ(x), stable for large |x|.
+double LogSigmoid(double x) { return x >= 0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x)); }
+}  // namespace
+
+double ReasoningParams::LogPriorTask() const { return LogSigmoid(task_log_odds); }
+double ReasoningParams::LogPriorMotion() const { return LogSigmoid(-task_log_odds); }
+
+ParamSet ReasoningParams::ToParamSet() const {
+  ParamSet p;
+  p.Declare("beta", beta, 0.0, 1e4, "rationality β of Eq. 2, per metre of path");
+  p.Declare("task_log_odds", task_log_odds, -100.0, 100.0,
+            "prior log-odds of the task predicate against the motion predicate");
+  p.Declare("planner_iterations", planner.iterations, 1, 1e7, "RRT* iterations per query", true);
+  p.Declare("planner_range", planner.range, 0.0, 10.0, "RRT* max extension, m (0: OMPL default)");
+  p.Declare("planner_goal_bias", planner.goal_bias, 0.0, 1.0, "RRT* goal bias");
+  p.Declare("planner_collision_resolution", planner.collision_resolution, 1e-4, 1.0,
+            "motion validation step, m");
+  p.Declare("planner_simplify", planner.simplify ? 1 : 0, 0, 1, "1: shortcut the solution path",
+            true);
+  p.Declare("planar", planar ? 1 : 0, 0, 1, "1: plan and measure x-y translation only", true);
+  p.Declare("max_lift", max_lift, 0.0, 5.0, "3-D planning: highest lift above the start, m");
+  p.Declare("cost_smoothing_half_window", cost_smoothing_half_window, 0, 60,
+            "frames each side when smoothing positions for C(ξ)", true);
+  p.Declare("swept_hull_max_poses", swept_hull_max_poses, 2, 10000,
+            "poses of a trajectory used for its swept hull", true);
+  return p;
+}
+
+ReasoningParams ReasoningParams::FromParamSet(const ParamSet& p) {
+  ReasoningParams r;
+  r.beta = p.Get("beta");
+  r.task_log_odds = p.Get("task_log_odds");
+  r.planner.iterations = static_cast<int>(p.Get("planner_iterations"));
+  r.planner.range = p.Get("planner_range");
+  r.planner.goal_bias = p.Get("planner_goal_bias");
+  r.planner.collision_resolution = p.Get("planner_collision_resolution");
+  r.planner.simplify = p.Get("planner_simplify") != 0.0;
+  r.planar = p.Get("planar") != 0.0;
+  r.max_lift = p.Get("max_lift");
+  r.cost_smoothing_half_window = static_cast<int>(p.Get("cost_smoothing_half_window"));
+  r.swept_hull_max_poses = static_cast<int>(p.Get("swept_hull_max_poses"));
+  return r;
+}
+
+void ReasoningParams::Set(std::string_view name, double value) {
+  ParamSet p = ToParamSet();
+  p.Set(name, value);
+  *this = FromParamSet(p);
+}
+
+DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
+                         const std::vector<Segment>& segments, const ReasoningParams& params,
+                         const MotionGeometry& geometry) {
+  DemoEvidence evidence;
+  evidence.domain = &domain;
+  evidence.tracks = &tracks;
+  evidence.segments = &segments;
+  evidence.timeline = EvaluatePredicates(domain, tracks, segments);
+  evidence.task_predicates = AllTaskPredicates(domain, segments, evidence.timeline);
+  evidence.swept_hulls = SegmentSweptHulls(domain, tracks, segments, geometry);
+  return evidence;
+}
+
+double ObservedCost(const DemoTracks& tracks, const Segment& segment, bool planar,
+                    int smoothing_half_window) {
+  const ObjectTrack* track = tracks.Find(segment.obj_id);
+  if (!track) return 0.0;
+  const SmoothedTrack smoothed = SmoothTrack(*track, tracks.fps, smoothing_half_window);
+  return SmoothedPathLength(smoothed, segment.start_frame, segment.end_frame, planar);
+}
+
+double LogLikelihood(double beta, double cost_from_start, double observed_cost,
+                     double cost_from_end) {
+  if (!std::isfinite(cost_from_start) || !std::isfinite(cost_from_end)) return -kInfinity;
+  return beta * (cost_from_start - observed_cost - cost_from_end);
+}
+
+namespace {
+
+std::string JoinAtoms(const std::vector<std::string>& atoms) {
+  std::string text;
+  for (const auto& a : atoms) text += (text.empty() ? "" : ", ") + a;
+  return text;
+}
+
+std::string JoinIndices(const std::vector<int>& indices) {
+  std::string text;
+  for (int i : indices) text += (text.empty() ? "" : ", ") + std::to_string(i);
+  return text;
+}
+
+std::string Number(double value) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << value;
+  return out.str();
+}
+
+std::string Plural(const std::vector<int>& v, const char* one, const char* many) {
+  return v.size() == 1 ? one : many;
+}
+
+}  // namespace
+
+SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                              uint64_t run_seed, std::string_view demo_id,
+                              const MotionGeometry& geometry, const CostOracle& plan) {
+  if (!evidence.domain || !evidence.tracks || !evidence.segments)
+    throw std::invalid_argument("DecideSegment: evidence not prepared");
+  const Domain& domain = *evidence.domain;
+  const DemoTracks& tracks = *evidence.tracks;
+  const std::vector<Segment>& segments = *evidence.segments;
+  if (index < 0 || index >= static_cast<int>(segments.size()))
+    throw std::out_of_range("DecideSegment: no segment " + std::to_string(index));
+  const Segment& segment = segments[static_cast<size_t>(index)];
+
+  SegmentDecision decision;
+  decision.segment_index = index;
+  decision.task_predicates = evidence.task_predicates[static_cast<size_t>(index)];
+  const BlockingRelation blocking =
+      FindBlocking(domain, tracks, segments, evidence.swept_hulls, index, geometry);
+  decision.blocked = blocking.blocked;
+  decision.unblocks = blocking.unblocks;
+  decision.observed_cost =
+      ObservedCost(tracks, segment, params.planar, params.cost_smoothing_half_window);
+
+  std::vector<std::string> region_atoms, latched_atoms;
+  for (const std::string& atom : decision.task_predicates)
+    (IsRegionAtom(domain, atom) ? region_atoms : latched_atoms).push_back(atom);
+
+  const auto unplanned = [&](HypothesisKind kind, const std::string& atom, const char* status) {
+    Hypothesis h;
+    h.kind = kind;
+    h.atom = atom;
+    h.log_prior = kind == HypothesisKind::kTask ? params.LogPriorTask() : params.LogPriorMotion();
+    h.planner_status = status;
+    return h;
+  };
+  const bool unblocks = !decision.unblocks.empty();
+  const std::string unblocked_text = Plural(decision.unblocks, "segment ", "segments ") +
+                                     JoinIndices(decision.unblocks);
+
+  // Easy cases (paper, "Motion Reasoning"): one explanation only.
+  if (!unblocks || region_atoms.empty()) {
+    for (const std::string& atom : decision.task_predicates)
+      decision.hypotheses.push_back(unplanned(
+          HypothesisKind::kTask, atom,
+          IsRegionAtom(domain, atom) ? "not planned (easy case)" : "not planned (no spatial goal)"));
+    if (unblocks)
+      decision.hypotheses.push_back(unplanned(HypothesisKind::kMotion, "", "not planned (easy case)"));
+    decision.margin = kInfinity;
+    if (!decision.task_predicates.empty()) {
+      decision.decision = "task";
+      decision.intended = decision.task_predicates;
+      decision.reason = unblocks
+                            ? "It unblocks " + unblocked_text + " but achieves only " +
+                                  JoinAtoms(latched_atoms) +
+                                  ", which has no spatial goal and is intended whenever achieved."
+                            : "It unblocks no later segment, so its task predicates (" +
+                                  JoinAtoms(decision.task_predicates) + ") are intended.";
+    } else if (unblocks) {
+      decision.decision = "motion";
+      decision.reason =
+          "It achieves no task predicate but unblocks " + unblocked_text + ": it clears the way.";
+    } else {
+      decision.decision = "none";
+      decision.reason = "It achieves no task predicate and unblocks no later segment.";
+    }
+    return decision;
+  }
+
+  // The hard case: compare each region task predicate with the motion predicate.
+  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
+  PlanningQuery query;
+  query.obj_id = segment.obj_id;
+  query.moved_mesh = &model->mesh;
+  query.bounds_min = domain.table_min;
+  query.bounds_max = domain.table_max;
+  query.planar = params.planar;
+  query.max_lift = params.max_lift;
+  for (const ObjectModel& other : domain.objects) {
+    if (other.obj_id == segment.obj_id || other.mesh.empty()) continue;
+    const ObjectTrack* track = tracks.Find(other.obj_id);
+    const PoseSample* sample = track ? NearestKnownSample(*track, segment.start_frame) : nullptr;
+    if (sample) query.obstacles.push_back({other.obj_id, &other.mesh, sample->X_WO});
+  }
+  const Eigen::Isometry3d X_WO_start = SegmentStartPose(tracks, segment);
+  const Eigen::Isometry3d X_WO_end = SegmentEndPose(tracks, segment);
+
+  const auto plan_hypothesis = [&](Hypothesis& h, const GoalRegion& goal, int hypothesis_index) {
+    query.goal = goal;
+    PlannerOptions options = params.planner;
+    query.X_WO_start = X_WO_start;
+    options.seed = QuerySeed(run_seed, demo_id, index, hypothesis_index, false);
+    const PlanResult from_start = plan(query, options);
+    query.X_WO_start = X_WO_end;
+    options.seed = QuerySeed(run_seed, demo_id, index, hypothesis_index, true);
+    const PlanResult from_end = plan(query, options);
+    h.cost_from_start = from_start.cost;
+    h.cost_from_end = from_end.cost;
+    h.path_from_start = from_start.path;
+    h.path_from_end = from_end.path;
+    h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " +
+                       ToString(from_end.status);
+    h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, decision.observed_cost,
+                                     h.cost_from_end);
+  };
+
+  std::vector<double> task_scores;
+  int hypothesis_index = 0;
+  for (const std::string& atom : region_atoms) {
+    Hypothesis h = unplanned(HypothesisKind::kTask, atom, "");
+    GoalRegion goal;
+    goal.kind = GoalRegion::Kind::kInsidePolygons;
+    const RegionPredicate* predicate = domain.FindRegionPredicate(ParseAtom(atom).name);
+    for (const std::string& region_name : predicate->regions)
+      goal.polygons.push_back(domain.FindRegion(region_name)->polygon);
+    plan_hypothesis(h, goal, hypothesis_index++);
+    task_scores.push_back(h.log_likelihood + h.log_prior);
+    decision.hypotheses.push_back(std::move(h));
+  }
+  for (const std::string& atom : latched_atoms)
+    decision.hypotheses.push_back(
+        unplanned(HypothesisKind::kTask, atom, "not planned (no spatial goal)"));
+  Hypothesis motion = unplanned(HypothesisKind::kMotion, "", "");
+  GoalRegion clear;
+  clear.kind = GoalRegion::Kind::kClearOfHulls;
+  for (int j : decision.blocked) clear.hulls.push_back(evidence.swept_hulls[static_cast<size_t>(j)]);
+  plan_hypothesis(motion, clear, hypothesis_index);
+  const double motion_score = motion.log_likelihood + motion.log_prior;
+  const double motion_log_likelihood = motion.log_likelihood;
+  decision.hypotheses.push_back(std::move(motion));
+
+  const auto best = std::max_element(task_scores.begin(), task_scores.end());
+  const double best_task_score = *best;
+  const std::string& best_atom = region_atoms[static_cast<size_t>(best - task_scores.begin())];
+  const double best_task_log_likelihood =
+      decision.hypotheses[static_cast<size_t>(best - task_scores.begin())].log_likelihood;
+  const std::string latched_note =
+      latched_atoms.empty() ? ""
+                            : " " + JoinAtoms(latched_atoms) +
+                                  " has no spatial goal and is intended whenever achieved.";
+
+  if (!std::isfinite(best_task_score) && !std::isfinite(motion_score)) {
+    // Without evidence either way the achieved predicates stand, as they
+    // would without motion reasoning.
+    decision.decision = "task";
+    decision.intended = decision.task_predicates;
+    decision.margin = 0.0;
+    decision.reason = "Planning failed for every hypothesis, so the achieved task predicates stand." +
+                      latched_note;
+    return decision;
+  }
+  for (size_t k = 0; k < region_atoms.size(); ++k)
+    if (task_scores[k] >= motion_score) decision.intended.push_back(region_atoms[k]);
+  decision.intended = SortedUnique(SetUnion(SortedUnique(decision.intended), latched_atoms));
+  const bool task_wins = best_task_score >= motion_score;
+  decision.decision = task_wins ? "task" : "motion";
+  decision.margin = task_wins ? best_task_score - motion_score : motion_score - best_task_score;
+  const std::string comparison =
+      "The path of " + Number(decision.observed_cost) + " m is better explained by " +
+      (task_wins ? best_atom + " (log P = " + Number(best_task_log_likelihood) +
+                       ") than by clearing the way for " + unblocked_text + " (log P = " +
+                       Number(motion_log_likelihood) + ")."
+                 : "clearing the way for " + unblocked_text + " (log P = " +
+                       Number(motion_log_likelihood) + ") than by " + best_atom + " (log P = " +
+                       Number(best_task_log_likelihood) + ").");
+  decision.reason = comparison + latched_note;
+  return decision;
+}
+
+}  // namespace motive

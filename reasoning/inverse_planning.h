@@ -1,0 +1,79 @@
+// Inverse planning for one segment (paper Eq. 2, after Dragan's legibility):
+//   log P(ξ|g) = β · (C*(s→g) − C(ξ) − C*(q→g)),
+//   decide argmax_g log P(ξ|g) + log P(g) over g ∈ {task predicate, motion predicate}.
+#pragma once
+
+#include "reasoning/motion_predicate.h"
+#include "reasoning/params.h"
+#include "reasoning/planning.h"
+#include "reasoning/predicates.h"
+#include "reasoning/types.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace motive {
+
+/// Answers C*(x→g) queries; defaults to PlanOptimalPath (RRT*). Tests inject exact costs.
+using CostOracle = std::function<PlanResult(const PlanningQuery&, const PlannerOptions&)>;
+
+/// Parameters of the decision, listed and settable by name.
+struct ReasoningParams {
+  double beta = 10.0;          ///< rationality, per metre of path
+  double task_log_odds = 0.0;  ///< log P(task) − log P(motion) (priors sum to one)
+  PlannerOptions planner;      ///< seed is replaced per query by QuerySeed()
+  bool planar = true;          ///< plan x-y at the start height and measure C(ξ) in x-y
+  double max_lift = 0.30;      ///< 3-D planning: highest z above the start, metres
+  int cost_smoothing_half_window = 7;  ///< frames each side when smoothing C(ξ)
+  int swept_hull_max_poses = 64;
+
+  /// log P(task) and log P(motion) from task_log_odds.
+  double LogPriorTask() const;
+  double LogPriorMotion() const;
+
+  ParamSet ToParamSet() const;
+  static ReasoningParams FromParamSet(const ParamSet& params);
+  void Set(std::string_view name, double value);
+};
+
+/// What the decision of one segment is computed from; built once per demo by
+/// PrepareDemo and reusable when a single segment is recomputed. Holds
+/// pointers to the inputs, which must outlive it.
+struct DemoEvidence {
+  const Domain* domain = nullptr;
+  const DemoTracks* tracks = nullptr;
+  const std::vector<Segment>* segments = nullptr;
+  PredicateTimeline timeline;
+  std::vector<std::vector<std::string>> task_predicates;  ///< per segment
+  std::vector<ConvexHull3> swept_hulls;                   ///< per segment
+};
+
+/// Evaluates predicates, task predicates and swept hulls of every segment.
+DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
+                         const std::vector<Segment>& segments, const ReasoningParams& params,
+                         const MotionGeometry& geometry);
+
+/// C(ξ): the observed path length of the segment's object from smoothed
+/// positions, in x-y when `planar` (the planner plans x-y translation while
+/// the person also lifts the object, so like is compared with like).
+double ObservedCost(const DemoTracks& tracks, const Segment& segment, bool planar,
+                    int smoothing_half_window);
+
+/// log P(ξ|g) of Eq. 2; −infinity when C*(s→g) is not finite (g unreachable).
+double LogLikelihood(double beta, double cost_from_start, double observed_cost,
+                     double cost_from_end);
+
+/// The decision for segment `index`. Easy cases need no planning: no
+/// unblocked segment → "task" (or "none" without task predicates); no task
+/// predicate but unblocks → "motion". Otherwise each region task predicate
+/// and the motion predicate are planned and compared; in(X,C) and cooked(X)
+/// have no spatial goal and are intended whenever achieved. `margin` is the
+/// winner's score minus the loser's (+infinity in an easy case).
+SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                              uint64_t run_seed, std::string_view demo_id,
+                              const MotionGeometry& geometry, const CostOracle& plan);
+
+}  // namespace motive
