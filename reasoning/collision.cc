@@ -1,0 +1,174 @@
+#include "reasoning/collision.h"
+
+#include "reasoning/hull.h"
+
+#include <fcl/fcl.h>
+
+#include <stdexcept>
+
+namespace motive {
+namespace {
+
+using Bvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+std::shared_ptr<Bvh> BuildBvh(const TriangleMesh& mesh) {
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    triangles.emplace_back(static_cast<size_t>(t[0]), static_cast<size_t>(t[1]),
+                           static_cast<size_t>(t[2]));
+  }
+  auto bvh = std::make_shared<Bvh>();
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+  bvh->addSubModel(mesh.vertices, triangles);
+  bvh->endModel();
+  return bvh;
+}
+
+// A direction no mesh in practice has an edge or face aligned with, so a ray
+// along it crosses triangles at interior points and its parity is reliable.
+const Eigen::Vector3d kParityRayDirection = Eigen::Vector3d(0.2718281, 0.3141592, 0.9093415).normalized();
+
+// Möller–Trumbore: whether the ray from `origin` along `direction` crosses
+// the triangle at a positive distance.
+bool RayCrossesTriangle(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                        const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a;
+  const Eigen::Vector3d ac = c - a;
+  const Eigen::Vector3d p = direction.cross(ac);
+  const double determinant = ab.dot(p);
+  if (std::abs(determinant) < 1e-300) return false;
+  const double inverse = 1.0 / determinant;
+  const Eigen::Vector3d to_origin = origin - a;
+  const double u = to_origin.dot(p) * inverse;
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d q = to_origin.cross(ab);
+  const double v = direction.dot(q) * inverse;
+  if (v < 0.0 || u + v > 1.0) return false;
+  return ac.dot(q) * inverse > 0.0;
+}
+
+bool BoxesOverlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  return !a.isEmpty() && !b.isEmpty() && a.intersects(b);
+}
+
+}  // namespace
+
+struct MeshCollisionModel::Impl {
+  TriangleMesh mesh;
+  std::shared_ptr<Bvh> bvh;
+  Eigen::AlignedBox3d local_bounds;
+};
+
+MeshCollisionModel::MeshCollisionModel(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  if (mesh.empty()) throw std::invalid_argument("MeshCollisionModel: the mesh has no triangles");
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] < 0 || static_cast<size_t>(t[k]) >= mesh.vertices.size()) {
+        throw std::invalid_argument("MeshCollisionModel: a triangle indexes a missing vertex");
+      }
+    }
+  }
+  impl_->mesh = mesh;
+  impl_->bvh = BuildBvh(mesh);
+  impl_->local_bounds = mesh.Bounds();
+}
+
+MeshCollisionModel::~MeshCollisionModel() = default;
+MeshCollisionModel::MeshCollisionModel(MeshCollisionModel&&) noexcept = default;
+MeshCollisionModel& MeshCollisionModel::operator=(MeshCollisionModel&&) noexcept = default;
+
+const TriangleMesh& MeshCollisionModel::mesh() const { return impl_->mesh; }
+const Eigen::AlignedBox3d& MeshCollisionModel::LocalBounds() const { return impl_->local_bounds; }
+
+Eigen::AlignedBox3d MeshCollisionModel::WorldBounds(const Eigen::Isometry3d& X_WA) const {
+  // The extent of a rotated box along each world axis is |R| times its half sizes.
+  const Eigen::Vector3d center = X_WA * impl_->local_bounds.center();
+  const Eigen::Vector3d half = X_WA.linear().cwiseAbs() * (0.5 * impl_->local_bounds.sizes());
+  return Eigen::AlignedBox3d(center - half, center + half);
+}
+
+bool MeshCollisionModel::SurfacesIntersect(const Eigen::Isometry3d& X_WA, const MeshCollisionModel& other,
+                                           const Eigen::Isometry3d& X_WB) const {
+  if (!BoxesOverlap(WorldBounds(X_WA), other.WorldBounds(X_WB))) return false;
+  fcl::CollisionRequestd request;  // one contact is enough to answer yes
+  fcl::CollisionResultd result;
+  return fcl::collide(impl_->bvh.get(), X_WA, other.impl_->bvh.get(), X_WB, request, result) > 0;
+}
+
+bool MeshCollisionModel::ContainsPoint(const Eigen::Isometry3d& X_WA, const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3d p_A = X_WA.inverse() * p_W;
+  if (!impl_->local_bounds.contains(p_A)) return false;
+  const auto& vertices = impl_->mesh.vertices;
+  int crossings = 0;
+  for (const auto& t : impl_->mesh.triangles) {
+    if (RayCrossesTriangle(p_A, kParityRayDirection, vertices[t[0]], vertices[t[1]], vertices[t[2]])) {
+      ++crossings;
+    }
+  }
+  return crossings % 2 == 1;
+}
+
+bool MeshCollisionModel::Intersects(const Eigen::Isometry3d& X_WA, const MeshCollisionModel& other,
+                                    const Eigen::Isometry3d& X_WB) const {
+  if (!BoxesOverlap(WorldBounds(X_WA), other.WorldBounds(X_WB))) return false;
+  if (SurfacesIntersect(X_WA, other, X_WB)) return true;
+  // Surfaces apart: the solids overlap only if one lies wholly inside the
+  // other, and then any vertex of it does.
+  return other.ContainsPoint(X_WB, X_WA * impl_->mesh.vertices.front()) ||
+         ContainsPoint(X_WA, X_WB * other.impl_->mesh.vertices.front());
+}
+
+struct ConvexCollisionModel::Impl {
+  ConvexHull3 hull;
+  std::shared_ptr<fcl::Convexd> convex;
+  Eigen::AlignedBox3d bounds;
+};
+
+ConvexCollisionModel::ConvexCollisionModel(const ConvexHull3& hull) : impl_(std::make_unique<Impl>()) {
+  if (hull.empty() || hull.triangles.empty()) {
+    throw std::invalid_argument("ConvexCollisionModel: the hull is empty");
+  }
+  impl_->hull = hull;
+  auto vertices = std::make_shared<std::vector<Eigen::Vector3d>>(hull.vertices);
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * hull.triangles.size());
+  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  impl_->convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
+  for (const auto& v : hull.vertices) impl_->bounds.extend(v);
+}
+
+ConvexCollisionModel::~ConvexCollisionModel() = default;
+ConvexCollisionModel::ConvexCollisionModel(ConvexCollisionModel&&) noexcept = default;
+ConvexCollisionModel& ConvexCollisionModel::operator=(ConvexCollisionModel&&) noexcept = default;
+
+const Eigen::AlignedBox3d& ConvexCollisionModel::Bounds() const { return impl_->bounds; }
+const ConvexHull3& ConvexCollisionModel::hull() const { return impl_->hull; }
+
+bool ConvexCollisionModel::ContainsPoint(const Eigen::Vector3d& p_W, double tolerance) const {
+  return HullContainsPoint(impl_->hull, p_W, tolerance);
+}
+
+bool ConvexCollisionModel::Intersects(const MeshCollisionModel& mesh, const Eigen::Isometry3d& X_WO) const {
+  if (!BoxesOverlap(impl_->bounds, mesh.WorldBounds(X_WO))) return false;
+  // FCL tests each triangle against the convex solid, so a mesh lying wholly
+  // inside the hull is found too.
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  if (fcl::collide(mesh.impl_->bvh.get(), X_WO, impl_->convex.get(), Eigen::Isometry3d::Identity(),
+                   request, result) > 0) {
+    return true;
+  }
+  return mesh.ContainsPoint(X_WO, impl_->hull.vertices.front());
+}
+
+bool MeshIntersectsHull(const TriangleMesh& mesh, const Eigen::Isometry3d& X_WO, const ConvexHull3& hull) {
+  return ConvexCollisionModel(hull).Intersects(MeshCollisionModel(mesh), X_WO);
+}
+
+bool MeshesIntersect(const TriangleMesh& a, const Eigen::Isometry3d& X_WA, const TriangleMesh& b,
+                     const Eigen::Isometry3d& X_WB) {
+  return MeshCollisionModel(a).Intersects(X_WA, MeshCollisionModel(b), X_WB);
+}
+
+}  // namespace motive

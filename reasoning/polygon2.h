@@ -1,0 +1,56 @@
+// Planar geometry in the table plane (world x, y): the small set of exact
+// polygon operations the planar planning reference and footprints need.
+// Kept in namespace motive::planar so generic names do not collide.
+#pragma once
+
+#include "reasoning/types.h"
+
+#include <vector>
+
+namespace motive::planar {
+
+/// z-component of the 3-D cross product of (a, 0) and (b, 0).
+inline double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+/// Convex hull of `points` (Andrew's monotone chain): counter-clockwise, no
+/// collinear vertices. Fewer than three distinct non-collinear points give
+/// the distinct extreme points (0, 1 or 2 of them).
+Polygon2 ConvexHull(std::vector<Eigen::Vector2d> points);
+
+/// Signed area (positive for counter-clockwise polygons).
+double SignedArea(const Polygon2& polygon);
+
+/// The closest point to `p` on the segment from `a` to `b`.
+Eigen::Vector2d ClosestPointOnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                      const Eigen::Vector2d& p);
+
+/// Distance from `p` to the boundary of `polygon` (infinity for an empty one).
+double DistanceToBoundary(const Polygon2& polygon, const Eigen::Vector2d& p);
+
+/// The closest point to `p` on the boundary of `polygon` (which must not be empty).
+Eigen::Vector2d ClosestBoundaryPoint(const Polygon2& polygon, const Eigen::Vector2d& p);
+
+/// Whether `p` lies inside the simple polygon or within `tolerance` of its
+/// boundary (either orientation).
+bool Contains(const Polygon2& polygon, const Eigen::Vector2d& p, double tolerance = 1e-9);
+
+/// Whether `p` lies inside the convex counter-clockwise polygon at least
+/// `margin` away from every edge line (margin may be negative to widen it).
+bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, double margin);
+
+/// The point reflection -P of a polygon (counter-clockwise stays counter-clockwise).
+Polygon2 Negated(const Polygon2& polygon);
+
+/// Minkowski sum A ⊕ B of two convex counter-clockwise polygons (any vertex
+/// counts, including a single point): counter-clockwise, convex.
+Polygon2 MinkowskiSum(const Polygon2& a, const Polygon2& b);
+
+/// Whether the closed segments [a0, a1] and [b0, b1] cross at a single point
+/// (parallel segments, even overlapping ones, do not); `at` receives it.
+bool SegmentsIntersect(const Eigen::Vector2d& a0, const Eigen::Vector2d& a1,
+                       const Eigen::Vector2d& b0, const Eigen::Vector2d& b1,
+                       Eigen::Vector2d* at);
+
+}  // namespace motive::planar

@@ -1,0 +1,63 @@
+#include "reasoning/collision.h"
+
+#include "reasoning/hull.h"
+#include "tests/reasoning/geometry_fixtures.h"
+
+#include <gtest/gtest.h>
+
+namespace motive {
+namespace {
+
+using testing::MakeBoxMesh;
+using testing::MakeCylinderMesh;
+using testing::PoseXYYaw;
+using testing::Translation;
+
+TEST(MeshesIntersect, ApartCrossingAndTouching) {
+  const TriangleMesh box = MakeBoxMesh(0.1, 0.1, 0.1);
+  const TriangleMesh can = MakeCylinderMesh(0.033, 0.12);
+  EXPECT_FALSE(MeshesIntersect(box, Translation(0, 0, 0), can, Translation(0.09, 0, 0)));
+  EXPECT_TRUE(MeshesIntersect(box, Translation(0, 0, 0), can, Translation(0.08, 0, 0)));
+  EXPECT_TRUE(MeshesIntersect(box, Translation(0, 0, 0), box, PoseXYYaw(0.12, 0, 0, M_PI / 4)));
+  EXPECT_FALSE(MeshesIntersect(box, Translation(0, 0, 0), box, PoseXYYaw(0.1415, 0, 0, M_PI / 4)));
+}
+
+TEST(MeshesIntersect, OneWhollyInsideTheOtherCounts) {
+  const TriangleMesh big = MakeBoxMesh(0.5, 0.5, 0.5);
+  const TriangleMesh small = MakeCylinderMesh(0.03, 0.1);
+  EXPECT_TRUE(MeshesIntersect(big, Translation(0, 0, 0), small, Translation(0.1, -0.05, 0.02)));
+  EXPECT_TRUE(MeshesIntersect(small, Translation(0.1, -0.05, 0.02), big, Translation(0, 0, 0)));
+}
+
+TEST(MeshIntersectsHull, CountsCrossingAndContainmentBothWays) {
+  const TriangleMesh can = MakeCylinderMesh(0.033, 0.12);
+  const ConvexHull3 hull = ConvexHullOfPoints(MakeBoxMesh(0.4, 0.2, 0.3).vertices);
+  EXPECT_TRUE(MeshIntersectsHull(can, Translation(0, 0, 0), hull));       // wholly inside
+  EXPECT_TRUE(MeshIntersectsHull(can, Translation(0.21, 0, 0), hull));    // crossing a face
+  EXPECT_FALSE(MeshIntersectsHull(can, Translation(0.24, 0, 0), hull));   // apart
+  EXPECT_FALSE(MeshIntersectsHull(can, Translation(0, 0.15, 0.2), hull));
+  // The hull wholly inside a large mesh.
+  const TriangleMesh crate = MakeBoxMesh(1.0, 1.0, 1.0);
+  EXPECT_TRUE(MeshIntersectsHull(crate, Translation(0.05, 0, 0), hull));
+}
+
+TEST(MeshCollisionModel, ContainsPointByParity) {
+  const MeshCollisionModel can(MakeCylinderMesh(0.05, 0.2, 32));
+  const Eigen::Isometry3d X_WC = PoseXYYaw(1.0, 0.5, 0.1, 0.3);
+  EXPECT_TRUE(can.ContainsPoint(X_WC, {1.0, 0.5, 0.1}));
+  EXPECT_TRUE(can.ContainsPoint(X_WC, {1.04, 0.5, 0.19}));
+  EXPECT_FALSE(can.ContainsPoint(X_WC, {1.0, 0.56, 0.1}));
+  EXPECT_FALSE(can.ContainsPoint(X_WC, {1.0, 0.5, 0.21}));
+  EXPECT_THROW(MeshCollisionModel(TriangleMesh{}), std::invalid_argument);
+}
+
+TEST(MeshCollisionModel, WorldBoundsOfARotatedBox) {
+  const MeshCollisionModel box(MakeBoxMesh(0.2, 0.1, 0.3));
+  const Eigen::AlignedBox3d bounds = box.WorldBounds(PoseXYYaw(1, 2, 3, M_PI / 2));
+  EXPECT_NEAR(bounds.min().x(), 0.95, 1e-12);
+  EXPECT_NEAR(bounds.max().y(), 2.1, 1e-12);
+  EXPECT_NEAR(bounds.max().z(), 3.15, 1e-12);
+}
+
+}  // namespace
+}  // namespace motive
