@@ -1,0 +1,651 @@
+#include "exporters/bundle_reader.h"
+
+#include "exporters/sha256.h"
+#include "reasoning/polygon2.h"
+#include "render/mesh_io.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+[[noreturn]] void Fail(const std::string& file, const std::string& what) { throw BundleError(file + ": " + what); }
+
+std::string Prefix(const std::string& context) { return context.empty() ? std::string() : context + ": "; }
+
+std::string ReadText(const fs::path& path, const std::string& file) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(file, fs::exists(path) ? "cannot be read" : "missing");
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+json ParseJson(const std::string& text, const std::string& file) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto colon = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    Fail(file, "JSON does not parse: " + what);
+  }
+}
+
+const char* TypeName(const json& value) { return value.type_name(); }
+
+const json& Require(const json& object, const std::string& key, const std::string& file,
+                    const std::string& context) {
+  if (!object.is_object()) Fail(file, Prefix(context) + "expected an object, found " + TypeName(object));
+  const auto it = object.find(key);
+  if (it == object.end()) Fail(file, Prefix(context) + "missing required field \"" + key + "\"");
+  return *it;
+}
+
+double Number(const json& value, const std::string& file, const std::string& what) {
+  if (!value.is_number()) Fail(file, what + " must be a number, found " + TypeName(value));
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) Fail(file, what + " is not finite");
+  return number;
+}
+
+std::vector<double> Numbers(const json& value, size_t expected, const std::string& file, const std::string& context,
+                            const std::string& key) {
+  if (!value.is_array())
+    Fail(file, Prefix(context) + key + " must be an array of " + std::to_string(expected) + " numbers, found " +
+                   TypeName(value));
+  if (value.size() != expected)
+    Fail(file, Prefix(context) + key + " has " + std::to_string(value.size()) + " numbers, expected " +
+                   std::to_string(expected));
+  std::vector<double> out;
+  out.reserve(expected);
+  for (size_t i = 0; i < value.size(); ++i) {
+    if (!value[i].is_number())
+      Fail(file, Prefix(context) + key + "[" + std::to_string(i) + "] must be a number, found " + TypeName(value[i]));
+    const double number = value[i].get<double>();
+    if (!std::isfinite(number)) Fail(file, Prefix(context) + key + "[" + std::to_string(i) + "] is not finite");
+    out.push_back(number);
+  }
+  return out;
+}
+
+std::string String(const json& value, const std::string& file, const std::string& what) {
+  if (!value.is_string()) Fail(file, what + " must be a string, found " + TypeName(value));
+  return value.get<std::string>();
+}
+
+Eigen::Matrix3d Rotation(const std::vector<double>& r, const std::string& file, const std::string& context,
+                         const std::string& key) {
+  Eigen::Matrix3d R;
+  R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (error > 1e-3)
+    Fail(file, Prefix(context) + key + " is not a rotation: |RᵀR − I| = " + std::to_string(error) +
+                   " exceeds 1e-3");
+  if (R.determinant() < 0) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
+  // Re-orthonormalize within tolerance so later maths sees an exact rotation.
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const std::vector<double>& t_mm) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R;
+  X.translation() = Eigen::Vector3d(t_mm[0], t_mm[1], t_mm[2]) * 1e-3;
+  return X;
+}
+
+/// Parses a frame key "17" of a BOP scene file; must be within [0, num_frames).
+int FrameKey(const std::string& key, int num_frames, const std::string& file) {
+  char* end = nullptr;
+  errno = 0;
+  const long frame = std::strtol(key.c_str(), &end, 10);
+  if (key.empty() || end != key.c_str() + key.size() || errno != 0)
+    Fail(file, "frame key \"" + key + "\" is not a frame index");
+  if (frame < 0 || frame >= num_frames)
+    Fail(file, "frame \"" + key + "\" is outside 0.." + std::to_string(num_frames - 1) + " (num_frames " +
+                   std::to_string(num_frames) + " in demo.json)");
+  return static_cast<int>(frame);
+}
+
+void CheckSimplePolygon(const Polygon2& polygon, const std::string& file, const std::string& context) {
+  const size_t n = polygon.size();
+  if (n < 3) Fail(file, context + ": a polygon needs at least 3 vertices, found " + std::to_string(n));
+  if (std::abs(planar::SignedArea(polygon)) < 1e-12) Fail(file, context + ": polygon has zero area");
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
+      if (adjacent) continue;
+      if (planar::SegmentsIntersect(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n], nullptr))
+        Fail(file, context + ": polygon is not simple (edge " + std::to_string(i) + " crosses edge " +
+                       std::to_string(j) + ")");
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
+    if ((polygon[i] - polygon[(i + 1) % n]).norm() < 1e-12)
+      Fail(file, context + ": polygon repeats vertex " + std::to_string(i));
+}
+
+/// A path from a bundle file, which must stay inside `folder`.
+fs::path InsideFolder(const fs::path& folder, const std::string& relative, const std::string& file,
+                      const std::string& key) {
+  const fs::path candidate(relative);
+  if (relative.empty()) Fail(file, key + " is empty");
+  if (candidate.is_absolute()) Fail(file, key + " \"" + relative + "\" is absolute; it must be relative to its folder");
+  const fs::path base = fs::weakly_canonical(folder);
+  const fs::path resolved = fs::weakly_canonical(folder / candidate);
+  const auto mismatch = std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end());
+  if (mismatch.first != base.end()) Fail(file, key + " \"" + relative + "\" leaves its folder");
+  return resolved;
+}
+
+bool ParseDouble(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno == 0;
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  for (char c : line) {
+    if (c == ',') {
+      fields.push_back(field);
+      field.clear();
+    } else if (c != '\r') {
+      field.push_back(c);
+    }
+  }
+  fields.push_back(field);
+  return fields;
+}
+
+std::vector<std::string> SplitSpaces(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  std::string token;
+  while (in >> token) out.push_back(token);
+  return out;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ Parsers
+
+Domain ParseDomainJson(const std::string& text, const std::string& file) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object()) Fail(file, "expected a JSON object at the top level, found " + std::string(TypeName(root)));
+  Domain domain;
+  if (root.contains("name")) domain.name = String(root["name"], file, "name");
+
+  const json& table = Require(root, "table", file, "");
+  const auto table_min = Numbers(Require(table, "min", file, "table"), 2, file, "table", "min");
+  const auto table_max = Numbers(Require(table, "max", file, "table"), 2, file, "table", "max");
+  domain.table_min = Eigen::Vector2d(table_min[0], table_min[1]);
+  domain.table_max = Eigen::Vector2d(table_max[0], table_max[1]);
+  if (!(domain.table_max.array() > domain.table_min.array()).all())
+    Fail(file, "table: max must exceed min in x and y");
+
+  const json& regions = Require(root, "regions", file, "");
+  if (!regions.is_object()) Fail(file, "regions must be an object of name → polygon, found " + std::string(TypeName(regions)));
+  for (const auto& [name, polygon_json] : regions.items()) {
+    const std::string context = "regions." + name;
+    if (!polygon_json.is_array()) Fail(file, context + " must be an array of [x, y] points");
+    Region region;
+    region.name = name;
+    for (size_t i = 0; i < polygon_json.size(); ++i) {
+      const auto xy = Numbers(polygon_json[i], 2, file, context, "vertex " + std::to_string(i));
+      region.polygon.emplace_back(xy[0], xy[1]);
+    }
+    CheckSimplePolygon(region.polygon, file, context);
+    if (planar::SignedArea(region.polygon) < 0) std::reverse(region.polygon.begin(), region.polygon.end());
+    domain.regions.push_back(std::move(region));
+  }
+
+  if (root.contains("region_predicates")) {
+    const json& predicates = root["region_predicates"];
+    if (!predicates.is_object()) Fail(file, "region_predicates must be an object of name → [region, ...]");
+    for (const auto& [name, list] : predicates.items()) {
+      const std::string context = "region_predicates." + name;
+      if (!list.is_array()) Fail(file, context + " must be an array of region names, found " + TypeName(list));
+      RegionPredicate predicate;
+      predicate.name = name;
+      for (const auto& region : list) {
+        const std::string region_name = String(region, file, context + " entry");
+        if (domain.FindRegion(region_name) == nullptr)
+          Fail(file, context + ": unknown region \"" + region_name + "\"");
+        predicate.regions.push_back(region_name);
+      }
+      domain.region_predicates.push_back(std::move(predicate));
+    }
+  }
+
+  const json& objects = Require(root, "objects", file, "");
+  if (!objects.is_object() || objects.empty()) Fail(file, "objects must be a non-empty object of name → {obj_id}");
+  std::set<int> ids;
+  for (const auto& [name, spec] : objects.items()) {
+    const std::string context = "objects." + name;
+    if (name.empty() || name.find_first_of("(), ") != std::string::npos)
+      Fail(file, context + ": an object name may not be empty or contain '(', ')', ',' or spaces");
+    ObjectModel object;
+    object.name = name;
+    const json& id = Require(spec, "obj_id", file, context);
+    if (!id.is_number_integer()) Fail(file, context + ".obj_id must be an integer, found " + TypeName(id));
+    object.obj_id = id.get<int>();
+    if (object.obj_id <= 0) Fail(file, context + ".obj_id must be positive");
+    if (!ids.insert(object.obj_id).second) Fail(file, context + ": obj_id " + std::to_string(object.obj_id) + " is used twice");
+    for (const char* flag : {"ingredient", "container"}) {
+      if (!spec.contains(flag)) continue;
+      if (!spec[flag].is_boolean()) Fail(file, context + "." + flag + " must be true or false, found " + TypeName(spec[flag]));
+      (std::string(flag) == "ingredient" ? object.ingredient : object.container) = spec[flag].get<bool>();
+    }
+    if (spec.contains("mesh")) object.mesh_file = String(spec["mesh"], file, context + ".mesh");
+    domain.objects.push_back(std::move(object));
+  }
+  std::sort(domain.objects.begin(), domain.objects.end(),
+            [](const ObjectModel& a, const ObjectModel& b) { return a.obj_id < b.obj_id; });
+
+  if (root.contains("cook_seconds")) {
+    domain.cook_seconds = Number(root["cook_seconds"], file, "cook_seconds");
+    if (domain.cook_seconds < 0) Fail(file, "cook_seconds must not be negative");
+  }
+  return domain;
+}
+
+DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object()) Fail(file, "expected a JSON object at the top level, found " + std::string(TypeName(root)));
+  DemoInfo info;
+  info.id = demo_id;
+  info.fps = Number(Require(root, "fps", file, ""), file, "fps");
+  if (info.fps <= 0) Fail(file, "fps must be positive");
+  const json& frames = Require(root, "num_frames", file, "");
+  if (!frames.is_number_integer()) Fail(file, "num_frames must be an integer, found " + std::string(TypeName(frames)));
+  if (frames.get<int64_t>() <= 0 || frames.get<int64_t>() > 10'000'000) Fail(file, "num_frames must be in 1..10000000");
+  info.num_frames = frames.get<int>();
+  if (root.contains("task")) info.task = String(root["task"], file, "task");
+  if (root.contains("goal")) {
+    const json& goal = root["goal"];
+    if (!goal.is_array()) Fail(file, "goal must be an array of atoms, found " + std::string(TypeName(goal)));
+    for (size_t i = 0; i < goal.size(); ++i) info.goal.push_back(String(goal[i], file, "goal[" + std::to_string(i) + "]"));
+    std::sort(info.goal.begin(), info.goal.end());
+    info.goal.erase(std::unique(info.goal.begin(), info.goal.end()), info.goal.end());
+    info.has_goal = true;
+  }
+  if (root.contains("blocking_object")) info.blocking_object = String(root["blocking_object"], file, "blocking_object");
+  if (root.contains("video")) info.video = String(root["video"], file, "video");
+  return info;
+}
+
+DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object() || root.empty()) Fail(file, "expected an object of frame → camera");
+  std::map<int, CameraFrame> frames;
+  for (const auto& [key, entry] : root.items()) {
+    const int frame = FrameKey(key, num_frames, file);
+    const std::string context = "frame \"" + key + "\"";
+    CameraFrame camera;
+    const auto K = Numbers(Require(entry, "cam_K", file, context), 9, file, context, "cam_K");
+    camera.K << K[0], K[1], K[2], K[3], K[4], K[5], K[6], K[7], K[8];
+    if (K[0] <= 0 || K[4] <= 0) Fail(file, context + ": cam_K must have positive focal lengths");
+    if (std::abs(K[6]) > 1e-9 || std::abs(K[7]) > 1e-9 || std::abs(K[8] - 1) > 1e-9)
+      Fail(file, context + ": cam_K's last row must be 0 0 1");
+    const auto R = Numbers(Require(entry, "cam_R_w2c", file, context), 9, file, context, "cam_R_w2c");
+    const auto t = Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c");
+    camera.X_CW = Pose(Rotation(R, file, context, "cam_R_w2c"), t);
+    frames[frame] = camera;
+  }
+  DemoCamera camera;
+  if (frames.size() == 1 && frames.count(0)) {
+    camera.frames.push_back(frames[0]);
+    return camera;
+  }
+  for (int frame = 0; frame < num_frames; ++frame) {
+    const auto it = frames.find(frame);
+    if (it == frames.end())
+      Fail(file, "frame \"" + std::to_string(frame) +
+                     "\" is missing (list frame \"0\" only for a static camera, or every frame)");
+    camera.frames.push_back(it->second);
+  }
+  return camera;
+}
+
+CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, int num_frames, const Domain& domain) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object()) Fail(file, "expected an object of frame → [poses]");
+  CameraFramePoses poses(static_cast<size_t>(num_frames));
+  for (const auto& [key, list] : root.items()) {
+    const int frame = FrameKey(key, num_frames, file);
+    if (!list.is_array()) Fail(file, "frame \"" + key + "\" must be an array of poses, found " + TypeName(list));
+    for (size_t i = 0; i < list.size(); ++i) {
+      const json& entry = list[i];
+      std::string context = "frame \"" + key + "\", entry " + std::to_string(i);
+      const json& id = Require(entry, "obj_id", file, context);
+      if (!id.is_number_integer()) Fail(file, context + ": obj_id must be an integer, found " + TypeName(id));
+      const int obj_id = id.get<int>();
+      context = "frame \"" + key + "\", obj_id " + std::to_string(obj_id);
+      if (domain.FindObjectById(obj_id) == nullptr) Fail(file, context + ": unknown obj_id (not in domain.json)");
+      const auto R = Numbers(Require(entry, "cam_R_m2c", file, context), 9, file, context, "cam_R_m2c");
+      const auto t = Numbers(Require(entry, "cam_t_m2c", file, context), 3, file, context, "cam_t_m2c");
+      if (t[0] == -1 && t[1] == -1 && t[2] == -1) continue;  // BOP: not observed
+      if (poses[static_cast<size_t>(frame)].count(obj_id)) Fail(file, context + ": listed twice in the frame");
+      poses[static_cast<size_t>(frame)][obj_id] = Pose(Rotation(R, file, context, "cam_R_m2c"), t);
+    }
+  }
+  return poses;
+}
+
+CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames, const Domain& domain,
+                               long scene_id, FrameScores* scores) {
+  CameraFramePoses poses(static_cast<size_t>(num_frames));
+  FrameScores best(static_cast<size_t>(num_frames));
+  std::istringstream in(text);
+  std::string line;
+  int line_number = 0;
+  bool header_seen = false;
+  const std::vector<std::string> header = {"scene_id", "im_id", "obj_id", "score", "R", "t", "time"};
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const auto fields = SplitCsvLine(line);
+    const std::string where = "line " + std::to_string(line_number);
+    if (!header_seen) {
+      if (fields != header) Fail(file, where + ": expected the header scene_id,im_id,obj_id,score,R,t,time");
+      header_seen = true;
+      continue;
+    }
+    if (fields.size() != header.size())
+      Fail(file, where + ": " + std::to_string(fields.size()) + " fields, expected 7");
+    double scene = 0, im = 0, obj = 0, score = 0;
+    if (!ParseDouble(fields[0], &scene) || scene != std::floor(scene)) Fail(file, where + ": scene_id is not an integer");
+    if (!ParseDouble(fields[1], &im) || im != std::floor(im)) Fail(file, where + ": im_id is not an integer");
+    if (!ParseDouble(fields[2], &obj) || obj != std::floor(obj)) Fail(file, where + ": obj_id is not an integer");
+    if (!ParseDouble(fields[3], &score) || !std::isfinite(score)) Fail(file, where + ": score is not a finite number");
+    if (static_cast<long>(scene) != scene_id)
+      Fail(file, where + ": scene_id " + fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
+    if (im < 0 || im >= num_frames)
+      Fail(file, where + ": im_id " + fields[1] + " is outside 0.." + std::to_string(num_frames - 1));
+    const int obj_id = static_cast<int>(obj);
+    if (domain.FindObjectById(obj_id) == nullptr) Fail(file, where + ": unknown obj_id " + fields[2] + " (not in domain.json)");
+    auto numbers = [&](const std::string& field, size_t expected, const char* name) {
+      const auto tokens = SplitSpaces(field);
+      if (tokens.size() != expected)
+        Fail(file, where + ": " + name + " has " + std::to_string(tokens.size()) + " numbers, expected " +
+                       std::to_string(expected));
+      std::vector<double> values;
+      for (const auto& token : tokens) {
+        double v = 0;
+        if (!ParseDouble(token, &v)) Fail(file, where + ": " + name + " has \"" + token + "\", not a number");
+        if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
+        values.push_back(v);
+      }
+      return values;
+    };
+    const auto R = numbers(fields[4], 9, "R");
+    const auto t = numbers(fields[5], 3, "t");
+    const Eigen::Matrix3d rotation = Rotation(R, file, where, "R");
+    const size_t frame = static_cast<size_t>(im);
+    auto it = best[frame].find(obj_id);
+    if (it == best[frame].end() || score > it->second) {
+      best[frame][obj_id] = score;
+      poses[frame][obj_id] = Pose(rotation, t);
+    }
+  }
+  if (!header_seen) Fail(file, "empty file: expected the header scene_id,im_id,obj_id,score,R,t,time");
+  if (scores != nullptr) *scores = std::move(best);
+  return poses;
+}
+
+DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* scores, const DemoCamera& camera,
+                         const Domain& domain, double fps) {
+  DemoTracks tracks;
+  tracks.num_frames = static_cast<int>(poses.size());
+  tracks.fps = fps;
+  for (const auto& object : domain.objects) {
+    ObjectTrack track;
+    track.obj_id = object.obj_id;
+    track.samples.resize(poses.size());
+    tracks.tracks.push_back(std::move(track));
+  }
+  for (size_t frame = 0; frame < poses.size(); ++frame) {
+    const Eigen::Isometry3d X_WC = camera.At(static_cast<int>(frame)).X_CW.inverse();
+    for (const auto& [obj_id, X_CO] : poses[frame]) {
+      ObjectTrack* track = tracks.Find(obj_id);
+      if (track == nullptr) continue;
+      PoseSample& sample = track->samples[frame];
+      sample.X_WO = X_WC * X_CO;
+      sample.status = PoseStatus::kObserved;
+      sample.score = 1.0;
+      if (scores != nullptr) {
+        const auto it = (*scores)[frame].find(obj_id);
+        if (it != (*scores)[frame].end()) sample.score = it->second;
+      }
+    }
+  }
+  return tracks;
+}
+
+// ------------------------------------------------------------------ Bundles
+
+DomainBundle ReadDomainBundle(const fs::path& root) {
+  if (!fs::is_directory(root)) throw BundleError(root.string() + ": not a dataset folder");
+  DomainBundle bundle;
+  bundle.source_json = ReadText(root / "domain.json", "domain.json");
+  bundle.domain = ParseDomainJson(bundle.source_json, "domain.json");
+  Sha256 hash;
+  hash.Update(bundle.source_json);
+
+  std::map<int, double> diameters;
+  const fs::path info_path = root / "models" / "models_info.json";
+  if (fs::exists(info_path)) {
+    const std::string file = "models/models_info.json";
+    const std::string text = ReadText(info_path, file);
+    hash.Update(text);
+    const json info = ParseJson(text, file);
+    if (!info.is_object()) Fail(file, "expected an object of obj_id → model info");
+    for (const auto& [key, entry] : info.items()) {
+      char* end = nullptr;
+      const long id = std::strtol(key.c_str(), &end, 10);
+      if (key.empty() || *end != '\0') Fail(file, "key \"" + key + "\" is not an obj_id");
+      if (bundle.domain.FindObjectById(static_cast<int>(id)) == nullptr) continue;  // models of other datasets
+      if (entry.contains("diameter")) {
+        const double d = Number(entry["diameter"], file, "obj_id " + key + ": diameter");
+        if (d <= 0) Fail(file, "obj_id " + key + ": diameter must be positive");
+        diameters[static_cast<int>(id)] = d * 1e-3;
+      }
+    }
+  }
+
+  for (auto& object : bundle.domain.objects) {
+    fs::path mesh_path;
+    std::string mesh_file;
+    if (!object.mesh_file.empty()) {
+      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
+      mesh_file = object.mesh_file;
+    } else {
+      char stem[32];
+      std::snprintf(stem, sizeof(stem), "obj_%06d", object.obj_id);
+      for (const char* ext : {".ply", ".obj", ".stl", ".off", ".glb", ".gltf", ".dae"}) {
+        if (fs::exists(root / "models" / (std::string(stem) + ext))) {
+          mesh_file = "models/" + std::string(stem) + ext;
+          mesh_path = root / mesh_file;
+          break;
+        }
+      }
+      if (mesh_file.empty())
+        Fail("models/", "no mesh for " + object.name + " (obj_id " + std::to_string(object.obj_id) + "): expected models/" +
+                            stem + ".ply, .obj or .stl");
+    }
+    if (!fs::exists(mesh_path)) Fail(mesh_file, "missing (mesh of " + object.name + ")");
+    try {
+      object.mesh = LoadMesh(mesh_path.string(), 1e-3);
+    } catch (const MeshError& e) {
+      std::string what = e.what();
+      const std::string full = mesh_path.string();
+      if (what.rfind(full, 0) == 0) what = what.substr(full.size() + (what.size() > full.size() + 1 ? 2 : 0));
+      Fail(mesh_file, "mesh does not load: " + what);
+    }
+    object.mesh_file = mesh_file;
+    hash.Update(Sha256OfFile(mesh_path.string()));
+    const Eigen::AlignedBox3d bounds = object.mesh.Bounds();
+    object.size = bounds.sizes();
+    const auto it = diameters.find(object.obj_id);
+    if (it != diameters.end()) {
+      object.diameter = it->second;
+    } else {
+      double diameter = 0;
+      const auto& v = object.mesh.vertices;
+      if (v.size() <= 4000) {
+        for (size_t i = 0; i < v.size(); ++i)
+          for (size_t j = i + 1; j < v.size(); ++j) diameter = std::max(diameter, (v[i] - v[j]).norm());
+      } else {
+        diameter = object.size.norm();  // an upper bound; exact for boxes
+      }
+      object.diameter = diameter;
+    }
+  }
+  bundle.sha256 = hash.HexDigest();
+  return bundle;
+}
+
+std::vector<std::string> ListDemos(const fs::path& root) {
+  const fs::path demos = root / "demos";
+  if (!fs::is_directory(demos)) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
+  std::vector<std::string> ids;
+  for (const auto& entry : fs::directory_iterator(demos))
+    if (entry.is_directory()) ids.push_back(entry.path().filename().string());
+  std::sort(ids.begin(), ids.end());
+  // Demo ids are also BOP scene ids (numbers): two folders may not name the same one.
+  std::map<long, std::string> by_number;
+  for (const auto& id : ids) {
+    char* end = nullptr;
+    const long number = std::strtol(id.c_str(), &end, 10);
+    if (id.empty() || *end != '\0') continue;
+    const auto [it, inserted] = by_number.emplace(number, id);
+    if (!inserted) Fail("demos/" + id, "duplicate demo id: scene " + std::to_string(number) + " is also demos/" + it->second);
+  }
+  return ids;
+}
+
+DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source) {
+  const fs::path folder = root / "demos" / demo_id;
+  const std::string prefix = "demos/" + demo_id + "/";
+  DemoBundle bundle;
+  Sha256 hash;
+
+  const std::string demo_text = ReadText(folder / "demo.json", prefix + "demo.json");
+  hash.Update(demo_text);
+  DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id);
+
+  const std::string camera_text = ReadText(folder / "scene_camera.json", prefix + "scene_camera.json");
+  hash.Update(camera_text);
+  bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames);
+
+  const bool has_gt = fs::exists(folder / "scene_gt.json");
+  const bool has_csv = fs::exists(folder / "poses.csv");
+  bool use_csv = source == PoseSource::kTrackerCsv;
+  if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
+  CameraFramePoses poses;
+  FrameScores scores;
+  if (use_csv) {
+    const std::string text = ReadText(folder / "poses.csv", prefix + "poses.csv");
+    hash.Update("csv");
+    hash.Update(text);
+    char* end = nullptr;
+    const long scene_id = std::strtol(demo_id.c_str(), &end, 10);
+    if (demo_id.empty() || *end != '\0')
+      Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
+    poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
+  } else {
+    const std::string text = ReadText(folder / "scene_gt.json", prefix + "scene_gt.json");
+    hash.Update("gt");
+    hash.Update(text);
+    poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
+  }
+  bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
+
+  // Video: demo.json's "video", else rgb.mp4, else rgb/ frames.
+  std::string video_file = info.video;
+  if (video_file.empty() && fs::exists(folder / "rgb.mp4")) video_file = "rgb.mp4";
+  if (video_file.empty() && fs::is_directory(folder / "rgb")) video_file = "rgb";
+  int width = 0, height = 0;
+  if (!video_file.empty()) {
+    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
+    const std::string file = prefix + video_file;
+    if (!fs::exists(path)) Fail(file, "video is missing");
+    VideoRecord video;
+    video.path = path.string();
+    if (fs::is_directory(path)) {
+      // An image sequence rgb/000000.png ...; OpenCV reads it as a video.
+      int count = 0;
+      for (const auto& entry : fs::directory_iterator(path))
+        if (entry.path().extension() == ".png" || entry.path().extension() == ".jpg") ++count;
+      video.frame_count = count;
+      video.codec = "images";
+      video.fps = info.fps;
+      cv::VideoCapture capture((path / "%06d.png").string(), cv::CAP_IMAGES);
+      if (!capture.isOpened()) Fail(file, "image sequence does not open (expected 000000.png, 000001.png, ...)");
+      video.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+      video.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+      video.sha256 = Sha256Hex(std::to_string(count));
+    } else {
+      cv::VideoCapture capture(path.string());
+      if (!capture.isOpened()) Fail(file, "video does not open");
+      video.frame_count = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
+      video.fps = capture.get(cv::CAP_PROP_FPS);
+      video.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+      video.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+      const int fourcc = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
+      for (int i = 0; i < 4; ++i) {
+        const char c = static_cast<char>((fourcc >> (8 * i)) & 0xFF);
+        if (c > ' ' && c < 127) video.codec.push_back(c);
+      }
+      video.sha256 = Sha256OfFile(path.string());
+      if (video.width <= 0 || video.height <= 0) Fail(file, "video has no frames of a known size");
+    }
+    if (video.frame_count != info.num_frames)
+      Fail(file, "video has " + std::to_string(video.frame_count) + " frames, demo.json says num_frames " +
+                     std::to_string(info.num_frames));
+    hash.Update(video.sha256);
+    width = video.width;
+    height = video.height;
+    info.video = video_file;
+    bundle.video = video;
+  }
+  if (width == 0 && fs::exists(root / "camera.json")) {
+    const json camera = ParseJson(ReadText(root / "camera.json", "camera.json"), "camera.json");
+    width = static_cast<int>(Number(Require(camera, "width", "camera.json", ""), "camera.json", "width"));
+    height = static_cast<int>(Number(Require(camera, "height", "camera.json", ""), "camera.json", "height"));
+  }
+  if (width == 0) {
+    const auto& K = bundle.camera.frames.front().K;
+    width = static_cast<int>(std::lround(2 * K(0, 2)));
+    height = static_cast<int>(std::lround(2 * K(1, 2)));
+  }
+  bundle.camera.width = width;
+  bundle.camera.height = height;
+
+  bundle.record.info = std::move(info);
+  bundle.record.width = width;
+  bundle.record.height = height;
+  bundle.record.pose_source = use_csv ? "csv" : "gt";
+  bundle.record.source_sha256 = hash.HexDigest();
+  return bundle;
+}
+
+}  // namespace motive

@@ -1,0 +1,78 @@
+// Reads a dataset bundle (FORMATS.md: BOP layout plus domain.json and
+// demo.json) into plain data, in metres and the world frame
+// (X_WO = X_CW⁻¹ · X_CO). Every problem is a BundleError whose message names
+// the file (relative to the bundle), the frame, line or key, and what is
+// wrong, e.g.
+//   demos/000003/scene_gt.json: frame "17", obj_id 2: cam_R_m2c has 8 numbers, expected 9
+// The Parse* functions work on text alone, for tests and fuzzing.
+#pragma once
+
+#include "reasoning/types.h"
+#include "store/database.h"
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+struct BundleError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class PoseSource { kGroundTruth, kTrackerCsv };
+
+/// domain.json without meshes; `file` names it in messages.
+Domain ParseDomainJson(const std::string& text, const std::string& file);
+
+/// demo.json; `demo_id` is the folder name.
+DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id);
+
+/// scene_camera.json: either frame "0" only (a static camera) or every frame.
+DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames);
+
+/// Per-frame object poses in the camera frame, metres: frame → obj_id → X_CO.
+using CameraFramePoses = std::vector<std::map<int, Eigen::Isometry3d>>;
+/// Per-frame scores of CSV poses, parallel to CameraFramePoses.
+using FrameScores = std::vector<std::map<int, double>>;
+
+/// scene_gt.json (objects absent from a frame, or with cam_t_m2c all -1,
+/// were not observed).
+CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, int num_frames,
+                              const Domain& domain);
+
+/// poses.csv (BOP19 results); the highest score per (im_id, obj_id) wins.
+CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames,
+                               const Domain& domain, long scene_id, FrameScores* scores);
+
+/// World-frame tracks (all domain objects, one sample per frame) from
+/// camera-frame poses and the camera.
+DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* scores,
+                         const DemoCamera& camera, const Domain& domain, double fps);
+
+/// The domain of a bundle with its object models (meshes read with assimp).
+struct DomainBundle {
+  Domain domain;
+  std::string source_json;
+  std::string sha256;  ///< over domain.json, models_info.json and the meshes
+};
+DomainBundle ReadDomainBundle(const std::filesystem::path& root);
+
+/// The demo folder names under demos/, sorted.
+std::vector<std::string> ListDemos(const std::filesystem::path& root);
+
+struct DemoBundle {
+  DemoRecord record;  ///< id 0; info, size, hash, pose source filled
+  DemoCamera camera;
+  DemoTracks tracks;  ///< observed poses only (interpolation is the caller's choice)
+  std::optional<VideoRecord> video;
+};
+
+/// Reads one demo; checks the video's frame count against num_frames.
+DemoBundle ReadDemoBundle(const std::filesystem::path& root, const std::string& demo_id,
+                          const Domain& domain, PoseSource source);
+
+}  // namespace motive
