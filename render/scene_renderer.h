@@ -8,7 +8,10 @@
 //   motive::RenderScene scene;
 //   scene.domain = &domain;                        // table, regions, meshes
 //   scene.objects.push_back({obj_id, X_WO});      // colour from ObjectColor
-//   scene.lines.push_back({path_W, ObjectColor(obj_id), 0.8, 3.0});
+//   motive::Polyline3 path;                        // an overlay layer
+//   path.points_W = trajectory_W;
+//   path.color = ObjectColor(obj_id);
+//   scene.lines.push_back(path);
 //   cv::Mat bgr = renderer.Render(camera, scene);  // CV_8UC3, top row first
 //   if (auto uv = ProjectToPixel(camera, p_W)) cv::putText(bgr, "bowl", ...);
 //
@@ -48,6 +51,11 @@ std::optional<Eigen::Vector2d> ProjectToPixel(const CameraFrame& camera, const E
 /// One object of the domain at a pose. alpha < 1 draws it translucent
 /// (e.g. a ghost at the segment's start pose).
 struct ObjectDraw {
+  ObjectDraw() = default;
+  ObjectDraw(int obj_id, const Eigen::Isometry3d& X_WO, std::optional<cv::Scalar> color = std::nullopt,
+             double alpha = 1.0)
+      : obj_id(obj_id), X_WO(X_WO), color(color), alpha(alpha) {}
+
   int obj_id = 0;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   std::optional<cv::Scalar> color;  ///< BGR; ObjectColor(obj_id) when unset
