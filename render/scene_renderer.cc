@@ -185,12 +185,20 @@ GLuint LinkProgram(const char* vertex_source, const char* fragment_source, const
   return program;
 }
 
-// Ear clipping of a simple polygon (either orientation); degenerate input
-// yields the triangles found before it degenerated.
-std::vector<std::array<int, 3>> TriangulatePolygon(const Polygon2& polygon) {
-  std::vector<std::array<int, 3>> triangles;
+// The polygon filled at height z, by ear clipping (either orientation);
+// degenerate input yields the triangles found before it degenerated.
+TriangleMesh PolygonMesh(const Polygon2& polygon_with_repeats, double z) {
+  // A repeated point (often the first one, closing the ring) makes a
+  // zero-area ear that would stop the clipping.
+  Polygon2 polygon;
+  for (const auto& point : polygon_with_repeats)
+    if (polygon.empty() || (point - polygon.back()).norm() > 1e-12) polygon.push_back(point);
+  while (polygon.size() > 1 && (polygon.front() - polygon.back()).norm() <= 1e-12) polygon.pop_back();
+  TriangleMesh mesh;
+  for (const auto& point : polygon) mesh.vertices.emplace_back(point.x(), point.y(), z);
+  auto& triangles = mesh.triangles;
   const int n = static_cast<int>(polygon.size());
-  if (n < 3) return triangles;
+  if (n < 3) return mesh;
   double twice_area = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto& a = polygon[static_cast<std::size_t>(i)];
@@ -221,14 +229,14 @@ std::vector<std::array<int, 3>> TriangulatePolygon(const Polygon2& polygon) {
         }
       }
       if (contains_other) continue;
-      triangles.push_back({a, b, c});
+      triangles.emplace_back(a, b, c);
       remaining.erase(remaining.begin() + i);
       clipped = true;
     }
-    if (!clipped) return triangles;
+    if (!clipped) return mesh;
   }
-  triangles.push_back({remaining[0], remaining[1], remaining[2]});
-  return triangles;
+  triangles.emplace_back(remaining[0], remaining[1], remaining[2]);
+  return mesh;
 }
 
 uint64_t MeshFingerprint(const TriangleMesh& mesh) {
@@ -329,7 +337,10 @@ struct Renderer::Gl {
     const int n = static_cast<int>(mesh.vertices.size());
     indices.reserve(mesh.triangles.size() * 3);
     for (const auto& t : mesh.triangles) {
-      if (t.minCoeff() < 0 || t.maxCoeff() >= n) continue;
+      if (t.minCoeff() < 0 || t.maxCoeff() >= n)
+        throw RenderError("cannot draw a mesh whose triangle (" + std::to_string(t[0]) + ", " +
+                          std::to_string(t[1]) + ", " + std::to_string(t[2]) + ") refers to a vertex outside 0.." +
+                          std::to_string(n - 1));
       for (int k = 0; k < 3; ++k) indices.push_back(static_cast<GLuint>(t[k]));
     }
   }
@@ -485,7 +496,9 @@ class FlatGeometry {
   // surface is not hidden by it.
   float Depth(const Eigen::Vector3d& p_C) const {
     const double z = p_C.z() * 0.998;
-    return static_cast<float>((projection_(2, 2) * z + projection_(2, 3)) / z);
+    const double ndc_z = (projection_(2, 2) * z + projection_(2, 3)) / z;
+    // Beyond the far plane or at the near one: keep it drawn, at the limit.
+    return static_cast<float>(std::clamp(ndc_z, -1.0, 1.0));
   }
 
   void Push(std::vector<FlatVertex>& out, const Eigen::Vector2d& pixel, float depth,
@@ -703,10 +716,8 @@ void Renderer::Render(const CameraFrame& camera, const RenderScene& scene, cv::M
     // at any distance the camera sees the table from.
     constexpr double kRegionHeight = 0.001;
     for (const Region& region : scene.domain->regions) {
-      TriangleMesh fill;
-      for (const auto& corner : region.polygon) fill.vertices.emplace_back(corner.x(), corner.y(), kRegionHeight);
-      for (const auto& t : TriangulatePolygon(region.polygon)) fill.triangles.emplace_back(t[0], t[1], t[2]);
-      gl.DrawStreamed(fill, projection, X_CW, Rgba(RegionColor(region.name), 1.0));
+      gl.DrawStreamed(PolygonMesh(region.polygon, kRegionHeight), projection, X_CW,
+                      Rgba(RegionColor(region.name), 1.0));
     }
   }
 

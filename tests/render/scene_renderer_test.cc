@@ -182,6 +182,33 @@ TEST(SceneRendererTest, TableAndRegionsAreDrawnBelowTheObjects) {
   EXPECT_EQ(At(image, Project(camera, {0.0, 0.9, 0.0})), cv::Vec3b(0, 0, 0)) << "beyond the table";
 }
 
+TEST(SceneRendererTest, NonConvexRegionWithARepeatedClosingPointIsFilledExactly) {
+  Renderer renderer({kWidth, kHeight});
+  Domain domain = OneBoxDomain(1, kBoxSize);
+  // An L: the square [-0.4, 0.4]² without its top-right quarter, starting
+  // where a triangle fan would cover the notch.
+  domain.regions.push_back({"workspace",
+                            {{0.4, 0.0}, {0.0, 0.0}, {0.0, 0.4}, {-0.4, 0.4}, {-0.4, -0.4}, {0.4, -0.4}, {0.4, 0.0}}});
+  const CameraFrame camera = LookAt({0.0, -0.9, 1.2}, {0.0, 0.0, 0.0});
+  RenderScene scene;
+  scene.domain = &domain;
+  const cv::Mat image = renderer.Render(camera, scene);
+  for (const Eigen::Vector3d& inside : {Eigen::Vector3d(-0.2, 0.2, 0), Eigen::Vector3d(0.2, -0.2, 0), Eigen::Vector3d(-0.2, -0.2, 0)})
+    EXPECT_GT(ColourCosine(At(image, Project(camera, inside)), RegionColor("workspace")), 0.995) << inside.transpose();
+  const cv::Vec3b notch = At(image, Project(camera, {0.2, 0.2, 0.0}));
+  EXPECT_GT(ColourCosine(notch, cv::Scalar(165, 190, 210)), 0.995) << "the notch is table: " << notch;
+}
+
+TEST(SceneRendererTest, MeshWithAnOutOfRangeIndexIsAnError) {
+  Renderer renderer({kWidth, kHeight});
+  TranslucentMesh hull;
+  hull.mesh_W = Box(kBoxSize);
+  hull.mesh_W.triangles.emplace_back(0, 1, 8);
+  RenderScene scene;
+  scene.hulls.push_back(hull);
+  EXPECT_THROW(renderer.Render(ObliqueCamera(), scene), RenderError);
+}
+
 TEST(SceneRendererTest, TranslucentHullBlendsWithWhatIsBehindIt) {
   Renderer renderer({kWidth, kHeight});
   const CameraFrame camera = ObliqueCamera();
