@@ -36,10 +36,23 @@ std::string ReadText(const fs::path& path, const std::string& file) {
 json ParseJson(const std::string& text, const std::string& file) {
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     std::string what = e.what();
     const auto colon = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
     if (colon != std::string::npos) what = what.substr(colon + 2);
+    // A number too large for a double (Inf) carries no position: find it.
+    const auto quote = what.find("number overflow parsing '");
+    if (quote != std::string::npos) {
+      const std::string token = what.substr(quote + 25, what.find('\'', quote + 25) - quote - 25);
+      const auto at = text.find(token);
+      if (at != std::string::npos) {
+        const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+        const auto line_start = text.rfind('\n', at);
+        const auto column = at - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+        what = "number " + token + " is not finite, at line " + std::to_string(line) + ", column " +
+               std::to_string(column);
+      }
+    }
     Fail(file, "JSON does not parse: " + what);
   }
 }
@@ -123,7 +136,6 @@ int FrameKey(const std::string& key, int num_frames, const std::string& file) {
 void CheckSimplePolygon(const Polygon2& polygon, const std::string& file, const std::string& context) {
   const size_t n = polygon.size();
   if (n < 3) Fail(file, context + ": a polygon needs at least 3 vertices, found " + std::to_string(n));
-  if (std::abs(planar::SignedArea(polygon)) < 1e-12) Fail(file, context + ": polygon has zero area");
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = i + 1; j < n; ++j) {
       const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
@@ -136,6 +148,7 @@ void CheckSimplePolygon(const Polygon2& polygon, const std::string& file, const 
   for (size_t i = 0; i < n; ++i)
     if ((polygon[i] - polygon[(i + 1) % n]).norm() < 1e-12)
       Fail(file, context + ": polygon repeats vertex " + std::to_string(i));
+  if (std::abs(planar::SignedArea(polygon)) < 1e-12) Fail(file, context + ": polygon has zero area");
 }
 
 /// A path from a bundle file, which must stay inside `folder`.
@@ -604,7 +617,7 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
       video.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
       video.sha256 = Sha256Hex(std::to_string(count));
     } else {
-      cv::VideoCapture capture(path.string());
+      cv::VideoCapture capture(path.string(), cv::CAP_FFMPEG);
       if (!capture.isOpened()) Fail(file, "video does not open");
       video.frame_count = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
       video.fps = capture.get(cv::CAP_PROP_FPS);
