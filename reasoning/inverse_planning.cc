@@ -37,8 +37,8 @@ ParamSet ReasoningParams::ToParamSet() const {
             true);
   p.Declare("planar", planar ? 1 : 0, 0, 1, "1: plan and measure x-y translation only", true);
   p.Declare("max_lift", max_lift, 0.0, 5.0, "3-D planning: highest lift above the start, m");
-  p.Declare("cost_smoothing_half_window", cost_smoothing_half_window, 0, 60,
-            "frames each side when smoothing positions for C(ξ)", true);
+  p.Declare("smoothing_half_window", smoothing_half_window, 0, 60,
+            "frames each side when smoothing positions for C(ξ) and swept hulls", true);
   p.Declare("swept_hull_max_poses", swept_hull_max_poses, 2, 10000,
             "poses of a trajectory used for its swept hull", true);
   return p;
@@ -55,7 +55,7 @@ ReasoningParams ReasoningParams::FromParamSet(const ParamSet& p) {
   r.planner.simplify = p.Get("planner_simplify") != 0.0;
   r.planar = p.Get("planar") != 0.0;
   r.max_lift = p.Get("max_lift");
-  r.cost_smoothing_half_window = static_cast<int>(p.Get("cost_smoothing_half_window"));
+  r.smoothing_half_window = static_cast<int>(p.Get("smoothing_half_window"));
   r.swept_hull_max_poses = static_cast<int>(p.Get("swept_hull_max_poses"));
   return r;
 }
@@ -75,7 +75,8 @@ DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
   evidence.segments = &segments;
   evidence.timeline = EvaluatePredicates(domain, tracks, segments);
   evidence.task_predicates = AllTaskPredicates(domain, segments, evidence.timeline);
-  evidence.swept_hulls = SegmentSweptHulls(domain, tracks, segments, geometry);
+  evidence.swept_hulls =
+      SegmentSweptHulls(domain, tracks, segments, geometry, params.smoothing_half_window);
   return evidence;
 }
 
@@ -139,7 +140,7 @@ SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const Rea
   decision.blocked = blocking.blocked;
   decision.unblocks = blocking.unblocks;
   decision.observed_cost =
-      ObservedCost(tracks, segment, params.planar, params.cost_smoothing_half_window);
+      ObservedCost(tracks, segment, params.planar, params.smoothing_half_window);
 
   std::vector<std::string> region_atoms, latched_atoms;
   for (const std::string& atom : decision.task_predicates)

@@ -27,7 +27,7 @@ struct ReasoningParams {
   PlannerOptions planner;      ///< seed is replaced per query by QuerySeed()
   bool planar = true;          ///< plan x-y at the start height and measure C(ξ) in x-y
   double max_lift = 0.30;      ///< 3-D planning: highest z above the start, metres
-  int cost_smoothing_half_window = 7;  ///< frames each side when smoothing C(ξ)
+  int smoothing_half_window = 7;  ///< frames each side when smoothing C(ξ) and swept hulls
   int swept_hull_max_poses = 64;
 
   /// log P(task) and log P(motion) from task_log_odds.

@@ -33,36 +33,67 @@ const PoseSample& KnownSampleNear(const DemoTracks& tracks, const Segment& segme
   return *sample;
 }
 
+constexpr int kRestAveragingFrames = 5;
+
+// Tracker noise (millimetres per frame) would move s and q, and with them
+// C*(s→g) and C*(q→g); the object rests on the outer side of each boundary,
+// so averaging a few resting frames there removes most of it.
+Eigen::Isometry3d RestingPoseNear(const DemoTracks& tracks, const Segment& segment, int frame,
+                                  int direction) {
+  Eigen::Isometry3d X_WO = KnownSampleNear(tracks, segment, frame).X_WO;
+  const ObjectTrack* track = tracks.Find(segment.obj_id);
+  const int n = static_cast<int>(track->samples.size());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (int k = 0; k <= kRestAveragingFrames; ++k) {
+    const int f = frame + direction * k;
+    if (f < 0 || f >= n) break;
+    const PoseSample& sample = track->samples[static_cast<size_t>(f)];
+    if (!sample.known()) continue;
+    sum += sample.X_WO.translation();
+    ++count;
+  }
+  if (count > 0) X_WO.translation() = sum / count;
+  return X_WO;
+}
+
 }  // namespace
 
 Eigen::Isometry3d SegmentStartPose(const DemoTracks& tracks, const Segment& segment) {
-  return KnownSampleNear(tracks, segment, segment.start_frame).X_WO;
+  return RestingPoseNear(tracks, segment, segment.start_frame, -1);
 }
 
 Eigen::Isometry3d SegmentEndPose(const DemoTracks& tracks, const Segment& segment) {
-  return KnownSampleNear(tracks, segment, segment.end_frame).X_WO;
+  return RestingPoseNear(tracks, segment, segment.end_frame, +1);
 }
 
-std::vector<Eigen::Isometry3d> SegmentTrajectory(const DemoTracks& tracks, const Segment& segment) {
+std::vector<Eigen::Isometry3d> SegmentTrajectory(const DemoTracks& tracks, const Segment& segment,
+                                                 int smoothing_half_window) {
   std::vector<Eigen::Isometry3d> poses;
   const ObjectTrack* track = tracks.Find(segment.obj_id);
   if (!track) return poses;
+  SmoothedTrack smoothed;
+  if (smoothing_half_window > 0) smoothed = SmoothTrack(*track, tracks.fps, smoothing_half_window);
   const int last = std::min(segment.end_frame, static_cast<int>(track->samples.size()) - 1);
   for (int frame = std::max(0, segment.start_frame); frame <= last; ++frame) {
     const PoseSample& sample = track->samples[static_cast<size_t>(frame)];
-    if (sample.known()) poses.push_back(sample.X_WO);
+    if (!sample.known()) continue;
+    Eigen::Isometry3d X_WO = sample.X_WO;
+    if (smoothing_half_window > 0) X_WO.translation() = smoothed.position[static_cast<size_t>(frame)];
+    poses.push_back(X_WO);
   }
   return poses;
 }
 
 std::vector<ConvexHull3> SegmentSweptHulls(const Domain& domain, const DemoTracks& tracks,
                                            const std::vector<Segment>& segments,
-                                           const MotionGeometry& geometry) {
+                                           const MotionGeometry& geometry,
+                                           int smoothing_half_window) {
   std::vector<ConvexHull3> hulls(segments.size());
   for (size_t j = 0; j < segments.size(); ++j) {
     const ObjectModel* model = domain.FindObjectById(segments[j].obj_id);
     if (!model || model->mesh.empty()) continue;
-    const std::vector<Eigen::Isometry3d> poses = SegmentTrajectory(tracks, segments[j]);
+    const std::vector<Eigen::Isometry3d> poses = SegmentTrajectory(tracks, segments[j], smoothing_half_window);
     if (poses.empty()) continue;
     try {
       hulls[j] = geometry.swept_hull(model->mesh, poses);
