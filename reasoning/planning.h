@@ -53,21 +53,28 @@ struct PlanningQuery {
 };
 
 /// Stopping rule and tuning. Deterministic: the same options (seed included)
-/// and query give the same result.
+/// and query give the same result, whatever other queries run before or
+/// beside it (every random choice comes from generators seeded from `seed`).
 struct PlannerOptions {
   int iterations = 1500;              ///< RRT* iterations (no time limits: they are not reproducible)
-  double range = 0.0;                 ///< max extension, metres; 0 = OMPL default
+  double range = 0.0;                 ///< max extension, metres; 0 = OMPL default (a fifth of the space's extent)
   double goal_bias = 0.05;
   double collision_resolution = 0.005;///< motion validation step, metres
-  bool simplify = true;               ///< shortcut and smooth the solution
+  bool simplify = true;               ///< shortcut the solution and move its end to the nearest goal point
   uint64_t seed = 1;                  ///< derive per query, e.g. QuerySeed()
+  /// Objects resting against each other may touch or interpenetrate a little
+  /// (tracking noise): a colliding start still counts as valid when a
+  /// collision-free position lies within this distance, and positions that
+  /// close to the start are then exempt from collision checks.
+  double start_tolerance = 0.005;
 };
 
 enum class PlanStatus {
   kAlreadySatisfied,  ///< g holds at the start: cost 0
   kExactSolution,
   kApproximateSolution,  ///< goal not reached within the iterations
-  kInvalidStart,         ///< the start is in collision (cost from start is then measured without obstacles)
+  kInvalidStart,         ///< the start collides beyond start_tolerance; cost and path are then
+                         ///< planned without the obstacles it collides with
   kNoSolution,
   kInvalidGoal,          ///< the goal region is empty or cannot be sampled
 };
@@ -76,22 +83,38 @@ std::string ToString(PlanStatus status);
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoSolution;
-  double cost = std::numeric_limits<double>::infinity();  ///< path length, metres
+  /// Path length, metres. For kApproximateSolution: the path's length plus
+  /// the straight distance still missing to the goal (an estimate); infinity
+  /// for kNoSolution and kInvalidGoal.
+  double cost = std::numeric_limits<double>::infinity();
   Path3 path;  ///< world positions of the object's origin, start first
   bool solved() const {
     return status == PlanStatus::kAlreadySatisfied || status == PlanStatus::kExactSolution;
   }
 };
 
-/// Plans C*(start→goal) with RRT* and the path-length objective.
+/// Plans C*(start→goal) of paper Eq. 2 with OMPL's RRT* and the path-length
+/// objective: translation only (orientation held), x-y at the start height
+/// when `planar`, else x-y-z with z in [start z, start z + max_lift] (never
+/// below the start, so never through the table). Bounds are the query's
+/// table rectangle for the object's origin (grown to include the start);
+/// objects may overhang. Obstacles are tested against the meshes' surfaces
+/// with FCL. Stops after `iterations` RRT* iterations, then (if `simplify`)
+/// shortcuts the path and moves its end to the nearest goal point reachable
+/// in a straight line from the vertex before it. Throws
+/// std::invalid_argument for a malformed query (no mesh, empty bounds,
+/// iterations < 1, max_lift <= 0 in 3-D). Silences OMPL's informational
+/// log messages (they would go to stdout) for the whole process.
 PlanResult PlanOptimalPath(const PlanningQuery& query, const PlannerOptions& options);
 
-/// Whether the moved object at `X_WO` satisfies `goal` (the goal's isSatisfied).
+/// Whether the moved object at `X_WO` satisfies `goal` (the goal's
+/// isSatisfied): kInsidePolygons: the origin's x-y lies inside (or on) any
+/// polygon; kClearOfHulls: the object's solid overlaps none of the hulls.
 bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO);
 
 /// A seed for one query from the run's seed and the query's identity
-/// (demo, segment, hypothesis, from start or end): stable across runs and
-/// independent of the order queries are made in.
+/// (demo, segment, hypothesis, from start or end): stable across runs,
+/// platforms and the order queries are made in (splitmix64 over FNV-1a).
 uint64_t QuerySeed(uint64_t run_seed, std::string_view demo_id, int segment_index,
                    int hypothesis_index, bool from_end);
 

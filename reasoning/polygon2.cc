@@ -89,6 +89,37 @@ bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, do
   return true;
 }
 
+bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polygon2& convex,
+                         double margin, double* t_low, double* t_high) {
+  if (convex.size() < 3) return false;
+  double low = 0.0;
+  double high = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (size_t i = 0; i < convex.size(); ++i) {
+    const Eigen::Vector2d edge = convex[(i + 1) % convex.size()] - convex[i];
+    const double length = edge.norm();
+    if (length <= 0.0) continue;
+    const Eigen::Vector2d inward(-edge.y() / length, edge.x() / length);
+    // Inside the shrunk polygon: inward·(a + t d − v) >= margin.
+    const double at_a = inward.dot(a - convex[i]) - margin;
+    const double rate = inward.dot(d);
+    if (std::abs(rate) < 1e-300) {
+      if (at_a < 0.0) return false;
+      continue;
+    }
+    const double t = -at_a / rate;
+    if (rate > 0.0) {
+      low = std::max(low, t);
+    } else {
+      high = std::min(high, t);
+    }
+    if (low > high) return false;
+  }
+  *t_low = low;
+  *t_high = high;
+  return true;
+}
+
 Polygon2 Negated(const Polygon2& polygon) {
   Polygon2 negated;
   negated.reserve(polygon.size());

@@ -40,6 +40,13 @@ bool Contains(const Polygon2& polygon, const Eigen::Vector2d& p, double toleranc
 /// `margin` away from every edge line (margin may be negative to widen it).
 bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, double margin);
 
+/// Clips the segment a + t (b − a), t in [0, 1], to the convex
+/// counter-clockwise polygon shrunk by `margin` (negative grows it). Returns
+/// whether some of it remains; [*t_low, *t_high] is that part (a single
+/// point counts). A degenerate polygon (under 3 vertices) clips everything away.
+bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polygon2& convex,
+                         double margin, double* t_low, double* t_high);
+
 /// The point reflection -P of a polygon (counter-clockwise stays counter-clockwise).
 Polygon2 Negated(const Polygon2& polygon);
 

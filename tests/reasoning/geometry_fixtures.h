@@ -2,9 +2,12 @@
 // shape's centre, metres), and a small planar scene builder.
 #pragma once
 
-#include "reasoning/types.h"
+#include "reasoning/planning.h"
 
 #include <cmath>
+#include <deque>
+#include <memory>
+#include <random>
 
 namespace motive::testing {
 
@@ -64,6 +67,75 @@ inline Eigen::Isometry3d PoseXYYaw(double x, double y, double z, double yaw) {
 /// An axis-aligned rectangle as a counter-clockwise polygon.
 inline Polygon2 Rectangle(double x_min, double y_min, double x_max, double y_max) {
   return {{x_min, y_min}, {x_max, y_min}, {x_max, y_max}, {x_min, y_max}};
+}
+
+/// A planning query with the meshes it points to (not copyable: the query
+/// holds pointers into `meshes`).
+struct OwnedQuery {
+  std::deque<TriangleMesh> meshes;
+  PlanningQuery query;
+
+  OwnedQuery() = default;
+  OwnedQuery(const OwnedQuery&) = delete;
+  OwnedQuery& operator=(const OwnedQuery&) = delete;
+
+  const TriangleMesh* Keep(TriangleMesh mesh) {
+    meshes.push_back(std::move(mesh));
+    return &meshes.back();
+  }
+};
+
+/// The typical objects of the kitchen: boxes (cracker, sugar), a can.
+inline TriangleMesh RandomKitchenObject(std::mt19937_64& generator) {
+  switch (std::uniform_int_distribution<int>(0, 2)(generator)) {
+    case 0: return MakeBoxMesh(0.06, 0.158, 0.21);
+    case 1: return MakeBoxMesh(0.09, 0.175, 0.09);
+    default: return MakeCylinderMesh(0.033, 0.1, 24);
+  }
+}
+
+/// A random planar scene on a 1.2 x 0.8 m table: one moved object resting
+/// on the table, a rectangular goal region 0.25-0.6 m across, two obstacles
+/// (the first near the straight line from the start to the region). The
+/// start does not satisfy the goal; it may be blocked (check with the exact
+/// reference).
+inline std::unique_ptr<OwnedQuery> RandomPlanarScene(std::mt19937_64& generator) {
+  auto owned = std::make_unique<OwnedQuery>();
+  PlanningQuery& query = owned->query;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  query.bounds_min = Eigen::Vector2d(0.0, 0.0);
+  query.bounds_max = Eigen::Vector2d(1.2, 0.8);
+  query.planar = true;
+  const auto resting = [&](const TriangleMesh& mesh, double x, double y) {
+    return PoseXYYaw(x, y, -mesh.Bounds().min().z(), unit(generator) * M_PI);
+  };
+  const double width = 0.25 + 0.35 * unit(generator);
+  const double depth = 0.25 + 0.35 * unit(generator);
+  const double region_x = unit(generator) * (1.2 - width);
+  const double region_y = unit(generator) * (0.8 - depth);
+  const Polygon2 region = Rectangle(region_x, region_y, region_x + width, region_y + depth);
+  query.goal.kind = GoalRegion::Kind::kInsidePolygons;
+  query.goal.polygons = {region};
+  query.moved_mesh = owned->Keep(RandomKitchenObject(generator));
+  Eigen::Vector2d start;
+  do {
+    start = Eigen::Vector2d(0.05 + 1.1 * unit(generator), 0.05 + 0.7 * unit(generator));
+  } while (start.x() >= region_x && start.x() <= region_x + width && start.y() >= region_y &&
+           start.y() <= region_y + depth);
+  query.X_WO_start = resting(*query.moved_mesh, start.x(), start.y());
+  const Eigen::Vector2d region_center(region_x + 0.5 * width, region_y + 0.5 * depth);
+  for (int i = 0; i < 2; ++i) {
+    const TriangleMesh* mesh = owned->Keep(RandomKitchenObject(generator));
+    Eigen::Vector2d at;
+    if (i == 0) {
+      at = start + (0.35 + 0.3 * unit(generator)) * (region_center - start) +
+           Eigen::Vector2d(0.1 * (unit(generator) - 0.5), 0.1 * (unit(generator) - 0.5));
+    } else {
+      at = Eigen::Vector2d(0.05 + 1.1 * unit(generator), 0.05 + 0.7 * unit(generator));
+    }
+    query.obstacles.push_back({10 + i, mesh, resting(*mesh, at.x(), at.y())});
+  }
+  return owned;
 }
 
 }  // namespace motive::testing
