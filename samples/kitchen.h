@@ -1,0 +1,89 @@
+// The mockup-kitchen dataset (DESIGN.md "The mockup-kitchen dataset"): 24
+// tasks of cooking an ingredient F while an object B blocks the pour or the
+// way to the stove and is either put into storage (part of the goal) or only
+// moved out of the way, demonstrated by a model of a person and written as a
+// dataset bundle in the layout of FORMATS.md (BOP scenes, domain.json,
+// demo.json, tracker-like poses.csv, optional rendered video).
+#pragma once
+
+#include "reasoning/types.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+struct KitchenOptions {
+  std::string out_dir;        ///< created if missing; existing files are overwritten
+  uint64_t seed = 1;          ///< the same seed gives byte-identical JSON and CSV files
+  int demos_per_task = 4;
+  int max_demos = 0;          ///< write only the first N demos (0: all 24 × demos_per_task)
+  double noise_mm = 3.0;      ///< poses.csv: Gaussian position noise per axis, mm
+  double dropout = 0.02;      ///< poses.csv: fraction of rows missing, in short bursts
+  bool no_video = false;      ///< skip rendering rgb.mp4
+  int width = 640;            ///< image size (even); cam_K scales with the width
+  int height = 480;
+};
+
+/// Called after each demo is written: demos done, demos in all, the demo id.
+using KitchenProgressCallback = std::function<void(int done, int total, const std::string& demo_id)>;
+
+/// One of the 24 tasks: cook `ingredient`, with `blocker` in the way of the
+/// `blocked_step` ("pour" or "cook"), the blocker put into storage or not.
+struct KitchenTask {
+  std::string ingredient;
+  std::string blocked_step;
+  std::string blocker;
+  bool blocker_to_storage = false;
+
+  /// The task string of demo.json, e.g. "potted_meat_can/cook/cracker_box/storage".
+  std::string Name() const;
+  /// The ground-truth goal, sorted: in(F,bowl), cooked(F), in_workspace(bowl),
+  /// and in_storage(B) when the blocker belongs in storage.
+  std::vector<std::string> Goal() const;
+};
+
+/// The 24 tasks in the order of the demo ids: ingredient, blocked step,
+/// blocker, storage-or-not, the last varying fastest.
+std::vector<KitchenTask> KitchenTasks();
+
+/// The task of demo number `demo_number` (1-based) with `demos_per_task`
+/// demos per task.
+const KitchenTask& KitchenTaskOfDemo(int demo_number, int demos_per_task);
+
+/// The kitchen domain of FORMATS.md's example (table, regions, objects,
+/// cook_seconds) with the procedural meshes in metres.
+Domain KitchenDomain();
+
+/// The world poses of every object of `domain` (in domain order) at every
+/// frame of one demonstration, and its ground truth.
+struct KitchenDemo {
+  DemoInfo info;
+  std::vector<std::vector<Eigen::Isometry3d>> X_WO;  ///< [frame][object index]
+};
+
+/// Demonstrates demo `demo_number` (1-based): the layout, the motions and
+/// the timing follow from `seed` and the demo number alone, so a demo is
+/// the same however many others are generated.
+KitchenDemo DemonstrateKitchenDemo(const Domain& domain, int demo_number, int demos_per_task, uint64_t seed);
+
+/// The static camera of the kitchen for an image of width × height.
+CameraFrame KitchenCamera(int width, int height);
+
+struct KitchenSummary {
+  int demos = 0;
+  int frames = 0;
+  std::string video_codec;  ///< "avc1" or "mp4v"; empty without video
+};
+
+/// Writes the whole bundle into options.out_dir: domain.json, camera.json,
+/// models/ (models_info.json and obj_%06d.ply in mm, read back with LoadMesh
+/// for everything that follows) and demos/%06d/ with demo.json,
+/// scene_camera.json, scene_gt.json (true poses), poses.csv (noisy, with
+/// dropouts) and rgb.mp4. Throws std::invalid_argument for bad options and
+/// std::runtime_error when a file cannot be written.
+KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgressCallback& progress = {});
+
+}  // namespace motive

@@ -1,0 +1,297 @@
+// Writing the mockup kitchen as a dataset bundle (FORMATS.md). Numbers are
+// printed with fixed precision and objects in a fixed order, so the same
+// seed gives byte-identical JSON and CSV files.
+#include "samples/kitchen.h"
+
+#include "render/mesh_io.h"
+#include "render/scene_renderer.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kPi = 3.14159265358979323846;
+
+uint64_t Mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Fixed precision without trailing zeros, and never "-0".
+std::string Number(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  std::string text = buffer;
+  if (text.find('.') != std::string::npos) {
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+  }
+  if (text == "-0") text = "0";
+  return text;
+}
+
+double Rounded(double value, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(value * scale) / scale;
+  return r == 0.0 ? 0.0 : r;  // no negative zero
+}
+
+std::string JoinNumbers(const double* values, int count, int decimals, const char* separator) {
+  std::string text;
+  for (int i = 0; i < count; ++i) {
+    if (i) text += separator;
+    text += Number(values[i], decimals);
+  }
+  return text;
+}
+
+// Row-major 9 numbers of a rotation and 3 of a translation in mm.
+void RotationTranslationMm(const Eigen::Isometry3d& X, double R[9], double t[3]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R[3 * r + c] = X.linear()(r, c);
+  for (int i = 0; i < 3; ++i) t[i] = 1000.0 * X.translation()(i);
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("error while writing " + path.string());
+}
+
+std::string DomainJson(const Domain& domain) {
+  nlohmann::ordered_json j;
+  j["name"] = domain.name;
+  j["table"] = {{"min", {domain.table_min.x(), domain.table_min.y()}},
+                {"max", {domain.table_max.x(), domain.table_max.y()}}};
+  nlohmann::ordered_json regions = nlohmann::ordered_json::object();
+  for (const auto& region : domain.regions) {
+    nlohmann::ordered_json polygon = nlohmann::ordered_json::array();
+    for (const auto& p : region.polygon) polygon.push_back({p.x(), p.y()});
+    regions[region.name] = polygon;
+  }
+  j["regions"] = regions;
+  nlohmann::ordered_json predicates = nlohmann::ordered_json::object();
+  for (const auto& predicate : domain.region_predicates) predicates[predicate.name] = predicate.regions;
+  j["region_predicates"] = predicates;
+  nlohmann::ordered_json objects = nlohmann::ordered_json::object();
+  for (const auto& object : domain.objects) {
+    nlohmann::ordered_json o = {{"obj_id", object.obj_id}};
+    if (object.ingredient) o["ingredient"] = true;
+    if (object.container) o["container"] = true;
+    objects[object.name] = o;
+  }
+  j["objects"] = objects;
+  j["cook_seconds"] = domain.cook_seconds;
+  return j.dump(2) + "\n";
+}
+
+std::string ModelsInfoJson(const Domain& domain) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& object : domain.objects) {
+    const Eigen::AlignedBox3d bounds = object.mesh.Bounds();
+    j[std::to_string(object.obj_id)] = {{"diameter", Rounded(1000.0 * object.diameter, 3)},
+                                        {"min_x", Rounded(1000.0 * bounds.min().x(), 3)},
+                                        {"min_y", Rounded(1000.0 * bounds.min().y(), 3)},
+                                        {"min_z", Rounded(1000.0 * bounds.min().z(), 3)},
+                                        {"size_x", Rounded(1000.0 * bounds.sizes().x(), 3)},
+                                        {"size_y", Rounded(1000.0 * bounds.sizes().y(), 3)},
+                                        {"size_z", Rounded(1000.0 * bounds.sizes().z(), 3)}};
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string CameraJson(const CameraFrame& camera, int width, int height) {
+  nlohmann::ordered_json j = {{"cx", camera.K(0, 2)}, {"cy", camera.K(1, 2)},  {"depth_scale", 1.0},
+                              {"fx", camera.K(0, 0)}, {"fy", camera.K(1, 1)},  {"height", height},
+                              {"width", width}};
+  return j.dump(2) + "\n";
+}
+
+std::string SceneCameraJson(const CameraFrame& camera) {
+  double K[9], R[9], t[3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K[3 * r + c] = camera.K(r, c);
+  RotationTranslationMm(camera.X_CW, R, t);
+  return "{\n  \"0\": {\"cam_K\": [" + JoinNumbers(K, 9, 6, ", ") + "], \"cam_R_w2c\": [" +
+         JoinNumbers(R, 9, 8, ", ") + "], \"cam_t_w2c\": [" + JoinNumbers(t, 3, 4, ", ") +
+         "], \"depth_scale\": 1.0}\n}\n";
+}
+
+std::string DemoJson(const DemoInfo& info) {
+  nlohmann::ordered_json j;
+  j["fps"] = info.fps;
+  j["num_frames"] = info.num_frames;
+  j["task"] = info.task;
+  j["goal"] = info.goal;
+  j["blocking_object"] = info.blocking_object;
+  if (!info.video.empty()) j["video"] = info.video;
+  return j.dump(2) + "\n";
+}
+
+std::string SceneGtJson(const Domain& domain, const CameraFrame& camera, const KitchenDemo& demo) {
+  std::string text = "{\n";
+  double R[9], t[3];
+  for (size_t f = 0; f < demo.X_WO.size(); ++f) {
+    text += "  \"" + std::to_string(f) + "\": [";
+    for (size_t i = 0; i < domain.objects.size(); ++i) {
+      RotationTranslationMm(camera.X_CW * demo.X_WO[f][i], R, t);
+      if (i) text += ", ";
+      text += "{\"obj_id\": " + std::to_string(domain.objects[i].obj_id) + ", \"cam_R_m2c\": [" +
+              JoinNumbers(R, 9, 6, ", ") + "], \"cam_t_m2c\": [" + JoinNumbers(t, 3, 3, ", ") + "]}";
+    }
+    text += f + 1 < demo.X_WO.size() ? "],\n" : "]\n";
+  }
+  return text + "}\n";
+}
+
+// A tracker's view of the true poses: Gaussian noise on position and
+// orientation, scores, and short bursts in which an object is lost (its
+// rows are absent). Bursts last 3-12 frames and start at the rate that
+// leaves `dropout` of the rows missing on average.
+std::string PosesCsv(const Domain& domain, const CameraFrame& camera, const KitchenDemo& demo, int demo_number,
+                     const KitchenOptions& options) {
+  std::mt19937_64 rng(Mix(options.seed ^ Mix(0x7261636bull + static_cast<uint64_t>(demo_number))));
+  std::normal_distribution<double> position_noise(0.0, options.noise_mm);
+  const double rotation_sigma = options.noise_mm * 0.2 * kPi / 180.0;  // 0.6° at 3 mm
+  std::normal_distribution<double> rotation_noise(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> burst_length(3, 12);
+  const double mean_burst = 7.5;
+  const double burst_rate = options.dropout / (mean_burst * (1.0 - options.dropout));
+  std::vector<int> lost_for(domain.objects.size(), 0);
+
+  std::string text = "scene_id,im_id,obj_id,score,R,t,time\n";
+  double R[9], t[3];
+  for (size_t f = 0; f < demo.X_WO.size(); ++f) {
+    for (size_t i = 0; i < domain.objects.size(); ++i) {
+      // Draw every random number in every row so that one choice does not
+      // shift the others.
+      const bool starts_burst = unit(rng) < burst_rate;
+      const int length = burst_length(rng);
+      Eigen::Vector3d axis(rotation_noise(rng), rotation_noise(rng), rotation_noise(rng));
+      const Eigen::Vector3d offset_mm(position_noise(rng), position_noise(rng), position_noise(rng));
+      const double score = 0.55 + 0.45 * (1.0 - unit(rng));  // in (0.55, 1]
+      if (lost_for[i] == 0 && starts_burst) lost_for[i] = length;
+      if (lost_for[i] > 0) {
+        --lost_for[i];
+        continue;
+      }
+      Eigen::Isometry3d X_CO = camera.X_CW * demo.X_WO[f][i];
+      const Eigen::Vector3d rotation = rotation_sigma * axis;
+      if (rotation.norm() > 0.0)
+        X_CO.linear() = X_CO.linear() * Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+      RotationTranslationMm(X_CO, R, t);
+      for (int k = 0; k < 3; ++k) t[k] += offset_mm(k);
+      text += std::to_string(demo_number) + "," + std::to_string(f) + "," + std::to_string(domain.objects[i].obj_id) +
+              "," + Number(score, 3) + "," + JoinNumbers(R, 9, 6, " ") + "," + JoinNumbers(t, 3, 3, " ") + ",-1\n";
+    }
+  }
+  return text;
+}
+
+// Opens an MP4 writer with H.264 where OpenCV's backend has it, else MPEG-4 part 2.
+std::string OpenVideoWriter(cv::VideoWriter& writer, const fs::path& path, int width, int height, double fps) {
+  for (const char* codec : {"avc1", "mp4v"}) {
+    writer.open(path.string(), cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps,
+                cv::Size(width, height));
+    if (writer.isOpened()) return codec;
+  }
+  throw std::runtime_error("cannot open a video writer for " + path.string() + " (neither avc1 nor mp4v)");
+}
+
+void Validate(const KitchenOptions& options) {
+  if (options.out_dir.empty()) throw std::invalid_argument("kitchen: the output folder is empty");
+  if (options.demos_per_task < 1) throw std::invalid_argument("kitchen: demos_per_task must be at least 1");
+  if (options.max_demos < 0) throw std::invalid_argument("kitchen: max_demos must not be negative");
+  if (!(options.noise_mm >= 0.0 && options.noise_mm <= 100.0))
+    throw std::invalid_argument("kitchen: noise_mm must lie in [0, 100]");
+  if (!(options.dropout >= 0.0 && options.dropout <= 0.5))
+    throw std::invalid_argument("kitchen: dropout must lie in [0, 0.5]");
+  if (options.width < 16 || options.height < 16 || options.width % 2 || options.height % 2 ||
+      options.width > 4096 || options.height > 4096)
+    throw std::invalid_argument("kitchen: width and height must be even numbers in [16, 4096]");
+}
+
+}  // namespace
+
+KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgressCallback& progress) {
+  Validate(options);
+  const fs::path root(options.out_dir);
+  fs::create_directories(root / "models");
+  fs::create_directories(root / "demos");
+
+  // The meshes go out in millimetres and are read back like any user's, so
+  // the demonstrations and the video use exactly what an importer will see.
+  Domain domain = KitchenDomain();
+  for (auto& object : domain.objects) {
+    const fs::path path = root / object.mesh_file;
+    WritePlyMesh(path.string(), object.mesh, 1000.0);
+    object.mesh = LoadMesh(path.string(), 0.001);
+    object.size = object.mesh.Bounds().sizes();
+    object.diameter = 0.0;
+    for (const auto& a : object.mesh.vertices)
+      for (const auto& b : object.mesh.vertices) object.diameter = std::max(object.diameter, (a - b).norm());
+  }
+  const CameraFrame camera = KitchenCamera(options.width, options.height);
+  WriteText(root / "domain.json", DomainJson(domain));
+  WriteText(root / "camera.json", CameraJson(camera, options.width, options.height));
+  WriteText(root / "models" / "models_info.json", ModelsInfoJson(domain));
+
+  const int all_demos = options.demos_per_task * static_cast<int>(KitchenTasks().size());
+  const int total = options.max_demos > 0 ? std::min(options.max_demos, all_demos) : all_demos;
+  std::unique_ptr<Renderer> renderer;
+  if (!options.no_video) renderer = std::make_unique<Renderer>(RendererOptions{options.width, options.height});
+
+  KitchenSummary summary;
+  for (int number = 1; number <= total; ++number) {
+    KitchenDemo demo = DemonstrateKitchenDemo(domain, number, options.demos_per_task, options.seed);
+    const fs::path folder = root / "demos" / demo.info.id;
+    fs::create_directories(folder);
+    if (renderer) {
+      demo.info.video = "rgb.mp4";
+      cv::VideoWriter writer;
+      summary.video_codec = OpenVideoWriter(writer, folder / demo.info.video, options.width, options.height,
+                                            demo.info.fps);
+      RenderScene scene;
+      scene.domain = &domain;
+      scene.clear_color = cv::Scalar(235, 235, 235);
+      cv::Mat image;
+      for (const auto& frame : demo.X_WO) {
+        scene.objects.clear();
+        for (size_t i = 0; i < domain.objects.size(); ++i) scene.objects.push_back({domain.objects[i].obj_id, frame[i]});
+        renderer->Render(camera, scene, image);
+        writer.write(image);
+      }
+      writer.release();
+    } else {
+      fs::remove(folder / "rgb.mp4");
+    }
+    WriteText(folder / "demo.json", DemoJson(demo.info));
+    WriteText(folder / "scene_camera.json", SceneCameraJson(camera));
+    WriteText(folder / "scene_gt.json", SceneGtJson(domain, camera, demo));
+    WriteText(folder / "poses.csv", PosesCsv(domain, camera, demo, number, options));
+    ++summary.demos;
+    summary.frames += demo.info.num_frames;
+    if (progress) progress(number, total, demo.info.id);
+  }
+  return summary;
+}
+
+}  // namespace motive
