@@ -1,6 +1,7 @@
 #include "reasoning/inverse_planning.h"
 
 #include "reasoning/reason_demo.h"
+#include "reasoning/segmentation.h"
 #include "tests/reasoning/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -175,6 +176,32 @@ TEST(InversePlanningTest, ASingleSegmentCanBeRecomputed) {
   EXPECT_EQ(PoolDecisions(evidence, whole.reasoning.decisions), whole.reasoning.goal);
   EXPECT_THROW(DecideSegment(evidence, 2, ReasoningParams(), 1, "000001", geometry, test::ExactCostOracle{}),
                std::out_of_range);
+}
+
+}  // namespace
+}  // namespace motive
+
+namespace motive {
+namespace {
+
+TEST(InversePlanningTest, FromNoisyTracksThroughSegmentationToTheGoal) {
+  const Domain domain = test::KitchenDomain();
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    for (bool clearing : {true, false}) {
+      const test::FigureOneScene scene = clearing ? FigureOneMotion(0.003, seed) : FigureOneTask(0.003, seed);
+      const std::vector<Segment> segments = SegmentDemo(domain, scene.tracks, SegmentationParams());
+      ASSERT_EQ(segments.size(), 2u);
+      DemoInfo info;
+      info.id = "000001";
+      const DemoReasoning result = ReasonDemo(domain, info, scene.tracks, segments, ReasoningParams(), seed,
+                                              test::ExactCostOracle{}, test::AxisAlignedGeometry());
+      EXPECT_EQ(result.decisions[0].decision, clearing ? "motion" : "task") << "seed " << seed;
+      const std::vector<std::string> expected =
+          clearing ? std::vector<std::string>{"on_stove(bowl)"}
+                   : std::vector<std::string>{"in_storage(cracker_box)", "on_stove(bowl)"};
+      EXPECT_EQ(result.goal, expected);
+    }
+  }
 }
 
 }  // namespace
