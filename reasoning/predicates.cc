@@ -203,6 +203,8 @@ std::vector<std::string> SegmentTaskPredicates(const Domain& domain,
       owner = SegmentAtOrBefore(segments, onset.ingredient_obj_id, onset.frame, true);
     } else if (parsed.name == kCookedPredicate) {
       owner = SegmentAtOrBefore(segments, onset.container_obj_id, onset.frame, false);
+      // A container that stood on the stove all along: the pour did the cooking.
+      if (owner < 0) owner = SegmentAtOrBefore(segments, onset.ingredient_obj_id, onset.frame, true);
     }
     if (owner == index) achieved.push_back(onset.atom);
   }

@@ -56,7 +56,8 @@ const std::vector<std::string>& StateAfter(const PredicateTimeline& timeline, co
 /// true after but not before it; in(X,C) for the pouring segment of X (the
 /// one during which, else the last one before which, it first held);
 /// cooked(X) for the last segment of the container ending before it first
-/// held (the one that put the container on the stove).
+/// held (the one that put the container on the stove; the pouring segment
+/// when the container never moved before).
 std::vector<std::string> SegmentTaskPredicates(const Domain& domain,
                                                const std::vector<Segment>& segments,
                                                const PredicateTimeline& timeline, int index);

@@ -92,5 +92,19 @@ TEST(PredicatesTest, TooShortOnTheStoveOrNoStovePredicateNeverCooks) {
   EXPECT_TRUE(SetContains(no_stove.At(no_stove.num_frames() - 1), "in(tomato_soup_can,bowl)"));
 }
 
+TEST(PredicatesTest, PouringIntoABowlAlreadyOnTheStoveCooksByThePour) {
+  const Domain domain = test::KitchenDomain();
+  const int n = 200;
+  const Eigen::Isometry3d over = PoseAt(0.12, 0.45, 0.15);
+  const Eigen::Isometry3d tilted = PoseAt(0.12, 0.45, 0.15, 2.1);
+  const ObjectTrack can = test::TrackFromKeyframes(
+      test::kSoupCan, n, {{10, PoseAt(0.7, 0.65)}, {30, over}, {40, tilted}, {50, tilted}, {60, over}, {80, PoseAt(0.7, 0.65)}});
+  const ObjectTrack bowl = test::TrackFromKeyframes(test::kBowl, n, {{0, PoseAt(0.12, 0.45)}});
+  const std::vector<Segment> segments = {test::MakeSegment(test::kSoupCan, 10, 80)};
+  const PredicateTimeline timeline = EvaluatePredicates(domain, test::Tracks(n, {can, bowl}), segments);
+  EXPECT_EQ(SegmentTaskPredicates(domain, segments, timeline, 0),
+            (std::vector<std::string>{"cooked(tomato_soup_can)", "in(tomato_soup_can,bowl)"}));
+}
+
 }  // namespace
 }  // namespace motive
