@@ -150,9 +150,9 @@ class Scene {
   bool MotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
     const double length = (b - a).norm();
     for (const Obstacle& obstacle : obstacles_) {
-      if (std::max(a.z(), b.z()) + moved_box_min_.z() > obstacle.bounds.max().z() ||
-          std::min(a.z(), b.z()) + moved_box_max_.z() < obstacle.bounds.min().z()) {
-        continue;
+      if (std::min(a.z(), b.z()) + moved_box_min_.z() > obstacle.bounds.max().z() ||
+          std::max(a.z(), b.z()) + moved_box_max_.z() < obstacle.bounds.min().z()) {
+        continue;  // the motion stays wholly above or below the obstacle
       }
       double t_low = 0.0;
       double t_high = 0.0;
