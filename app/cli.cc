@@ -10,7 +10,10 @@ namespace motive {
 const std::vector<CommandSpec>& CommandTable() {
   static const std::vector<CommandSpec> table = [] {
     std::vector<CommandSpec> t;
+    AddSamplesCommands(t);
     AddDatasetCommands(t);
+    AddReasonCommands(t);
+    AddExportCommands(t);
     return t;
   }();
   return table;

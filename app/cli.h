@@ -51,6 +51,9 @@ int RunCommandLine(int argc, char** argv);
 
 // Registration of each group of commands (app/cmd_*.cc).
 void AddDatasetCommands(std::vector<CommandSpec>& table);
+void AddSamplesCommands(std::vector<CommandSpec>& table);
+void AddReasonCommands(std::vector<CommandSpec>& table);
+void AddExportCommands(std::vector<CommandSpec>& table);
 
 /// Adds the --db option every command has.
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);

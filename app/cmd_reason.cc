@@ -1,0 +1,308 @@
+// The method's commands: segment, reason, explain, goal.
+#include "app/cli.h"
+#include "app/pipeline.h"
+#include "exporters/decisions_export.h"
+#include "reasoning/atoms.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+
+std::string Fixed(double value, int digits = 3) {
+  if (!std::isfinite(value)) return value > 0 ? "∞" : (value < 0 ? "−∞" : "n/a");
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+std::string List(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out.empty() ? "none" : out;
+}
+
+std::string ObjectName(const Domain& domain, int obj_id) {
+  const ObjectModel* o = domain.FindObjectById(obj_id);
+  return o ? o->name : "object " + std::to_string(obj_id);
+}
+
+// ------------------------------------------------------------------ segment
+
+struct SegmentOptions {
+  std::string db, demo;
+  bool all = false;
+  std::vector<std::string> set;
+  bool json_output = false;
+};
+
+int RunSegment(const SegmentOptions& options, CommandEnv& env) {
+  auto db = Database::Open(options.db, Database::Mode::kReadWrite);
+  std::string demo = options.demo.empty() && !options.all ? env.current_demo : options.demo;
+  const auto demos = SelectDemos(*db, demo, options.all, "segment");
+  MethodConfig config = MethodConfig::Defaults("ours");
+  config.Apply(options.set);
+  const Domain domain = db->ReadDomain();
+  Transaction tx(*db);
+  const int written = SegmentDemos(*db, domain, demos, config.Segmentation(), false);
+  json per_demo = json::array();
+  for (const auto& d : demos) {
+    const auto segments = db->ReadSegments(d.id);
+    int edited = 0;
+    for (const auto& s : segments) edited += s.origin == SegmentOrigin::kEdited ? 1 : 0;
+    per_demo.push_back({{"demo", d.info.id}, {"segments", segments.size()}, {"edited", edited}});
+  }
+  tx.Commit();
+  if (options.json_output) {
+    *env.out << json{{"segments_written", written}, {"demos", per_demo}}.dump(2) << "\n";
+  } else {
+    *env.out << "segmented " << demos.size() << " demo" << (demos.size() == 1 ? "" : "s") << ": " << written
+             << " automatic segments written (edited segments kept)\n";
+    if (demos.size() == 1)
+      *env.out << "demo " << demos[0].info.id << ": " << per_demo[0]["segments"].get<int>() << " segments, "
+               << per_demo[0]["edited"].get<int>() << " edited\n";
+  }
+  return 0;
+}
+
+// ------------------------------------------------------------------- reason
+
+struct ReasonOptions {
+  std::string db, demo, method = "ours";
+  bool all = false;
+  uint64_t seed = 1;
+  std::vector<std::string> set;
+  int jobs = 0;
+  bool json_output = false;
+};
+
+int RunReason(const ReasonOptions& options, CommandEnv& env) {
+  auto db = Database::Open(options.db, Database::Mode::kReadWrite);
+  std::string demo = options.demo.empty() && !options.all ? env.current_demo : options.demo;
+  const auto demos = SelectDemos(*db, demo, options.all, "reason");
+  MethodConfig config = MethodConfig::Defaults(options.method);
+  config.seed = options.seed;
+  config.Apply(options.set);
+  const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const ReasonReport report = RunMethod(*db, demos, config, jobs, env.progress && !options.json_output);
+  if (options.json_output) {
+    *env.out << json{{"run", report.run_id},
+                     {"reused_run", report.reused_run},
+                     {"demos", report.demos},
+                     {"demos_recomputed", report.demos_recomputed},
+                     {"segments_recomputed", report.segments_recomputed},
+                     {"segments_kept", report.segments_kept},
+                     {"segments_written", report.segments_written_by_segmentation},
+                     {"planner_queries", report.planner_queries}}
+                    .dump(2)
+             << "\n";
+  } else {
+    *env.out << "run " << report.run_id << " (" << config.method << ", seed " << config.seed << "): "
+             << report.demos << " demos, " << report.segments_recomputed << " segment decisions computed, "
+             << report.segments_kept << " kept, " << report.planner_queries << " planner queries";
+    if (report.segments_written_by_segmentation > 0)
+      *env.out << "; " << report.segments_written_by_segmentation << " segments found by segmentation";
+    *env.out << "\n";
+  }
+  return 0;
+}
+
+// ------------------------------------------------------------------ explain
+
+struct ExplainOptions {
+  std::string db, demo;
+  int segment = -1;
+  int64_t run = 0;
+  bool json_output = false;
+  std::string png;
+};
+
+void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector<Segment>& segments,
+                    const SegmentDecision& d, const Domain& domain, const RunRecord& run, bool stale) {
+  const Segment& s = segments.at(static_cast<size_t>(d.segment_index));
+  const std::string object = ObjectName(domain, s.obj_id);
+  const double fps = demo.info.fps > 0 ? demo.info.fps : 30.0;
+  out << "Demo " << demo.info.id << ", segment " << d.segment_index << ": " << object << " moved over frames "
+      << s.start_frame << "–" << s.end_frame << " (" << Fixed((s.end_frame - s.start_frame + 1) / fps, 1) << " s, "
+      << (s.origin == SegmentOrigin::kEdited ? "edited by hand" : "found automatically") << ").\n";
+  out << "Task predicates achieved: " << List(d.task_predicates) << ".\n";
+  if (d.blocked.empty()) {
+    out << "At its start the " << object << " blocked no later motion.\n";
+  } else {
+    for (int j : d.blocked) {
+      const Segment& later = segments.at(static_cast<size_t>(j));
+      const bool cleared = std::find(d.unblocks.begin(), d.unblocks.end(), j) != d.unblocks.end();
+      out << "At its start it stood in the way of segment " << j << " (" << ObjectName(domain, later.obj_id)
+          << ", frames " << later.start_frame << "–" << later.end_frame << "): the convex hull of that motion "
+          << "intersects it; at its end it " << (cleared ? "no longer does" : "still does") << ".\n";
+    }
+  }
+  out << "Observed path length C(ξ) = " << Fixed(d.observed_cost) << " m.\n";
+  double best = -std::numeric_limits<double>::infinity();
+  std::vector<double> scores;
+  for (const auto& h : d.hypotheses) scores.push_back(h.log_likelihood + h.log_prior);
+  for (double v : scores) best = std::max(best, v);
+  double normalizer = 0;
+  for (double v : scores) normalizer += std::isfinite(v) ? std::exp(v - best) : 0.0;
+  for (size_t i = 0; i < d.hypotheses.size(); ++i) {
+    const auto& h = d.hypotheses[i];
+    out << "Hypothesis " << (h.kind == HypothesisKind::kTask ? "task " + h.atom : std::string("motion (clear the way)"))
+        << ": C*(s→g) = " << Fixed(h.cost_from_start) << " m, C*(q→g) = " << Fixed(h.cost_from_end)
+        << " m, log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood) << ", log P(g) = "
+        << Fixed(h.log_prior);
+    if (std::isfinite(scores[i]) && normalizer > 0)
+      out << ", posterior " << Fixed(std::exp(scores[i] - best) / normalizer);
+    out << " [" << h.planner_status << "].\n";
+  }
+  out << "Decision: " << d.decision;
+  if (d.decision == "motion")
+    out << " — the " << object << " was moved out of the way; "
+        << (d.task_predicates.empty() ? "it achieved no task predicate" : List(d.task_predicates) + " is not part of the goal");
+  else if (d.decision == "task")
+    out << " — intended: " << List(d.intended);
+  else
+    out << " — the segment achieved nothing the goal could contain";
+  out << " (margin " << Fixed(d.margin) << ").\n";
+  if (!d.reason.empty()) out << "Why: " << d.reason << "\n";
+  out << "Run " << run.id << " (" << run.method << ", seed " << run.seed << ")"
+      << (stale ? "; STALE: the segments changed since, run `motive reason` to recompute" : "") << ".\n";
+}
+
+int RunExplain(ExplainOptions options, CommandEnv& env) {
+  if (options.demo.empty()) options.demo = env.current_demo;
+  if (options.segment < 0) options.segment = env.current_segment;
+  if (options.demo.empty() || options.segment < 0) throw CommandError("explain: name a demo and a segment (explain DEMO SEGMENT)");
+  auto db = Database::Open(options.db, Database::Mode::kReadOnly);
+  const auto demo = db->ReadDemo(options.demo);
+  if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);
+  const auto segments = db->ReadSegments(demo->id);
+  if (options.segment >= static_cast<int>(segments.size()))
+    throw CommandError("explain: demo " + options.demo + " has " + std::to_string(segments.size()) +
+                       " segments (0.." + std::to_string(static_cast<int>(segments.size()) - 1) + "), not " +
+                       std::to_string(options.segment));
+  const RunRecord run = SelectRun(*db, options.run, "explain");
+  const auto decisions = db->ReadDecisions(run.id, demo->id);
+  const StoredDecision* found = nullptr;
+  for (const auto& d : decisions)
+    if (d.decision.segment_index == options.segment) found = &d;
+  if (found == nullptr)
+    throw CommandError("explain: run " + std::to_string(run.id) + " has no decision for segment " +
+                       std::to_string(options.segment) + " of demo " + options.demo + " (run `motive reason --demo " +
+                       options.demo + "`)");
+  const Domain domain = db->ReadDomain();
+  if (options.json_output) {
+    json j = SegmentDecisionJson(found->decision, segments[static_cast<size_t>(options.segment)], domain);
+    j["demo"] = demo->info.id;
+    j["run"] = run.id;
+    j["stale"] = found->stale;
+    *env.out << j.dump(2) << "\n";
+  } else {
+    ExplainInWords(*env.out, *demo, segments, found->decision, domain, run, found->stale);
+  }
+  return 0;
+}
+
+// --------------------------------------------------------------------- goal
+
+struct GoalOptions {
+  std::string db, demo;
+  int64_t run = 0;
+  bool json_output = false;
+};
+
+int RunGoal(GoalOptions options, CommandEnv& env) {
+  if (options.demo.empty()) options.demo = env.current_demo;
+  if (options.demo.empty()) throw CommandError("goal: name a demo (goal DEMO)");
+  auto db = Database::Open(options.db, Database::Mode::kReadOnly);
+  const auto demo = db->ReadDemo(options.demo);
+  if (!demo) throw CommandError("goal: no demo \"" + options.demo + "\" in " + options.db);
+  const RunRecord run = SelectRun(*db, options.run, "goal");
+  const auto goal = db->ReadGoal(run.id, demo->id);
+  if (!goal) throw CommandError("goal: run " + std::to_string(run.id) + " has no goal for demo " + options.demo);
+  const auto& truth = demo->info.goal;
+  if (options.json_output) {
+    json j = {{"demo", demo->info.id}, {"run", run.id}, {"method", run.method}, {"goal", goal->atoms},
+              {"stale", goal->stale}};
+    if (demo->info.has_goal) {
+      j["true_goal"] = truth;
+      j["missing"] = SetDifference(truth, goal->atoms);
+      j["extra"] = SetDifference(goal->atoms, truth);
+      j["exact"] = goal->atoms == truth;
+    }
+    *env.out << j.dump(2) << "\n";
+    return 0;
+  }
+  std::ostream& out = *env.out;
+  out << "demo " << demo->info.id << (demo->info.task.empty() ? "" : " (" + demo->info.task + ")") << ", run "
+      << run.id << " (" << run.method << ")" << (goal->stale ? " [stale]" : "") << "\n";
+  std::vector<std::string> all = SetUnion(goal->atoms, demo->info.has_goal ? truth : std::vector<std::string>{});
+  size_t width = 10;
+  for (const auto& a : all) width = std::max(width, a.size());
+  out << std::left << std::setw(static_cast<int>(width) + 2) << "atom" << "recognized  true\n";
+  for (const auto& atom : all) {
+    out << std::left << std::setw(static_cast<int>(width) + 2) << atom << std::setw(12)
+        << (SetContains(goal->atoms, atom) ? "yes" : "-")
+        << (demo->info.has_goal ? (SetContains(truth, atom) ? "yes" : "-") : "?") << "\n";
+  }
+  if (demo->info.has_goal)
+    out << (goal->atoms == truth ? "the recognized goal equals the true goal\n" : "the recognized goal differs from the true goal\n");
+  return 0;
+}
+
+}  // namespace
+
+void AddReasonCommands(std::vector<CommandSpec>& table) {
+  table.push_back({"segment", "segment demos into single-object manipulation segments (edited segments are kept)",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<SegmentOptions>();
+                     AddDbOption(sub, o->db, env);
+                     auto* demo = sub.add_option("--demo", o->demo, "the demo to segment");
+                     sub.add_flag("--all", o->all, "segment every demo")->excludes(demo);
+                     sub.add_option("--set", o->set, "segmentation parameter NAME=VALUE (seg_*), repeatable");
+                     sub.add_flag("--json", o->json_output, "print the summary as JSON");
+                     return [o, &env] { return RunSegment(*o, env); };
+                   }});
+  table.push_back({"reason", "decide for each segment whether its task predicate was intended, and pool the goals",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<ReasonOptions>();
+                     AddDbOption(sub, o->db, env);
+                     auto* demo = sub.add_option("--demo", o->demo, "the demo to reason about");
+                     sub.add_flag("--all", o->all, "every demo")->excludes(demo);
+                     sub.add_option("--method", o->method, "the method")->check(CLI::IsMember({"ours"}))->capture_default_str();
+                     sub.add_option("--seed", o->seed, "the run's seed (every planner query derives its own from it)")
+                         ->capture_default_str();
+                     sub.add_option("--set", o->set, "parameter NAME=VALUE, repeatable (e.g. beta=10)");
+                     sub.add_option("--jobs", o->jobs, "demos reasoned in parallel (default: all cores)")->check(CLI::Range(1, 256));
+                     sub.add_flag("--json", o->json_output, "print the summary as JSON");
+                     return [o, &env] { return RunReason(*o, env); };
+                   }});
+  table.push_back({"explain", "why a segment was judged as it was: predicates, blocked motions, costs, likelihoods",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<ExplainOptions>();
+                     AddDbOption(sub, o->db, env);
+                     sub.add_option("DEMO", o->demo, "the demo (default: the shell's current one)");
+                     sub.add_option("SEGMENT", o->segment, "the segment index")->check(CLI::NonNegativeNumber);
+                     sub.add_option("--run", o->run, "the run (default: the newest complete run)");
+                     sub.add_flag("--json", o->json_output, "print the segment object of the decisions export");
+                     return [o, &env] { return RunExplain(*o, env); };
+                   }});
+  table.push_back({"goal", "the recognized goal of a demo beside the true one",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<GoalOptions>();
+                     AddDbOption(sub, o->db, env);
+                     sub.add_option("DEMO", o->demo, "the demo");
+                     sub.add_option("--run", o->run, "the run (default: the newest complete run)");
+                     sub.add_flag("--json", o->json_output, "print as JSON");
+                     return [o, &env] { return RunGoal(*o, env); };
+                   }});
+}
+
+}  // namespace motive

@@ -1,0 +1,65 @@
+// samples: generate the mockup-kitchen dataset.
+#include "app/cli.h"
+#include "app/progress.h"
+#include "samples/kitchen.h"
+
+#include <filesystem>
+#include <ostream>
+
+namespace motive {
+namespace {
+
+struct KitchenCommandOptions {
+  KitchenOptions kitchen;
+  bool force = false;
+};
+
+int RunKitchen(KitchenCommandOptions& o, CommandEnv& env) {
+  namespace fs = std::filesystem;
+  const fs::path out(o.kitchen.out_dir);
+  if (fs::exists(out / "domain.json") && !o.force)
+    throw CommandError(o.kitchen.out_dir + ": already holds a dataset (domain.json); use --force to overwrite it");
+  const int total = o.kitchen.max_demos > 0 ? std::min(o.kitchen.max_demos, 24 * o.kitchen.demos_per_task)
+                                            : 24 * o.kitchen.demos_per_task;
+  ProgressBar bar("generating", total, env.progress);
+  KitchenSummary summary;
+  try {
+    summary = GenerateKitchen(o.kitchen, [&](int, int, const std::string&) { bar.Advance(); });
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(std::string("samples kitchen: ") + e.what());
+  }
+  bar.Finish();
+  *env.out << "wrote the mockup kitchen to " << o.kitchen.out_dir << ": " << summary.demos << " demos, "
+           << summary.frames << " frames"
+           << (summary.video_codec.empty() ? ", no video" : ", video " + summary.video_codec) << " (seed "
+           << o.kitchen.seed << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddSamplesCommands(std::vector<CommandSpec>& table) {
+  table.push_back({"samples", "generate a sample dataset (the mockup kitchen of the paper's experiments)",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     sub.require_subcommand(1);
+                     auto o = std::make_shared<KitchenCommandOptions>();
+                     CLI::App* k = sub.add_subcommand("kitchen", "24 tasks × 4 demos of cooking with a blocking object");
+                     k->add_option("--out", o->kitchen.out_dir, "the output folder")->required();
+                     k->add_option("--seed", o->kitchen.seed, "the generator's seed")->capture_default_str();
+                     k->add_option("--demos-per-task", o->kitchen.demos_per_task, "demos per task")
+                         ->check(CLI::Range(1, 100))->capture_default_str();
+                     k->add_option("--max-demos", o->kitchen.max_demos, "write only the first N demos (0: all)")
+                         ->check(CLI::Range(0, 10000));
+                     k->add_option("--noise-mm", o->kitchen.noise_mm, "poses.csv position noise (mm, per axis)")
+                         ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+                     k->add_option("--dropout", o->kitchen.dropout, "poses.csv fraction of missing poses")
+                         ->check(CLI::Range(0.0, 0.9))->capture_default_str();
+                     k->add_flag("--no-video", o->kitchen.no_video, "skip rendering rgb.mp4");
+                     k->add_option("--width", o->kitchen.width, "video width")->check(CLI::Range(32, 4096))->capture_default_str();
+                     k->add_option("--height", o->kitchen.height, "video height")->check(CLI::Range(32, 4096))->capture_default_str();
+                     k->add_flag("--force", o->force, "overwrite an existing dataset in --out");
+                     return [o, &env] { return RunKitchen(*o, env); };
+                   }});
+}
+
+}  // namespace motive

@@ -1,0 +1,34 @@
+// The decisions export of FORMATS.md ("motive.decisions/1"), as JSON and as
+// CSV (one row per segment, fields flattened), for one run: all demos or one.
+#pragma once
+
+#include "store/database.h"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+/// One segment of the export: index, frames, object, task predicates,
+/// unblocks, observed cost, hypotheses, decision, intended, margin.
+nlohmann::json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment, const Domain& domain);
+
+/// The whole export for `run` over `demos` (all demos with a goal or a
+/// decision in the run when empty).
+nlohmann::json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRecord>& demos);
+
+/// The CSV form: a header and one row per segment (demos without segments
+/// get one row with the goal only).
+std::string DecisionsCsv(const nlohmann::json& decisions_json);
+
+/// The goals of a run as CSV: demo, task, atoms (';'-separated), true goal.
+std::string GoalsCsv(const nlohmann::json& decisions_json);
+
+/// Writes `text` to `path`; refuses to overwrite an existing file unless
+/// `force`. Throws std::runtime_error naming the file.
+void WriteOutputFile(const std::string& path, const std::string& text, bool force);
+
+}  // namespace motive
