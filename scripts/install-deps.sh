@@ -17,7 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libreadline-dev
   libtorch-dev
-  ffmpeg tmux time
+  ffmpeg tmux time bc
 )
 
 missing=()
