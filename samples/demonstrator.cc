@@ -86,6 +86,17 @@ Polygon2 FootprintOf(const TriangleMesh& mesh, const Eigen::Isometry3d& X_WO) {
 
 bool ConvexPolygonsClear(const Polygon2& a, const Polygon2& b, double margin) {
   if (a.empty() || b.empty()) return true;
+  // Broad phase: boxes that far apart hold polygons at least as far apart.
+  Eigen::Vector2d a_low = a[0], a_high = a[0], b_low = b[0], b_high = b[0];
+  for (const auto& p : a) {
+    a_low = a_low.cwiseMin(p);
+    a_high = a_high.cwiseMax(p);
+  }
+  for (const auto& p : b) {
+    b_low = b_low.cwiseMin(p);
+    b_high = b_high.cwiseMax(p);
+  }
+  if ((b_low - a_high).maxCoeff() >= margin || (a_low - b_high).maxCoeff() >= margin) return true;
   if (SeparatedAlongEdgesOf(a, a, b, margin) || SeparatedAlongEdgesOf(b, a, b, margin)) return true;
   if (a.size() == 1 && b.size() == 1) return (a[0] - b[0]).norm() >= margin;
   return false;

@@ -284,36 +284,46 @@ Eigen::Isometry3d KitchenDemonstrator::ChooseBlockerDestination(const std::vecto
     aim = {std::clamp(p_start.x() + Normal(rng_, 0.04), 0.40, 0.80), Uniform(rng_, 0.64, 0.70)};
     search_radius = 0.15;
   }
+  // Grid offsets nearest first, so that the first valid place is the nearest.
   const double step = 0.005;
+  const int cells = static_cast<int>(std::ceil(search_radius / step));
+  std::vector<Eigen::Vector2d> offsets;
+  for (int i = -cells; i <= cells; ++i)
+    for (int j = -cells; j <= cells; ++j)
+      if (std::hypot(i, j) * step <= search_radius) offsets.emplace_back(i * step, j * step);
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.squaredNorm() < b.squaredNorm(); });
   double best_distance = std::numeric_limits<double>::infinity();
   Eigen::Vector2d best = aim;
-  for (double x = aim.x() - search_radius; x <= aim.x() + search_radius; x += step) {
-    for (double y = aim.y() - search_radius; y <= aim.y() + search_radius; y += step) {
-      const Eigen::Vector2d c(x, y);
-      const double distance = (c - aim).norm();
-      if (distance >= best_distance) continue;
-      Polygon2 outline = outline_at_origin;
-      bool valid = true;
-      for (auto& p : outline) {
-        p += c;
-        if ((p.array() < bounds_min_.array() + 0.01).any() || (p.array() > bounds_max_.array() - 0.01).any())
-          valid = false;
-      }
-      if (!valid) continue;
-      if (task_.blocker_to_storage) {
-        if (c.y() < kStorageFrontY + 0.08) continue;  // well inside
-        for (const auto& p : outline)
-          if (Depth(storage, p) < 0.005) valid = false;
-        if (!valid) continue;
-      }
-      for (const auto& r : resting)
-        if (!ConvexPolygonsClear(outline, r, kRestGap)) valid = false;
-      for (const auto& h : later_hulls)
-        if (valid && !ConvexPolygonsClear(outline, h, kClearGap)) valid = false;
-      if (!valid) continue;
-      best_distance = distance;
-      best = c;
+  for (const Eigen::Vector2d& offset : offsets) {
+    const Eigen::Vector2d c = aim + offset;
+    bool valid = true;
+    // Most places near a blocker lie inside the volume it blocks: a cheap
+    // point test rules them out before the polygon tests.
+    for (const auto& h : later_hulls)
+      if (valid && planar::ConvexContainsStrictly(h, c, 0.0)) valid = false;
+    if (!valid) continue;
+    Polygon2 outline = outline_at_origin;
+    for (auto& p : outline) {
+      p += c;
+      if ((p.array() < bounds_min_.array() + 0.01).any() || (p.array() > bounds_max_.array() - 0.01).any())
+        valid = false;
     }
+    if (!valid) continue;
+    if (task_.blocker_to_storage) {
+      if (c.y() < kStorageFrontY + 0.08) continue;  // well inside
+      for (const auto& p : outline)
+        if (Depth(storage, p) < 0.005) valid = false;
+      if (!valid) continue;
+    }
+    for (const auto& r : resting)
+      if (valid && !ConvexPolygonsClear(outline, r, kRestGap)) valid = false;
+    for (const auto& h : later_hulls)
+      if (valid && !ConvexPolygonsClear(outline, h, kClearGap)) valid = false;
+    if (!valid) continue;
+    best_distance = offset.norm();
+    best = c;
+    break;
   }
   if (!std::isfinite(best_distance)) throw Rejected("no place for the blocker");
   Eigen::Isometry3d X_WB = RestingPose(best.x(), best.y(), yaw);
