@@ -296,6 +296,15 @@ struct Space {
     }
     return true;
   }
+  /// How far the ray from `from` (inside) along `direction` stays in the space.
+  double ExitDistance(const Eigen::Vector3d& from, const Eigen::Vector3d& direction) const {
+    double exit = kInfinity;
+    for (int i = 0; i < dimension; ++i) {
+      if (direction[i] > 0.0) exit = std::min(exit, (high[i] - from[i]) / direction[i]);
+      if (direction[i] < 0.0) exit = std::min(exit, (low[i] - from[i]) / direction[i]);
+    }
+    return std::max(0.0, exit);
+  }
   double Distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
     return dimension == 3 ? (a - b).norm() : (a - b).head<2>().norm();
   }
@@ -338,6 +347,21 @@ std::vector<OutlineEdge> GoalOutline(const Scene& scene) {
 // How far boundary goal samples are pushed into the goal: enough to be
 // robustly inside, far too little to change a path's length measurably.
 constexpr double kBoundaryPush = 1e-6;
+
+// Appends where the outline edge crosses the bounds rectangle, moved inside
+// the bounds by kBoundaryPush.
+void AppendBoundsCrossings(const Space& space, const OutlineEdge& edge, std::vector<Eigen::Vector2d>* points) {
+  const Eigen::Vector2d low = space.low.head<2>();
+  const Eigen::Vector2d high = space.high.head<2>();
+  const Eigen::Vector2d corners[4] = {low, {high.x(), low.y()}, high, {low.x(), high.y()}};
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector2d at;
+    if (planar::SegmentsIntersect(edge.a, edge.b, corners[k], corners[(k + 1) % 4], &at)) {
+      points->push_back(at.cwiseMax(low + Eigen::Vector2d::Constant(kBoundaryPush))
+                            .cwiseMin(high - Eigen::Vector2d::Constant(kBoundaryPush)));
+    }
+  }
+}
 
 // Proposes goal positions: half on the goal's outline (where optimal paths
 // end), half over its area (kInsidePolygons) or over the table and near the
@@ -411,6 +435,9 @@ class GoalProposer {
     for (const OutlineEdge& edge : outline_) {
       points.push_back(edge.a + kBoundaryPush * edge.into_goal);
       points.push_back(planar::ClosestPointOnSegment(edge.a, edge.b, start) + kBoundaryPush * edge.into_goal);
+      std::vector<Eigen::Vector2d> crossings;
+      AppendBoundsCrossings(space_, edge, &crossings);
+      for (const auto& q : crossings) points.push_back(q + kBoundaryPush * edge.into_goal);
       for (const Polygon2& obstacle : obstacles) {
         for (size_t k = 0; k < obstacle.size(); ++k) {
           const Eigen::Vector2d& a = obstacle[k];
@@ -639,9 +666,12 @@ class GoalEndRefiner {
       }
       return along;
     };
-    // Boundary candidates: per outline edge the nearest point, and the vertices.
+    // Boundary candidates: per outline edge the nearest point, the vertices
+    // and where the edge leaves the bounds.
     for (const OutlineEdge& edge : outline_) {
-      for (const Eigen::Vector2d& q : {planar::ClosestPointOnSegment(edge.a, edge.b, from.head<2>()), edge.a}) {
+      std::vector<Eigen::Vector2d> points = {planar::ClosestPointOnSegment(edge.a, edge.b, from.head<2>()), edge.a};
+      AppendBoundsCrossings(space_, edge, &points);
+      for (const Eigen::Vector2d& q : points) {
         const Eigen::Vector2d pushed = q + kBoundaryPush * edge.into_goal;
         try_point(Eigen::Vector3d(pushed.x(), pushed.y(), from.z()));
       }
@@ -694,6 +724,7 @@ class GoalEndRefiner {
   // space), to within a micrometre: march, then bisect the first crossing.
   bool FirstGoalOnRay(const Eigen::Vector3d& from, const Eigen::Vector3d& direction, double max_length,
                       double* along) const {
+    max_length = std::min(max_length, space_.ExitDistance(from, direction));  // goal points on the bounds count
     if (!(max_length > 0.0)) return false;
     const int steps = std::max(1, static_cast<int>(std::ceil(max_length / coarse_step_)));
     double outside = 0.0;

@@ -99,9 +99,15 @@ struct PlanResult {
 /// below the start, so never through the table). Bounds are the query's
 /// table rectangle for the object's origin (grown to include the start);
 /// objects may overhang. Obstacles are tested against the meshes' surfaces
-/// with FCL. Stops after `iterations` RRT* iterations, then (if `simplify`)
-/// shortcuts the path and moves its end to the nearest goal point reachable
-/// in a straight line from the vertex before it. Throws
+/// with FCL (footprints first, as an exact conservative broad phase); motions
+/// are checked every `collision_resolution`, so a path may cut an obstacle's
+/// corner by a fraction of that (a few tenths of a millimetre typically).
+/// Stops after `iterations` RRT* iterations, then (if `simplify`) shortcuts
+/// the path (OMPL's PathSimplifier) and leaves it toward the goal from
+/// whichever vertex gives the shortest total, ending at the nearest goal point
+/// a straight motion reaches. RRT* may settle in a longer homotopy class
+/// (around the other side of an obstacle) in a few percent of scenes; more
+/// iterations make that rarer. Throws
 /// std::invalid_argument for a malformed query (no mesh, empty bounds,
 /// iterations < 1, max_lift <= 0 in 3-D). Silences OMPL's informational
 /// log messages (they would go to stdout) for the whole process.
