@@ -80,6 +80,7 @@ struct ReasonOptions {
   bool all = false;
   uint64_t seed = 1;
   std::vector<std::string> set;
+  std::vector<std::string> train_tasks;
   int jobs = 0;
   bool json_output = false;
 };
@@ -90,9 +91,11 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
   const auto demos = SelectDemos(*db, demo, options.all, "reason");
   MethodConfig config = MethodConfig::Defaults(options.method);
   config.seed = options.seed;
+  config.train_tasks = options.train_tasks;
   config.Apply(options.set);
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   const ReasonReport report = RunMethod(*db, demos, config, jobs, env.progress && !options.json_output);
+  if (!report.note.empty()) *env.err << report.note << "\n";
   if (options.json_output) {
     *env.out << json{{"run", report.run_id},
                      {"reused_run", report.reused_run},
@@ -101,7 +104,10 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
                      {"segments_recomputed", report.segments_recomputed},
                      {"segments_kept", report.segments_kept},
                      {"segments_written", report.segments_written_by_segmentation},
-                     {"planner_queries", report.planner_queries}}
+                     {"planner_queries", report.planner_queries},
+                     {"method", config.method},
+                     {"training_demos", report.training_demos},
+                     {"note", report.note}}
                     .dump(2)
              << "\n";
   } else {
@@ -184,6 +190,9 @@ int RunExplain(ExplainOptions options, CommandEnv& env) {
   const auto demo = db->ReadDemo(options.demo);
   if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);
   const auto segments = db->ReadSegments(demo->id);
+  if (segments.empty())
+    throw CommandError("explain: demo " + options.demo + " has no segments yet (run `motive reason --demo " +
+                       options.demo + "`)");
   if (options.segment >= static_cast<int>(segments.size()))
     throw CommandError("explain: demo " + options.demo + " has " + std::to_string(segments.size()) +
                        " segments (0.." + std::to_string(static_cast<int>(segments.size()) - 1) + "), not " +
@@ -260,7 +269,9 @@ int RunGoal(GoalOptions options, CommandEnv& env) {
 }  // namespace
 
 void AddReasonCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"segment", "segment demos into single-object manipulation segments (edited segments are kept)",
+  table.push_back({"segment",
+                   "segment demos into single-object manipulation segments (edited segments are kept); "
+                   "set|nudge|split|merge|delete|add edit one segment",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      auto o = std::make_shared<SegmentOptions>();
                      AddDbOption(sub, o->db, env);
@@ -268,7 +279,9 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
                      sub.add_flag("--all", o->all, "segment every demo")->excludes(demo);
                      sub.add_option("--set", o->set, "segmentation parameter NAME=VALUE (seg_*), repeatable");
                      sub.add_flag("--json", o->json_output, "print the summary as JSON");
-                     return [o, &env] { return RunSegment(*o, env); };
+                     // The edit verbs (app/cmd_edit.cc) share this command's --db.
+                     auto edit = AddSegmentEditSubcommands(sub, std::shared_ptr<std::string>(o, &o->db), env);
+                     return [o, edit, &env] { return *edit ? (*edit)() : RunSegment(*o, env); };
                    }});
   table.push_back({"reason", "decide for each segment whether its task predicate was intended, and pool the goals",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
@@ -276,7 +289,12 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
                      AddDbOption(sub, o->db, env);
                      auto* demo = sub.add_option("--demo", o->demo, "the demo to reason about");
                      sub.add_flag("--all", o->all, "every demo")->excludes(demo);
-                     sub.add_option("--method", o->method, "the method")->check(CLI::IsMember({"ours"}))->capture_default_str();
+                     sub.add_option("--method", o->method, "the method: ours or a baseline (final-state, task-predicates, rnn, dgm, ours-no-motion)")
+                         ->check(CLI::IsMember(MethodNames()))
+                         ->capture_default_str();
+                     sub.add_option("--train-tasks", o->train_tasks,
+                                    "methods that learn or tune train on these tasks' demos (default: every demo with a ground-truth goal)")
+                         ->delimiter(',');
                      sub.add_option("--seed", o->seed, "the run's seed (every planner query derives its own from it)")
                          ->capture_default_str();
                      sub.add_option("--set", o->set, "parameter NAME=VALUE, repeatable (e.g. beta=10)");

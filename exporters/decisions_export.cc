@@ -82,7 +82,7 @@ json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRec
   }
   json out = {{"format", "motive.decisions/1"},
               {"run", {{"id", run.id}, {"method", run.method}, {"seed", run.seed}, {"params", params},
-                       {"program_version", run.program_version}, {"started_at", run.started_at}}},
+                       {"program_version", run.program_version}}},
               {"demos", json::array()}};
   for (const auto& demo : demos) {
     const auto goal = db.ReadGoal(run.id, demo.id);
