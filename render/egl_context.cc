@@ -6,8 +6,8 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <map>
 #include <mutex>
+#include <set>
 #include <string_view>
 #include <vector>
 
@@ -52,24 +52,22 @@ bool HasExtension(const char* extensions, std::string_view name) {
   return false;
 }
 
-// EGL displays are per-process singletons and eglTerminate ends every
-// context on them, so terminate only when the last of our contexts goes.
+// EGL displays are per-process singletons, and eglTerminate would end every
+// context on one, including contexts that code outside motive made. So an
+// initialized display stays initialized for the life of the process (which
+// also keeps Mesa from leaking its driver state on each terminate), and only
+// a display that never got a context of ours is terminated.
 std::mutex display_mutex;
-std::map<EGLDisplay, int> display_users;
+std::set<EGLDisplay> displays_with_contexts;
 
-void AcquireDisplay(EGLDisplay display) {
+void MarkDisplayUsed(EGLDisplay display) {
   std::lock_guard<std::mutex> lock(display_mutex);
-  ++display_users[display];
+  displays_with_contexts.insert(display);
 }
 
-void ReleaseDisplay(EGLDisplay display) {
+void ReleaseUnusedDisplay(EGLDisplay display) {
   std::lock_guard<std::mutex> lock(display_mutex);
-  auto it = display_users.find(display);
-  if (it == display_users.end()) return;
-  if (--it->second == 0) {
-    display_users.erase(it);
-    eglTerminate(display);
-  }
+  if (displays_with_contexts.count(display) == 0) eglTerminate(display);
 }
 
 // A display of the EGL device platform, or EGL_NO_DISPLAY with `why` filled.
@@ -125,17 +123,16 @@ bool CreateOnDisplay(EGLDisplay display, EGLContext& context, std::string& why) 
     why = "eglInitialize failed (" + EglErrorName(eglGetError()) + ")";
     return false;
   }
-  AcquireDisplay(display);
   const char* display_extensions = eglQueryString(display, EGL_EXTENSIONS);
   if (!HasExtension(display_extensions, "EGL_KHR_surfaceless_context")) {
     why = "EGL " + std::to_string(major) + "." + std::to_string(minor) +
           " display lacks EGL_KHR_surfaceless_context";
-    ReleaseDisplay(display);
+    ReleaseUnusedDisplay(display);
     return false;
   }
   if (!eglBindAPI(EGL_OPENGL_ES_API)) {
     why = "eglBindAPI(EGL_OPENGL_ES_API) failed (" + EglErrorName(eglGetError()) + ")";
-    ReleaseDisplay(display);
+    ReleaseUnusedDisplay(display);
     return false;
   }
   // A surface-type mask of 0 matches every config, pbuffer-capable or not.
@@ -147,7 +144,7 @@ bool CreateOnDisplay(EGLDisplay display, EGLContext& context, std::string& why) 
   if (!eglChooseConfig(display, config_attributes, &config, 1, &num_configs) || num_configs == 0) {
     if (!HasExtension(display_extensions, "EGL_KHR_no_config_context")) {
       why = "no EGL config with EGL_OPENGL_ES3_BIT (" + EglErrorName(eglGetError()) + ")";
-      ReleaseDisplay(display);
+      ReleaseUnusedDisplay(display);
       return false;
     }
     config = EGL_NO_CONFIG_KHR;
@@ -157,14 +154,14 @@ bool CreateOnDisplay(EGLDisplay display, EGLContext& context, std::string& why) 
   context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) {
     why = "eglCreateContext(OpenGL ES 3.0) failed (" + EglErrorName(eglGetError()) + ")";
-    ReleaseDisplay(display);
+    ReleaseUnusedDisplay(display);
     return false;
   }
   if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
     why = "eglMakeCurrent without a surface failed (" + EglErrorName(eglGetError()) + ")";
     eglDestroyContext(display, context);
     context = EGL_NO_CONTEXT;
-    ReleaseDisplay(display);
+    ReleaseUnusedDisplay(display);
     return false;
   }
   return true;
@@ -208,6 +205,7 @@ EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
     }
     EGLContext context = EGL_NO_CONTEXT;
     if (display != EGL_NO_DISPLAY && CreateOnDisplay(display, context, why)) {
+      MarkDisplayUsed(display);
       impl_->display = display;
       impl_->context = context;
       platform_ = platform;
@@ -233,7 +231,6 @@ EglContext::~EglContext() {
   if (eglGetCurrentContext() == impl_->context)
     eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(impl_->display, impl_->context);
-  ReleaseDisplay(impl_->display);
 }
 
 void EglContext::MakeCurrent() {

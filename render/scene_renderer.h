@@ -15,6 +15,13 @@
 //   cv::Mat bgr = renderer.Render(camera, scene);  // CV_8UC3, top row first
 //   if (auto uv = ProjectToPixel(camera, p_W)) cv::putText(bgr, "bowl", ...);
 //
+// For a video, keep one Renderer and one cv::Mat and call
+// Render(camera, scene, frame) per frame (no mesh upload, no allocation).
+// For an overlay on a video frame set scene.background = &video_frame and
+// usually draw_table = draw_regions = false. Cost grows with triangles, not
+// objects: about 6 ms per 640×480 frame with 4× MSAA on llvmpipe for the
+// kitchen (a few thousand triangles); a 60k-triangle scene takes ~50-80 ms.
+//
 // The camera is a CameraFrame (K and X_CW, OpenCV convention): a point p_W
 // lands at pixel K·(X_CW·p_W) with the same pixel-centre convention as
 // cv::projectPoints. One Renderer owns one EGL context: use it from one
