@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstdlib>
+#include <thread>
 
 namespace motive {
 namespace {
@@ -456,6 +457,33 @@ TEST(EglContextTest, TwoRenderersLiveSideBySide) {
   EXPECT_EQ(first.Render(camera, red).at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 255));
   EXPECT_EQ(second.Render(camera, blue).at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
   EXPECT_EQ(first.Render(camera, blue).at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+}
+
+TEST(EglContextTest, OneRendererPerThreadRendersConcurrently) {
+  const Domain domain = OneBoxDomain(1, kBoxSize);
+  const CameraFrame camera = ObliqueCamera();
+  RenderScene scene;
+  scene.domain = &domain;
+  scene.objects.push_back({1, BoxPose()});
+  const cv::Mat expected = Renderer({kWidth, kHeight}).Render(camera, scene);
+
+  std::vector<cv::Mat> results(2);
+  std::vector<std::string> errors(2);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        Renderer renderer({kWidth, kHeight});
+        for (int frame = 0; frame < 3; ++frame) renderer.Render(camera, scene, results[t]);
+      } catch (const std::exception& error) {
+        errors[t] = error.what();
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  for (int t = 0; t < 2; ++t) {
+    ASSERT_EQ(errors[t], "");
+    EXPECT_EQ(cv::norm(results[t], expected, cv::NORM_INF), 0.0) << "thread " << t;
+  }
 }
 
 }  // namespace
