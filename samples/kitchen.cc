@@ -258,7 +258,6 @@ void KitchenDemonstrator::LayOut() {
     if (i != bowl_ && i != b_ && i != f_) not_bowl_b.push_back(i);
   }
   if (!clear_of_others(f_, X_W_f_end_, not_f_b)) throw Rejected("the ingredient's place is taken");
-  std::vector<size_t> f_only = {f_};
   const Polygon2 f_end_outline = FootprintOf(Mesh(f_), X_W_f_end_);
   for (const auto& X_W_bowl : {X_W_bowl_stove_, X_W_bowl_end_}) {
     const Polygon2 outline = FootprintOf(Mesh(bowl_), X_W_bowl);
@@ -281,7 +280,10 @@ Eigen::Isometry3d KitchenDemonstrator::ChooseBlockerDestination(const std::vecto
   Eigen::Vector2d aim = p_start;
   double search_radius = 0.45;
   if (task_.blocker_to_storage) {
-    aim = {std::clamp(p_start.x() + Normal(rng_, 0.04), 0.40, 0.80), Uniform(rng_, 0.64, 0.70)};
+    // Near the blocker's side of storage, but not heaped against its ends.
+    const double low = 0.38 + Uniform(rng_, 0.0, 0.06);
+    const double high = 0.82 - Uniform(rng_, 0.0, 0.06);
+    aim = {std::clamp(p_start.x() + Normal(rng_, 0.04), low, high), Uniform(rng_, 0.64, 0.70)};
     search_radius = 0.15;
   }
   // Grid offsets nearest first, so that the first valid place is the nearest.

@@ -16,7 +16,7 @@
 namespace motive {
 
 struct KitchenOptions {
-  std::string out_dir;        ///< created if missing; existing files are overwritten
+  std::string out_dir;        ///< created if missing; files are overwritten, numbered demos beyond this run removed
   uint64_t seed = 1;          ///< the same seed gives byte-identical JSON and CSV files
   int demos_per_task = 4;
   int max_demos = 0;          ///< write only the first N demos (0: all 24 × demos_per_task)
@@ -66,7 +66,13 @@ struct KitchenDemo {
 
 /// Demonstrates demo `demo_number` (1-based): the layout, the motions and
 /// the timing follow from `seed` and the demo number alone, so a demo is
-/// the same however many others are generated.
+/// the same however many others are generated. In the 1st, 3rd, ... demo of
+/// a task the blocked path runs just in front of storage, so that a blocker
+/// only moved out of the way comes to rest just inside storage (the hard
+/// case); in the others it runs through the workspace. A blocker in the goal
+/// goes well inside storage (at least 8 cm); one that is not goes to the
+/// nearest place clear of the volume the later motions sweep. The second
+/// pair of a task is mirrored left-right, so each task uses both stoves.
 KitchenDemo DemonstrateKitchenDemo(const Domain& domain, int demo_number, int demos_per_task, uint64_t seed);
 
 /// The static camera of the kitchen for an image of width × height.

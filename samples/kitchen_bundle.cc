@@ -256,6 +256,14 @@ KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgr
 
   const int all_demos = options.demos_per_task * static_cast<int>(KitchenTasks().size());
   const int total = options.max_demos > 0 ? std::min(options.max_demos, all_demos) : all_demos;
+  // Demos left from an earlier, larger run would make the bundle claim demos
+  // this run did not make.
+  for (const auto& entry : fs::directory_iterator(root / "demos")) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_directory() && name.size() == 6 && name.find_first_not_of("0123456789") == std::string::npos &&
+        std::stoi(name) > total)
+      fs::remove_all(entry.path());
+  }
   std::unique_ptr<Renderer> renderer;
   if (!options.no_video) renderer = std::make_unique<Renderer>(RendererOptions{options.width, options.height});
 

@@ -267,6 +267,10 @@ TEST(GenerateKitchen, WritesABundleInTheFormatOfFormatsMd) {
     EXPECT_LE(rows, frames * 6);
   }
   EXPECT_FALSE(fs::exists(root / "demos" / "000004"));
+
+  // A smaller run into the same folder leaves no demo of the larger one.
+  GenerateKitchen(SmallRun(folder.path(), 1, 1));
+  EXPECT_EQ(ListDemos(root), std::vector<std::string>{"000001"});
 }
 
 TEST(GenerateKitchen, SameSeedSameBytesOtherSeedOtherDemos) {
