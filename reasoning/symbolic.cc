@@ -307,11 +307,11 @@ std::string GroundAction::ToString() const {
   return out + ")";
 }
 
-std::string ToString(PlanStatus status) {
+std::string ToString(TaskPlanStatus status) {
   switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kUnreachable: return "unreachable";
-    case PlanStatus::kExpansionLimit: return "expansion limit";
+    case TaskPlanStatus::kSolved: return "solved";
+    case TaskPlanStatus::kUnreachable: return "unreachable";
+    case TaskPlanStatus::kExpansionLimit: return "expansion limit";
   }
   return "unknown";
 }
@@ -586,8 +586,8 @@ std::vector<GroundAction> GroundActions(const StripsDomain& domain, const Strips
 
 // ------------------------------------------------------------ search
 
-PlanResult SolvePlan(const StripsDomain& domain, const StripsProblem& problem, const PlannerOptions& options) {
-  PlanResult result;
+TaskPlanResult SolveTaskPlan(const StripsDomain& domain, const StripsProblem& problem, const TaskPlannerOptions& options) {
+  TaskPlanResult result;
   const std::vector<GroundAction> actions = GroundActions(domain, problem);
   result.ground_actions = static_cast<int64_t>(actions.size());
 
@@ -627,7 +627,7 @@ PlanResult SolvePlan(const StripsDomain& domain, const StripsProblem& problem, c
     if (l.negated && Test(start, id) && !deleted.count(id)) impossible.push_back(FormatLiteral(l));
   }
   if (!impossible.empty()) {
-    result.status = PlanStatus::kUnreachable;
+    result.status = TaskPlanStatus::kUnreachable;
     result.reason = "no action can achieve " + Join(impossible, ", ") + " and " +
                     (impossible.size() == 1 ? "it does" : "they do") + " not hold initially";
     return result;
@@ -678,11 +678,11 @@ PlanResult SolvePlan(const StripsDomain& domain, const StripsProblem& problem, c
       for (int64_t at = node_index; nodes[static_cast<size_t>(at)].parent >= 0; at = nodes[static_cast<size_t>(at)].parent)
         result.plan.push_back(actions[static_cast<size_t>(nodes[static_cast<size_t>(at)].action)]);
       std::reverse(result.plan.begin(), result.plan.end());
-      result.status = PlanStatus::kSolved;
+      result.status = TaskPlanStatus::kSolved;
       return result;
     }
     if (result.expansions >= options.max_expansions) {
-      result.status = PlanStatus::kExpansionLimit;
+      result.status = TaskPlanStatus::kExpansionLimit;
       result.reason = "stopped after " + std::to_string(result.expansions) +
                       " expansions without reaching the goal (raise --max-expansions)";
       return result;
@@ -707,7 +707,7 @@ PlanResult SolvePlan(const StripsDomain& domain, const StripsProblem& problem, c
       ++result.generated;
     }
   }
-  result.status = PlanStatus::kUnreachable;
+  result.status = TaskPlanStatus::kUnreachable;
   result.reason = "all " + std::to_string(closed.size()) + " reachable states were searched; none satisfies the goal";
   return result;
 }

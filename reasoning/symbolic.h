@@ -136,15 +136,15 @@ struct GroundAction {
 std::vector<GroundAction> GroundActions(const StripsDomain& domain, const StripsProblem& problem,
                                         int64_t max_ground_actions = 2'000'000);
 
-enum class PlanStatus { kSolved, kUnreachable, kExpansionLimit };
-std::string ToString(PlanStatus status);
+enum class TaskPlanStatus { kSolved, kUnreachable, kExpansionLimit };
+std::string ToString(TaskPlanStatus status);
 
-struct PlannerOptions {
+struct TaskPlannerOptions {
   int64_t max_expansions = 200'000;  ///< states taken off the open list before giving up
 };
 
-struct PlanResult {
-  PlanStatus status = PlanStatus::kUnreachable;
+struct TaskPlanResult {
+  TaskPlanStatus status = TaskPlanStatus::kUnreachable;
   std::vector<GroundAction> plan;  ///< shortest plan when solved
   int64_t expansions = 0;
   int64_t generated = 0;
@@ -156,7 +156,7 @@ struct PlanResult {
 /// consistent heuristic ⌈unsatisfied goal atoms / most goal atoms one action
 /// adds⌉, so the plan is a shortest one. Ties go to the deeper state, then
 /// to the state generated first: the same problem gives the same plan.
-PlanResult SolvePlan(const StripsDomain& domain, const StripsProblem& problem, const PlannerOptions& options = {});
+TaskPlanResult SolveTaskPlan(const StripsDomain& domain, const StripsProblem& problem, const TaskPlannerOptions& options = {});
 
 /// The ground atoms (sorted) after applying `plan` to `problem`'s initial
 /// state; throws PddlError naming the first step whose preconditions fail.

@@ -87,8 +87,8 @@ TEST(PddlExport, RoundTripPlanReachesTheGoalInTheOtherKitchen) {
   for (const auto& l : problem.goal) goal.push_back(LiteralToAtom(l));
   EXPECT_EQ(goal, kRecognizedGoal);
 
-  const PlanResult result = SolvePlan(domain, problem);
-  ASSERT_EQ(result.status, PlanStatus::kSolved) << result.reason;
+  const TaskPlanResult result = SolveTaskPlan(domain, problem);
+  ASSERT_EQ(result.status, TaskPlanStatus::kSolved) << result.reason;
   // Bowl from the shelf to the counter, pour, to a hob, cook, back; the box to the shelf.
   EXPECT_EQ(result.plan.size(), 6u);
   const std::vector<Literal> final_state = SimulatePlan(problem, result.plan);
@@ -140,8 +140,8 @@ TEST(PddlExport, DefaultStatePutsEverythingInTheWorkspace) {
   for (const auto& object : kitchen.objects) EXPECT_EQ(state.region_of_object.at(object.name), "counter");
   const PddlFiles files = MakePddlExport(kitchen, state, kRecognizedGoal, Source());
   const StripsDomain domain = ParsePddlDomain(files.domain_text, "domain.pddl");
-  const PlanResult result = SolvePlan(domain, ParsePddlProblem(files.problem_text, "problem.pddl", domain));
-  ASSERT_EQ(result.status, PlanStatus::kSolved);
+  const TaskPlanResult result = SolveTaskPlan(domain, ParsePddlProblem(files.problem_text, "problem.pddl", domain));
+  ASSERT_EQ(result.status, TaskPlanStatus::kSolved);
   EXPECT_EQ(result.plan.size(), 5u);
   // A state file may choose another default.
   const KitchenState shelf = ParseStateJson(R"js({"format": "motive.state/1", "default_region": "shelf",
