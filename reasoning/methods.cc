@@ -1,0 +1,543 @@
+#include "reasoning/methods.h"
+
+#include "reasoning/atoms.h"
+#include "reasoning/pooling.h"
+#include "reasoning/reason_demo.h"
+#include "reasoning/tracks.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace motive {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+bool WasPlanned(const Hypothesis& h) { return h.planner_status.rfind("not planned", 0) != 0; }
+
+std::string RegionAt(const Domain& domain, const Eigen::Vector3d& position) {
+  for (const Region& region : domain.regions)
+    if (PointInPolygon(region.polygon, position.head<2>())) return region.name;
+  return "";
+}
+
+std::string Number(double value) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << value;
+  return out.str();
+}
+
+// The query DecideSegment builds for segment `index` (same obstacles, same
+// bounds), so that ours-no-motion's costs are those ours would plan.
+PlanningQuery SegmentQuery(const DemoCase& demo, int index, const ReasoningParams& params) {
+  const Domain& domain = *demo.domain;
+  const Segment& segment = demo.segments[static_cast<size_t>(index)];
+  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
+  if (!model) throw std::invalid_argument("segment of unknown object " + std::to_string(segment.obj_id));
+  PlanningQuery query;
+  query.obj_id = segment.obj_id;
+  query.moved_mesh = &model->mesh;
+  query.bounds_min = domain.table_min;
+  query.bounds_max = domain.table_max;
+  query.planar = params.planar;
+  query.max_lift = params.max_lift;
+  for (const ObjectModel& other : domain.objects) {
+    if (other.obj_id == segment.obj_id || other.mesh.empty()) continue;
+    const ObjectTrack* track = demo.tracks.Find(other.obj_id);
+    const PoseSample* sample = track ? NearestKnownSample(*track, segment.start_frame) : nullptr;
+    if (sample) query.obstacles.push_back({other.obj_id, &other.mesh, sample->X_WO});
+  }
+  return query;
+}
+
+int CountPlanned(const std::vector<Hypothesis>& hypotheses) {
+  int n = 0;
+  for (const Hypothesis& h : hypotheses) n += WasPlanned(h) ? 2 : 0;
+  return n;
+}
+
+}  // namespace
+
+const std::vector<std::string>& MethodNames() {
+  static const std::vector<std::string> names = {"final-state", "task-predicates", "rnn",
+                                                 "dgm",         "ours-no-motion",  "ours"};
+  return names;
+}
+
+bool IsMethodName(std::string_view name) {
+  const auto& names = MethodNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool MethodNeedsPlanning(std::string_view name) { return name == "ours" || name == "ours-no-motion"; }
+
+std::unique_ptr<DemoCase> PrepareCase(const Domain& domain, DemoInfo info, DemoTracks tracks,
+                                      std::vector<Segment> segments, const ReasoningParams& params,
+                                      const MotionGeometry& geometry) {
+  auto demo = std::make_unique<DemoCase>();
+  demo->domain = &domain;
+  demo->info = std::move(info);
+  demo->tracks = std::move(tracks);
+  demo->segments = std::move(segments);
+  demo->evidence = PrepareDemo(domain, demo->tracks, demo->segments, params, geometry);
+  for (int i = 0; i < static_cast<int>(demo->segments.size()); ++i) {
+    const Segment& segment = demo->segments[static_cast<size_t>(i)];
+    demo->blocking.push_back(
+        FindBlocking(domain, demo->tracks, demo->segments, demo->evidence.swept_hulls, i, geometry));
+    std::string start, end;
+    try {
+      start = RegionAt(domain, SegmentStartPose(demo->tracks, segment).translation());
+      end = RegionAt(domain, SegmentEndPose(demo->tracks, segment).translation());
+    } catch (const std::invalid_argument&) {
+      // No known pose of the object: its regions are unknown, like "none".
+    }
+    demo->start_region.push_back(start);
+    demo->end_region.push_back(end);
+  }
+  const int frames = demo->evidence.timeline.num_frames();
+  if (frames > 0) demo->final_state = demo->evidence.timeline.At(frames - 1);
+  return demo;
+}
+
+void PlanCosts(DemoCase& demo, const ReasoningParams& params, uint64_t run_seed,
+               const MotionGeometry& geometry, const CostOracle& plan) {
+  const Domain& domain = *demo.domain;
+  demo.ours_decisions.clear();
+  demo.task_hypotheses.clear();
+  demo.planner_queries = 0;
+  for (int i = 0; i < static_cast<int>(demo.segments.size()); ++i) {
+    SegmentDecision d = DecideSegment(demo.evidence, i, params, run_seed, demo.info.id, geometry, plan);
+    demo.planner_queries += CountPlanned(d.hypotheses);
+    std::vector<Hypothesis> task;
+    const bool hard = std::any_of(d.hypotheses.begin(), d.hypotheses.end(), WasPlanned);
+    if (hard) {
+      for (const Hypothesis& h : d.hypotheses)
+        if (h.kind == HypothesisKind::kTask && WasPlanned(h)) task.push_back(h);
+    } else {
+      // Ours needs no planning here; ours-no-motion still weighs the task
+      // predicate alone, with the seeds ours would use (hypothesis k = the
+      // k-th region atom).
+      const Segment& segment = demo.segments[static_cast<size_t>(i)];
+      PlanningQuery query;
+      bool query_built = false;
+      int k = 0;
+      for (const std::string& atom : d.task_predicates) {
+        if (!IsRegionAtom(domain, atom)) continue;
+        if (!query_built) {
+          query = SegmentQuery(demo, i, params);
+          query_built = true;
+        }
+        Hypothesis h;
+        h.kind = HypothesisKind::kTask;
+        h.atom = atom;
+        h.log_prior = params.LogPriorTask();
+        query.goal = GoalRegion{};
+        query.goal.kind = GoalRegion::Kind::kInsidePolygons;
+        for (const std::string& region : domain.FindRegionPredicate(ParseAtom(atom).name)->regions)
+          query.goal.polygons.push_back(domain.FindRegion(region)->polygon);
+        PlannerOptions options = params.planner;
+        query.X_WO_start = SegmentStartPose(demo.tracks, segment);
+        options.seed = QuerySeed(run_seed, demo.info.id, i, k, false);
+        const PlanResult from_start = plan(query, options);
+        query.X_WO_start = SegmentEndPose(demo.tracks, segment);
+        options.seed = QuerySeed(run_seed, demo.info.id, i, k, true);
+        const PlanResult from_end = plan(query, options);
+        h.cost_from_start = from_start.cost;
+        h.cost_from_end = from_end.cost;
+        h.path_from_start = from_start.path;
+        h.path_from_end = from_end.path;
+        h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " + ToString(from_end.status);
+        h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, d.observed_cost, h.cost_from_end);
+        demo.planner_queries += 2;
+        task.push_back(std::move(h));
+        ++k;
+      }
+    }
+    demo.task_hypotheses.push_back(std::move(task));
+    demo.ours_decisions.push_back(std::move(d));
+  }
+  demo.planned = true;
+}
+
+SegmentDecision RedecideSegment(const SegmentDecision& planned, const ReasoningParams& params) {
+  SegmentDecision d = planned;
+  for (Hypothesis& h : d.hypotheses) {
+    h.log_prior = h.kind == HypothesisKind::kTask ? params.LogPriorTask() : params.LogPriorMotion();
+    if (WasPlanned(h))
+      h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, d.observed_cost, h.cost_from_end);
+  }
+  const bool hard = std::any_of(d.hypotheses.begin(), d.hypotheses.end(), WasPlanned);
+  if (!hard) return d;  // an easy case: neither β nor the prior enters
+
+  std::vector<const Hypothesis*> region;
+  std::vector<std::string> latched;
+  const Hypothesis* motion = nullptr;
+  for (const Hypothesis& h : d.hypotheses) {
+    if (h.kind == HypothesisKind::kMotion) motion = &h;
+    else if (WasPlanned(h)) region.push_back(&h);
+    else latched.push_back(h.atom);
+  }
+  if (!motion || region.empty()) return d;
+  const double motion_score = motion->log_likelihood + motion->log_prior;
+  double best_task_score = -kInfinity;
+  const Hypothesis* best = region.front();
+  for (const Hypothesis* h : region) {
+    if (h->log_likelihood + h->log_prior > best_task_score) {
+      best_task_score = h->log_likelihood + h->log_prior;
+      best = h;
+    }
+  }
+  d.intended.clear();
+  if (!std::isfinite(best_task_score) && !std::isfinite(motion_score)) {
+    d.decision = "task";
+    d.intended = d.task_predicates;
+    d.margin = 0.0;
+    d.reason = "Planning failed for every hypothesis, so the achieved task predicates stand.";
+    return d;
+  }
+  for (const Hypothesis* h : region)
+    if (h->log_likelihood + h->log_prior >= motion_score) d.intended.push_back(h->atom);
+  d.intended = SortedUnique(SetUnion(SortedUnique(d.intended), SortedUnique(latched)));
+  const bool task_wins = best_task_score >= motion_score;
+  d.decision = task_wins ? "task" : "motion";
+  d.margin = task_wins ? best_task_score - motion_score : motion_score - best_task_score;
+  d.reason = std::string("With β = ") + Number(params.beta) + " and prior log-odds " +
+             Number(params.task_log_odds) + ", the path of " + Number(d.observed_cost) +
+             " m is better explained by " +
+             (task_wins ? best->atom + " (log P = " + Number(best->log_likelihood) +
+                              ") than by clearing the way (log P = " + Number(motion->log_likelihood) + ")."
+                        : "clearing the way (log P = " + Number(motion->log_likelihood) + ") than by " +
+                              best->atom + " (log P = " + Number(best->log_likelihood) + ").");
+  return d;
+}
+
+GoalScores ScoreMethod(const GoalMethod& method, const std::vector<const DemoCase*>& demos) {
+  std::vector<GoalScores> scores;
+  for (const DemoCase* demo : demos)
+    scores.push_back(ScoreGoal(method.Run(*demo).goal, demo->info.goal, demo->info.blocking_object));
+  return MeanScores(scores);
+}
+
+const std::vector<double>& OursBetaGrid() {
+  static const std::vector<double> grid = {10.0, 1.0, 3.0, 30.0, 100.0};
+  return grid;
+}
+
+const std::vector<double>& OursTaskLogOddsGrid() {
+  static const std::vector<double> grid = {0.0, -2.0, -1.0, -0.5, 0.5, 1.0, 2.0};
+  return grid;
+}
+
+const std::vector<double>& NoMotionThresholdGrid() {
+  static const std::vector<double> grid = {-1.0, -kInfinity, -8.0, -4.0, -2.0, -0.5, -0.25, -0.1, 0.0};
+  return grid;
+}
+
+std::string DgmStateKey(const DemoCase& demo, int segment_index, const std::string& atom) {
+  const size_t i = static_cast<size_t>(segment_index);
+  const std::string start = demo.start_region[i].empty() ? "none" : demo.start_region[i];
+  const std::string end = demo.end_region[i].empty() ? "none" : demo.end_region[i];
+  return ParseAtom(atom).name + "|" + start + "|" + end + "|" +
+         (demo.blocking[i].blocked.empty() ? "free" : "blocking");
+}
+
+namespace {
+
+// ------------------------------------------------------------- final-state
+
+class FinalStateMethod : public GoalMethod {
+ public:
+  std::string name() const override { return "final-state"; }
+  MethodOutput Run(const DemoCase& demo) const override { return {demo.final_state, {}}; }
+};
+
+// --------------------------------------------------------- task-predicates
+
+SegmentDecision PlainDecision(const DemoCase& demo, int index, std::vector<std::string> intended,
+                              const std::string& reason) {
+  const size_t i = static_cast<size_t>(index);
+  SegmentDecision d;
+  d.segment_index = index;
+  d.task_predicates = demo.evidence.task_predicates[i];
+  d.blocked = demo.blocking[i].blocked;
+  d.unblocks = demo.blocking[i].unblocks;
+  d.intended = SortedUnique(std::move(intended));
+  d.decision = d.intended.empty() ? "none" : "task";
+  d.margin = kInfinity;
+  d.reason = reason;
+  return d;
+}
+
+MethodOutput Pooled(const DemoCase& demo, std::vector<SegmentDecision> decisions) {
+  MethodOutput out;
+  out.goal = PoolDecisions(demo.evidence, decisions);
+  out.decisions = std::move(decisions);
+  return out;
+}
+
+class TaskPredicatesMethod : public GoalMethod {
+ public:
+  std::string name() const override { return "task-predicates"; }
+  MethodOutput Run(const DemoCase& demo) const override {
+    std::vector<SegmentDecision> decisions;
+    for (int i = 0; i < static_cast<int>(demo.segments.size()); ++i)
+      decisions.push_back(PlainDecision(demo, i, demo.evidence.task_predicates[static_cast<size_t>(i)],
+                                        "Every task predicate a segment achieves is taken as intended."));
+    return Pooled(demo, std::move(decisions));
+  }
+};
+
+// --------------------------------------------------------------------- dgm
+
+class DgmMethod : public GoalMethod {
+ public:
+  std::string name() const override { return "dgm"; }
+  bool Trains() const override { return true; }
+
+  void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
+    counts_.clear();
+    demos_ = 0;
+    for (const DemoCase* demo : training) {
+      if (!demo->info.has_goal) continue;
+      ++demos_;
+      for (int i = 0; i < static_cast<int>(demo->segments.size()); ++i) {
+        for (const std::string& atom : demo->evidence.task_predicates[static_cast<size_t>(i)]) {
+          auto& c = counts_[DgmStateKey(*demo, i, atom)];
+          c.first += SetContains(demo->info.goal, atom) ? 1 : 0;
+          c.second += 1;
+        }
+      }
+    }
+  }
+
+  std::string ParametersJson() const override {
+    json counts = json::object();
+    for (const auto& [key, c] : counts_) counts[key] = {{"in_goal", c.first}, {"achieved", c.second}};
+    return json{{"prior", "Laplace (add one to each outcome)"},
+                {"include_above", 0.5},
+                {"training_demos", demos_},
+                {"counts", counts}}
+        .dump();
+  }
+
+  void LoadParametersJson(const std::string& text) override {
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.contains("counts") || !j["counts"].is_object())
+      throw std::invalid_argument("dgm: stored parameters have no \"counts\" table");
+    counts_.clear();
+    for (const auto& [key, c] : j["counts"].items())
+      counts_[key] = {c.at("in_goal").get<int>(), c.at("achieved").get<int>()};
+    demos_ = j.value("training_demos", 0);
+  }
+
+  /// The Laplace-smoothed P(atom ∈ goal | state).
+  double Probability(const std::string& key) const {
+    const auto it = counts_.find(key);
+    const int in_goal = it == counts_.end() ? 0 : it->second.first;
+    const int achieved = it == counts_.end() ? 0 : it->second.second;
+    return (in_goal + 1.0) / (achieved + 2.0);
+  }
+
+  MethodOutput Run(const DemoCase& demo) const override {
+    std::vector<SegmentDecision> decisions;
+    for (int i = 0; i < static_cast<int>(demo.segments.size()); ++i) {
+      std::vector<std::string> intended;
+      std::string reason;
+      for (const std::string& atom : demo.evidence.task_predicates[static_cast<size_t>(i)]) {
+        const std::string key = DgmStateKey(demo, i, atom);
+        const double p = Probability(key);
+        if (p > 0.5) intended.push_back(atom);
+        reason += (reason.empty() ? "" : " ") + std::string("P(") + atom + " in goal | " + key + ") = " + Number(p) + ".";
+      }
+      decisions.push_back(PlainDecision(demo, i, intended, reason));
+    }
+    return Pooled(demo, std::move(decisions));
+  }
+
+ private:
+  std::map<std::string, std::pair<int, int>> counts_;  ///< state → (in goal, achieved)
+  int demos_ = 0;
+};
+
+// ---------------------------------------------------------- ours-no-motion
+
+void RequirePlanned(const DemoCase& demo, const char* method) {
+  if (!demo.planned)
+    throw std::logic_error(std::string(method) + ": demo " + demo.info.id + " has no planner costs (PlanCosts)");
+}
+
+class OursNoMotionMethod : public GoalMethod {
+ public:
+  explicit OursNoMotionMethod(const ReasoningParams& params) : params_(params) {}
+  std::string name() const override { return "ours-no-motion"; }
+  bool Trains() const override { return true; }
+
+  void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
+    threshold_ = NoMotionThresholdGrid().front();
+    trained_on_ = static_cast<int>(training.size());
+    if (training.empty()) return;
+    GoalScores best_scores;
+    bool first = true;
+    for (double threshold : NoMotionThresholdGrid()) {
+      OursNoMotionMethod candidate(params_);
+      candidate.threshold_ = threshold;
+      const GoalScores s = ScoreMethod(candidate, training);
+      if (first || BetterForSelection(s, best_scores)) {
+        best_scores = s;
+        threshold_ = threshold;
+        first = false;
+      }
+    }
+    training_success_ = best_scores.success;
+  }
+
+  std::string ParametersJson() const override {
+    json grid = json::array();
+    for (double t : NoMotionThresholdGrid()) grid.push_back(std::isfinite(t) ? json(t) : json("-inf"));
+    return json{{"beta", params_.beta},
+                {"threshold", std::isfinite(threshold_) ? json(threshold_) : json("-inf")},
+                {"grid", {{"threshold", grid}}},
+                {"training_demos", trained_on_},
+                {"training_success", training_success_}}
+        .dump();
+  }
+
+  void LoadParametersJson(const std::string& text) override {
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.contains("threshold"))
+      throw std::invalid_argument("ours-no-motion: stored parameters have no threshold");
+    threshold_ = j["threshold"].is_string() ? -kInfinity : j["threshold"].get<double>();
+  }
+
+  MethodOutput Run(const DemoCase& demo) const override {
+    RequirePlanned(demo, "ours-no-motion");
+    const Domain& domain = *demo.domain;
+    std::vector<SegmentDecision> decisions;
+    for (int i = 0; i < static_cast<int>(demo.segments.size()); ++i) {
+      const size_t s = static_cast<size_t>(i);
+      SegmentDecision d = PlainDecision(demo, i, {}, "");
+      d.observed_cost = demo.ours_decisions[s].observed_cost;
+      std::vector<std::string> intended;
+      std::string reason;
+      for (const std::string& atom : d.task_predicates) {
+        if (!IsRegionAtom(domain, atom)) {
+          intended.push_back(atom);
+          Hypothesis h;
+          h.atom = atom;
+          h.planner_status = "not planned (no spatial goal)";
+          d.hypotheses.push_back(h);
+          continue;
+        }
+        for (const Hypothesis& planned : demo.task_hypotheses[s]) {
+          if (planned.atom != atom) continue;
+          Hypothesis h = planned;
+          h.log_prior = 0.0;
+          h.log_likelihood = LogLikelihood(params_.beta, h.cost_from_start, d.observed_cost, h.cost_from_end);
+          // Without evidence (planning failed) the achieved predicate stands.
+          const bool keep = !std::isfinite(h.cost_from_start) || h.log_likelihood >= threshold_;
+          if (keep) intended.push_back(atom);
+          reason += (reason.empty() ? "" : " ") + std::string("log P(ξ|") + atom + ") = " +
+                    Number(h.log_likelihood) + (keep ? " ≥ " : " < ") + "threshold " + Number(threshold_) + ".";
+          d.hypotheses.push_back(std::move(h));
+        }
+      }
+      d.intended = SortedUnique(intended);
+      d.decision = d.intended.empty() ? "none" : "task";
+      d.reason = reason.empty() ? "No region task predicate to weigh." : reason;
+      d.margin = 0.0;
+      decisions.push_back(std::move(d));
+    }
+    return Pooled(demo, std::move(decisions));
+  }
+
+ private:
+  ReasoningParams params_;
+  double threshold_ = NoMotionThresholdGrid().front();
+  int trained_on_ = 0;
+  double training_success_ = 0.0;
+};
+
+// -------------------------------------------------------------------- ours
+
+class OursMethod : public GoalMethod {
+ public:
+  explicit OursMethod(const ReasoningParams& params) : params_(params) {}
+  std::string name() const override { return "ours"; }
+  bool Trains() const override { return true; }
+
+  void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
+    trained_on_ = static_cast<int>(training.size());
+    if (training.empty()) return;
+    GoalScores best_scores;
+    ReasoningParams best = params_;
+    bool first = true;
+    for (double beta : OursBetaGrid()) {
+      for (double log_odds : OursTaskLogOddsGrid()) {
+        OursMethod candidate(params_);
+        candidate.params_.beta = beta;
+        candidate.params_.task_log_odds = log_odds;
+        const GoalScores s = ScoreMethod(candidate, training);
+        if (first || BetterForSelection(s, best_scores)) {
+          best_scores = s;
+          best = candidate.params_;
+          first = false;
+        }
+      }
+    }
+    params_ = best;
+    training_success_ = best_scores.success;
+  }
+
+  std::string ParametersJson() const override {
+    return json{{"beta", params_.beta},
+                {"task_log_odds", params_.task_log_odds},
+                {"grid", {{"beta", OursBetaGrid()}, {"task_log_odds", OursTaskLogOddsGrid()}}},
+                {"training_demos", trained_on_},
+                {"training_success", training_success_}}
+        .dump();
+  }
+
+  void LoadParametersJson(const std::string& text) override {
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.contains("beta") || !j.contains("task_log_odds"))
+      throw std::invalid_argument("ours: stored parameters have no beta and task_log_odds");
+    params_.beta = j["beta"].get<double>();
+    params_.task_log_odds = j["task_log_odds"].get<double>();
+  }
+
+  MethodOutput Run(const DemoCase& demo) const override {
+    RequirePlanned(demo, "ours");
+    std::vector<SegmentDecision> decisions;
+    for (const SegmentDecision& planned : demo.ours_decisions) decisions.push_back(RedecideSegment(planned, params_));
+    return Pooled(demo, std::move(decisions));
+  }
+
+ private:
+  ReasoningParams params_;
+  int trained_on_ = 0;
+  double training_success_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<GoalMethod> MakeMethod(const std::string& name, const ReasoningParams& params) {
+  if (name == "final-state") return std::make_unique<FinalStateMethod>();
+  if (name == "task-predicates") return std::make_unique<TaskPredicatesMethod>();
+  if (name == "dgm") return std::make_unique<DgmMethod>();
+  if (name == "ours-no-motion") return std::make_unique<OursNoMotionMethod>(params);
+  if (name == "ours") return std::make_unique<OursMethod>(params);
+  if (name == "rnn") throw std::invalid_argument("MakeMethod: rnn is made by MakeRnnMethod (reasoning/rnn_baseline.h)");
+  throw std::invalid_argument("unknown method \"" + name + "\"");
+}
+
+}  // namespace motive
