@@ -14,6 +14,8 @@ const std::vector<CommandSpec>& CommandTable() {
     AddDatasetCommands(t);
     AddReasonCommands(t);
     AddExportCommands(t);
+    AddEditCommands(t);
+    AddShellCommands(t);
     return t;
   }();
   return table;

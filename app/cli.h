@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace motive {
@@ -29,6 +30,9 @@ struct CommandEnv {
   std::string current_demo;
   int current_segment = -1;
   int current_frame = -1;
+  /// The segments the last `find` listed (demo, segment id), for the shell's `next`.
+  std::vector<std::pair<std::string, int64_t>> found_segments;
+  size_t found_next = 0;
 };
 
 /// One entry of the table. `setup` declares the subcommand's options on
@@ -54,6 +58,14 @@ void AddDatasetCommands(std::vector<CommandSpec>& table);
 void AddSamplesCommands(std::vector<CommandSpec>& table);
 void AddReasonCommands(std::vector<CommandSpec>& table);
 void AddExportCommands(std::vector<CommandSpec>& table);
+void AddEditCommands(std::vector<CommandSpec>& table);   // app/cmd_edit.cc
+void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc
+
+/// Declares the edit verbs (set, nudge, split, merge, delete, add) as
+/// subcommands of `segment`; `db` is the project file `segment --db` names.
+/// The returned function is set when a verb was parsed (app/cmd_edit.cc).
+std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segment, std::shared_ptr<std::string> db,
+                                                                 CommandEnv& env);
 
 /// Adds the --db option every command has.
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);

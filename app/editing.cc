@@ -1,0 +1,626 @@
+#include "app/editing.h"
+
+#include "app/cli.h"
+#include "app/pipeline.h"
+#include "reasoning/inverse_planning.h"
+#include "reasoning/motion_predicate.h"
+#include "reasoning/tracks.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+
+// Below both, the object is taken to be standing still: tracker noise on the
+// smoothed positions stays well under a centimetre.
+constexpr double kStillDisplacementMetres = 0.01;
+constexpr double kStillRotationDegrees = 5.0;
+constexpr double kPi = 3.14159265358979323846;
+
+/// A segment as an edit sees it: where it is and how a person judged it.
+struct SegmentState {
+  Segment segment;
+  std::optional<LabelRecord> label;
+};
+
+std::string CommandName(const std::string& kind) {
+  std::string name = kind;
+  std::replace(name.begin(), name.end(), '.', ' ');
+  return name;
+}
+
+std::string ObjectName(const Domain& domain, int obj_id) {
+  const ObjectModel* o = domain.FindObjectById(obj_id);
+  return o ? o->name : "object " + std::to_string(obj_id);
+}
+
+std::string Frames(int start, int end) { return std::to_string(start) + "–" + std::to_string(end); }
+
+bool SameGeometry(const Segment& a, const Segment& b) {
+  return a.obj_id == b.obj_id && a.start_frame == b.start_frame && a.end_frame == b.end_frame;
+}
+
+struct DemoContext {
+  DemoRecord demo;
+  Domain domain;
+  std::vector<Segment> segments;
+};
+
+DemoContext LoadDemo(Database& db, const std::string& demo, const std::string& command) {
+  if (demo.empty()) throw CommandError(command + ": name a demo (or `open` one in the shell)");
+  auto record = db.ReadDemo(demo);
+  if (!record) throw CommandError(command + ": no demo \"" + demo + "\" in " + db.path());
+  return {*record, db.ReadDomain(), db.ReadSegments(record->id)};
+}
+
+const Segment& SegmentAt(const DemoContext& c, int index, const std::string& command) {
+  const int n = static_cast<int>(c.segments.size());
+  if (n == 0)
+    throw CommandError(command + ": demo " + c.demo.info.id + " has no segments (run `motive segment --demo " +
+                       c.demo.info.id + "`)");
+  if (index < 0 || index >= n)
+    throw CommandError(command + ": demo " + c.demo.info.id + " has " + std::to_string(n) + " segments (0.." +
+                       std::to_string(n - 1) + "), not " + std::to_string(index));
+  return c.segments[static_cast<size_t>(index)];
+}
+
+int IndexIn(const std::vector<Segment>& segments, int64_t id) {
+  for (size_t i = 0; i < segments.size(); ++i)
+    if (segments[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+/// Refuses a segment that leaves the demo, runs backwards, names no object,
+/// or overlaps another segment of its object (other than those in `replaced`).
+void CheckSegment(const DemoContext& c, const Segment& s, const std::set<int64_t>& replaced,
+                  const std::string& command) {
+  if (!c.domain.FindObjectById(s.obj_id))
+    throw CommandError(command + ": object " + std::to_string(s.obj_id) + " is not in the domain");
+  const int last = c.demo.info.num_frames - 1;
+  if (s.start_frame > s.end_frame)
+    throw CommandError(command + ": start frame " + std::to_string(s.start_frame) + " is after end frame " +
+                       std::to_string(s.end_frame));
+  for (int frame : {s.start_frame, s.end_frame})
+    if (frame < 0 || frame > last)
+      throw CommandError(command + ": frame " + std::to_string(frame) + " is outside demo " + c.demo.info.id +
+                         " (frames 0–" + std::to_string(last) + ")");
+  for (size_t i = 0; i < c.segments.size(); ++i) {
+    const Segment& o = c.segments[i];
+    if (o.obj_id != s.obj_id || replaced.count(o.id) || (s.id != 0 && o.id == s.id)) continue;
+    if (o.start_frame <= s.end_frame && s.start_frame <= o.end_frame)
+      throw CommandError(command + ": frames " + Frames(s.start_frame, s.end_frame) + " of " +
+                         ObjectName(c.domain, s.obj_id) + " overlap segment " + std::to_string(i) + " (frames " +
+                         Frames(o.start_frame, o.end_frame) + ") of the same object");
+  }
+}
+
+/// A warning when the object stands still over the segment's frames: a
+/// boundary that was probably put on the wrong object or the wrong range.
+std::optional<std::string> StillWarning(const Domain& domain, const DemoTracks& tracks, const Segment& s) {
+  const std::string name = ObjectName(domain, s.obj_id);
+  const ObjectTrack* track = tracks.Find(s.obj_id);
+  const std::string range = "frames " + Frames(s.start_frame, s.end_frame);
+  if (!track) return name + " has no poses in this demo";
+  const SmoothedTrack smoothed = SmoothTrack(*track, tracks.fps > 0 ? tracks.fps : 30.0,
+                                             ReasoningParams().smoothing_half_window);
+  const int last = std::min(s.end_frame, static_cast<int>(track->samples.size()) - 1);
+  std::optional<Eigen::Vector3d> first_position;
+  std::optional<Eigen::Matrix3d> first_rotation;
+  double displacement = 0.0, rotation_degrees = 0.0;
+  for (int f = std::max(0, s.start_frame); f <= last; ++f) {
+    if (f < smoothed.size() && smoothed.known[static_cast<size_t>(f)]) {
+      const Eigen::Vector3d& p = smoothed.position[static_cast<size_t>(f)];
+      if (!first_position) first_position = p;
+      displacement = std::max(displacement, (p - *first_position).norm());
+    }
+    const PoseSample& sample = track->samples[static_cast<size_t>(f)];
+    if (sample.known()) {
+      const Eigen::Matrix3d R = sample.X_WO.rotation();
+      if (!first_rotation) first_rotation = R;
+      const double angle = Eigen::AngleAxisd(first_rotation->transpose() * R).angle();
+      rotation_degrees = std::max(rotation_degrees, angle * 180.0 / kPi);
+    }
+  }
+  if (!first_position && !first_rotation) return name + " has no known pose over " + range;
+  if (displacement >= kStillDisplacementMetres || rotation_degrees >= kStillRotationDegrees) return std::nullopt;
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(1) << name << " does not move over " << range << " (at most "
+       << displacement * 100.0 << " cm and " << rotation_degrees << "°)";
+  return text.str();
+}
+
+// ------------------------------------------------------------- state JSON
+
+json StateJson(const SegmentState& state, const Domain& domain) {
+  const Segment& s = state.segment;
+  json j = {{"id", s.id},
+            {"object", ObjectName(domain, s.obj_id)},
+            {"obj_id", s.obj_id},
+            {"start_frame", s.start_frame},
+            {"end_frame", s.end_frame},
+            {"origin", s.origin == SegmentOrigin::kEdited ? "edited" : "automatic"},
+            {"revision", s.revision}};
+  j["label"] = state.label ? json{{"judgement", state.label->judgement},
+                                  {"note", state.label->note},
+                                  {"updated_at", state.label->updated_at}}
+                           : json(nullptr);
+  return j;
+}
+
+json StatesJson(const std::string& demo, const std::vector<SegmentState>& states, const Domain& domain) {
+  json segments = json::array();
+  for (const auto& s : states) segments.push_back(StateJson(s, domain));
+  return {{"demo", demo}, {"segments", segments}};
+}
+
+std::vector<SegmentState> StatesFromJson(const std::string& text, const std::string& command) {
+  std::vector<SegmentState> states;
+  try {
+    const json j = json::parse(text);
+    for (const auto& item : j.at("segments")) {
+      SegmentState state;
+      state.segment.id = item.at("id").get<int64_t>();
+      state.segment.obj_id = item.at("obj_id").get<int>();
+      state.segment.start_frame = item.at("start_frame").get<int>();
+      state.segment.end_frame = item.at("end_frame").get<int>();
+      state.segment.origin = item.at("origin") == "edited" ? SegmentOrigin::kEdited : SegmentOrigin::kAutomatic;
+      state.segment.revision = item.value("revision", 1);
+      if (item.contains("label") && item.at("label").is_object()) {
+        const json& l = item.at("label");
+        state.label = LabelRecord{state.segment.id, l.at("judgement").get<std::string>(), l.value("note", ""),
+                                  l.value("updated_at", "")};
+      }
+      states.push_back(std::move(state));
+    }
+  } catch (const json::exception& e) {
+    throw CommandError(command + ": the edit's stored state is not readable: " + std::string(e.what()));
+  }
+  return states;
+}
+
+SegmentState CurrentState(Database& db, const Segment& s) { return {s, db.ReadLabel(s.id)}; }
+
+/// Makes the store hold `to` where it held `from`: deletes what `to` lacks,
+/// moves what changed (bumping its revision), inserts the rest (with their
+/// ids when they have one), and sets labels. `to` receives the stored rows.
+void ApplyStates(Database& db, int64_t demo_id, const std::vector<SegmentState>& from,
+                 std::vector<SegmentState>& to) {
+  std::set<int64_t> to_ids;
+  for (const auto& s : to)
+    if (s.segment.id != 0) to_ids.insert(s.segment.id);
+  for (const auto& s : from)
+    if (!to_ids.count(s.segment.id)) db.DeleteSegment(s.segment.id);
+  for (auto& s : to) {
+    const auto existing = s.segment.id != 0 ? db.ReadSegmentById(s.segment.id) : std::nullopt;
+    if (existing) {
+      if (!SameGeometry(*existing, s.segment) || existing->origin != s.segment.origin) db.UpdateSegment(s.segment);
+    } else {
+      s.segment.id = db.InsertSegment(demo_id, s.segment);
+    }
+    if (s.label) {
+      LabelRecord label = *s.label;
+      label.segment_id = s.segment.id;
+      if (label.updated_at.empty()) label.updated_at = UtcNow();
+      db.WriteLabel(label);
+      s.label = label;
+    } else {
+      db.DeleteLabel(s.segment.id);
+    }
+    s.segment = *db.ReadSegmentById(s.segment.id);
+  }
+}
+
+/// Ids whose object or frames differ between the two states, or that exist in one only.
+std::vector<int64_t> GeometryChanged(const std::vector<SegmentState>& from, const std::vector<SegmentState>& to) {
+  std::map<int64_t, Segment> before;
+  for (const auto& s : from) before[s.segment.id] = s.segment;
+  std::set<int64_t> changed;
+  std::set<int64_t> after_ids;
+  for (const auto& s : to) {
+    after_ids.insert(s.segment.id);
+    const auto it = before.find(s.segment.id);
+    if (it == before.end() || !SameGeometry(it->second, s.segment)) changed.insert(s.segment.id);
+  }
+  for (const auto& s : from)
+    if (!after_ids.count(s.segment.id)) changed.insert(s.segment.id);
+  return {changed.begin(), changed.end()};
+}
+
+/// Applies a change from `from` to `to`, marks the decisions it invalidates
+/// stale and collects warnings. Runs inside the caller's transaction.
+EditOutcome ApplyChange(Database& db, const DemoContext& c, const std::vector<SegmentState>& from,
+                        std::vector<SegmentState>& to) {
+  EditOutcome outcome;
+  outcome.demo = c.demo.info.id;
+  // A label changes no decision; new segments (id 0 until inserted) count as changed.
+  std::vector<int64_t> changed = GeometryChanged(from, to);
+  const bool geometry = !changed.empty();
+  std::vector<DecisionSnapshot> snapshot;
+  if (geometry) snapshot = SnapshotDecisions(db, c.demo.id);
+  ApplyStates(db, c.demo.id, from, to);
+  if (!geometry) return outcome;
+  changed = GeometryChanged(from, to);
+  outcome.stale_segments = DependentSegments(db, c.domain, c.demo.id, snapshot, changed);
+  db.MarkStale(c.demo.id, outcome.stale_segments);
+  const DemoTracks tracks = db.ReadTracks(c.demo.id);
+  std::set<int64_t> changed_set(changed.begin(), changed.end());
+  for (const auto& s : to)
+    if (changed_set.count(s.segment.id))
+      if (auto warning = StillWarning(c.domain, tracks, s.segment)) outcome.warnings.push_back(*warning);
+  return outcome;
+}
+
+/// A new edit: applies it, drops the redo branch and records it.
+EditOutcome CommitEdit(Database& db, const DemoContext& c, const std::string& kind,
+                       const std::vector<SegmentState>& before, std::vector<SegmentState> after,
+                       const std::function<std::string(const std::vector<SegmentState>&)>& summarize) {
+  EditOutcome outcome = ApplyChange(db, c, before, after);
+  outcome.kind = kind;
+  outcome.summary = summarize(after);
+  outcome.focus_segment_id = after.empty() ? 0 : after.front().segment.id;
+  db.DeleteUndoneEdits();
+  EditRecord edit;
+  edit.demo_id = c.demo.id;
+  edit.kind = kind;
+  edit.before_json = StatesJson(c.demo.info.id, before, c.domain).dump();
+  json after_json = StatesJson(c.demo.info.id, after, c.domain);
+  after_json["summary"] = outcome.summary;
+  edit.after_json = after_json.dump();
+  edit.at = UtcNow();
+  outcome.edit_id = db.WriteEdit(edit);
+  return outcome;
+}
+
+std::string Describe(const DemoContext& c, int index, const Segment& s) {
+  return "demo " + c.demo.info.id + " segment " + std::to_string(index) + " (" + ObjectName(c.domain, s.obj_id) +
+         ")";
+}
+
+EditOutcome ChangeFrames(Database& db, const std::string& demo, int index, const std::string& kind,
+                         const std::function<void(Segment&)>& change) {
+  const std::string command = CommandName(kind);
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const Segment& old = SegmentAt(c, index, command);
+  Segment moved = old;
+  change(moved);
+  moved.origin = SegmentOrigin::kEdited;
+  if (SameGeometry(moved, old))
+    throw CommandError(command + ": " + Describe(c, index, old) + " already spans frames " +
+                       Frames(old.start_frame, old.end_frame));
+  CheckSegment(c, moved, {old.id}, command);
+  const SegmentState before = CurrentState(db, old);
+  SegmentState after = before;
+  after.segment = moved;
+  EditOutcome outcome = CommitEdit(db, c, kind, {before}, {after}, [&](const std::vector<SegmentState>& a) {
+    const int now = SegmentIndexOf(db, c.demo.id, a.front().segment.id);
+    return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " → " +
+           Frames(moved.start_frame, moved.end_frame) + (now != index ? " (now segment " + std::to_string(now) + ")" : "");
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome Restore(Database& db, const EditRecord& edit, bool undo) {
+  const std::string command = undo ? "undo" : "redo";
+  const auto demo = db.ReadDemoById(edit.demo_id);
+  if (!demo) throw CommandError(command + ": the demo of edit " + std::to_string(edit.id) + " is gone");
+  const DemoContext c{*demo, db.ReadDomain(), db.ReadSegments(demo->id)};
+  const auto before = StatesFromJson(edit.before_json, command);
+  const auto after = StatesFromJson(edit.after_json, command);
+  const std::vector<SegmentState>& from = undo ? after : before;
+  std::vector<SegmentState> to = undo ? before : after;
+  const std::string which = "edit " + std::to_string(edit.id) + " (" + edit.kind + ")";
+  std::set<int64_t> from_ids;
+  for (const auto& s : from) {
+    from_ids.insert(s.segment.id);
+    const auto now = db.ReadSegmentById(s.segment.id);
+    if (!now || !SameGeometry(*now, s.segment))
+      throw CommandError(command + ": segment " + std::to_string(s.segment.id) + " of demo " + demo->info.id +
+                         (now ? " was changed" : " was deleted") + " after " + which +
+                         " outside the edit history (re-segmented?); cannot " + command + " it");
+  }
+  for (const auto& s : to) {
+    if (from_ids.count(s.segment.id)) continue;
+    if (db.ReadSegmentById(s.segment.id))
+      throw CommandError(command + ": segment id " + std::to_string(s.segment.id) + " of " + which +
+                         " is taken by another segment now; cannot " + command + " it");
+  }
+  for (const auto& s : to) CheckSegment(c, s.segment, from_ids, command);
+  EditOutcome outcome = ApplyChange(db, c, from, to);
+  outcome.kind = edit.kind;
+  outcome.edit_id = edit.id;
+  outcome.summary = (undo ? "undid " : "redid ") + which + ": " + EditSummary(edit);
+  outcome.focus_segment_id = to.empty() ? 0 : to.front().segment.id;
+  db.SetEditUndone(edit.id, undo);
+  return outcome;
+}
+
+struct FreshEvidence {
+  bool ok = false;
+  std::map<int64_t, std::tuple<std::vector<std::string>, std::vector<int64_t>, std::vector<int64_t>>> by_segment;
+};
+
+std::vector<int64_t> SortedIds(const std::vector<int>& indices, const std::vector<Segment>& segments) {
+  std::vector<int64_t> ids;
+  for (int i : indices)
+    if (i >= 0 && i < static_cast<int>(segments.size())) ids.push_back(segments[static_cast<size_t>(i)].id);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+ReasoningParams RunReasoningParams(const RunRecord& run) {
+  MethodConfig config = MethodConfig::Defaults("ours");
+  try {
+    const json params = json::parse(run.params_json);
+    for (auto it = params.begin(); it != params.end(); ++it)
+      if (it.value().is_number() && config.params.Has(it.key())) config.params.Set(it.key(), it.value().get<double>());
+  } catch (const std::exception&) {
+    // A run of another method may carry other parameters; the defaults stand.
+  }
+  return config.Reasoning();
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ edits
+
+EditOutcome SetSegmentFrames(Database& db, const std::string& demo, int index, std::optional<int> start_frame,
+                             std::optional<int> end_frame) {
+  if (!start_frame && !end_frame) throw CommandError("segment set: give --start and/or --end");
+  return ChangeFrames(db, demo, index, "segment.set", [&](Segment& s) {
+    if (start_frame) s.start_frame = *start_frame;
+    if (end_frame) s.end_frame = *end_frame;
+  });
+}
+
+EditOutcome NudgeSegment(Database& db, const std::string& demo, int index, int start_delta, int end_delta) {
+  if (start_delta == 0 && end_delta == 0) throw CommandError("segment nudge: give --start ±N and/or --end ±N");
+  return ChangeFrames(db, demo, index, "segment.nudge", [&](Segment& s) {
+    s.start_frame += start_delta;
+    s.end_frame += end_delta;
+  });
+}
+
+EditOutcome SplitSegment(Database& db, const std::string& demo, int index, int at_frame) {
+  const std::string command = "segment split";
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const Segment& old = SegmentAt(c, index, command);
+  if (at_frame <= old.start_frame || at_frame > old.end_frame)
+    throw CommandError(command + ": --at " + std::to_string(at_frame) + " must lie in " +
+                       Frames(old.start_frame + 1, old.end_frame) + " to split " + Describe(c, index, old) +
+                       " (frames " + Frames(old.start_frame, old.end_frame) + ")");
+  const SegmentState before = CurrentState(db, old);
+  SegmentState first = before, second;
+  first.segment.end_frame = at_frame - 1;
+  first.segment.origin = SegmentOrigin::kEdited;
+  second.segment = old;
+  second.segment.id = 0;
+  second.segment.revision = 1;
+  second.segment.start_frame = at_frame;
+  second.segment.origin = SegmentOrigin::kEdited;
+  EditOutcome outcome = CommitEdit(db, c, "segment.split", {before}, {first, second}, [&](const std::vector<SegmentState>& a) {
+    return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " split at " +
+           std::to_string(at_frame) + " into segments " + std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) +
+           " (" + Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ") and " +
+           std::to_string(SegmentIndexOf(db, c.demo.id, a[1].segment.id)) + " (" +
+           Frames(a[1].segment.start_frame, a[1].segment.end_frame) + ")";
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome MergeSegment(Database& db, const std::string& demo, int index) {
+  const std::string command = "segment merge";
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const Segment& first = SegmentAt(c, index, command);
+  // Segments of one object never overlap, so the next one in index order is the next in time.
+  int next = -1;
+  for (size_t i = static_cast<size_t>(index) + 1; i < c.segments.size() && next < 0; ++i)
+    if (c.segments[i].obj_id == first.obj_id) next = static_cast<int>(i);
+  if (next < 0)
+    throw CommandError(command + ": " + Describe(c, index, first) + " is the last segment of its object; nothing to merge it with");
+  const Segment& second = c.segments[static_cast<size_t>(next)];
+  const std::vector<SegmentState> before = {CurrentState(db, first), CurrentState(db, second)};
+  SegmentState merged = before[0];
+  merged.segment.end_frame = std::max(first.end_frame, second.end_frame);
+  merged.segment.origin = SegmentOrigin::kEdited;
+  CheckSegment(c, merged.segment, {first.id, second.id}, command);
+  EditOutcome outcome = CommitEdit(db, c, "segment.merge", before, {merged}, [&](const std::vector<SegmentState>& a) {
+    return "demo " + c.demo.info.id + " segments " + std::to_string(index) + " and " + std::to_string(next) + " (" +
+           ObjectName(c.domain, first.obj_id) + ") merged into segment " +
+           std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) + " (frames " +
+           Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ")";
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome DeleteSegmentEdit(Database& db, const std::string& demo, int index) {
+  const std::string command = "segment delete";
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const Segment& old = SegmentAt(c, index, command);
+  EditOutcome outcome = CommitEdit(db, c, "segment.delete", {CurrentState(db, old)}, {}, [&](const std::vector<SegmentState>&) {
+    return Describe(c, index, old) + ", frames " + Frames(old.start_frame, old.end_frame) + ", deleted";
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome AddSegment(Database& db, const std::string& demo, const std::string& object, int start_frame,
+                       int end_frame) {
+  const std::string command = "segment add";
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const ObjectModel* model = c.domain.FindObject(object);
+  if (!model) {
+    std::string known;
+    for (const auto& o : c.domain.objects) known += (known.empty() ? "" : ", ") + o.name;
+    throw CommandError(command + ": no object \"" + object + "\" in the domain (objects: " + known + ")");
+  }
+  SegmentState added;
+  added.segment.obj_id = model->obj_id;
+  added.segment.start_frame = start_frame;
+  added.segment.end_frame = end_frame;
+  added.segment.origin = SegmentOrigin::kEdited;
+  added.segment.revision = 1;
+  CheckSegment(c, added.segment, {}, command);
+  EditOutcome outcome = CommitEdit(db, c, "segment.add", {}, {added}, [&](const std::vector<SegmentState>& a) {
+    return "demo " + c.demo.info.id + ": added segment " + std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) +
+           " (" + object + ", frames " + Frames(start_frame, end_frame) + ")";
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const std::string& judgement,
+                         const std::string& note) {
+  const std::string command = "label";
+  if (judgement != "intended" && judgement != "unintended" && judgement != "unsure")
+    throw CommandError(command + ": the judgement is intended, unintended or unsure, not \"" + judgement + "\"");
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command);
+  const Segment& s = SegmentAt(c, index, command);
+  const SegmentState before = CurrentState(db, s);
+  SegmentState after = before;
+  after.label = LabelRecord{s.id, judgement, note, UtcNow()};
+  EditOutcome outcome = CommitEdit(db, c, "label", {before}, {after}, [&](const std::vector<SegmentState>&) {
+    return Describe(c, index, s) + " labelled " + judgement +
+           (before.label ? " (was " + before.label->judgement + ")" : "") + (note.empty() ? "" : ": " + note);
+  });
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome UndoEdit(Database& db) {
+  Transaction tx(db);
+  const auto edits = db.ReadEdits();
+  const EditRecord* last = nullptr;
+  for (const auto& e : edits)
+    if (!e.undone) last = &e;
+  if (!last) throw CommandError("undo: nothing to undo in " + db.path());
+  EditOutcome outcome = Restore(db, *last, true);
+  tx.Commit();
+  return outcome;
+}
+
+EditOutcome RedoEdit(Database& db) {
+  Transaction tx(db);
+  const auto edits = db.ReadEdits();
+  const EditRecord* first = nullptr;
+  for (const auto& e : edits)
+    if (e.undone) {
+      first = &e;
+      break;
+    }
+  if (!first) throw CommandError("redo: nothing to redo in " + db.path());
+  EditOutcome outcome = Restore(db, *first, false);
+  tx.Commit();
+  return outcome;
+}
+
+std::string EditSummary(const EditRecord& edit) {
+  try {
+    return json::parse(edit.after_json).value("summary", "");
+  } catch (const json::exception&) {
+    return "";
+  }
+}
+
+int SegmentIndexOf(Database& db, int64_t demo_id, int64_t segment_id) {
+  return IndexIn(db.ReadSegments(demo_id), segment_id);
+}
+
+// ------------------------------------------------------ stale decisions
+
+std::vector<DecisionSnapshot> SnapshotDecisions(Database& db, int64_t demo_id) {
+  std::vector<DecisionSnapshot> snapshot;
+  const auto segments = db.ReadSegments(demo_id);
+  for (const auto& run : db.ReadRuns()) {
+    auto decisions = db.ReadDecisions(run.id, demo_id);
+    if (!decisions.empty()) snapshot.push_back({run, std::move(decisions), segments});
+  }
+  return snapshot;
+}
+
+std::vector<int64_t> DependentSegments(Database& db, const Domain& domain, int64_t demo_id,
+                                       const std::vector<DecisionSnapshot>& before,
+                                       const std::vector<int64_t>& changed) {
+  const std::set<int64_t> changed_set(changed.begin(), changed.end());
+  const auto segments = db.ReadSegments(demo_id);
+  std::set<int64_t> present;
+  for (const auto& s : segments) present.insert(s.id);
+  std::optional<DemoTracks> tracks;
+  // The evidence depends on the run's parameters only through the hulls.
+  std::map<std::pair<int, int>, FreshEvidence> fresh_by_params;
+  auto fresh_for = [&](const RunRecord& run) -> const FreshEvidence& {
+    const ReasoningParams params = RunReasoningParams(run);
+    const auto key = std::make_pair(params.smoothing_half_window, params.swept_hull_max_poses);
+    auto it = fresh_by_params.find(key);
+    if (it != fresh_by_params.end()) return it->second;
+    FreshEvidence fresh;
+    try {
+      if (!tracks) tracks = db.ReadTracks(demo_id);
+      const MotionGeometry geometry = MotionGeometry::Default(params.swept_hull_max_poses);
+      const DemoEvidence evidence = PrepareDemo(domain, *tracks, segments, params, geometry);
+      for (size_t i = 0; i < segments.size(); ++i) {
+        const BlockingRelation blocking =
+            FindBlocking(domain, *tracks, segments, evidence.swept_hulls, static_cast<int>(i), geometry);
+        fresh.by_segment[segments[i].id] = {evidence.task_predicates[i], SortedIds(blocking.blocked, segments),
+                                            SortedIds(blocking.unblocks, segments)};
+      }
+      fresh.ok = true;
+    } catch (const std::exception&) {
+      // Whatever cannot be recomputed cheaply is recomputed by the next reason.
+      fresh.ok = false;
+    }
+    return fresh_by_params.emplace(key, std::move(fresh)).first->second;
+  };
+
+  std::set<int64_t> stale;
+  for (const auto& snap : before) {
+    for (const auto& stored : snap.decisions) {
+      const int64_t id = stored.segment_id;
+      if (!present.count(id)) continue;  // deleted: its decisions went with it
+      if (changed_set.count(id)) {
+        stale.insert(id);
+        continue;
+      }
+      const std::vector<int64_t> blocked = SortedIds(stored.decision.blocked, snap.segments);
+      const std::vector<int64_t> unblocks = SortedIds(stored.decision.unblocks, snap.segments);
+      if (std::any_of(blocked.begin(), blocked.end(), [&](int64_t b) { return changed_set.count(b) > 0; })) {
+        stale.insert(id);
+        continue;
+      }
+      const FreshEvidence& fresh = fresh_for(snap.run);
+      const auto it = fresh.by_segment.find(id);
+      if (!fresh.ok || it == fresh.by_segment.end()) {
+        stale.insert(id);
+        continue;
+      }
+      std::vector<std::string> predicates = stored.decision.task_predicates;
+      std::sort(predicates.begin(), predicates.end());
+      std::vector<std::string> fresh_predicates = std::get<0>(it->second);
+      std::sort(fresh_predicates.begin(), fresh_predicates.end());
+      if (predicates != fresh_predicates || blocked != std::get<1>(it->second) || unblocks != std::get<2>(it->second))
+        stale.insert(id);
+    }
+  }
+  return {stale.begin(), stale.end()};
+}
+
+}  // namespace motive

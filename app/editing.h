@@ -1,0 +1,78 @@
+// Frame-exact segment edits and labels, each stored with its before and after
+// state in the project file's edit history (undo, redo), and the incremental
+// invalidation of exactly the decisions an edit can change.
+//
+// Every function here opens and commits its own transaction: an edit, its
+// history entry and the stale marks land together or not at all. Refusals
+// are CommandError with a one-line message that names the command.
+#pragma once
+
+#include "reasoning/types.h"
+#include "store/database.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+/// What an edit, undo or redo did.
+struct EditOutcome {
+  int64_t edit_id = 0;
+  std::string kind;                      ///< "segment.set", "label", ...
+  std::string summary;                   ///< one line, indices as of the edit
+  std::vector<std::string> warnings;     ///< e.g. the object does not move in the new range
+  std::vector<int64_t> stale_segments;   ///< segments whose stored decisions were marked stale
+  std::string demo;                      ///< the demo's id (name)
+  int64_t focus_segment_id = 0;          ///< the segment the edit is about; 0 when none is left
+};
+
+/// `segment set`: new frames for segment `index` (a missing bound is kept).
+EditOutcome SetSegmentFrames(Database& db, const std::string& demo, int index, std::optional<int> start_frame,
+                             std::optional<int> end_frame);
+/// `segment nudge`: moves the bounds by the given numbers of frames.
+EditOutcome NudgeSegment(Database& db, const std::string& demo, int index, int start_delta, int end_delta);
+/// `segment split`: [start, at−1] keeps the segment's id, [at, end] is a new segment.
+EditOutcome SplitSegment(Database& db, const std::string& demo, int index, int at_frame);
+/// `segment merge`: joins the segment with the next segment of the same object (the first keeps its id).
+EditOutcome MergeSegment(Database& db, const std::string& demo, int index);
+/// `segment delete`.
+EditOutcome DeleteSegmentEdit(Database& db, const std::string& demo, int index);
+/// `segment add`: a new segment of `object` over [start, end].
+EditOutcome AddSegment(Database& db, const std::string& demo, const std::string& object, int start_frame,
+                       int end_frame);
+/// `label`: a person's judgement ("intended", "unintended", "unsure") of a segment.
+EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const std::string& judgement,
+                         const std::string& note);
+
+/// Restores the state before the newest edit that is not undone.
+EditOutcome UndoEdit(Database& db);
+/// Re-applies the oldest undone edit.
+EditOutcome RedoEdit(Database& db);
+
+/// The summary line stored with an edit ("" for edits written elsewhere).
+std::string EditSummary(const EditRecord& edit);
+
+/// The position of segment `segment_id` among the demo's current segments; −1 when gone.
+int SegmentIndexOf(Database& db, int64_t demo_id, int64_t segment_id);
+
+/// Segments whose stored decisions no longer hold after the segments with
+/// ids `changed` changed (moved, resized, added or deleted): the changed ones,
+/// those whose stored blocked set refers to a changed one (its swept hull is
+/// the goal of their motion hypothesis), and those whose task predicates or
+/// blocked/unblocked sets differ when recomputed on the demo's current
+/// segments (cheap: predicates, hulls and hull tests, no planning).
+/// `before` are the decisions of every run as read before the change, with
+/// `before_segments` the segments they were read against.
+struct DecisionSnapshot {
+  RunRecord run;
+  std::vector<StoredDecision> decisions;
+  std::vector<Segment> segments;  ///< the demo's segments the indices refer to
+};
+std::vector<DecisionSnapshot> SnapshotDecisions(Database& db, int64_t demo_id);
+std::vector<int64_t> DependentSegments(Database& db, const Domain& domain, int64_t demo_id,
+                                       const std::vector<DecisionSnapshot>& before,
+                                       const std::vector<int64_t>& changed);
+
+}  // namespace motive
