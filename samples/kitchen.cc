@@ -190,6 +190,13 @@ void KitchenDemonstrator::LayOut() {
   const double reach_f = Reach(Mesh(f_), yaw_f, across);
   const double inside_storage = Uniform(rng_, 0.03, 0.045);
   const double sway_allowance = 0.006;
+  // In the layouts by storage, a blocker that is only cleared away stands on
+  // the storage side of the blocked path, so the nearest place clear of it is
+  // just inside storage (the hard case); one that belongs in storage stands
+  // on the far side, so that storing it is a longer errand than clearing the
+  // way, which is what makes the intent visible in the motion (with both
+  // predicates true at the end pose, Eq. 2 compares C*(s→g) alone).
+  const double hard_side = task_.blocker_to_storage ? -1.0 : 1.0;
   Eigen::Vector2d p_f, p_b, p_bowl, p_stove, p_bowl_end;
   if (pour_blocked) {
     const double y_path = hard_layout_
@@ -198,14 +205,14 @@ void KitchenDemonstrator::LayOut() {
     p_f = {Uniform(rng_, 0.39, 0.43), y_path + Uniform(rng_, -0.004, 0.004)};
     p_bowl = {p_f.x() + Uniform(rng_, 0.28, 0.32), y_path + Uniform(rng_, -0.004, 0.004)};
     p_b = {0.5 * (p_f.x() + p_bowl.x()) + Uniform(rng_, -0.01, 0.01),
-           y_path + (hard_layout_ ? Uniform(rng_, 0.012, 0.025) : Uniform(rng_, -0.015, 0.015))};
+           y_path + (hard_layout_ ? hard_side * Uniform(rng_, 0.012, 0.025) : Uniform(rng_, -0.015, 0.015))};
     p_stove = {Uniform(rng_, 1.06, 1.09), Uniform(rng_, 0.42, 0.48)};
     p_bowl_end = {p_bowl.x() + Uniform(rng_, -0.02, 0.05), Uniform(rng_, 0.16, 0.24)};
   } else if (hard_layout_) {
     const double y_path = kStorageFrontY + inside_storage - reach_b - kClearGap - bowl_radius - sway_allowance;
     p_bowl = {Uniform(rng_, 0.58, 0.62), y_path};
     p_stove = {Uniform(rng_, 0.11, 0.14), y_path + Uniform(rng_, -0.008, 0.008)};
-    p_b = {Uniform(rng_, 0.36, 0.40), y_path + Uniform(rng_, 0.012, 0.025)};
+    p_b = {Uniform(rng_, 0.36, 0.40), y_path + hard_side * Uniform(rng_, 0.012, 0.025)};
     p_f = {p_bowl.x() + Uniform(rng_, 0.26, 0.29), y_path + Uniform(rng_, -0.02, 0.0)};
     p_bowl_end = {Uniform(rng_, 0.46, 0.60), Uniform(rng_, 0.16, 0.24)};
   } else {
