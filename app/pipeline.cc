@@ -2,13 +2,17 @@
 
 #include "app/cli.h"
 #include "motive/version.h"
+#include "reasoning/atoms.h"
 #include "reasoning/reason_demo.h"
+#include "reasoning/rnn_baseline.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
 #include <map>
+#include <set>
 #include <mutex>
 #include <thread>
 
@@ -43,6 +47,31 @@ int CountQueries(const SegmentDecision& d) {
   }
   return n;
 }
+
+/// Runs body(i) for i in [0, n) on `jobs` threads; the first exception is
+/// rethrown on the calling thread.
+void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& body) {
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 
 }  // namespace
 
@@ -121,9 +150,173 @@ RunRecord SelectRun(Database& db, int64_t run_id, const std::string& command) {
   return *run;
 }
 
+std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params) {
+  if (name == "rnn") return MakeRnnMethod();
+  try {
+    return MakeMethod(name, params);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(e.what());
+  }
+}
+
+std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& domain,
+                                                    const std::vector<DemoRecord>& demos, const MethodConfig& config,
+                                                    bool plan, int jobs, bool progress) {
+  const ReasoningParams reasoning = config.Reasoning();
+  const SegmentationParams segmentation = config.Segmentation();
+  struct Input {
+    DemoInfo info;
+    DemoTracks tracks;
+    std::vector<Segment> segments;
+    bool segment_here = false;
+  };
+  std::vector<Input> inputs;
+  for (const auto& demo : demos) {
+    Input input;
+    input.info = demo.info;
+    input.tracks = db.ReadTracks(demo.id);
+    input.segments = db.ReadSegments(demo.id);
+    input.segment_here = input.segments.empty();
+    inputs.push_back(std::move(input));
+  }
+  std::vector<std::unique_ptr<DemoCase>> cases(inputs.size());
+  ProgressBar bar(plan ? "preparing and planning" : "preparing", static_cast<int64_t>(inputs.size()), progress);
+  ParallelFor(inputs.size(), jobs, [&](size_t i) {
+    const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
+    Input& input = inputs[i];
+    try {
+      if (input.segment_here) input.segments = SegmentDemo(domain, input.tracks, segmentation);
+      auto demo = PrepareCase(domain, std::move(input.info), std::move(input.tracks), std::move(input.segments),
+                              reasoning, geometry);
+      if (plan) PlanCosts(*demo, reasoning, config.seed, geometry, PlanOptimalPath);
+      cases[i] = std::move(demo);
+    } catch (const std::exception& e) {
+      throw CommandError("demo " + demos[i].info.id + ": " + e.what());
+    }
+    bar.Advance();
+  });
+  bar.Finish();
+  return cases;
+}
+
+namespace {
+
+/// A baseline (or ours-no-motion): trains or takes stored parameters, runs
+/// on every selected demo and stores the run with its decisions and goals.
+ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
+                           bool progress) {
+  const Domain domain = db.ReadDomain();
+  ReasonReport report;
+  Transaction tx(db);
+  const ReasoningParams reasoning = config.Reasoning();
+  std::unique_ptr<GoalMethod> method = MakeGoalMethod(config.method, reasoning);
+
+  // The training demos: every demo with a ground-truth goal, or those of --train-tasks.
+  std::vector<DemoRecord> training;
+  if (method->Trains()) {
+    const std::set<std::string> wanted(config.train_tasks.begin(), config.train_tasks.end());
+    std::set<std::string> found;
+    for (const auto& d : db.ReadAllDemos()) {
+      if (!d.info.has_goal) continue;
+      if (!wanted.empty() && !wanted.count(d.info.task)) continue;
+      training.push_back(d);
+      found.insert(d.info.task);
+    }
+    for (const auto& t : wanted)
+      if (!found.count(t))
+        throw CommandError("reason: --train-tasks names \"" + t + "\", which no demo with a ground-truth goal has");
+  }
+  std::vector<DemoRecord> all = demos;
+  std::set<int64_t> selected;
+  for (const auto& d : demos) selected.insert(d.id);
+  for (const auto& d : training)
+    if (!selected.count(d.id)) all.push_back(d);
+  report.segments_written_by_segmentation = SegmentDemos(db, domain, all, config.Segmentation(), true);
+  const auto cases = PrepareCases(db, domain, all, config, MethodNeedsPlanning(config.method), jobs, progress);
+
+  std::string learned_json = "{}";
+  if (method->Trains()) {
+    std::vector<const DemoCase*> train_cases;
+    std::set<int64_t> training_ids;
+    for (const auto& d : training) training_ids.insert(d.id);
+    std::set<std::string> tasks;
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (!training_ids.count(all[i].id)) continue;
+      train_cases.push_back(cases[i].get());
+      tasks.insert(all[i].info.task);
+    }
+    if (!train_cases.empty()) {
+      method->Train(train_cases, config.seed);
+      report.training_demos = static_cast<int>(train_cases.size());
+      report.note = config.method + ": trained on " + std::to_string(train_cases.size()) + " demos with a ground-truth goal (" +
+                    std::to_string(tasks.size()) + " tasks" +
+                    (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
+    } else if (auto stored = db.ReadLatestRun(config.method)) {
+      const nlohmann::json params = nlohmann::json::parse(stored->params_json, nullptr, false);
+      if (params.is_discarded() || !params.contains("learned"))
+        throw CommandError("reason: no demo has a ground-truth goal, and run " + std::to_string(stored->id) +
+                           " of " + config.method + " stored no parameters to reuse");
+      method->LoadParametersJson(params["learned"].dump());
+      report.note = config.method + ": no demo has a ground-truth goal; parameters of run " +
+                    std::to_string(stored->id) + " reused";
+    } else if (config.method == "rnn" || config.method == "dgm") {
+      throw CommandError("reason: " + config.method +
+                         " learns from demos with a ground-truth goal, and there are none (and no earlier " +
+                         config.method + " run to take its parameters from)");
+    } else {
+      report.note = config.method + ": no demo has a ground-truth goal; default parameters";
+    }
+    learned_json = method->ParametersJson();
+  }
+
+  nlohmann::json params = nlohmann::json::parse(config.ParamsJson());
+  if (method->Trains()) {
+    params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
+                                                       : nlohmann::json(config.train_tasks);
+    params["training_demos"] = report.training_demos;
+    params["learned"] = nlohmann::json::parse(learned_json);
+  }
+  RunRecord run;
+  run.method = config.method;
+  run.params_json = params.dump();
+  run.seed = config.seed;
+  run.program_version = MOTIVE_VERSION;
+  run.status = "running";
+  run.note = report.note;
+  run.id = db.WriteRun(run);
+  report.run_id = run.id;
+  report.demos = static_cast<int>(demos.size());
+
+  std::vector<MethodOutput> outputs(demos.size());
+  ParallelFor(demos.size(), method->name() == "rnn" ? 1 : jobs, [&](size_t i) { outputs[i] = method->Run(*cases[i]); });
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const DemoCase& c = *cases[i];
+    report.planner_queries += c.planner_queries;
+    std::vector<int64_t> ids;
+    for (const auto& s : c.segments) ids.push_back(s.id);
+    for (const SegmentDecision& d : outputs[i].decisions) {
+      const Segment& segment = c.segments[static_cast<size_t>(d.segment_index)];
+      db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+    }
+    db.WriteGoal(run.id, demos[i].id, outputs[i].goal);
+    report.demos_recomputed += 1;
+    report.segments_recomputed += static_cast<int>(outputs[i].decisions.size());
+  }
+  run.status = "complete";
+  run.finished_at = UtcNow();
+  db.UpdateRun(run);
+  tx.Commit();
+  return report;
+}
+
+}  // namespace
+
 ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
                        bool progress) {
-  if (config.method != "ours") throw CommandError("reason: unknown method \"" + config.method + "\"");
+  if (config.method != "ours") {
+    if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
+    return RunGoalMethod(db, demos, config, jobs, progress);
+  }
   const Domain domain = db.ReadDomain();
   const ReasoningParams reasoning = config.Reasoning();
   ReasonReport report;

@@ -6,11 +6,14 @@
 
 #include "app/progress.h"
 #include "reasoning/inverse_planning.h"
+#include "reasoning/methods.h"
 #include "reasoning/params.h"
 #include "reasoning/segmentation.h"
 #include "store/database.h"
 
 #include <cstdint>
+#include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,9 @@ struct MethodConfig {
   std::string method = "ours";
   ParamSet params;  ///< reasoning and segmentation parameters (segmentation prefixed "seg_")
   uint64_t seed = 1;
+  /// Methods that learn or tune train on the demos of these tasks (all demos
+  /// with a ground-truth goal when empty).
+  std::vector<std::string> train_tasks;
 
   /// The defaults of `method`.
   static MethodConfig Defaults(const std::string& method);
@@ -47,7 +53,20 @@ struct ReasonReport {
   int segments_kept = 0;
   int planner_queries = 0;
   int segments_written_by_segmentation = 0;
+  int training_demos = 0;  ///< methods that learn or tune
+  std::string note;        ///< what the run trained on, or why it did not
 };
+
+/// Any method by name (MethodNames()), the rnn included.
+std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params);
+
+/// Reads and prepares `demos` for the methods (DemoCase), in parallel:
+/// stored segments, or automatic ones computed here (not stored) for a demo
+/// that has none; with `plan`, also every planner cost ours and
+/// ours-no-motion need, seeded from `seed`. The cases point into `domain`.
+std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& domain,
+                                                    const std::vector<DemoRecord>& demos, const MethodConfig& config,
+                                                    bool plan, int jobs, bool progress);
 
 /// Runs `config` over `demos`: reuses the complete run with the same method,
 /// parameters and seed when there is one (recomputing only decisions whose

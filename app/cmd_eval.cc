@@ -1,0 +1,201 @@
+// eval: the paper's protocol (Table I) on the project's demos: random splits
+// of the tasks, every method trained or tuned on one half and scored on the
+// other, as a table, Markdown, JSON or CSV, and a bar chart.
+#include "app/cli.h"
+#include "app/pipeline.h"
+#include "exporters/decisions_export.h"
+#include "exporters/eval_export.h"
+#include "reasoning/evaluation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+
+struct EvalOptions {
+  std::string db;
+  int splits = 10;
+  uint64_t seed = 0;
+  std::string methods = "all";
+  std::string format = "table";
+  std::string output;
+  std::string chart;
+  bool force = false;
+  bool by_task = false;
+  double max_missing = 0.2;
+  std::vector<std::string> set;
+  int jobs = 0;
+};
+
+std::vector<std::string> ParseMethods(const std::string& text) {
+  if (text == "all") return MethodNames();
+  std::vector<std::string> methods;
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name.empty()) continue;
+    if (!IsMethodName(name)) {
+      std::string known;
+      for (const auto& m : MethodNames()) known += (known.empty() ? "" : ", ") + m;
+      throw CommandError("eval: unknown method \"" + name + "\" (known: " + known + ", or all)");
+    }
+    if (std::find(methods.begin(), methods.end(), name) == methods.end()) methods.push_back(name);
+  }
+  if (methods.empty()) throw CommandError("eval: --methods names no method");
+  // The paper's order, whatever order they were named in.
+  std::vector<std::string> ordered;
+  for (const auto& m : MethodNames())
+    if (std::find(methods.begin(), methods.end(), m) != methods.end()) ordered.push_back(m);
+  return ordered;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+int RunEval(const EvalOptions& o, CommandEnv& env) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::vector<std::string> methods = ParseMethods(o.methods);
+  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
+  const Domain domain = db->ReadDomain();
+  MethodConfig config = MethodConfig::Defaults("ours");
+  config.seed = o.seed;
+  config.Apply(o.set);
+  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+
+  // Which demos take part: a task and a ground-truth goal, and not too many missing poses.
+  std::vector<DemoRecord> demos;
+  int no_truth = 0, too_many_missing = 0;
+  for (const auto& d : db->ReadAllDemos()) {
+    if (!d.info.has_goal || d.info.task.empty()) {
+      ++no_truth;
+      continue;
+    }
+    const PoseCounts counts = db->CountPoses(d.id);
+    const double missing =
+        counts.expected > 0
+            ? 1.0 - static_cast<double>(counts.observed + counts.interpolated) / static_cast<double>(counts.expected)
+            : 1.0;
+    if (missing > o.max_missing) {
+      ++too_many_missing;
+      continue;
+    }
+    demos.push_back(d);
+  }
+  std::set<std::string> tasks;
+  for (const auto& d : demos) tasks.insert(d.info.task);
+  if (tasks.size() < 2)
+    throw CommandError("eval: " + o.db + " has " + std::to_string(tasks.size()) +
+                       " task(s) with usable demos; the splits need at least two");
+
+  const bool plan = std::any_of(methods.begin(), methods.end(), [](const std::string& m) { return MethodNeedsPlanning(m); });
+  const bool progress = env.progress && ProgressBar::StderrIsTerminal();
+  const auto cases = PrepareCases(*db, domain, demos, config, plan, jobs, progress);
+  const double prepare_seconds = Seconds(started);
+  int planner_queries = 0;
+  std::vector<const DemoCase*> case_list;
+  for (const auto& c : cases) {
+    case_list.push_back(c.get());
+    planner_queries += c->planner_queries;
+  }
+
+  EvaluationOptions options;
+  options.splits = o.splits;
+  options.seed = o.seed;
+  options.methods = methods;
+  options.jobs = jobs;
+  const ReasoningParams reasoning = config.Reasoning();
+  const auto evaluate_started = std::chrono::steady_clock::now();
+  const EvaluationResult result =
+      Evaluate(case_list, options, [&](const std::string& name) { return MakeGoalMethod(name, reasoning); });
+  const double evaluate_seconds = Seconds(evaluate_started);
+
+  std::string left_out;
+  if (too_many_missing > 0 || no_truth > 0) {
+    left_out = "left out: " + std::to_string(too_many_missing) + " demo" + (too_many_missing == 1 ? "" : "s") +
+               " with more than " + std::to_string(static_cast<int>(std::lround(o.max_missing * 100))) +
+               " % of poses missing after interpolation, " + std::to_string(no_truth) +
+               " without a task or ground-truth goal";
+  } else {
+    left_out = "left out: none (no demo has more than " +
+               std::to_string(static_cast<int>(std::lround(o.max_missing * 100))) + " % of poses missing)";
+  }
+
+  std::string text;
+  if (o.format == "json") {
+    json j = EvalJson(result);
+    j["left_out"] = {{"missing_poses", too_many_missing},
+                     {"no_ground_truth", no_truth},
+                     {"max_missing_fraction", o.max_missing}};
+    j["planner_queries"] = planner_queries;
+    text = j.dump(2) + "\n";
+  } else if (o.format == "csv") {
+    text = EvalCsv(result);
+  } else {
+    text = o.format == "markdown" ? EvalMarkdown(result) : EvalTable(result);
+    text += left_out + "\n";
+    if (o.by_task) text += "\n" + EvalPerTaskTable(result);
+  }
+  if (o.output.empty() || o.output == "-") {
+    *env.out << text;
+  } else {
+    WriteOutputFile(o.output, text, o.force);
+    *env.err << "wrote " << o.output << "\n";
+  }
+  if (o.format == "csv" || o.format == "json") *env.err << left_out << "\n";
+  if (!o.chart.empty()) {
+    WriteEvalChart(result, o.chart, o.force);
+    *env.err << "wrote " << o.chart << "\n";
+  }
+  std::ostringstream timing;
+  timing << std::fixed << std::setprecision(1) << "eval: " << demos.size() << " demos, " << methods.size()
+         << " methods, " << o.splits << " splits in " << Seconds(started) << " s (" << prepare_seconds
+         << " s preparing" << (plan ? " and " + std::to_string(planner_queries) + " planner queries" : "") << ", "
+         << evaluate_seconds << " s training and testing; " << jobs << " threads)";
+  *env.err << timing.str() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddEvalCommands(std::vector<CommandSpec>& table) {
+  table.push_back({"eval", "compare ours with the baselines on random splits of the tasks (the paper's Table I)",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<EvalOptions>();
+                     AddDbOption(sub, o->db, env);
+                     sub.add_option("--splits", o->splits, "random splits of the tasks (half train, half test)")
+                         ->check(CLI::Range(1, 1000))
+                         ->capture_default_str();
+                     sub.add_option("--seed", o->seed, "seed of the splits, the planner queries and the RNN")
+                         ->capture_default_str();
+                     sub.add_option("--methods", o->methods,
+                                    "all, or a comma-separated list of final-state, task-predicates, rnn, dgm, "
+                                    "ours-no-motion, ours")
+                         ->capture_default_str();
+                     sub.add_option("--format", o->format, "table, markdown, json or csv")
+                         ->check(CLI::IsMember({"table", "markdown", "json", "csv"}))
+                         ->capture_default_str();
+                     sub.add_option("-o,--output", o->output, "the output file (default: standard output)");
+                     sub.add_option("--chart", o->chart, "also draw F1_blk and success per method into this PNG");
+                     sub.add_flag("--force", o->force, "overwrite existing output files");
+                     sub.add_flag("--by-task", o->by_task, "table and markdown: add success and F1_blk per task");
+                     sub.add_option("--max-missing", o->max_missing,
+                                    "leave out demos with more than this fraction of poses missing after interpolation")
+                         ->check(CLI::Range(0.0, 1.0))
+                         ->capture_default_str();
+                     sub.add_option("--set", o->set, "reasoning parameter NAME=VALUE, repeatable (e.g. planner_iterations=300)");
+                     sub.add_option("--jobs", o->jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
+                     return [o, &env] { return RunEval(*o, env); };
+                   }});
+}
+
+}  // namespace motive

@@ -1,0 +1,223 @@
+#include "exporters/eval_export.h"
+
+#include "exporters/decisions_export.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+
+std::string Fixed(double value, int digits = 2) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+std::string MeanStd(double mean, double std) { return Fixed(mean) + " ± " + Fixed(std); }
+
+json ScoresJson(const GoalScores& s) {
+  return {{"precision", s.precision}, {"recall", s.recall}, {"f1", s.f1}, {"f1_blk", s.f1_blk}, {"success", s.success}};
+}
+
+const char* const kMetricHeaders[] = {"Prec.", "Recall", "F1", "F1_blk", "Succ."};
+
+std::vector<std::string> MetricCells(const MethodEvaluation& m) {
+  return {MeanStd(m.mean.precision, m.std.precision), MeanStd(m.mean.recall, m.std.recall),
+          MeanStd(m.mean.f1, m.std.f1), MeanStd(m.mean.f1_blk, m.std.f1_blk),
+          MeanStd(m.mean.success, m.std.success)};
+}
+
+size_t DisplayWidth(const std::string& text) {
+  size_t width = 0;
+  for (unsigned char c : text) width += (c & 0xC0) != 0x80 ? 1 : 0;
+  return width;
+}
+
+std::string Aligned(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> widths;
+  for (const auto& row : rows) {
+    widths.resize(std::max(widths.size(), row.size()), 0);
+    for (size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], DisplayWidth(row[c]));
+  }
+  std::ostringstream out;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    std::string line;
+    for (size_t c = 0; c < rows[r].size(); ++c) {
+      line += rows[r][c];
+      if (c + 1 < rows[r].size()) line.append(widths[c] - DisplayWidth(rows[r][c]) + 2, ' ');
+    }
+    out << line << "\n";
+    if (r == 0) {
+      std::string rule;
+      for (size_t c = 0; c < widths.size(); ++c) rule += std::string(widths[c], '-') + (c + 1 < widths.size() ? "  " : "");
+      out << rule << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string Summary(const EvaluationResult& r) {
+  return std::to_string(r.splits) + " split" + (r.splits == 1 ? "" : "s") + " of the tasks (seed " +
+         std::to_string(r.seed) + "): " + std::to_string(r.train_tasks) + " for training, " +
+         std::to_string(r.test_tasks) + " for testing; " + std::to_string(r.demos) + " demos; mean ± std over splits";
+}
+
+}  // namespace
+
+std::string MethodDisplayName(const std::string& method) {
+  if (method == "final-state") return "Final State";
+  if (method == "task-predicates") return "Task Pred.";
+  if (method == "rnn") return "RNN";
+  if (method == "dgm") return "DGM";
+  if (method == "ours-no-motion") return "Ours w/o m";
+  if (method == "ours") return "Ours";
+  return method;
+}
+
+json EvalJson(const EvaluationResult& r) {
+  json methods = json::object();
+  for (const MethodEvaluation& m : r.methods) {
+    json entry = ScoresJson(m.mean);
+    entry["std"] = ScoresJson(m.std);
+    entry["per_split"] = json::array();
+    for (const GoalScores& s : m.per_split) entry["per_split"].push_back(ScoresJson(s));
+    entry["parameters_per_split"] = json::array();
+    for (const std::string& p : m.parameters_per_split) {
+      json parsed = json::parse(p, nullptr, false);
+      // The RNN's weights would swamp the file; its hyperparameters stay.
+      if (parsed.is_object()) parsed.erase("weights");
+      entry["parameters_per_split"].push_back(parsed.is_discarded() ? json(p) : parsed);
+    }
+    entry["per_task"] = json::object();
+    for (const auto& [task, s] : m.per_task) entry["per_task"][task] = ScoresJson(s);
+    methods[m.method] = std::move(entry);
+  }
+  json splits = json::array();
+  for (const TaskSplit& s : r.task_splits) splits.push_back({{"train", s.train_tasks}, {"test", s.test_tasks}});
+  return {{"format", "motive.eval/1"}, {"splits", r.splits},         {"train_tasks", r.train_tasks},
+          {"test_tasks", r.test_tasks}, {"seed", r.seed},            {"demos", r.demos},
+          {"methods", methods},         {"task_splits", splits}};
+}
+
+std::string EvalTable(const EvaluationResult& r) {
+  std::vector<std::vector<std::string>> rows = {{"method"}};
+  for (const char* h : kMetricHeaders) rows[0].push_back(h);
+  for (const MethodEvaluation& m : r.methods) {
+    std::vector<std::string> row = {MethodDisplayName(m.method)};
+    for (auto& cell : MetricCells(m)) row.push_back(cell);
+    rows.push_back(std::move(row));
+  }
+  return Aligned(rows) + Summary(r) + "\n";
+}
+
+std::string EvalMarkdown(const EvaluationResult& r) {
+  std::ostringstream out;
+  out << "| method |";
+  for (const char* h : kMetricHeaders) out << " " << h << " |";
+  out << "\n| --- |";
+  for (size_t i = 0; i < std::size(kMetricHeaders); ++i) out << " --- |";
+  out << "\n";
+  for (const MethodEvaluation& m : r.methods) {
+    out << "| " << MethodDisplayName(m.method) << " |";
+    for (const auto& cell : MetricCells(m)) out << " " << cell << " |";
+    out << "\n";
+  }
+  out << "\n" << Summary(r) << ".\n";
+  return out.str();
+}
+
+std::string EvalCsv(const EvaluationResult& r) {
+  std::ostringstream out;
+  out << "method,precision,recall,f1,f1_blk,success,precision_std,recall_std,f1_std,f1_blk_std,success_std\n";
+  out << std::setprecision(6);
+  for (const MethodEvaluation& m : r.methods) {
+    out << m.method << "," << m.mean.precision << "," << m.mean.recall << "," << m.mean.f1 << "," << m.mean.f1_blk
+        << "," << m.mean.success << "," << m.std.precision << "," << m.std.recall << "," << m.std.f1 << ","
+        << m.std.f1_blk << "," << m.std.success << "\n";
+  }
+  return out.str();
+}
+
+std::string EvalPerTaskTable(const EvaluationResult& r) {
+  std::vector<std::vector<std::string>> rows = {{"task"}};
+  for (const MethodEvaluation& m : r.methods) rows[0].push_back(MethodDisplayName(m.method));
+  if (r.methods.empty()) return "";
+  for (const auto& [task, unused] : r.methods.front().per_task) {
+    (void)unused;
+    std::vector<std::string> row = {task};
+    for (const MethodEvaluation& m : r.methods) {
+      const auto it = m.per_task.find(task);
+      row.push_back(it == m.per_task.end() ? "-" : Fixed(it->second.success) + " / " + Fixed(it->second.f1_blk));
+    }
+    rows.push_back(std::move(row));
+  }
+  return "success / F1_blk per task (over the splits that tested it)\n" + Aligned(rows);
+}
+
+void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool force) {
+  const int width = 900, height = 520;
+  const int left = 80, right = 30, top = 60, bottom = 90;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
+  const cv::Scalar colours[2] = {cv::Scalar(180, 119, 31), cv::Scalar(14, 127, 255)};  // BGR: blue, orange
+  const int plot_w = width - left - right, plot_h = height - top - bottom;
+  const auto y_of = [&](double v) { return top + static_cast<int>(std::lround((1.0 - std::clamp(v, 0.0, 1.0)) * plot_h)); };
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (int k = 0; k <= 5; ++k) {
+    const double v = k / 5.0;
+    cv::line(image, {left, y_of(v)}, {left + plot_w, y_of(v)}, grey, 1);
+    cv::putText(image, Fixed(v, 1), {left - 40, y_of(v) + 5}, font, 0.45, black, 1, cv::LINE_AA);
+  }
+  cv::line(image, {left, top}, {left, top + plot_h}, black, 1);
+  cv::line(image, {left, top + plot_h}, {left + plot_w, top + plot_h}, black, 1);
+  const size_t n = std::max<size_t>(1, r.methods.size());
+  const double group = static_cast<double>(plot_w) / static_cast<double>(n);
+  const int bar = static_cast<int>(group * 0.3);
+  for (size_t i = 0; i < r.methods.size(); ++i) {
+    const MethodEvaluation& m = r.methods[i];
+    const double values[2] = {m.mean.f1_blk, m.mean.success};
+    const double stds[2] = {m.std.f1_blk, m.std.success};
+    const int centre = left + static_cast<int>(group * (static_cast<double>(i) + 0.5));
+    for (int k = 0; k < 2; ++k) {
+      const int x0 = centre - bar + k * bar;
+      cv::rectangle(image, cv::Point(x0 + 2, y_of(values[k])), cv::Point(x0 + bar - 2, y_of(0.0)), colours[k], cv::FILLED);
+      const int xm = x0 + bar / 2;
+      cv::line(image, {xm, y_of(values[k] - stds[k])}, {xm, y_of(values[k] + stds[k])}, black, 1, cv::LINE_AA);
+      cv::putText(image, Fixed(values[k]), {x0, y_of(values[k]) - 6}, font, 0.38, black, 1, cv::LINE_AA);
+    }
+    const std::string label = MethodDisplayName(m.method);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(label, font, 0.5, 1, &baseline);
+    cv::putText(image, label, {centre - size.width / 2, top + plot_h + 22}, font, 0.5, black, 1, cv::LINE_AA);
+  }
+  cv::putText(image, "method", {left + plot_w / 2 - 30, height - 40}, font, 0.55, black, 1, cv::LINE_AA);
+  // The y label, drawn horizontally and rotated into place.
+  cv::Mat label(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(label, "score (0-1)", {10, 17}, font, 0.55, black, 1, cv::LINE_AA);
+  cv::Mat rotated;
+  cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  rotated.copyTo(image(cv::Rect(12, top + plot_h / 2 - 80, rotated.cols, rotated.rows)));
+  cv::putText(image, "Goal recognition: F1_blk and success (mean +/- std over splits)", {left, 30}, font, 0.6, black, 1,
+              cv::LINE_AA);
+  const char* names[2] = {"F1_blk", "success"};
+  for (int k = 0; k < 2; ++k) {
+    const int x = width - right - 220 + k * 110;
+    cv::rectangle(image, cv::Point(x, 42), cv::Point(x + 16, 54), colours[k], cv::FILLED);
+    cv::putText(image, names[k], {x + 22, 54}, font, 0.45, black, 1, cv::LINE_AA);
+  }
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", image, png)) throw std::runtime_error(png_path + ": PNG encoding failed");
+  WriteOutputFile(png_path, std::string(png.begin(), png.end()), force);
+}
+
+}  // namespace motive

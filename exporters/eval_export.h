@@ -1,0 +1,35 @@
+// The evaluation export of FORMATS.md ("motive.eval/1") and its other forms:
+// an aligned text table, a Markdown table, CSV, and a bar chart (PNG) of
+// F1_blk and success per method.
+#pragma once
+
+#include "reasoning/evaluation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace motive {
+
+/// The names the tables use for the methods (the paper's).
+std::string MethodDisplayName(const std::string& method);
+
+/// "motive.eval/1": splits, train/test task counts, seed, and per method the
+/// mean of each metric, its standard deviation and the per-split scores, plus
+/// the chosen parameters per split and the per-task means (additions).
+nlohmann::json EvalJson(const EvaluationResult& result);
+
+/// One row per method: mean ± standard deviation of each metric.
+std::string EvalTable(const EvaluationResult& result);
+std::string EvalMarkdown(const EvaluationResult& result);
+/// method, metric means and standard deviations, one row per method.
+std::string EvalCsv(const EvaluationResult& result);
+/// Success (and F1_blk) per task and method, averaged over the splits that tested the task.
+std::string EvalPerTaskTable(const EvaluationResult& result);
+
+/// Draws grouped bars of F1_blk and success (mean, with ±1 std whiskers) per
+/// method, labelled axes and a legend, and writes a PNG (an existing file
+/// only with `force`); throws std::runtime_error naming the file.
+void WriteEvalChart(const EvaluationResult& result, const std::string& png_path, bool force);
+
+}  // namespace motive
