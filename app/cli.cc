@@ -14,6 +14,7 @@ const std::vector<CommandSpec>& CommandTable() {
     AddDatasetCommands(t);
     AddReasonCommands(t);
     AddExportCommands(t);
+    AddPlanCommands(t);
     AddEvalCommands(t);
     AddEditCommands(t);
     AddShellCommands(t);

@@ -58,6 +58,7 @@ void AddDatasetCommands(std::vector<CommandSpec>& table);
 void AddSamplesCommands(std::vector<CommandSpec>& table);
 void AddReasonCommands(std::vector<CommandSpec>& table);
 void AddExportCommands(std::vector<CommandSpec>& table);
+void AddPlanCommands(std::vector<CommandSpec>& table);
 void AddEvalCommands(std::vector<CommandSpec>& table);
 void AddEditCommands(std::vector<CommandSpec>& table);   // app/cmd_edit.cc
 void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc

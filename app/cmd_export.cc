@@ -1,10 +1,28 @@
-// export: decisions and goals of a run (more formats join this command).
+// export: decisions and goals of a run, the goal as PDDL for another
+// kitchen, and poses back to BOP.
 #include "app/cli.h"
 #include "app/pipeline.h"
+#include "exporters/bop_export.h"
+#include "exporters/bundle_reader.h"
 #include "exporters/decisions_export.h"
+#include "exporters/pddl.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace motive {
 namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadTextFile(const std::string& path, const std::string& command, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandError(command + ": " + path + ": " + (fs::exists(path) ? "cannot be read" : "missing") + " (" + what + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 struct ExportTableOptions {
   std::string db, demo, format = "json", output;
@@ -50,22 +68,140 @@ void AddTableOptions(CLI::App& sub, ExportTableOptions& o, CommandEnv& env) {
   sub.add_flag("--force", o.force, "overwrite an existing output file");
 }
 
+// --------------------------------------------------------------- export pddl
+
+struct ExportPddlOptions {
+  std::string db, demo, env_file, state_file, output;
+  int64_t run = 0;
+  bool force = false;
+};
+
+int RunExportPddl(ExportPddlOptions o, CommandEnv& env) {
+  if (o.demo.empty()) o.demo = env.current_demo;
+  if (o.demo.empty()) throw CommandError("export pddl: name a demo (export pddl DEMO --env OTHER/domain.json -o DIR)");
+  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
+  const auto demo = db->ReadDemo(o.demo);
+  if (!demo) throw CommandError("export pddl: no demo \"" + o.demo + "\" in " + o.db);
+  const RunRecord run = SelectRun(*db, o.run, "export pddl");
+  const auto goal = db->ReadGoal(run.id, demo->id);
+  if (!goal)
+    throw CommandError("export pddl: run " + std::to_string(run.id) + " has no goal for demo " + o.demo +
+                       " (run `motive reason --demo " + o.demo + "`)");
+  if (goal->stale)
+    *env.err << "warning: the goal of demo " << o.demo << " in run " << run.id
+             << " is stale (segments were edited since); run `motive reason` to update it\n";
+  if (goal->atoms.empty()) *env.err << "warning: the recognized goal of demo " << o.demo << " is empty\n";
+
+  const Domain kitchen = ParseDomainJson(ReadTextFile(o.env_file, "export pddl", "the other kitchen's domain.json"), o.env_file);
+  const KitchenState state =
+      o.state_file.empty()
+          ? DefaultKitchenState(kitchen)
+          : ParseStateJson(ReadTextFile(o.state_file, "export pddl", "the state file"), o.state_file, kitchen);
+  PddlExportSource source{demo->info.id, run.id, run.method, o.db, o.env_file, o.state_file};
+  const PddlFiles files = MakePddlExport(kitchen, state, goal->atoms, source);
+  WritePddlFiles(o.output, files, o.force);
+  *env.err << "wrote " << (fs::path(o.output) / "domain.pddl").string() << " and "
+           << (fs::path(o.output) / "problem.pddl").string() << " (demo " << demo->info.id << ", run " << run.id
+           << ", " << goal->atoms.size() << " goal atoms)\n";
+
+  // Check the files as a reader would see them: parse them back and plan.
+  const StripsDomain parsed_domain = ParsePddlDomain(files.domain_text, "domain.pddl");
+  const StripsProblem parsed_problem = ParsePddlProblem(files.problem_text, "problem.pddl", parsed_domain);
+  const TaskPlanResult plan = SolveTaskPlan(parsed_domain, parsed_problem);
+  if (plan.status == TaskPlanStatus::kSolved)
+    *env.err << "a plan of " << plan.plan.size() << " actions reaches the goal from the given state (motive plan "
+             << o.output << ")\n";
+  else
+    *env.err << "warning: no plan reaches the goal from the given state: " << plan.reason << "\n";
+  return 0;
+}
+
+// ---------------------------------------------------------------- export bop
+
+struct ExportBopOptions {
+  std::string db, demo, output;
+  bool all = false, force = false, observed_only = false;
+};
+
+int RunExportBop(ExportBopOptions o, CommandEnv& env) {
+  if (o.demo.empty() && !o.all) o.demo = env.current_demo;
+  if (o.output.empty()) throw CommandError("export bop: no output folder given (-o DIR)");
+  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
+  const auto demos = SelectDemos(*db, o.demo, o.all, "export bop");
+  const fs::path root(o.output);
+  if (fs::exists(root) && !fs::is_directory(root)) throw CommandError("export bop: " + o.output + ": exists and is not a folder");
+  const BopExportOptions options{o.observed_only};
+
+  // Every file is made before any is written, so that a refusal or an error
+  // leaves the folder as it was.
+  std::vector<std::pair<fs::path, std::string>> outputs;
+  std::string results = BopResultsHeader();
+  int64_t poses = 0;
+  for (const auto& demo : demos) {
+    const DemoTracks tracks = db->ReadTracks(demo.id);
+    const DemoCamera camera = db->ReadCamera(demo.id);
+    if (camera.frames.empty()) throw CommandError("export bop: demo " + demo.info.id + " has no camera in " + o.db);
+    const long scene_id = SceneIdOfDemo(demo.info.id);
+    const fs::path folder = root / "demos" / demo.info.id;
+    const std::string rows = BopResultsRows(scene_id, tracks, camera, options);
+    outputs.emplace_back(folder / "scene_gt.json", SceneGtJson(tracks, camera, options));
+    outputs.emplace_back(folder / "scene_camera.json", SceneCameraJson(camera));
+    outputs.emplace_back(folder / "poses.csv", BopResultsHeader() + rows);
+    results += rows;
+    for (const auto& track : tracks.tracks)
+      for (const auto& sample : track.samples)
+        poses += (o.observed_only ? sample.status == PoseStatus::kObserved : sample.known()) ? 1 : 0;
+  }
+  outputs.emplace_back(root / "results.csv", results);
+  for (const auto& [path, text] : outputs)
+    if (fs::exists(path) && !o.force) throw CommandError("export bop: " + path.string() + ": exists; use --force to overwrite it");
+  for (const auto& [path, text] : outputs) {
+    fs::create_directories(path.parent_path());
+    WriteOutputFile(path.string(), text, o.force);
+  }
+  *env.err << "wrote " << demos.size() << " BOP scene" << (demos.size() == 1 ? "" : "s") << " (" << poses
+           << (o.observed_only ? " observed" : " known") << " poses) and " << (root / "results.csv").string() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void AddExportCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"export", "export a run's decisions or goals (JSON, CSV)",
+  table.push_back({"export", "export a run's decisions or goals (JSON, CSV), a goal as PDDL, poses as BOP files",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      sub.require_subcommand(1);
                      auto decisions = std::make_shared<ExportTableOptions>();
                      auto goals = std::make_shared<ExportTableOptions>();
+                     auto pddl = std::make_shared<ExportPddlOptions>();
+                     auto bop = std::make_shared<ExportBopOptions>();
                      CLI::App* d = sub.add_subcommand("decisions", "per-segment decisions with all their evidence (FORMATS.md)");
                      AddTableOptions(*d, *decisions, env);
                      CLI::App* g = sub.add_subcommand("goals", "the recognized goal of each demo");
                      AddTableOptions(*g, *goals, env);
-                     return [&sub, d, g, decisions, goals, &env]() -> int {
+                     CLI::App* p = sub.add_subcommand(
+                         "pddl", "a demo's recognized goal as a PDDL domain and problem for another kitchen");
+                     AddDbOption(*p, pddl->db, env);
+                     p->add_option("demo", pddl->demo, "the demo");
+                     p->add_option("--env", pddl->env_file, "the other kitchen's domain.json")->required();
+                     p->add_option("--state", pddl->state_file,
+                                   "where the other kitchen's objects are (motive.state/1; default: all in its workspace)");
+                     p->add_option("--run", pddl->run, "the run (default: the newest complete run)");
+                     p->add_option("-o,--output", pddl->output, "the output folder (domain.pddl, problem.pddl)")->required();
+                     p->add_flag("--force", pddl->force, "overwrite existing files");
+                     CLI::App* b = sub.add_subcommand(
+                         "bop", "poses (interpolated ones included) as BOP scene_gt.json, scene_camera.json and results CSV");
+                     AddDbOption(*b, bop->db, env);
+                     b->add_option("demo", bop->demo, "one demo");
+                     b->add_flag("--all", bop->all, "every demo");
+                     b->add_option("-o,--output", bop->output, "the output folder")->required();
+                     b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
+                     b->add_flag("--force", bop->force, "overwrite existing files");
+                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, &env]() -> int {
                        if (sub.got_subcommand(d)) return RunExportTable(*decisions, env, false);
                        if (sub.got_subcommand(g)) return RunExportTable(*goals, env, true);
-                       throw CommandError("export: name what to export (decisions, goals)");
+                       if (sub.got_subcommand(p)) return RunExportPddl(*pddl, env);
+                       if (sub.got_subcommand(b)) return RunExportBop(*bop, env);
+                       throw CommandError("export: name what to export (decisions, goals, pddl, bop)");
                      };
                    }});
 }

@@ -20,11 +20,11 @@ using nlohmann::json;
   throw std::invalid_argument(file + ": " + what);
 }
 
-std::string CommentLines(const std::string& text) {
+std::string CommentLines(const std::string& text, const std::string& indent = "") {
   std::string out;
   std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line)) out += line.empty() ? ";\n" : "; " + line + "\n";
+  while (std::getline(in, line)) out += indent + (line.empty() ? ";\n" : "; " + line + "\n");
   return out;
 }
 
@@ -181,7 +181,7 @@ std::string FormatPddlDomain(const StripsDomain& domain, const std::string& head
   out << ")\n";
   for (const auto& action : domain.actions) {
     out << "\n";
-    if (!action.comment.empty()) out << CommentLines(action.comment);
+    if (!action.comment.empty()) out << CommentLines(action.comment, "  ");
     out << "  (:action " << action.name << "\n";
     out << "    :parameters (" << TypedList(action.parameters) << ")\n";
     out << "    :precondition (and";
