@@ -193,7 +193,7 @@ void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool
       cv::rectangle(image, cv::Point(x0 + 2, y_of(values[k])), cv::Point(x0 + bar - 2, y_of(0.0)), colours[k], cv::FILLED);
       const int xm = x0 + bar / 2;
       cv::line(image, {xm, y_of(values[k] - stds[k])}, {xm, y_of(values[k] + stds[k])}, black, 1, cv::LINE_AA);
-      cv::putText(image, Fixed(values[k]), {x0, y_of(values[k]) - 6}, font, 0.38, black, 1, cv::LINE_AA);
+      cv::putText(image, Fixed(values[k]), {x0 + 2, y_of(values[k] + stds[k]) - 6}, font, 0.38, black, 1, cv::LINE_AA);
     }
     const std::string label = MethodDisplayName(m.method);
     int baseline = 0;
