@@ -17,9 +17,9 @@ namespace motive {
 
 struct RnnParams {
   int hidden_size = 32;
-  int epochs = 200;
+  int epochs = 150;
   double learning_rate = 0.01;
-  double frames_per_second = 5.0;  ///< the tracks are subsampled to this rate
+  double frames_per_second = 3.0;  ///< the tracks are subsampled to this rate (speed)
 };
 
 /// Features per object, in the order of obj_id: position relative to the
