@@ -1,5 +1,6 @@
 // The method's commands: segment, reason, explain, goal.
 #include "app/cli.h"
+#include "app/overlay_commands.h"
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
 #include "reasoning/atoms.h"
@@ -129,6 +130,7 @@ struct ExplainOptions {
   int64_t run = 0;
   bool json_output = false;
   std::string png;
+  bool force = false;
 };
 
 void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector<Segment>& segments,
@@ -207,6 +209,8 @@ int RunExplain(ExplainOptions options, CommandEnv& env) {
                        std::to_string(options.segment) + " of demo " + options.demo + " (run `motive reason --demo " +
                        options.demo + "`)");
   const Domain domain = db->ReadDomain();
+  if (!options.png.empty())
+    WriteExplanationPng(options.db, options.demo, options.segment, run.id, options.png, options.force, env);
   if (options.json_output) {
     json j = SegmentDecisionJson(found->decision, segments[static_cast<size_t>(options.segment)], domain);
     j["demo"] = demo->info.id;
@@ -310,6 +314,8 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
                      sub.add_option("SEGMENT", o->segment, "the segment index")->check(CLI::NonNegativeNumber);
                      sub.add_option("--run", o->run, "the run (default: the newest complete run)");
                      sub.add_flag("--json", o->json_output, "print the segment object of the decisions export");
+                     sub.add_option("--png", o->png, "also draw the segment's evidence and numbers at its start frame (PNG)");
+                     sub.add_flag("--force", o->force, "overwrite an existing --png picture");
                      return [o, &env] { return RunExplain(*o, env); };
                    }});
   table.push_back({"goal", "the recognized goal of a demo beside the true one",

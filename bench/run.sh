@@ -13,3 +13,5 @@ echo "== planning: RRT* against the exact planar reference"
 "$build/bench/bench_planning" 100
 echo "== reasoning on the sample"
 bash bench/reason_bench.sh "$build" "$work"
+echo "== overlay video export against an ffmpeg transcode"
+bash bench/overlay_bench.sh "$build" "$work/overlay"

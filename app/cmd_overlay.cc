@@ -1,0 +1,189 @@
+// Pictures and videos of the reasoning: render, export video, explain --png.
+#include "app/overlay_commands.h"
+
+#include "app/pipeline.h"
+#include "app/progress.h"
+#include "exporters/overlay_video.h"
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+
+OverlayLayers ParseLayers(const std::string& text, const std::string& command) {
+  try {
+    return OverlayLayers::Parse(text);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(command + ": " + e.what());
+  }
+}
+
+void RefuseExistingOutput(const std::string& path, bool force, const std::string& command) {
+  if (!force && fs::exists(path)) throw CommandError(command + ": " + path + " exists (use --force to overwrite it)");
+}
+
+DemoRecord FindDemo(Database& db, const std::string& name, const std::string& command) {
+  if (name.empty()) throw CommandError(command + ": name a demo");
+  const auto demo = db.ReadDemo(name);
+  if (!demo) throw CommandError(command + ": no demo \"" + name + "\" in " + db.path());
+  return *demo;
+}
+
+// The run a picture shows: the one named, else the newest complete one,
+// else none (the picture then shows no decisions).
+std::optional<RunRecord> PictureRun(Database& db, int64_t run_id, const std::string& command) {
+  if (run_id > 0) return SelectRun(db, run_id, command);
+  return db.ReadLatestRun();
+}
+
+// Library errors (a frame out of range, a missing video) as one line naming the command.
+template <typename Function>
+auto AsCommandError(const std::string& command, Function&& function) {
+  try {
+    return function();
+  } catch (const CommandError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CommandError(command + ": " + e.what());
+  }
+}
+
+// ------------------------------------------------------------------- render
+
+struct RenderOptions {
+  std::string db, demo, output, layers = "all";
+  int frame = -1;
+  int64_t run = 0;
+  bool force = false;
+};
+
+int RunRender(RenderOptions o, CommandEnv& env) {
+  if (o.demo.empty()) o.demo = env.current_demo;
+  if (o.frame < 0) o.frame = env.current_frame;
+  if (o.frame < 0) throw CommandError("render: name a frame (--frame N)");
+  const OverlayLayers layers = ParseLayers(o.layers, "render");
+  RefuseExistingOutput(o.output, o.force, "render");
+  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
+  const DemoRecord demo = FindDemo(*db, o.demo, "render");
+  const auto run = PictureRun(*db, o.run, "render");
+  AsCommandError("render", [&] {
+    const cv::Mat image = RenderOverlayFrame(*db, demo, run ? &*run : nullptr, o.frame, layers);
+    WritePngFile(o.output, image, o.force);
+    return 0;
+  });
+  *env.err << "wrote " << o.output << " (demo " << demo.info.id << ", frame " << o.frame << ", "
+           << (run ? "run " + std::to_string(run->id) : std::string("no run yet: no decisions")) << ")\n";
+  return 0;
+}
+
+// ------------------------------------------------------------- export video
+
+struct VideoOptions {
+  std::string db, demo, output, out_dir, layers = "all", codec = "auto";
+  bool all = false;
+  int64_t run = 0;
+  bool force = false;
+};
+
+int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
+  const OverlayLayers layers = ParseLayers(o.layers, "export video");
+  if (o.all == !o.demo.empty()) throw CommandError("export video: name one demo or --all");
+  if (!o.all && o.output.empty()) throw CommandError("export video: name the output (-o out.mp4)");
+  if (o.all && o.out_dir.empty()) throw CommandError("export video: --all needs --out-dir DIR");
+  if (o.all && !o.output.empty()) throw CommandError("export video: with --all name --out-dir, not -o");
+  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
+  std::vector<DemoRecord> demos;
+  if (o.all) {
+    demos = db->ReadAllDemos();
+    if (demos.empty()) throw CommandError("export video: " + db->path() + " has no demos");
+  } else {
+    demos.push_back(FindDemo(*db, o.demo, "export video"));
+  }
+  std::vector<std::string> outputs;
+  for (const auto& demo : demos) outputs.push_back(o.all ? (fs::path(o.out_dir) / (demo.info.id + ".mp4")).string() : o.output);
+  // Every output is checked before any is written.
+  for (const auto& path : outputs) RefuseExistingOutput(path, o.force, "export video");
+  const auto run = PictureRun(*db, o.run, "export video");
+  if (o.all) fs::create_directories(o.out_dir);
+
+  OverlayVideoOptions options;
+  options.layers = layers;
+  options.force = o.force;
+  options.codec = o.codec;
+  const bool progress = env.progress && ProgressBar::StderrIsTerminal();
+  for (size_t i = 0; i < demos.size(); ++i) {
+    const DemoRecord& demo = demos[i];
+    ProgressBar bar("video " + demo.info.id, demo.info.num_frames, progress);
+    options.on_frame = [&bar] { bar.Advance(); };
+    const OverlayVideoResult result = AsCommandError("export video", [&] {
+      return ExportOverlayVideo(*db, demo, run ? &*run : nullptr, outputs[i], options);
+    });
+    bar.Finish();
+    *env.err << "wrote " << result.path << ": " << result.frames << " frames at " << result.fps << " fps, "
+             << result.width << "x" << result.height << ", " << result.codec << ", over "
+             << (result.video_background ? "the video" : "the rendered scene (no video)") << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddOverlayCommands(std::vector<CommandSpec>& table) {
+  table.push_back({"render", "one frame of a demo with the reasoning drawn over it, as PNG",
+                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
+                     auto o = std::make_shared<RenderOptions>();
+                     AddDbOption(sub, o->db, env);
+                     sub.add_option("DEMO", o->demo, "the demo (default: the shell's current one)");
+                     sub.add_option("--frame", o->frame, "the frame (default: the shell's current one)")
+                         ->check(CLI::NonNegativeNumber);
+                     sub.add_option("-o,--output", o->output, "the picture (.png)")->required();
+                     sub.add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
+                     sub.add_option("--layers", o->layers,
+                                    "comma-separated: regions,trajectories,hulls,paths,poses,labels,timeline (or all, none)")
+                         ->capture_default_str();
+                     sub.add_flag("--force", o->force, "overwrite an existing picture");
+                     return [o, &env] { return RunRender(*o, env); };
+                   }});
+}
+
+VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
+  auto o = std::make_shared<VideoOptions>();
+  CLI::App* v = export_cmd.add_subcommand(
+      "video", "every frame of a demo's video with the reasoning drawn over it, as MP4 (H.264 or MPEG-4)");
+  AddDbOption(*v, o->db, env);
+  v->add_option("demo", o->demo, "the demo");
+  v->add_flag("--all", o->all, "every demo, as DIR/ID.mp4");
+  v->add_option("-o,--output", o->output, "the video (.mp4)");
+  v->add_option("--out-dir", o->out_dir, "with --all: the folder");
+  v->add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
+  v->add_option("--layers", o->layers,
+                "comma-separated: regions,trajectories,hulls,paths,poses,labels,timeline (or all, none)")
+      ->capture_default_str();
+  v->add_option("--codec", o->codec, "avc1 (H.264), mp4v (MPEG-4), or auto: avc1 where available")
+      ->check(CLI::IsMember({"auto", "avc1", "mp4v"}))
+      ->capture_default_str();
+  v->add_flag("--force", o->force, "overwrite existing videos");
+  return {v, [o, &env] { return RunExportVideo(*o, env); }};
+}
+
+void WriteExplanationPng(const std::string& db_path, const std::string& demo_name, int segment, int64_t run_id,
+                         const std::string& png, bool force, CommandEnv& env) {
+  RefuseExistingOutput(png, force, "explain");
+  auto db = Database::Open(db_path, Database::Mode::kReadOnly);
+  const DemoRecord demo = FindDemo(*db, demo_name, "explain");
+  const RunRecord run = SelectRun(*db, run_id, "explain");
+  AsCommandError("explain", [&] {
+    WritePngFile(png, RenderExplanationPicture(*db, demo, &run, segment, OverlayLayers{}), force);
+    return 0;
+  });
+  *env.err << "wrote " << png << " (demo " << demo.info.id << ", segment " << segment << " at frame "
+           << db->ReadSegments(demo.id).at(static_cast<size_t>(segment)).start_frame << ")\n";
+}
+
+}  // namespace motive

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Cost of `motive export video` (decode, draw every overlay layer, encode)
+# against a plain transcode of the same video by ffmpeg with the same codec,
+# measured side by side in the same run; the target is at most about 1.5x.
+#   bench/overlay_bench.sh [BUILD_DIR] [WORK_DIR] [CODEC]
+# CODEC is avc1 (H.264, ffmpeg's libx264) or mp4v (MPEG-4, ffmpeg's mpeg4);
+# default: avc1. Each side runs three times; the fastest run counts.
+set -euo pipefail
+build="${1:-build}"
+work="${2:-$(mktemp -d)}"
+codec="${3:-avc1}"
+motive="$build/app/motive"
+case "$codec" in
+  avc1) ffmpeg_codec=libx264 ;;
+  mp4v) ffmpeg_codec=mpeg4 ;;
+  *) echo "codec must be avc1 or mp4v, not $codec" >&2; exit 2 ;;
+esac
+command -v ffmpeg >/dev/null || { echo "ffmpeg is not installed" >&2; exit 1; }
+mkdir -p "$work"
+if [ ! -f "$work/kitchen/demos/000001/rgb.mp4" ]; then
+  # The first demo of the sample at its default size (640x480), with video.
+  "$motive" samples kitchen --out "$work/kitchen" --max-demos 1 --demos-per-task 1 >/dev/null 2>&1
+fi
+if [ ! -f "$work/kitchen.db" ]; then
+  "$motive" import "$work/kitchen" --db "$work/kitchen.db" >/dev/null 2>&1
+  "$motive" reason --all --db "$work/kitchen.db" --set planner_iterations=300 >/dev/null 2>&1
+fi
+video="$work/kitchen/demos/000001/rgb.mp4"
+frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$video")
+size=$(ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=s=x:p=0 "$video")
+
+best() { sort -g | head -1; }
+time_of() {  # seconds of wall time of the command
+  local start end
+  start=$(date +%s.%N)
+  "$@" >/dev/null 2>&1
+  end=$(date +%s.%N)
+  echo "$end - $start" | bc -l
+}
+overlay_s=$(for i in 1 2 3; do
+  time_of "$motive" export video 000001 --db "$work/kitchen.db" -o "$work/overlay.mp4" --codec "$codec" --force
+done | best)
+ffmpeg_s=$(for i in 1 2 3; do
+  time_of ffmpeg -nostdin -y -v error -i "$video" -c:v "$ffmpeg_codec" -pix_fmt yuv420p "$work/transcode.mp4"
+done | best)
+out_frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$work/overlay.mp4")
+printf "video:     %s frames, %s, %s (%s)\n" "$frames" "$size" "$codec" "$ffmpeg_codec"
+printf "overlay:   motive export video  %.2f s = %.0f frames/s (%s frames written)\n" "$overlay_s" "$(echo "$frames / $overlay_s" | bc -l)" "$out_frames"
+printf "reference: ffmpeg transcode     %.2f s = %.0f frames/s\n" "$ffmpeg_s" "$(echo "$frames / $ffmpeg_s" | bc -l)"
+printf "ratio:     the overlay export costs %.2f x the plain transcode\n" "$(echo "$overlay_s / $ffmpeg_s" | bc -l)"

@@ -1,0 +1,339 @@
+#include "exporters/overlay_video.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool EndsWithIgnoringCase(const std::string& text, const std::string& suffix) {
+  if (text.size() < suffix.size()) return false;
+  for (size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(text[text.size() - suffix.size() + i])) !=
+        std::tolower(static_cast<unsigned char>(suffix[i])))
+      return false;
+  return true;
+}
+
+void RefuseExisting(const std::string& path, bool force) {
+  if (!force && fs::exists(path)) throw std::runtime_error(path + " exists (use --force to overwrite it)");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw std::runtime_error(path + ": folder " + parent.string() + " does not exist");
+}
+
+// Opens the demo's video for sequential decoding; nullopt without video.
+std::optional<cv::VideoCapture> OpenVideo(Database& db, const DemoRecord& demo) {
+  const auto video = db.ReadVideo(demo.id);
+  if (!video || video->path.empty()) return std::nullopt;
+  if (!fs::exists(video->path))
+    throw std::runtime_error("video " + video->path + " of demo " + demo.info.id +
+                             " is missing (it was there at import; re-import from its new place)");
+  cv::VideoCapture capture;
+  if (video->codec == "images")
+    capture.open((fs::path(video->path) / "%06d.png").string(), cv::CAP_IMAGES);
+  else
+    capture.open(video->path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) throw std::runtime_error("video " + video->path + " of demo " + demo.info.id + " does not open");
+  return capture;
+}
+
+std::runtime_error EndedEarly(const DemoRecord& demo, int decoded, int expected) {
+  return std::runtime_error("the video of demo " + demo.info.id + " ended after " + std::to_string(decoded) +
+                            " frames; its poses have " + std::to_string(expected));
+}
+
+// A bounded queue between two threads; Close() wakes both sides for good.
+template <typename T>
+class BoundedQueue {
+ public:
+  explicit BoundedQueue(size_t capacity) : capacity_(capacity) {}
+  bool Push(T item) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_full_.wait(lock, [&] { return closed_ || items_.size() < capacity_; });
+    if (closed_) return false;
+    items_.push_back(std::move(item));
+    not_empty_.notify_one();
+    return true;
+  }
+  std::optional<T> Pop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_empty_.wait(lock, [&] { return closed_ || !items_.empty(); });
+    if (items_.empty()) return std::nullopt;
+    T item = std::move(items_.front());
+    items_.pop_front();
+    not_full_.notify_one();
+    return item;
+  }
+  /// Without waiting: false when full or closed.
+  bool TryPush(T item) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_ || items_.size() >= capacity_) return false;
+    items_.push_back(std::move(item));
+    not_empty_.notify_one();
+    return true;
+  }
+  /// Without waiting: nullopt when empty.
+  std::optional<T> TryPop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (items_.empty()) return std::nullopt;
+    T item = std::move(items_.front());
+    items_.pop_front();
+    not_full_.notify_one();
+    return item;
+  }
+  void Close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+    not_full_.notify_all();
+    not_empty_.notify_all();
+  }
+
+ private:
+  size_t capacity_;
+  std::deque<T> items_;
+  bool closed_ = false;
+  std::mutex mutex_;
+  std::condition_variable not_full_, not_empty_;
+};
+
+// The first error of any thread, rethrown on the calling one.
+class FirstError {
+ public:
+  void Set(std::exception_ptr error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = error;
+  }
+  void RethrowIfAny() {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::exception_ptr error_;
+};
+
+}  // namespace
+
+OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run) {
+  OverlayDemo overlay;
+  overlay.demo_id = demo.info.id;
+  overlay.domain = domain;
+  overlay.camera = db.ReadCamera(demo.id);
+  if (overlay.camera.width <= 0 || overlay.camera.height <= 0) {
+    overlay.camera.width = demo.width;
+    overlay.camera.height = demo.height;
+  }
+  overlay.tracks = db.ReadTracks(demo.id);
+  overlay.segments = db.ReadSegments(demo.id);
+  overlay.labels.assign(overlay.segments.size(), "");
+  for (const LabelRecord& label : db.ReadLabels(demo.id))
+    for (size_t i = 0; i < overlay.segments.size(); ++i)
+      if (overlay.segments[i].id == label.segment_id) overlay.labels[i] = label.judgement;
+  if (run != nullptr) {
+    bool stale = false;
+    for (const StoredDecision& stored : db.ReadDecisions(run->id, demo.id)) {
+      overlay.decisions.push_back(stored.decision);
+      stale = stale || stored.stale;
+    }
+    // The hulls are drawn as the run computed them.
+    const nlohmann::json params = nlohmann::json::parse(run->params_json, nullptr, false);
+    if (params.is_object()) {
+      if (params.contains("smoothing_half_window") && params["smoothing_half_window"].is_number())
+        overlay.smoothing_half_window = params["smoothing_half_window"].get<int>();
+      if (params.contains("swept_hull_max_poses") && params["swept_hull_max_poses"].is_number())
+        overlay.swept_hull_max_poses = params["swept_hull_max_poses"].get<int>();
+    }
+    overlay.run_text = "run " + std::to_string(run->id) + " (" + run->method + ")" + (stale ? " STALE" : "");
+  }
+  return overlay;
+}
+
+namespace {
+
+// Decodes frames 0..frame in order and keeps the last; nullopt without video.
+std::optional<cv::Mat> DecodeFrame(Database& db, const DemoRecord& demo, int frame) {
+  auto capture = OpenVideo(db, demo);
+  if (!capture) return std::nullopt;
+  cv::Mat image;
+  for (int f = 0; f <= frame; ++f)
+    if (!capture->read(image) || image.empty()) throw EndedEarly(demo, f, frame + 1);
+  return image;
+}
+
+void CheckFrame(const DemoRecord& demo, int frame, int num_frames) {
+  if (frame < 0 || frame >= num_frames)
+    throw std::out_of_range("frame " + std::to_string(frame) + " is outside demo " + demo.info.id + " (frames 0-" +
+                            std::to_string(num_frames - 1) + ")");
+}
+
+}  // namespace
+
+cv::Mat RenderOverlayFrame(Database& db, const DemoRecord& demo, const RunRecord* run, int frame,
+                           const OverlayLayers& layers) {
+  const Domain domain = db.ReadDomain();
+  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
+  CheckFrame(demo, frame, data.tracks.num_frames);
+  OverlayOptions options;
+  options.layers = layers;
+  OverlayPainter painter(std::move(data), options);
+  const std::optional<cv::Mat> background = DecodeFrame(db, demo, frame);
+  cv::Mat image;
+  painter.DrawFrame(frame, background ? &*background : nullptr, image);
+  return image;
+}
+
+cv::Mat RenderExplanationPicture(Database& db, const DemoRecord& demo, const RunRecord* run, int segment_index,
+                                 const OverlayLayers& layers) {
+  const Domain domain = db.ReadDomain();
+  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
+  if (segment_index < 0 || segment_index >= static_cast<int>(data.segments.size()))
+    throw std::out_of_range("demo " + demo.info.id + " has no segment " + std::to_string(segment_index));
+  OverlayOptions options;
+  options.layers = layers;
+  OverlayPainter painter(std::move(data), options);
+  const std::optional<cv::Mat> background = DecodeFrame(db, demo, painter.KeyFrame(segment_index));
+  cv::Mat image;
+  painter.DrawExplanation(segment_index, background ? &*background : nullptr, image);
+  return image;
+}
+
+void WritePngFile(const std::string& path, const cv::Mat& image, bool force) {
+  if (!EndsWithIgnoringCase(path, ".png")) throw std::runtime_error(path + ": the picture's name must end in .png");
+  RefuseExisting(path, force);
+  const std::string partial = path + ".partial.png";
+  if (!cv::imwrite(partial, image)) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    throw std::runtime_error("cannot write " + path);
+  }
+  fs::rename(partial, path);
+}
+
+OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, const RunRecord* run,
+                                      const std::string& out_path, const OverlayVideoOptions& options) {
+  if (!EndsWithIgnoringCase(out_path, ".mp4")) throw std::runtime_error(out_path + ": the video's name must end in .mp4");
+  if (options.codec != "auto" && options.codec != "avc1" && options.codec != "mp4v")
+    throw std::runtime_error("unknown codec \"" + options.codec + "\" (auto, avc1 or mp4v)");
+  RefuseExisting(out_path, options.force);
+
+  const Domain domain = db.ReadDomain();
+  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
+  const int num_frames = data.tracks.num_frames;
+  const auto video = db.ReadVideo(demo.id);
+  std::optional<cv::VideoCapture> capture = OpenVideo(db, demo);
+  OverlayVideoResult result;
+  result.path = out_path;
+  result.fps = video && video->fps > 0 ? video->fps
+                                       : (demo.info.fps > 0 ? demo.info.fps : (data.tracks.fps > 0 ? data.tracks.fps : 30.0));
+  result.video_background = capture.has_value();
+  OverlayOptions overlay_options;
+  overlay_options.layers = options.layers;
+  OverlayPainter painter(std::move(data), overlay_options);
+  result.width = painter.width();
+  result.height = painter.height();
+
+  // cv::VideoWriter picks the container from the name, so the partial file ends in .mp4 too.
+  const std::string partial = out_path + ".partial.mp4";
+  cv::VideoWriter writer;
+  const std::vector<std::string> codecs =
+      options.codec == "auto" ? std::vector<std::string>{"avc1", "mp4v"} : std::vector<std::string>{options.codec};
+  for (const std::string& codec : codecs) {
+    writer.open(partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), result.fps,
+                cv::Size(result.width, result.height));
+    if (writer.isOpened()) {
+      result.codec = codec;
+      break;
+    }
+  }
+  std::error_code ignored;
+  if (!writer.isOpened()) {
+    fs::remove(partial, ignored);
+    throw std::runtime_error("cannot open an MP4 writer for " + out_path + " with codec " + options.codec);
+  }
+
+  // Three stages on three threads: decoding, drawing (the GL context's
+  // thread), encoding. Small queues keep memory flat.
+  BoundedQueue<cv::Mat> decoded(4), drawn(4);
+  // Written frames go back to the decoder: no page faults from fresh buffers.
+  BoundedQueue<cv::Mat> recycled(12);
+  FirstError error;
+  std::thread decoder([&] {
+    try {
+      if (capture) {
+        for (int f = 0; f < num_frames; ++f) {
+          cv::Mat frame = recycled.TryPop().value_or(cv::Mat());
+          if (!capture->read(frame) || frame.empty()) throw EndedEarly(demo, f, num_frames);
+          if (!decoded.Push(std::move(frame))) break;
+        }
+      }
+    } catch (...) {
+      error.Set(std::current_exception());
+      decoded.Close();
+      drawn.Close();
+    }
+    decoded.Close();
+  });
+  std::thread encoder([&] {
+    try {
+      while (auto image = drawn.Pop()) {
+        writer.write(*image);
+        recycled.TryPush(std::move(*image));
+        ++result.frames;
+        if (options.on_frame) options.on_frame();
+      }
+    } catch (...) {
+      error.Set(std::current_exception());
+      decoded.Close();
+      drawn.Close();
+    }
+  });
+  try {
+    for (int f = 0; f < num_frames; ++f) {
+      cv::Mat image;
+      if (capture) {
+        std::optional<cv::Mat> background = decoded.Pop();
+        if (!background) break;  // the decoder failed
+        image = std::move(*background);
+        painter.DrawFrame(f, &image, image);  // in place: the decoded frame is ours
+      } else {
+        painter.DrawFrame(f, nullptr, image);
+      }
+      if (!drawn.Push(std::move(image))) break;
+    }
+  } catch (...) {
+    error.Set(std::current_exception());
+    decoded.Close();
+  }
+  drawn.Close();
+  decoder.join();
+  encoder.join();
+  writer.release();
+  try {
+    error.RethrowIfAny();
+    if (result.frames != num_frames)
+      throw std::runtime_error("wrote " + std::to_string(result.frames) + " of " + std::to_string(num_frames) +
+                               " frames of " + out_path);
+    fs::rename(partial, out_path);
+  } catch (...) {
+    fs::remove(partial, ignored);
+    throw;
+  }
+  return result;
+}
+
+}  // namespace motive

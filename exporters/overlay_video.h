@@ -1,0 +1,59 @@
+// Overlay pictures and videos of a stored demo: reads the demo and a run's
+// decisions from the store, decodes its video sequentially (frame i of the
+// video is pose frame i: no seeking, no drift), draws render/overlay over
+// each frame and writes PNG or MP4 (H.264 'avc1', else MPEG-4 'mp4v').
+#pragma once
+
+#include "render/overlay.h"
+#include "store/database.h"
+
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <string>
+
+namespace motive {
+
+/// The demo's overlay data: domain, camera, tracks, segments, labels and,
+/// with a run, its decisions (hull parameters from the run's parameters).
+OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run);
+
+/// Frame `frame` of the demo with overlays, over its video frame (decoded
+/// sequentially from the start) or, without video, over the rendered scene.
+/// Throws std::out_of_range for a frame outside the demo.
+cv::Mat RenderOverlayFrame(Database& db, const DemoRecord& demo, const RunRecord* run, int frame,
+                           const OverlayLayers& layers);
+
+/// The explanation picture of segment `segment_index` (OverlayPainter::DrawExplanation).
+cv::Mat RenderExplanationPicture(Database& db, const DemoRecord& demo, const RunRecord* run, int segment_index,
+                                 const OverlayLayers& layers);
+
+/// Writes `image` as PNG at `path`; refuses an existing file unless `force`
+/// and a name not ending in .png. Throws std::runtime_error naming the file.
+void WritePngFile(const std::string& path, const cv::Mat& image, bool force);
+
+struct OverlayVideoOptions {
+  OverlayLayers layers;
+  bool force = false;      ///< overwrite an existing output
+  std::string codec = "auto";  ///< "avc1", "mp4v", or "auto": avc1 where the backend has it, else mp4v
+  std::function<void()> on_frame;  ///< called after each frame is written (a progress bar)
+};
+
+struct OverlayVideoResult {
+  std::string path;
+  int frames = 0;
+  double fps = 0.0;
+  int width = 0;
+  int height = 0;
+  std::string codec;            ///< the FourCC used
+  bool video_background = false;  ///< false: the rendered scene (the demo has no video)
+};
+
+/// Every frame of the demo with overlays as an MP4 at `out_path` (which must
+/// end in .mp4), with the source's frame count and frame rate. Written to a
+/// temporary file beside it and renamed at the end, so a failure leaves
+/// nothing behind. Decoding, drawing and encoding run on three threads.
+OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, const RunRecord* run,
+                                      const std::string& out_path, const OverlayVideoOptions& options);
+
+}  // namespace motive

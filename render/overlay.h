@@ -1,0 +1,122 @@
+// Pictures of the reasoning: a demo's frame with its evidence drawn in 3-D
+// through the demo's camera (region outlines, observed trajectories, the
+// swept hulls a segment blocked, the RRT* paths of both hypotheses of Eq. 2
+// from s and from q, start and end poses) and in 2-D on the read-back image
+// (labels, a timeline strip of segments and atoms). Takes plain data: the
+// caller reads the demo from the store and decodes the video.
+//
+// Usage (one painter per demo; it owns one Renderer, so one thread):
+//   motive::OverlayDemo demo;            // domain, camera, tracks, segments, decisions, ...
+//   motive::OverlayPainter painter(std::move(demo), {});
+//   cv::Mat image;
+//   painter.DrawFrame(frame_index, &video_frame, image);  // nullptr: the rendered scene
+#pragma once
+
+#include "reasoning/planning.h"
+#include "reasoning/predicates.h"
+#include "reasoning/types.h"
+#include "render/scene_renderer.h"
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace motive {
+
+/// Which layers an overlay shows (`--layers regions,trajectories,...`).
+struct OverlayLayers {
+  bool regions = true;       ///< region outlines and names on the table
+  bool trajectories = true;  ///< each object's observed path so far, fading with age
+  bool hulls = true;         ///< swept hulls of the later motions a moving segment blocked
+  bool paths = true;         ///< RRT* paths of the task and motion hypotheses, from s and from q
+  bool poses = true;         ///< ghosts and markers at the moving segment's s and q
+  bool labels = true;        ///< object names, the segment's decision, a header line
+  bool timeline = true;      ///< the strip along the bottom: segments by decision, frame, atoms
+
+  /// Every layer name, in drawing order.
+  static const std::vector<std::string>& Names();
+  static OverlayLayers None();
+  /// Parses a comma-separated list of layer names, or "all" or "none";
+  /// throws std::invalid_argument naming an unknown layer and the known ones.
+  static OverlayLayers Parse(const std::string& comma_separated);
+  /// The comma-separated names of the layers that are on.
+  std::string ToString() const;
+};
+
+/// One demo as the overlay needs it, as plain data.
+struct OverlayDemo {
+  std::string demo_id;
+  Domain domain;
+  DemoCamera camera;
+  DemoTracks tracks;
+  std::vector<Segment> segments;
+  /// A run's decisions (any order, matched by segment_index); may be empty.
+  std::vector<SegmentDecision> decisions;
+  /// Per segment, the swept hull of its object along its trajectory. Left
+  /// empty, the painter computes the hulls of the segments a decision blocked
+  /// (SegmentSweptHulls with the two parameters below).
+  std::vector<ConvexHull3> swept_hulls;
+  int smoothing_half_window = 7;
+  int swept_hull_max_poses = 64;
+  /// Per segment, a person's judgement ("intended", "unintended", "unsure") or empty.
+  std::vector<std::string> labels;
+  /// Atoms on every frame; EvaluatePredicates is run when it is empty.
+  PredicateTimeline timeline;
+  /// Shown in the header, e.g. "run 3 (ours, seed 1)"; may be empty.
+  std::string run_text;
+};
+
+struct OverlayOptions {
+  OverlayLayers layers;
+  int width = 0;   ///< image size; 0: the camera's
+  int height = 0;
+  int msaa_samples = 4;
+  /// Trajectory points older than this fade to `trajectory_min_alpha`.
+  double trajectory_fade_seconds = 3.0;
+  double trajectory_min_alpha = 0.45;
+};
+
+/// Colours shared by the pictures, the timeline and the README legend (BGR).
+cv::Scalar DecisionColor(const std::string& decision);  ///< "task", "motion", "none", "" (no decision)
+cv::Scalar HypothesisColor(HypothesisKind kind);
+
+class OverlayPainter {
+ public:
+  /// Precomputes everything that does not change per frame (trajectories,
+  /// hulls, start and end poses, the timeline strip) and creates the
+  /// Renderer. Throws std::invalid_argument for a demo without frames or
+  /// camera, or whose segments lie outside its frames; RenderError from GL.
+  OverlayPainter(OverlayDemo demo, const OverlayOptions& options = {});
+  ~OverlayPainter();
+  OverlayPainter(const OverlayPainter&) = delete;
+  OverlayPainter& operator=(const OverlayPainter&) = delete;
+
+  /// Draws frame `frame` over `background` (a decoded video frame, 8-bit,
+  /// stretched to the image size; it may be `image_bgr` itself, drawn in
+  /// place) into `image_bgr`; without a background the table, regions and
+  /// objects are rendered at that frame's poses. Throws std::out_of_range
+  /// for a frame outside the demo.
+  void DrawFrame(int frame, const cv::Mat* background, cv::Mat& image_bgr);
+
+  /// The explanation picture of segment `segment_index` at its key frame
+  /// (KeyFrame): its whole observed trajectory, the hulls it blocked, both
+  /// hypotheses' paths, s and q, and its numbers (C(ξ), C*(s→g), C*(q→g),
+  /// log P(ξ|g) of Eq. 2, decision, margin) written on it. Throws
+  /// std::out_of_range for an unknown segment.
+  void DrawExplanation(int segment_index, const cv::Mat* background, cv::Mat& image_bgr);
+
+  /// The frame an explanation is drawn at: the segment's start frame.
+  int KeyFrame(int segment_index) const;
+  int num_frames() const;
+  int width() const;
+  int height() const;
+  const OverlayDemo& demo() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace motive

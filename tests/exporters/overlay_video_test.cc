@@ -1,0 +1,299 @@
+// Overlay videos and pictures of a stored demo: every source frame comes out
+// once, in order, at the source's rate and size (OpenCV and, where
+// installed, ffprobe agree); demos without video get the rendered scene; bad
+// requests fail and leave nothing behind.
+#include "exporters/overlay_video.h"
+
+#include "common/mini_bundle.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr int kWidth = 160;
+constexpr int kHeight = 120;
+constexpr int kFrames = 24;
+constexpr double kFps = 10.0;
+
+// Frame f of the source video is a flat grey whose level encodes f, 10
+// levels apart, so a frame that comes out in the wrong place is seen (two
+// lossy encodings move a level by up to about 4).
+int GreyOfFrame(int frame) { return 15 + 10 * frame; }
+
+void WriteSourceVideo(const fs::path& path, int frames) {
+  cv::VideoWriter writer(path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), kFps,
+                         cv::Size(kWidth, kHeight));
+  ASSERT_TRUE(writer.isOpened());
+  for (int f = 0; f < frames; ++f) writer.write(cv::Mat(kHeight, kWidth, CV_8UC3, cv::Scalar::all(GreyOfFrame(f))));
+}
+
+struct Project {
+  fs::path dir;
+  std::unique_ptr<Database> db;
+  DemoRecord with_video, without_video;
+  RunRecord run;
+};
+
+Eigen::Isometry3d At(double x, double y) {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(x, y, 0.0);
+  return X_WO;
+}
+
+// Two demos of one bowl moved across a small table, one with a video.
+Project MakeProject(int video_frames = kFrames) {
+  Project p;
+  p.dir = testing::MakeTempDir("overlay_video");
+  p.db = Database::Open((p.dir / "project.db").string(), Database::Mode::kCreate);
+  Domain domain;
+  domain.name = "tiny";
+  domain.table_min = Eigen::Vector2d(0.0, 0.0);
+  domain.table_max = Eigen::Vector2d(1.0, 0.6);
+  domain.regions = {{"workspace", {{0.05, 0.05}, {0.55, 0.05}, {0.55, 0.55}, {0.05, 0.55}}},
+                    {"storage", {{0.70, 0.05}, {0.95, 0.05}, {0.95, 0.55}, {0.70, 0.55}}}};
+  domain.region_predicates = {{"in_workspace", {"workspace"}}, {"in_storage", {"storage"}}};
+  ObjectModel bowl;
+  bowl.name = "bowl";
+  bowl.obj_id = 1;
+  bowl.mesh = testing::BoxMesh(0.08, 0.08, 0.05);
+  domain.objects = {bowl};
+
+  CameraFrame camera;
+  camera.K << 140.0, 0.0, 79.5, 0.0, 140.0, 59.5, 0.0, 0.0, 1.0;
+  const Eigen::Vector3d eye(0.5, -0.55, 0.75), target(0.5, 0.3, 0.0);
+  const Eigen::Vector3d z_C = (target - eye).normalized();
+  const Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() << x_C, z_C.cross(x_C), z_C;
+  X_WC.translation() = eye;
+  camera.X_CW = X_WC.inverse();
+  DemoCamera demo_camera;
+  demo_camera.frames = {camera};
+  demo_camera.width = kWidth;
+  demo_camera.height = kHeight;
+
+  DemoTracks tracks;
+  tracks.num_frames = kFrames;
+  tracks.fps = kFps;
+  ObjectTrack track;
+  track.obj_id = 1;
+  for (int f = 0; f < kFrames; ++f)
+    track.samples.push_back({At(0.2 + 0.6 * std::clamp((f - 4) / 14.0, 0.0, 1.0), 0.3), 1.0, PoseStatus::kObserved});
+  tracks.tracks = {track};
+
+  Transaction tx(*p.db);
+  p.db->WriteDomain(domain, "{}", "0");
+  for (int k = 0; k < 2; ++k) {
+    DemoRecord demo;
+    demo.info.id = k == 0 ? "000001" : "000002";
+    demo.info.fps = kFps;
+    demo.info.num_frames = kFrames;
+    demo.width = kWidth;
+    demo.height = kHeight;
+    demo.pose_source = "gt";
+    if (k == 0) demo.info.video = "rgb.mp4";
+    demo.id = p.db->WriteDemo(demo);
+    p.db->WriteCamera(demo.id, demo_camera);
+    p.db->WriteTracks(demo.id, tracks);
+    if (k == 0) {
+      const fs::path video = p.dir / "rgb.mp4";
+      WriteSourceVideo(video, video_frames);
+      p.db->WriteVideo(demo.id, {video.string(), "0", kFrames, kFps, kWidth, kHeight, "mp4v"});
+      p.with_video = demo;
+    } else {
+      p.without_video = demo;
+    }
+  }
+  RunRecord run;
+  run.method = "ours";
+  run.status = "complete";
+  run.id = p.db->WriteRun(run);
+  p.run = run;
+  for (const DemoRecord* demo : {&p.with_video, &p.without_video}) {
+    Segment segment{0, 1, 4, 18, SegmentOrigin::kAutomatic, 0};
+    const int64_t id = p.db->InsertSegment(demo->id, segment);
+    SegmentDecision decision;
+    decision.segment_index = 0;
+    decision.task_predicates = {"in_storage(bowl)"};
+    decision.intended = decision.task_predicates;
+    decision.decision = "task";
+    p.db->WriteDecision(run.id, id, 0, decision, {id});
+  }
+  tx.Commit();
+  return p;
+}
+
+struct Probe {
+  int frames = 0;
+  double fps = 0;
+  int width = 0, height = 0;
+};
+
+Probe ProbeWithOpenCv(const fs::path& path) {
+  cv::VideoCapture capture(path.string(), cv::CAP_FFMPEG);
+  Probe probe;
+  if (!capture.isOpened()) return probe;
+  probe.fps = capture.get(cv::CAP_PROP_FPS);
+  probe.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+  probe.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+  cv::Mat frame;
+  while (capture.read(frame)) ++probe.frames;
+  return probe;
+}
+
+bool HaveFfprobe() { return std::system("command -v ffprobe > /dev/null 2>&1") == 0; }
+
+nlohmann::json Ffprobe(const fs::path& path) {
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames,r_frame_rate,width,height -of json '" + path.string() + "'";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string text;
+  char buffer[4096];
+  while (pipe != nullptr && fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+  if (pipe != nullptr) pclose(pipe);
+  return nlohmann::json::parse(text);
+}
+
+std::vector<fs::path> FilesIn(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) files.push_back(entry.path().filename());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(OverlayVideo, EveryFrameAtTheSourceRateAndSize) {
+  Project p = MakeProject();
+  const fs::path out = p.dir / "overlay.mp4";
+  int progress = 0;
+  OverlayVideoOptions options;
+  options.on_frame = [&] { ++progress; };
+  const OverlayVideoResult result = ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+  EXPECT_EQ(result.frames, kFrames);
+  EXPECT_EQ(progress, kFrames);
+  EXPECT_TRUE(result.video_background);
+  EXPECT_TRUE(result.codec == "avc1" || result.codec == "mp4v") << result.codec;
+
+  const Probe probe = ProbeWithOpenCv(out);
+  EXPECT_EQ(probe.frames, kFrames);
+  EXPECT_NEAR(probe.fps, kFps, 1e-6);
+  EXPECT_EQ(probe.width, kWidth);
+  EXPECT_EQ(probe.height, kHeight);
+  if (!HaveFfprobe()) GTEST_SKIP() << "ffprobe is not installed; checked with OpenCV only";
+  const nlohmann::json stream = Ffprobe(out).at("streams").at(0);
+  EXPECT_EQ(std::stoi(stream.at("nb_read_frames").get<std::string>()), kFrames);
+  EXPECT_EQ(stream.at("r_frame_rate").get<std::string>(), "10/1");
+  EXPECT_EQ(stream.at("width").get<int>(), kWidth);
+  EXPECT_EQ(stream.at("height").get<int>(), kHeight);
+}
+
+// Frame f of the output is drawn over frame f of the source: no frame is
+// dropped, doubled or shifted.
+TEST(OverlayVideo, FramesStayMatchedToTheirPoseFrames) {
+  Project p = MakeProject();
+  const fs::path out = p.dir / "plain.mp4";
+  OverlayVideoOptions options;
+  options.layers = OverlayLayers::None();
+  ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+  cv::VideoCapture capture(out.string(), cv::CAP_FFMPEG);
+  cv::Mat frame;
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_TRUE(capture.read(frame)) << f;
+    EXPECT_NEAR(cv::mean(frame)[1], GreyOfFrame(f), 4.9) << "frame " << f;
+  }
+  EXPECT_FALSE(capture.read(frame));
+}
+
+TEST(OverlayVideo, OnePictureIsTheSequentiallyDecodedFrame) {
+  Project p = MakeProject();
+  for (int f : {0, 7, kFrames - 1}) {
+    const cv::Mat plain = RenderOverlayFrame(*p.db, p.with_video, &p.run, f, OverlayLayers::None());
+    EXPECT_NEAR(cv::mean(plain)[1], GreyOfFrame(f), 4.9) << "frame " << f;
+    const cv::Mat drawn = RenderOverlayFrame(*p.db, p.with_video, &p.run, f, OverlayLayers{});
+    EXPECT_GT(cv::norm(drawn, plain, cv::NORM_L1), 0.0);
+  }
+}
+
+TEST(OverlayVideo, DemoWithoutVideoGetsTheRenderedScene) {
+  Project p = MakeProject();
+  const fs::path out = p.dir / "rendered.mp4";
+  const OverlayVideoResult result = ExportOverlayVideo(*p.db, p.without_video, nullptr, out.string(), {});
+  EXPECT_FALSE(result.video_background);
+  const Probe probe = ProbeWithOpenCv(out);
+  EXPECT_EQ(probe.frames, kFrames);
+  EXPECT_NEAR(probe.fps, kFps, 1e-6);
+  EXPECT_EQ(probe.width, kWidth);
+  // The table is drawn: the middle of the picture is not the clear colour.
+  cv::VideoCapture capture(out.string(), cv::CAP_FFMPEG);
+  cv::Mat frame;
+  ASSERT_TRUE(capture.read(frame));
+  const cv::Vec3b centre = frame.at<cv::Vec3b>(kHeight / 2, kWidth / 2);
+  EXPECT_GT(cv::norm(cv::Vec3d(centre) - cv::Vec3d(235, 235, 235)), 20.0);
+}
+
+TEST(OverlayVideo, BadRequestsWriteNothing) {
+  Project p = MakeProject();
+  const auto before = FilesIn(p.dir);
+  const fs::path existing = p.dir / "taken.mp4";
+  testing::WriteFile(existing, "not a video");
+  try {
+    ExportOverlayVideo(*p.db, p.with_video, &p.run, existing.string(), {});
+    FAIL() << "an existing file was overwritten";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--force"));
+  }
+  EXPECT_EQ(testing::ReadFile(existing), "not a video");
+  EXPECT_THROW(ExportOverlayVideo(*p.db, p.with_video, &p.run, (p.dir / "overlay.avi").string(), {}),
+               std::runtime_error);
+  EXPECT_THROW(RenderOverlayFrame(*p.db, p.with_video, &p.run, kFrames, {}), std::out_of_range);
+  fs::remove(existing);
+  EXPECT_EQ(FilesIn(p.dir), before);
+
+  // --force replaces it.
+  testing::WriteFile(existing, "not a video");
+  OverlayVideoOptions force;
+  force.force = true;
+  ExportOverlayVideo(*p.db, p.with_video, &p.run, existing.string(), force);
+  EXPECT_EQ(ProbeWithOpenCv(existing).frames, kFrames);
+}
+
+TEST(OverlayVideo, AShortVideoFailsAndLeavesNoPartialFile) {
+  Project p = MakeProject(kFrames - 4);
+  const auto before = FilesIn(p.dir);
+  try {
+    ExportOverlayVideo(*p.db, p.with_video, &p.run, (p.dir / "overlay.mp4").string(), {});
+    FAIL() << "a video shorter than its poses was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ended after 20 frames"));
+  }
+  EXPECT_EQ(FilesIn(p.dir), before);
+}
+
+TEST(OverlayPng, RefusesToOverwriteWithoutForce) {
+  const fs::path dir = testing::MakeTempDir("overlay_png");
+  const fs::path png = dir / "frame.png";
+  const cv::Mat image(8, 8, CV_8UC3, cv::Scalar(1, 2, 3));
+  WritePngFile(png.string(), image, false);
+  EXPECT_EQ(cv::imread(png.string()).at<cv::Vec3b>(0, 0), cv::Vec3b(1, 2, 3));
+  EXPECT_THROW(WritePngFile(png.string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(9)), false), std::runtime_error);
+  EXPECT_EQ(cv::imread(png.string()).at<cv::Vec3b>(0, 0), cv::Vec3b(1, 2, 3));
+  WritePngFile(png.string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar::all(9)), true);
+  EXPECT_EQ(cv::imread(png.string()).at<cv::Vec3b>(0, 0), cv::Vec3b(9, 9, 9));
+  EXPECT_THROW(WritePngFile((dir / "frame.jpg").string(), image, false), std::runtime_error);
+  EXPECT_EQ(FilesIn(dir), std::vector<fs::path>{"frame.png"});
+}
+
+}  // namespace
+}  // namespace motive

@@ -1,0 +1,302 @@
+// Overlay drawing on a tiny hand-built scene, against golden pictures.
+//
+// The goldens (tests/render/golden/*.png, 320×240) were rendered with Mesa's
+// llvmpipe. A picture matches when at most kMaxDifferingFraction of its
+// pixels differ from the golden by more than kPixelTolerance in any channel
+// (antialiasing and rasterization details vary a little between Mesa
+// versions and CPUs). To regenerate them after an intended change of the
+// drawing, run
+//   MOTIVE_UPDATE_GOLDEN=1 ./build/tests/test_render_all --gtest_filter='OverlayGolden*'
+// and look at the new pictures before committing them. A failing comparison
+// writes the actual picture to build/test-output/ for inspection.
+#include "render/overlay.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr int kWidth = 320;
+constexpr int kHeight = 240;
+constexpr int kPixelTolerance = 40;
+constexpr double kMaxDifferingFraction = 0.01;
+
+TriangleMesh Box(const Eigen::Vector3d& size) {
+  TriangleMesh mesh;
+  // Origin at the bottom face's centre, as the kitchen's objects.
+  for (int i = 0; i < 8; ++i)
+    mesh.vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 1.0 : 0.0) * size.z());
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    mesh.triangles.emplace_back(f[0], f[1], f[2]);
+    mesh.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  return mesh;
+}
+
+Eigen::Isometry3d At(double x, double y) {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(x, y, 0.0);
+  return X_WO;
+}
+
+// A table 1 m × 0.6 m with a workspace and a storage region; a bowl (1) is
+// moved out of the way (frames 5-20) of a box (2) that then goes to storage
+// (frames 26-36), seen from the front and above.
+OverlayDemo TinyDemo() {
+  OverlayDemo demo;
+  demo.demo_id = "tiny";
+  Domain& domain = demo.domain;
+  domain.name = "tiny";
+  domain.table_min = Eigen::Vector2d(0.0, 0.0);
+  domain.table_max = Eigen::Vector2d(1.0, 0.6);
+  domain.regions = {{"workspace", {{0.05, 0.05}, {0.55, 0.05}, {0.55, 0.55}, {0.05, 0.55}}},
+                    {"storage", {{0.70, 0.05}, {0.95, 0.05}, {0.95, 0.55}, {0.70, 0.55}}}};
+  domain.region_predicates = {{"in_workspace", {"workspace"}}, {"in_storage", {"storage"}}};
+  ObjectModel bowl{"bowl", 1, false, true, "", Box({0.08, 0.08, 0.05}), {}, 0.0};
+  ObjectModel box{"box", 2, false, false, "", Box({0.06, 0.10, 0.12}), {}, 0.0};
+  domain.objects = {bowl, box};
+
+  const Eigen::Vector3d eye(0.5, -0.35, 0.6), target(0.5, 0.3, 0.0);
+  const Eigen::Vector3d z_C = (target - eye).normalized();
+  const Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y_C = z_C.cross(x_C);
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() << x_C, y_C, z_C;
+  X_WC.translation() = eye;
+  CameraFrame camera;
+  camera.K << 260.0, 0.0, 159.5, 0.0, 260.0, 119.5, 0.0, 0.0, 1.0;
+  camera.X_CW = X_WC.inverse();
+  demo.camera.frames = {camera};
+  demo.camera.width = kWidth;
+  demo.camera.height = kHeight;
+
+  const int frames = 40;
+  demo.tracks.num_frames = frames;
+  demo.tracks.fps = 10.0;
+  ObjectTrack bowl_track{1, {}}, box_track{2, {}};
+  for (int f = 0; f < frames; ++f) {
+    const double t = std::clamp((f - 5) / 15.0, 0.0, 1.0);
+    bowl_track.samples.push_back({At(0.45 - 0.25 * t, 0.30 + 0.15 * t), 1.0, PoseStatus::kObserved});
+    const double u = std::clamp((f - 26) / 10.0, 0.0, 1.0);
+    box_track.samples.push_back({At(0.25 + 0.57 * u, 0.30), 1.0, PoseStatus::kObserved});
+  }
+  demo.tracks.tracks = {bowl_track, box_track};
+  demo.segments = {{0, 1, 5, 20, SegmentOrigin::kAutomatic, 0}, {0, 2, 26, 36, SegmentOrigin::kAutomatic, 0}};
+
+  SegmentDecision moved;
+  moved.segment_index = 0;
+  moved.blocked = {1};
+  moved.unblocks = {1};
+  moved.observed_cost = 0.29;
+  Hypothesis task;
+  task.kind = HypothesisKind::kTask;
+  task.atom = "in_workspace(bowl)";
+  task.cost_from_start = 0.0;
+  task.cost_from_end = 0.0;
+  task.log_likelihood = -2.9;
+  task.path_from_start = {{0.45, 0.30, 0.0}, {0.45, 0.30, 0.0}};
+  Hypothesis motion;
+  motion.kind = HypothesisKind::kMotion;
+  motion.cost_from_start = 0.12;
+  motion.cost_from_end = 0.0;
+  motion.log_likelihood = -1.7;
+  motion.path_from_start = {{0.45, 0.30, 0.0}, {0.45, 0.38, 0.0}, {0.40, 0.43, 0.0}};
+  moved.hypotheses = {task, motion};
+  moved.decision = "motion";
+  moved.margin = 1.2;
+  SegmentDecision stored;
+  stored.segment_index = 1;
+  stored.task_predicates = {"in_storage(box)"};
+  stored.intended = {"in_storage(box)"};
+  stored.decision = "task";
+  stored.margin = std::numeric_limits<double>::infinity();
+  demo.decisions = {moved, stored};
+  // The box's sweep, given rather than computed, so the picture does not depend on Qhull.
+  ConvexHull3 sweep;
+  const TriangleMesh sweep_mesh = Box({0.63, 0.10, 0.12});
+  for (const auto& v : sweep_mesh.vertices) sweep.vertices.push_back(v + Eigen::Vector3d(0.535, 0.30, 0.0));
+  sweep.triangles = sweep_mesh.triangles;
+  demo.swept_hulls = {ConvexHull3{}, sweep};
+  demo.labels = {"unintended", ""};
+  demo.run_text = "run 1";
+  return demo;
+}
+
+// A video frame stand-in: a smooth gradient, nothing like the overlay colours.
+cv::Mat Background() {
+  cv::Mat image(kHeight, kWidth, CV_8UC3);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u)
+      image.at<cv::Vec3b>(v, u) = cv::Vec3b(static_cast<uchar>(60 + u / 4), static_cast<uchar>(70 + v / 3), 90);
+  return image;
+}
+
+double DifferingFraction(const cv::Mat& a, const cv::Mat& b, int tolerance) {
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  cv::Mat channel_max;
+  cv::Mat channels[3];
+  cv::split(diff, channels);
+  cv::max(channels[0], channels[1], channel_max);
+  cv::max(channel_max, channels[2], channel_max);
+  return static_cast<double>(cv::countNonZero(channel_max > tolerance)) / static_cast<double>(a.total());
+}
+
+void ExpectMatchesGolden(const cv::Mat& actual, const std::string& name) {
+  const fs::path golden = fs::path(MOTIVE_SOURCE_DIR) / "tests/render/golden" / name;
+  const char* update = std::getenv("MOTIVE_UPDATE_GOLDEN");
+  if (update != nullptr && std::string(update) == "1") {
+    fs::create_directories(golden.parent_path());
+    ASSERT_TRUE(cv::imwrite(golden.string(), actual));
+    GTEST_SKIP() << "wrote " << golden;
+  }
+  const cv::Mat expected = cv::imread(golden.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(expected.empty()) << golden << " is missing (MOTIVE_UPDATE_GOLDEN=1 writes it)";
+  ASSERT_EQ(expected.size(), actual.size());
+  const double differing = DifferingFraction(actual, expected, kPixelTolerance);
+  if (differing > kMaxDifferingFraction) {
+    const fs::path out = fs::path(MOTIVE_BINARY_DIR) / "test-output" / name;
+    fs::create_directories(out.parent_path());
+    cv::imwrite(out.string(), actual);
+    ADD_FAILURE() << name << ": " << differing * 100 << "% of the pixels differ from the golden by more than "
+                  << kPixelTolerance << " (allowed " << kMaxDifferingFraction * 100 << "%); actual picture: " << out;
+  }
+}
+
+TEST(OverlayGolden, FrameOverRenderedScene) {
+  OverlayPainter painter(TinyDemo());
+  cv::Mat image;
+  painter.DrawFrame(12, nullptr, image);
+  ExpectMatchesGolden(image, "overlay_frame12.png");
+}
+
+TEST(OverlayGolden, ExplanationOverVideoFrame) {
+  OverlayPainter painter(TinyDemo());
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawExplanation(0, &background, image);
+  ExpectMatchesGolden(image, "overlay_explain0.png");
+}
+
+TEST(OverlayGolden, TrajectoriesAndTimelineOnly) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("trajectories,timeline");
+  OverlayPainter painter(TinyDemo(), options);
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(33, &background, image);
+  ExpectMatchesGolden(image, "overlay_frame33_trajectories_timeline.png");
+}
+
+// The golden comparison must be able to fail: a different frame differs.
+TEST(Overlay, GoldenComparisonTellsFramesApart) {
+  OverlayPainter painter(TinyDemo());
+  cv::Mat early, late;
+  painter.DrawFrame(2, nullptr, early);
+  painter.DrawFrame(30, nullptr, late);
+  EXPECT_GT(DifferingFraction(early, late, kPixelTolerance), kMaxDifferingFraction);
+}
+
+TEST(Overlay, NoLayersLeavesTheVideoFrameAsItIs) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::None();
+  OverlayPainter painter(TinyDemo(), options);
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(12, &background, image);
+  EXPECT_LT(DifferingFraction(image, background, 2), 0.001);
+}
+
+// Each layer alone draws something over the video during the bowl's segment.
+TEST(Overlay, EveryLayerDrawsSomething) {
+  const cv::Mat background = Background();
+  for (const std::string& layer : OverlayLayers::Names()) {
+    OverlayOptions options;
+    options.layers = OverlayLayers::Parse(layer);
+    OverlayPainter painter(TinyDemo(), options);
+    cv::Mat image;
+    painter.DrawFrame(12, &background, image);
+    EXPECT_GT(DifferingFraction(image, background, 10), 0.001) << layer;
+  }
+}
+
+TEST(Overlay, PathsAreDrawnWhereTheMotionHypothesisGoes) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("paths");
+  OverlayPainter painter(TinyDemo(), options);
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(12, &background, image);
+  const auto uv = ProjectToPixel(painter.demo().camera.At(12), Eigen::Vector3d(0.45, 0.34, 0.0));
+  ASSERT_TRUE(uv);
+  // The line is a few pixels wide: its colour is found right there.
+  const cv::Scalar expected = HypothesisColor(HypothesisKind::kMotion);
+  double nearest = 1e9;
+  for (int dv = -2; dv <= 2; ++dv)
+    for (int du = -2; du <= 2; ++du)
+      nearest = std::min(nearest, cv::norm(cv::Vec3d(image.at<cv::Vec3b>(cvRound(uv->y()) + dv, cvRound(uv->x()) + du)) -
+                                           cv::Vec3d(expected[0], expected[1], expected[2])));
+  EXPECT_LT(nearest, 40.0);
+  // Outside the segment no path is drawn.
+  cv::Mat later;
+  painter.DrawFrame(24, &background, later);
+  EXPECT_LT(DifferingFraction(later, background, 10), 0.001);
+}
+
+TEST(Overlay, LayersParse) {
+  EXPECT_EQ(OverlayLayers::Parse("all").ToString(), "regions,trajectories,hulls,paths,poses,labels,timeline");
+  EXPECT_EQ(OverlayLayers::Parse("none").ToString(), "none");
+  EXPECT_EQ(OverlayLayers::Parse(" paths , timeline").ToString(), "paths,timeline");
+  try {
+    OverlayLayers::Parse("regions,hull");
+    FAIL() << "an unknown layer was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("\"hull\""));
+    EXPECT_THAT(e.what(), HasSubstr("hulls"));
+  }
+  EXPECT_THROW(OverlayLayers::Parse(","), std::invalid_argument);
+}
+
+TEST(Overlay, BadRequestsThrow) {
+  OverlayPainter painter(TinyDemo());
+  cv::Mat image;
+  EXPECT_THROW(painter.DrawFrame(40, nullptr, image), std::out_of_range);
+  EXPECT_THROW(painter.DrawFrame(-1, nullptr, image), std::out_of_range);
+  EXPECT_THROW(painter.DrawExplanation(2, nullptr, image), std::out_of_range);
+  OverlayDemo outside = TinyDemo();
+  outside.segments[1].end_frame = 40;
+  EXPECT_THROW(OverlayPainter{outside}, std::invalid_argument);
+  OverlayDemo no_camera = TinyDemo();
+  no_camera.camera.frames.clear();
+  EXPECT_THROW(OverlayPainter{no_camera}, std::invalid_argument);
+}
+
+// Without given hulls the painter sweeps them itself (Qhull), and draws them.
+TEST(Overlay, ComputesTheBlockedHullWhenNotGiven) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("hulls");
+  OverlayDemo demo = TinyDemo();
+  demo.swept_hulls.clear();
+  OverlayPainter painter(demo, options);
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(12, &background, image);
+  const auto uv = ProjectToPixel(painter.demo().camera.At(12), Eigen::Vector3d(0.6, 0.30, 0.06));
+  ASSERT_TRUE(uv);
+  const cv::Vec3b drawn = image.at<cv::Vec3b>(cvRound(uv->y()), cvRound(uv->x()));
+  const cv::Vec3b plain = background.at<cv::Vec3b>(cvRound(uv->y()), cvRound(uv->x()));
+  EXPECT_GT(cv::norm(cv::Vec3d(drawn) - cv::Vec3d(plain)), 20.0);
+}
+
+}  // namespace
+}  // namespace motive
