@@ -123,7 +123,9 @@ TEST_F(RecomputeTest, AnEditRecomputesOnlyItsDependentsAndKeepsEveryOtherDecisio
     for (const auto& [id, d] : decisions) {
       const StoredDecision& now = after.at(demo).at(id);
       EXPECT_FALSE(now.stale);
-      if (!stale.count(id)) EXPECT_EQ(Values(now), Values(d)) << "demo " << demo << " segment id " << id;
+      if (!stale.count(id)) {
+        EXPECT_EQ(Values(now), Values(d)) << "demo " << demo << " segment id " << id;
+      }
     }
   // The edited segment was recomputed for its new revision.
   {

@@ -51,7 +51,7 @@ TEST_F(ShellTest, ContextCommandsLetCommandsLeaveOutTheDemoAndSegment) {
   EXPECT_NE(r.out.find("demo " + Demo()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("demo " + Demo() + " segment 1: " + Name(s.obj_id)), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Demo " + Demo() + ", segment 1:"), std::string::npos) << "explain used the context\n" << r.out;
-  EXPECT_NE(r.out.find("segment    1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("segment  1\n"), std::string::npos) << r.out;
   // `quit` ended the script: ls did not run.
   EXPECT_EQ(r.out.find("missing %"), std::string::npos) << r.out;
   auto db = Database::Open(db_, Database::Mode::kReadOnly);

@@ -91,7 +91,7 @@ TEST(ShellTmux, TabCompletesAndHistoryCarriesOverToTheNextSession) {
                             ShellQuote(db);
   Tmux tmux(dir);
   tmux.Start(shell);
-  ASSERT_TRUE(tmux.WaitForText("motive> ")) << tmux.Screen();
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive>"; })) << tmux.Screen();
 
   // A command name: one candidate, completed with a space after it.
   tmux.Keys("expl Tab");
@@ -109,9 +109,10 @@ TEST(ShellTmux, TabCompletesAndHistoryCarriesOverToTheNextSession) {
   tmux.Keys("C-u");
 
   tmux.Keys("'open " + demo + "' Enter");
-  ASSERT_TRUE(tmux.WaitForText("motive " + demo + "> ")) << tmux.Screen();
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive " + demo + ">"; })) << tmux.Screen();
   tmux.Keys("'ls segments' Enter");
   ASSERT_TRUE(tmux.WaitForText("origin")) << tmux.Screen();
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive " + demo + ">"; })) << tmux.Screen();
   tmux.Keys("quit Enter");
   ASSERT_TRUE(Tmux::WaitFor([&] { return !tmux.Alive(); })) << "the shell did not quit";
   ASSERT_TRUE(fs::exists(history));
@@ -119,7 +120,7 @@ TEST(ShellTmux, TabCompletesAndHistoryCarriesOverToTheNextSession) {
 
   // A new session: Up recalls the last commands, newest first.
   tmux.Start(shell);
-  ASSERT_TRUE(tmux.WaitForText("motive> ")) << tmux.Screen();
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive>"; })) << tmux.Screen();
   tmux.Keys("Up");
   ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive> quit"; })) << tmux.Screen();
   tmux.Keys("Up");
