@@ -1,0 +1,152 @@
+// `find` (the filter language over segments, checked against the project
+// file) and `agreement` (labels against decisions) on the reasoned kitchen
+// project.
+#include "kitchen_project.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+
+namespace motive {
+namespace {
+
+using nlohmann::json;
+using testing::CommandResult;
+using testing::RunInProcess;
+
+struct Row {
+  std::string demo, object, decision;
+  int index = 0, start = 0, end = 0;
+  double margin = 0;
+};
+
+class FindTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir("find");
+    db_ = testing::KitchenProjectCopy(dir_);
+    auto db = Database::Open(db_, Database::Mode::kReadOnly);
+    const Domain domain = db->ReadDomain();
+    for (const auto& demo : db->ReadAllDemos()) {
+      const auto segments = db->ReadSegments(demo.id);
+      const auto decisions = db->ReadDecisions(1, demo.id);
+      for (size_t i = 0; i < segments.size(); ++i)
+        rows_.push_back({demo.info.id, domain.FindObjectById(segments[i].obj_id)->name,
+                         decisions.at(i).decision.decision, static_cast<int>(i), segments[i].start_frame,
+                         segments[i].end_frame, decisions.at(i).decision.margin});
+    }
+    ASSERT_EQ(rows_.size(), 12u);
+  }
+  CommandResult Run(std::vector<std::string> args) {
+    args.push_back("--db");
+    args.push_back(db_);
+    return RunInProcess(args);
+  }
+  /// (demo, index) of what `find TERMS --json` lists.
+  std::set<std::pair<std::string, int>> Found(const std::vector<std::string>& terms) {
+    std::vector<std::string> args = {"find"};
+    args.insert(args.end(), terms.begin(), terms.end());
+    args.push_back("--json");
+    const CommandResult r = Run(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::set<std::pair<std::string, int>> found;
+    const json listed = json::parse(r.out);
+    for (const auto& s : listed.at("segments")) found.emplace(s.at("demo").get<std::string>(), s.at("segment").get<int>());
+    return found;
+  }
+  std::set<std::pair<std::string, int>> Expected(const std::function<bool(const Row&)>& keep) {
+    std::set<std::pair<std::string, int>> expected;
+    for (const auto& r : rows_)
+      if (keep(r)) expected.insert({r.demo, r.index});
+    return expected;
+  }
+
+  std::filesystem::path dir_;
+  std::string db_;
+  std::vector<Row> rows_;
+};
+
+TEST_F(FindTest, TermsAreCombinedWithAnd) {
+  EXPECT_EQ(Found({}).size(), rows_.size());
+  EXPECT_EQ(Found({"decision=motion"}), Expected([](const Row& r) { return r.decision == "motion"; }));
+  EXPECT_EQ(Found({"decision=motion"}).size(), 1u);
+  EXPECT_EQ(Found({"object=bowl", "start>=300"}),
+            Expected([](const Row& r) { return r.object == "bowl" && r.start >= 300; }));
+  EXPECT_EQ(Found({"object!=bowl", "margin<1"}),
+            Expected([](const Row& r) { return r.object != "bowl" && r.margin < 1; }));
+  EXPECT_EQ(Found({"margin>1"}), Expected([](const Row& r) { return r.margin > 1; }));
+  EXPECT_EQ(Found({"length>100"}), Expected([](const Row& r) { return r.end - r.start + 1 > 100; }));
+  EXPECT_EQ(Found({"end<=70", "demo=000001"}),
+            Expected([](const Row& r) { return r.end <= 70 && r.demo == "000001"; }));
+  EXPECT_EQ(Found({"object~box"}), Expected([](const Row& r) { return r.object.find("box") != std::string::npos; }));
+  EXPECT_EQ(Found({"task~storage"}).size(), 3u) << "one storage segment per demo";
+  EXPECT_EQ(Found({"origin=edited"}).size(), 0u);
+  EXPECT_EQ(Found({"stale=0"}).size(), rows_.size());
+  EXPECT_EQ(Found({"label=-"}).size(), rows_.size());
+}
+
+TEST_F(FindTest, EditsAndLabelsShowInTheResult) {
+  ASSERT_EQ(Run({"segment", "nudge", "000002", "1", "--start", "-3"}).code, 0);
+  ASSERT_EQ(Run({"label", "000002", "0", "unintended"}).code, 0);
+  EXPECT_EQ(Found({"origin=edited"}), (std::set<std::pair<std::string, int>>{{"000002", 1}}));
+  EXPECT_EQ(Found({"stale=1"}), (std::set<std::pair<std::string, int>>{{"000002", 0}, {"000002", 1}}));
+  EXPECT_EQ(Found({"label=unintended", "decision=motion"}), (std::set<std::pair<std::string, int>>{{"000002", 0}}));
+  const CommandResult text = Run({"find", "label=unintended"});
+  ASSERT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("000002  0  cracker_box"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("unintended  stale"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("1 segment (decisions of run 1)"), std::string::npos) << text.out;
+}
+
+TEST_F(FindTest, BadTermsAreRefusedClearly) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"colour=red", "unknown key \"colour\" in \"colour=red\" (keys: demo, object,"},
+      {"margin=>1", "unknown operator in \"margin=>1\""},
+      {"object<bowl", "object is text; compare it with =, != or ~ (substring), not <"},
+      {"margin~1", "margin is a number; compare it with = != < > <= >=, not ~"},
+      {"start>early", "start is a number, not \"early\""},
+      {"decision", "\"decision\" is not KEY OP VALUE"},
+  };
+  for (const auto& [term, message] : cases) {
+    const CommandResult r = Run({"find", term});
+    EXPECT_EQ(r.code, 1) << term;
+    EXPECT_NE(r.err.find("find: " + message), std::string::npos) << term << ": " << r.err;
+  }
+  EXPECT_EQ(Run({"find", "--run", "7"}).code, 1);
+}
+
+TEST_F(FindTest, AgreementCountsLabelsAgainstDecisionsAndListsDisagreements) {
+  const CommandResult none = Run({"agreement"});
+  ASSERT_EQ(none.code, 0) << none.err;
+  EXPECT_NE(none.out.find("no segment is labelled yet"), std::string::npos);
+  // 000002/0 is judged "motion"; the others of demo 000001 "task".
+  ASSERT_EQ(Run({"label", "000002", "0", "unintended"}).code, 0);          // agrees
+  ASSERT_EQ(Run({"label", "000001", "0", "intended"}).code, 0);            // agrees
+  ASSERT_EQ(Run({"label", "000001", "1", "unintended", "--note", "spilled"}).code, 0);  // disagrees
+  ASSERT_EQ(Run({"label", "000001", "2", "unsure"}).code, 0);              // not compared
+  const CommandResult r = Run({"agreement", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["labelled"], 4);
+  EXPECT_EQ(j["compared"], 3);
+  EXPECT_EQ(j["agreed"], 2);
+  EXPECT_EQ(j["confusion"]["unintended"]["motion"], 1);
+  EXPECT_EQ(j["confusion"]["unintended"]["task"], 1);
+  EXPECT_EQ(j["confusion"]["intended"]["task"], 1);
+  EXPECT_EQ(j["confusion"]["unsure"]["task"], 1);
+  ASSERT_EQ(j["disagreements"].size(), 1u);
+  EXPECT_EQ(j["disagreements"][0]["demo"], "000001");
+  EXPECT_EQ(j["disagreements"][0]["segment"], 1);
+  EXPECT_EQ(j["disagreements"][0]["note"], "spilled");
+  const CommandResult text = Run({"agreement"});
+  EXPECT_NE(text.out.find("agreement: 2 of 3 compared segments (66.7%)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("disagreements:"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("spilled"), std::string::npos) << text.out;
+}
+
+}  // namespace
+}  // namespace motive
