@@ -54,8 +54,9 @@ ToySet Toy(int per_class, uint64_t seed) {
 
 RnnParams Small() {
   RnnParams p;
-  p.hidden_size = 16;
-  p.epochs = 120;
+  p.hidden_size = 32;
+  p.epochs = 300;
+  p.frames_per_second = 5.0;
   return p;
 }
 
