@@ -477,9 +477,28 @@ char* CompletionGenerator(const char* text, int state) {
   return nullptr;
 }
 
+/// Whether the word being typed is a path: the value of a file option, or
+/// the dataset folder of `import`.
+bool WantsPath(const std::string& before) {
+  std::vector<std::string> words;
+  try {
+    words = SplitCommandLine(before);
+  } catch (const CommandError&) {
+    return false;
+  }
+  const bool fresh = before.empty() || before.back() == ' ' || before.back() == '\t';
+  if (!fresh && !words.empty()) words.pop_back();
+  if (words.empty()) return false;
+  static const std::set<std::string> path_options = {"--db", "-o", "--out", "--env", "--state", "--png"};
+  if (path_options.count(words.back())) return true;
+  return words[0] == "import" && words.size() == 1;
+}
+
 char** AttemptCompletion(const char* text, int /*start*/, int /*end*/) {
-  rl_attempted_completion_over = 1;  // never fall back to file names
   const std::string before(rl_line_buffer, static_cast<size_t>(rl_point));
+  // Paths complete as file names (readline's own completion); nothing else does.
+  rl_attempted_completion_over = WantsPath(before) ? 0 : 1;
+  if (!rl_attempted_completion_over) return nullptr;
   g_completion.candidates = CompleteLine(before, g_completion.db, *g_completion.env);
   bool all_open = !g_completion.candidates.empty();
   for (const auto& c : g_completion.candidates) all_open = all_open && !c.empty() && c.back() == '=';

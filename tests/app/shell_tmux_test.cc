@@ -24,7 +24,7 @@ class Tmux {
   ~Tmux() { Run("kill-server"); }
 
   int Run(const std::string& arguments) const {
-    const std::string command = "tmux -L " + socket_ + " " + arguments + " > /dev/null 2>&1";
+    const std::string command = "env -u TMUX tmux -L " + socket_ + " " + arguments + " > /dev/null 2>&1";
     return std::system(command.c_str());
   }
   void Start(const std::string& shell_command) {
@@ -32,7 +32,7 @@ class Tmux {
   }
   void Keys(const std::string& keys) const { Run("send-keys -t shell " + keys); }
   std::string Screen() const {
-    const std::string command = "tmux -L " + socket_ + " capture-pane -p -t shell 2>/dev/null";
+    const std::string command = "env -u TMUX tmux -L " + socket_ + " capture-pane -p -t shell 2>/dev/null";
     std::string text;
     if (FILE* pipe = ::popen(command.c_str(), "r")) {
       char buffer[4096];
@@ -106,6 +106,11 @@ TEST(ShellTmux, TabCompletesAndHistoryCarriesOverToTheNextSession) {
   ASSERT_TRUE(tmux.WaitForText(demo)) << tmux.Screen();
   tmux.Keys("C-u 'set planner_it' Tab");
   ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive> set planner_iterations"; })) << tmux.Screen();
+  tmux.Keys("C-u");
+
+  // A path completes as a file name.
+  tmux.Keys("'info --db " + dir.string() + "/kitch' Tab");
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive> info --db " + db; })) << tmux.Screen();
   tmux.Keys("C-u");
 
   tmux.Keys("'open " + demo + "' Enter");
