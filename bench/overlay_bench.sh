@@ -4,7 +4,10 @@
 # measured side by side in the same run; the target is at most about 1.5x.
 #   bench/overlay_bench.sh [BUILD_DIR] [WORK_DIR] [CODEC]
 # CODEC is avc1 (H.264, ffmpeg's libx264) or mp4v (MPEG-4, ffmpeg's mpeg4);
-# default: avc1. Each side runs three times; the fastest run counts.
+# default: avc1. Each side runs three times; the fastest run counts. Measured
+# on one demo (one motive process, whose start-up, about 0.8 s of CPU for
+# loading LibTorch, is part of the cost) and on three demos (`--all`, one
+# process, against three ffmpeg runs).
 set -euo pipefail
 build="${1:-build}"
 work="${2:-$(mktemp -d)}"
@@ -18,8 +21,8 @@ esac
 command -v ffmpeg >/dev/null || { echo "ffmpeg is not installed" >&2; exit 1; }
 mkdir -p "$work"
 if [ ! -f "$work/kitchen/demos/000001/rgb.mp4" ]; then
-  # The first demo of the sample at its default size (640x480), with video.
-  "$motive" samples kitchen --out "$work/kitchen" --max-demos 1 --demos-per-task 1 >/dev/null 2>&1
+  # Three demos of the sample at its default size (640x480), with video.
+  "$motive" samples kitchen --out "$work/kitchen" --max-demos 3 --demos-per-task 1 >/dev/null 2>&1
 fi
 if [ ! -f "$work/kitchen.db" ]; then
   "$motive" import "$work/kitchen" --db "$work/kitchen.db" >/dev/null 2>&1
@@ -43,8 +46,23 @@ done | best)
 ffmpeg_s=$(for i in 1 2 3; do
   time_of ffmpeg -nostdin -y -v error -i "$video" -c:v "$ffmpeg_codec" -pix_fmt yuv420p "$work/transcode.mp4"
 done | best)
+all_s=$(for i in 1 2 3; do
+  time_of "$motive" export video --all --db "$work/kitchen.db" --out-dir "$work/all" --codec "$codec" --force
+done | best)
+ffmpeg_all_s=$(for i in 1 2 3; do
+  time_of bash -c "for v in '$work'/kitchen/demos/*/rgb.mp4; do ffmpeg -nostdin -y -v error -i \"\$v\" -c:v $ffmpeg_codec -pix_fmt yuv420p '$work/transcode.mp4' || exit 1; done"
+done | best)
+all_frames=0
+for v in "$work"/kitchen/demos/*/rgb.mp4; do
+  all_frames=$((all_frames + $(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$v")))
+done
+startup_s=$(for i in 1 2 3; do time_of "$motive" --version; done | best)
 out_frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$work/overlay.mp4")
 printf "video:     %s frames, %s, %s (%s)\n" "$frames" "$size" "$codec" "$ffmpeg_codec"
 printf "overlay:   motive export video  %.2f s = %.0f frames/s (%s frames written)\n" "$overlay_s" "$(echo "$frames / $overlay_s" | bc -l)" "$out_frames"
 printf "reference: ffmpeg transcode     %.2f s = %.0f frames/s\n" "$ffmpeg_s" "$(echo "$frames / $ffmpeg_s" | bc -l)"
 printf "ratio:     the overlay export costs %.2f x the plain transcode\n" "$(echo "$overlay_s / $ffmpeg_s" | bc -l)"
+printf "start-up:  motive --version     %.2f s (loading its libraries, LibTorch among them); net of it: %.2f x\n" \
+  "$startup_s" "$(echo "($overlay_s - $startup_s) / $ffmpeg_s" | bc -l)"
+printf "all:       %s demos, %s frames: export video --all %.2f s, ffmpeg %.2f s, ratio %.2f x\n" \
+  "$(ls -d "$work"/kitchen/demos/*/ | wc -l)" "$all_frames" "$all_s" "$ffmpeg_all_s" "$(echo "$all_s / $ffmpeg_all_s" | bc -l)"

@@ -241,11 +241,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   result.fps = video && video->fps > 0 ? video->fps
                                        : (demo.info.fps > 0 ? demo.info.fps : (data.tracks.fps > 0 ? data.tracks.fps : 30.0));
   result.video_background = capture.has_value();
-  OverlayOptions overlay_options;
-  overlay_options.layers = options.layers;
-  OverlayPainter painter(std::move(data), overlay_options);
-  result.width = painter.width();
-  result.height = painter.height();
+  result.width = data.camera.width;
+  result.height = data.camera.height;
+  if (result.width <= 0 || result.height <= 0)
+    throw std::runtime_error("demo " + demo.info.id + " has no image size (its camera has no width and height)");
 
   // cv::VideoWriter picks the container from the name, so the partial file ends in .mp4 too.
   const std::string partial = out_path + ".partial.mp4";
@@ -267,8 +266,9 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   }
 
   // Three stages on three threads: decoding, drawing (the GL context's
-  // thread), encoding. Small queues keep memory flat.
-  BoundedQueue<cv::Mat> decoded(4), drawn(4);
+  // thread), encoding. The decoder starts first and runs ahead while the
+  // painter sweeps hulls and compiles shaders; bounded queues keep memory flat.
+  BoundedQueue<cv::Mat> decoded(24), drawn(4);
   // Written frames go back to the decoder: no page faults from fresh buffers.
   BoundedQueue<cv::Mat> recycled(12);
   FirstError error;
@@ -303,6 +303,9 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     }
   });
   try {
+    OverlayOptions overlay_options;
+    overlay_options.layers = options.layers;
+    OverlayPainter painter(std::move(data), overlay_options);
     for (int f = 0; f < num_frames; ++f) {
       cv::Mat image;
       if (capture) {

@@ -256,9 +256,10 @@ constexpr int kSubpixelBits = 4;  // cv::polylines in 1/16 pixel
 // A world polyline through the camera, drawn with OpenCV (antialiased,
 // alpha-blended within its bounding box, with a dark edge that keeps it
 // visible on any video); split where a point is behind the camera.
+// `canvas` is scratch of the image's size (no allocation per line).
 void DrawWorldPolyline(cv::Mat& image, const CameraFrame& camera, const std::vector<Eigen::Vector3d>& points_W,
                        const cv::Scalar& color, double alpha, int thickness, std::vector<cv::Point>& scratch,
-                       bool edged = true) {
+                       cv::Mat& canvas, bool edged = true) {
   const cv::Scalar edge_color(25, 25, 25);
   std::vector<std::vector<cv::Point>> runs;
   scratch.clear();
@@ -293,7 +294,9 @@ void DrawWorldPolyline(cv::Mat& image, const CameraFrame& camera, const std::vec
         cv::Rect(0, 0, image.cols, image.rows);
   if (box.area() <= 0) return;
   cv::Mat roi = image(box);
-  cv::Mat drawn = roi.clone();
+  canvas.create(image.size(), image.type());
+  cv::Mat drawn = canvas(box);
+  roi.copyTo(drawn);
   for (auto& run : runs)
     for (auto& q : run) q -= cv::Point(box.x << kSubpixelBits, box.y << kSubpixelBits);
   if (edged) cv::polylines(drawn, runs, false, edge_color, thickness + 2, cv::LINE_AA, kSubpixelBits);
@@ -351,6 +354,7 @@ struct OverlayPainter::State {
   RenderScene scene;  ///< reused
   cv::Mat over_black, over_white, composite_scratch;
   std::vector<cv::Point> point_scratch;
+  cv::Mat canvas;
   TextCache text;
 
   int Thickness(double at_480) const { return std::max(1, static_cast<int>(std::lround(at_480 * scale))); }
@@ -585,7 +589,7 @@ void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, cv::Ma
     const auto flush = [&] {
       if (band.size() >= 2)
         DrawWorldPolyline(image, camera, band, color, min_alpha + (1.0 - min_alpha) * band_level / (kAlphaLevels - 1),
-                          thickness, point_scratch);
+                          thickness, point_scratch, canvas);
       band.clear();
     };
     for (const TrajectoryPoint& point : points) {
@@ -618,8 +622,8 @@ void OverlayPainter::State::DrawSegmentLines(int i, int frame, cv::Mat& image) {
   if (options.layers.paths && d != nullptr) {
     for (const Hypothesis& h : d->hypotheses) {
       const cv::Scalar color = HypothesisColor(h.kind);
-      DrawWorldPolyline(image, camera, h.path_from_end, color, 0.65, Thickness(2.0), point_scratch);
-      DrawWorldPolyline(image, camera, h.path_from_start, color, 1.0, Thickness(3.0), point_scratch);
+      DrawWorldPolyline(image, camera, h.path_from_end, color, 0.65, Thickness(2.0), point_scratch, canvas);
+      DrawWorldPolyline(image, camera, h.path_from_start, color, 1.0, Thickness(3.0), point_scratch, canvas);
     }
   }
   if (options.layers.poses) {
@@ -811,7 +815,7 @@ void OverlayPainter::State::Compose(int frame, const std::vector<int>& focus, in
   const CameraFrame& camera = demo.camera.At(frame);
   if (layers.regions)
     for (const Outline& outline : outlines)
-      DrawWorldPolyline(image, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, false);
+      DrawWorldPolyline(image, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, canvas, false);
   if (layers.trajectories) DrawTrajectories(frame, full_segment, image);
   for (int i : focus) DrawSegmentLines(i, frame, image);
   if (layers.regions)
