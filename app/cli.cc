@@ -14,8 +14,9 @@ const std::vector<CommandSpec>& CommandTable() {
     AddDatasetCommands(t);
     AddReasonCommands(t);
     AddExportCommands(t);
-    AddPlanCommands(t);
+    AddOverlayCommands(t);
     AddEvalCommands(t);
+    AddPlanCommands(t);
     AddEditCommands(t);
     AddShellCommands(t);
     return t;

@@ -58,8 +58,9 @@ void AddDatasetCommands(std::vector<CommandSpec>& table);
 void AddSamplesCommands(std::vector<CommandSpec>& table);
 void AddReasonCommands(std::vector<CommandSpec>& table);
 void AddExportCommands(std::vector<CommandSpec>& table);
-void AddPlanCommands(std::vector<CommandSpec>& table);
+void AddOverlayCommands(std::vector<CommandSpec>& table);  // app/cmd_overlay.cc: render
 void AddEvalCommands(std::vector<CommandSpec>& table);
+void AddPlanCommands(std::vector<CommandSpec>& table);
 void AddEditCommands(std::vector<CommandSpec>& table);   // app/cmd_edit.cc
 void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc
 

@@ -1,6 +1,7 @@
 // export: decisions and goals of a run, the goal as PDDL for another
 // kitchen, and poses back to BOP.
 #include "app/cli.h"
+#include "app/overlay_commands.h"
 #include "app/pipeline.h"
 #include "exporters/bop_export.h"
 #include "exporters/bundle_reader.h"
@@ -170,6 +171,7 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
   table.push_back({"export", "export a run's decisions or goals (JSON, CSV), a goal as PDDL, poses as BOP files",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      sub.require_subcommand(1);
+                     const VideoExportHook video = AddVideoExport(sub, env);  // app/cmd_overlay.cc
                      auto decisions = std::make_shared<ExportTableOptions>();
                      auto goals = std::make_shared<ExportTableOptions>();
                      auto pddl = std::make_shared<ExportPddlOptions>();
@@ -196,7 +198,8 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      b->add_option("-o,--output", bop->output, "the output folder")->required();
                      b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
                      b->add_flag("--force", bop->force, "overwrite existing files");
-                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, &env]() -> int {
+                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, &env]() -> int {
+                       if (sub.got_subcommand(video.sub)) return video.run();
                        if (sub.got_subcommand(d)) return RunExportTable(*decisions, env, false);
                        if (sub.got_subcommand(g)) return RunExportTable(*goals, env, true);
                        if (sub.got_subcommand(p)) return RunExportPddl(*pddl, env);
