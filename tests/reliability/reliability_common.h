@@ -1,0 +1,64 @@
+// Shared set-up of the reliability tests: a small generated kitchen sample,
+// in-process commands, and the exported decisions of a run without the
+// fields that differ between equal runs (run id, revisions).
+#pragma once
+
+#include "app/cli.h"
+#include "common/mini_bundle.h"
+#include "reliability/child_process.h"
+#include "samples/kitchen.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace motive::testing {
+
+struct CommandResult {
+  int code;
+  std::string out, err;
+};
+
+/// One command through the command table, in this process.
+inline CommandResult RunInProcess(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  CommandEnv env;
+  env.out = &out;
+  env.err = &err;
+  const int code = RunCommand(args, env);
+  return {code, out.str(), err.str()};
+}
+
+/// The 4-demo sample without video (one demo of each of the first tasks).
+inline void WriteSmallKitchen(const std::filesystem::path& out_dir, int max_demos = 4) {
+  KitchenOptions options;
+  options.out_dir = out_dir.string();
+  options.demos_per_task = 1;
+  options.max_demos = max_demos;
+  options.no_video = true;
+  GenerateKitchen(options);
+}
+
+/// `export decisions --format json` of the run with `seed`, without the run
+/// id (which depends on the order runs were started in).
+inline nlohmann::json ExportDecisions(const std::string& db, const std::string& run_id, const std::string& file) {
+  const auto r = RunInProcess({"export", "decisions", "--db", db, "--run", run_id, "--format", "json", "-o", file,
+                               "--force"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  nlohmann::json decisions = nlohmann::json::parse(ReadFile(file));
+  decisions["run"].erase("id");
+  return decisions;
+}
+
+/// Whether the long modes were asked for (MOTIVE_LONG_TESTS=1).
+inline bool LongTests() {
+  const char* value = std::getenv("MOTIVE_LONG_TESTS");
+  return value != nullptr && std::string(value) == "1";
+}
+
+}  // namespace motive::testing

@@ -1,0 +1,139 @@
+// Project files of every released schema version (tests/store/fixtures/
+// schema_vN.db) open in this program, migrate when older, and read back
+// what was written into them. MOTIVE_WRITE_FIXTURES=1 (re)writes the
+// fixture of the current version from the mini bundle: do that once per new
+// schema version, and keep the old ones.
+#include "reliability/reliability_common.h"
+#include "store/database.h"
+
+#include <sqlite3.h>
+
+#include <cstdlib>
+
+namespace motive {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FixtureDir() { return fs::path(MOTIVE_SOURCE_DIR) / "tests" / "store" / "fixtures"; }
+
+fs::path FixturePath(int version) { return FixtureDir() / ("schema_v" + std::to_string(version) + ".db"); }
+
+/// A copy to open: opening for writing switches a file to WAL, and the
+/// fixtures must stay as they were committed.
+std::string CopyOf(const fs::path& fixture, const fs::path& dir) {
+  const fs::path copy = dir / fixture.filename();
+  fs::copy_file(fixture, copy, fs::copy_options::overwrite_existing);
+  return copy.string();
+}
+
+const std::vector<std::string> kFast = {"--set", "planner_iterations=200", "--jobs", "1"};
+
+TEST(SchemaFixtures, WriteTheCurrentVersionWhenAsked) {
+  const char* write = std::getenv("MOTIVE_WRITE_FIXTURES");
+  if (write == nullptr || std::string(write) != "1") GTEST_SKIP() << "MOTIVE_WRITE_FIXTURES=1 writes the fixture";
+  const auto dir = testing::MakeTempDir("fixture");
+  testing::WriteMiniBundle(dir / "mini", 2, 30);
+  const std::string db = (dir / "fixture.db").string();
+  ASSERT_EQ(testing::RunInProcess({"import", (dir / "mini").string(), "--db", db}).code, 0);
+  // The mini demos are too short for the segmenter: a person adds the box's
+  // segment (which fills the edit history too).
+  for (const char* demo : {"000001", "000002"}) {
+    const auto added = testing::RunInProcess(
+        {"segment", "add", demo, "--object", "cracker_box", "--start", "4", "--end", "16", "--db", db});
+    ASSERT_EQ(added.code, 0) << added.err;
+  }
+  std::vector<std::string> reason = {"reason", "--all", "--db", db};
+  reason.insert(reason.end(), kFast.begin(), kFast.end());
+  const auto reasoned = testing::RunInProcess(reason);
+  ASSERT_EQ(reasoned.code, 0) << reasoned.err;
+  const auto labelled = testing::RunInProcess({"label", "000001", "0", "unintended", "--note", "fixture", "--db", db});
+  ASSERT_EQ(labelled.code, 0) << labelled.err;
+  // One file, no -wal beside it.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA journal_mode = DELETE; VACUUM;", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  fs::create_directories(FixtureDir());
+  fs::copy_file(db, FixturePath(kSchemaVersion), fs::copy_options::overwrite_existing);
+  fs::remove_all(dir);
+}
+
+TEST(SchemaFixtures, EveryVersionOpensMigratesAndReadsBack) {
+  const auto dir = testing::MakeTempDir("fixtures");
+  int found = 0;
+  for (int version = 1; version <= kSchemaVersion; ++version) {
+    SCOPED_TRACE("schema version " + std::to_string(version));
+    const fs::path fixture = FixturePath(version);
+    ASSERT_TRUE(fs::exists(fixture)) << fixture << " is missing: every released version keeps its fixture";
+    ++found;
+    const std::string before = testing::ReadFile(fixture);
+    const std::string db = CopyOf(fixture, dir);
+    {
+      auto store = Database::Open(db, Database::Mode::kReadWrite);
+      EXPECT_EQ(store->SchemaVersion(), kSchemaVersion);
+      EXPECT_TRUE(store->CheckIntegrity().empty());
+      const Domain domain = store->ReadDomain();
+      EXPECT_EQ(domain.name, "mini_kitchen");
+      EXPECT_EQ(domain.objects.size(), 3u);
+      for (const auto& object : domain.objects) EXPECT_EQ(object.mesh.triangles.size(), 12u) << object.name;
+      const auto demos = store->ReadAllDemos();
+      ASSERT_EQ(demos.size(), 2u);
+      for (const auto& demo : demos) {
+        const PoseCounts counts = store->CountPoses(demo.id);
+        EXPECT_EQ(counts.expected, 90);
+        EXPECT_EQ(counts.observed, 89);  // the can is missing in frame 7
+        EXPECT_EQ(counts.interpolated, 1);
+        EXPECT_EQ(store->ReadTracks(demo.id).num_frames, 30);
+        EXPECT_FALSE(store->ReadSegments(demo.id).empty());
+      }
+      const auto run = store->ReadLatestRun("ours");
+      ASSERT_TRUE(run.has_value());
+      EXPECT_EQ(run->status, "complete");
+      for (const auto& demo : demos) {
+        EXPECT_EQ(store->ReadDecisions(run->id, demo.id).size(), store->ReadSegments(demo.id).size());
+        EXPECT_TRUE(store->ReadGoal(run->id, demo.id).has_value());
+      }
+      const auto labels = store->ReadLabels(demos.front().id);
+      ASSERT_EQ(labels.size(), 1u);
+      EXPECT_EQ(labels.front().note, "fixture");
+      EXPECT_FALSE(store->ReadEdits().empty());
+    }
+    // The commands read it too.
+    const auto info = testing::RunInProcess({"info", "--db", db});
+    EXPECT_EQ(info.code, 0) << info.err;
+    const auto exported = testing::RunInProcess(
+        {"export", "decisions", "--db", db, "--format", "json", "-o", (dir / "d.json").string()});
+    EXPECT_EQ(exported.code, 0) << exported.err;
+    EXPECT_EQ(testing::ReadFile(fixture), before) << "the fixture itself was changed";
+  }
+  EXPECT_EQ(found, kSchemaVersion);
+  fs::remove_all(dir);
+}
+
+TEST(SchemaFixtures, ANewerFileIsRefusedForReadingAndWritingAndLeftByteIdentical) {
+  const auto dir = testing::MakeTempDir("fixtures");
+  const std::string db = CopyOf(FixturePath(kSchemaVersion), dir);
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version = 99;", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  const std::string before = testing::ReadFile(db);
+  for (auto mode : {Database::Mode::kReadOnly, Database::Mode::kReadWrite, Database::Mode::kCreate})
+    EXPECT_THROW(Database::Open(db, mode), StoreError);
+  // Through the commands: a clear message, exit 1, file untouched.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"info", "--db", db}, {"reason", "--all", "--db", db}, {"label", "000001", "0", "intended", "--db", db}}) {
+    const auto r = testing::RunInProcess(args);
+    EXPECT_EQ(r.code, 1) << args[0];
+    EXPECT_NE(r.err.find("newer motive"), std::string::npos) << args[0] << ": " << r.err;
+  }
+  EXPECT_EQ(testing::ReadFile(db), before);
+  EXPECT_FALSE(fs::exists(db + "-wal"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace motive
