@@ -102,6 +102,12 @@ std::string UtcNow() {
 // ---------------------------------------------------------------- Transaction
 
 Transaction::Transaction(Database& db) : db_(&db) {
+  // A prepared statement that was not stepped to its end keeps the read
+  // snapshot it started in. In WAL mode, a write transaction over a snapshot
+  // that another process has since committed past fails at once with
+  // SQLITE_BUSY_SNAPSHOT ("database is locked"), without waiting for the
+  // busy timeout: release every snapshot first, so BEGIN IMMEDIATE waits.
+  for (auto& entry : db_->statements_) entry.second.Reset();
   sqlite::Exec(db_->db_, "BEGIN IMMEDIATE");
 }
 
@@ -187,6 +193,16 @@ void Database::Configure(Mode mode) {
 
 void Database::CreateSchema() {
   Transaction tx(*this);
+  // Another process may have created the schema since Configure looked at
+  // the empty file (two imports into a new file at once): use theirs.
+  if (QueryInt(db_, "SELECT COUNT(*) FROM sqlite_master") > 0) {
+    const int64_t application_id = QueryInt(db_, "PRAGMA application_id");
+    if (application_id != kApplicationId)
+      throw StoreError(path_ + ": not a motive project file (SQLite application_id " +
+                       std::to_string(application_id) + ", expected " + std::to_string(kApplicationId) + ")");
+    tx.Commit();
+    return;
+  }
   sqlite::Exec(db_, schema::kCreateV1);
   sqlite::Exec(db_, "PRAGMA application_id = " + std::to_string(kApplicationId));
   sqlite::Exec(db_, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
