@@ -164,6 +164,18 @@ fs::path InsideFolder(const fs::path& folder, const std::string& relative, const
   return resolved;
 }
 
+/// A file of the bundle by its fixed name: it may be a symbolic link, but
+/// not to a place outside the bundle (a downloaded dataset must not make
+/// the importer read, hash and store other files of the machine).
+fs::path InBundle(const fs::path& root, const std::string& relative) {
+  const fs::path path = root / relative;
+  const fs::path base = fs::weakly_canonical(root);
+  const fs::path resolved = fs::weakly_canonical(path);
+  const auto mismatch = std::mismatch(base.begin(), base.end(), resolved.begin(), resolved.end());
+  if (mismatch.first != base.end()) Fail(relative, "is a link to " + resolved.string() + ", outside the dataset folder");
+  return path;
+}
+
 bool ParseDouble(const std::string& text, double* value) {
   if (text.empty()) return false;
   char* end = nullptr;
@@ -458,7 +470,7 @@ DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* score
 DomainBundle ReadDomainBundle(const fs::path& root) {
   if (!fs::is_directory(root)) throw BundleError(root.string() + ": not a dataset folder");
   DomainBundle bundle;
-  bundle.source_json = ReadText(root / "domain.json", "domain.json");
+  bundle.source_json = ReadText(InBundle(root, "domain.json"), "domain.json");
   bundle.domain = ParseDomainJson(bundle.source_json, "domain.json");
   Sha256 hash;
   hash.Update(bundle.source_json);
@@ -467,7 +479,7 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
   const fs::path info_path = root / "models" / "models_info.json";
   if (fs::exists(info_path)) {
     const std::string file = "models/models_info.json";
-    const std::string text = ReadText(info_path, file);
+    const std::string text = ReadText(InBundle(root, file), file);
     hash.Update(text);
     const json info = ParseJson(text, file);
     if (!info.is_object()) Fail(file, "expected an object of obj_id → model info");
@@ -496,7 +508,7 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
       for (const char* ext : {".ply", ".obj", ".stl", ".off", ".glb", ".gltf", ".dae"}) {
         if (fs::exists(root / "models" / (std::string(stem) + ext))) {
           mesh_file = "models/" + std::string(stem) + ext;
-          mesh_path = root / mesh_file;
+          mesh_path = InBundle(root, mesh_file);
           break;
         }
       }
@@ -561,11 +573,11 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
   DemoBundle bundle;
   Sha256 hash;
 
-  const std::string demo_text = ReadText(folder / "demo.json", prefix + "demo.json");
+  const std::string demo_text = ReadText(InBundle(root, prefix + "demo.json"), prefix + "demo.json");
   hash.Update(demo_text);
   DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id);
 
-  const std::string camera_text = ReadText(folder / "scene_camera.json", prefix + "scene_camera.json");
+  const std::string camera_text = ReadText(InBundle(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
   hash.Update(camera_text);
   bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames);
 
@@ -576,7 +588,7 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
   CameraFramePoses poses;
   FrameScores scores;
   if (use_csv) {
-    const std::string text = ReadText(folder / "poses.csv", prefix + "poses.csv");
+    const std::string text = ReadText(InBundle(root, prefix + "poses.csv"), prefix + "poses.csv");
     hash.Update("csv");
     hash.Update(text);
     char* end = nullptr;
@@ -585,7 +597,7 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
       Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
     poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
   } else {
-    const std::string text = ReadText(folder / "scene_gt.json", prefix + "scene_gt.json");
+    const std::string text = ReadText(InBundle(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
     hash.Update("gt");
     hash.Update(text);
     poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
@@ -641,7 +653,7 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
     bundle.video = video;
   }
   if (width == 0 && fs::exists(root / "camera.json")) {
-    const json camera = ParseJson(ReadText(root / "camera.json", "camera.json"), "camera.json");
+    const json camera = ParseJson(ReadText(InBundle(root, "camera.json"), "camera.json"), "camera.json");
     width = static_cast<int>(Number(Require(camera, "width", "camera.json", ""), "camera.json", "width"));
     height = static_cast<int>(Number(Require(camera, "height", "camera.json", ""), "camera.json", "height"));
   }
