@@ -37,17 +37,21 @@ done
 sqlite3 "$work/det_a.db" <<'SQL'
 .mode list
 .separator " "
-WITH per_segment AS (
-  SELECT segment_id, COUNT(DISTINCT decision) AS kinds, COUNT(*) AS runs FROM decisions GROUP BY segment_id),
-  versus_first AS (
+CREATE TEMP TABLE per_segment AS
+  SELECT segment_id, COUNT(DISTINCT decision) AS kinds, COUNT(*) AS runs FROM decisions GROUP BY segment_id;
+CREATE TEMP TABLE versus_first AS
   SELECT d.run_id, AVG(d.decision = f.decision) AS agree
   FROM decisions d JOIN decisions f ON f.segment_id = d.segment_id AND f.run_id = (SELECT MIN(id) FROM runs)
-  WHERE d.run_id != f.run_id GROUP BY d.run_id)
+  WHERE d.run_id != f.run_id GROUP BY d.run_id;
 SELECT 'segments:', COUNT(*), 'decided by', MIN(runs), 'seeds each;',
        'same decision under every seed:', SUM(kinds = 1), printf('= %.2f %%', 100.0 * SUM(kinds = 1) / COUNT(*))
 FROM per_segment;
 SELECT 'mean agreement of seeds 2..5 with seed 1:', printf('%.2f %%', 100.0 * AVG(agree)),
        printf('(lowest %.2f %%)', 100.0 * MIN(agree)) FROM versus_first;
+SELECT 'margin spread across seeds (max - min, segments with a finite margin):', COUNT(*), 'segments, mean',
+       printf('%.4f', AVG(spread)), 'max', printf('%.4f', MAX(spread)), '(log-likelihood units)'
+FROM (SELECT segment_id, MAX(margin) - MIN(margin) AS spread FROM decisions
+      WHERE margin IS NOT NULL AND abs(margin) < 1e300 GROUP BY segment_id HAVING COUNT(*) > 1);
 SELECT 'segments that change with the seed:', GROUP_CONCAT(demo || ':' || segment_index || ' ' || object, ', ')
 FROM segment_view WHERE segment_id IN (SELECT segment_id FROM per_segment WHERE kinds > 1);
 SQL
