@@ -18,6 +18,7 @@ packages=(
   libreadline-dev
   libtorch-dev
   ffmpeg tmux time bc
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
