@@ -170,7 +170,10 @@ TEST_F(CrashSafety, EveryKillLeavesAHealthyProjectAndTheNextCommandCompletes) {
     if (result.killed) {
       // The next command completes: the same one again, to its end.
       const auto again = testing::RunInProcess(args);
-      ASSERT_EQ(again.code, 0) << what << ", run again after the kill: " << again.err;
+      // A killed edit either landed whole before the kill, so repeating it is
+      // refused as changing nothing, or did not land at all and now completes.
+      const bool edit_had_landed = again.code == 1 && again.err.find("already spans") != std::string::npos;
+      ASSERT_TRUE(again.code == 0 || edit_had_landed) << what << ", run again after the kill: " << again.err;
       CheckAfterKill(db, what + ", run again");
       if (HasFailure()) return;
     }
