@@ -94,3 +94,37 @@ TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
 
 }  // namespace
 }  // namespace motive
+
+namespace motive {
+namespace {
+
+// Found by fuzz_poses_csv: an obj_id (or scene_id) too large for an int was
+// cast to one (undefined behaviour; UBSan: "outside the range of
+// representable values of type 'int'"). Now it is an unknown obj_id.
+TEST(FuzzRegressions, PosesCsvWithAnObjIdBeyondIntIsAnUnknownObject) {
+  const std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n1,0," + std::string(50, '1') +
+                          ",0.9,1 0 0 0 1 0 0 0 1,0 0 1000,-1\n";
+  FrameScores scores;
+  try {
+    (void)ParsePosesCsv(csv, "poses.csv", 4, MiniDomain(), 1, &scores);
+    FAIL() << "accepted";
+  } catch (const BundleError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2: unknown obj_id 1111"), std::string::npos) << e.what();
+  }
+  const std::string huge_scene = "scene_id,im_id,obj_id,score,R,t,time\n1e300,0,2,0.9,1 0 0 0 1 0 0 0 1,0 0 1000,-1\n";
+  EXPECT_THROW((void)ParsePosesCsv(huge_scene, "poses.csv", 4, MiniDomain(), 1, &scores), BundleError);
+}
+
+// Found by review after it: a JSON obj_id beyond int was narrowed, so
+// 4294967298 became obj_id 2 and was accepted as the cracker box.
+TEST(FuzzRegressions, JsonObjIdsBeyondIntAreRefusedNotNarrowed) {
+  const std::string gt =
+      R"({"0": [{"obj_id": 4294967298, "cam_R_m2c": [1,0,0,0,1,0,0,0,1], "cam_t_m2c": [0,0,1000]}]})";
+  EXPECT_THROW((void)ParseSceneGt(gt, "scene_gt.json", 1, MiniDomain()), BundleError);
+  std::string domain = testing::MiniDomainJson();
+  domain.replace(domain.find("\"obj_id\": 2"), 11, "\"obj_id\": 4294967298");
+  EXPECT_THROW((void)ParseDomainJson(domain, "domain.json"), BundleError);
+}
+
+}  // namespace
+}  // namespace motive
