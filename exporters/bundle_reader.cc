@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -270,8 +271,9 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
     object.name = name;
     const json& id = Require(spec, "obj_id", file, context);
     if (!id.is_number_integer()) Fail(file, context + ".obj_id must be an integer, found " + TypeName(id));
+    if (id.get<int64_t>() <= 0) Fail(file, context + ".obj_id must be positive");
+    if (id.get<int64_t>() > std::numeric_limits<int>::max()) Fail(file, context + ".obj_id is too large");
     object.obj_id = id.get<int>();
-    if (object.obj_id <= 0) Fail(file, context + ".obj_id must be positive");
     if (!ids.insert(object.obj_id).second) Fail(file, context + ": obj_id " + std::to_string(object.obj_id) + " is used twice");
     for (const char* flag : {"ingredient", "container"}) {
       if (!spec.contains(flag)) continue;
@@ -361,6 +363,9 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
       std::string context = "frame \"" + key + "\", entry " + std::to_string(i);
       const json& id = Require(entry, "obj_id", file, context);
       if (!id.is_number_integer()) Fail(file, context + ": obj_id must be an integer, found " + TypeName(id));
+      // Checked before narrowing: 4294967298 must not become obj_id 2.
+      if (id.get<int64_t>() < 1 || id.get<int64_t>() > std::numeric_limits<int>::max())
+        Fail(file, context + ": unknown obj_id " + id.dump() + " (not in domain.json)");
       const int obj_id = id.get<int>();
       context = "frame \"" + key + "\", obj_id " + std::to_string(obj_id);
       if (domain.FindObjectById(obj_id) == nullptr) Fail(file, context + ": unknown obj_id (not in domain.json)");
@@ -401,10 +406,13 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
     if (!ParseDouble(fields[1], &im) || im != std::floor(im)) Fail(file, where + ": im_id is not an integer");
     if (!ParseDouble(fields[2], &obj) || obj != std::floor(obj)) Fail(file, where + ": obj_id is not an integer");
     if (!ParseDouble(fields[3], &score) || !std::isfinite(score)) Fail(file, where + ": score is not a finite number");
-    if (static_cast<long>(scene) != scene_id)
+    // Compared as doubles: casting an arbitrary number to an integer type is undefined behaviour.
+    if (scene != static_cast<double>(scene_id))
       Fail(file, where + ": scene_id " + fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
     if (im < 0 || im >= num_frames)
       Fail(file, where + ": im_id " + fields[1] + " is outside 0.." + std::to_string(num_frames - 1));
+    if (obj < 1 || obj > std::numeric_limits<int>::max())
+      Fail(file, where + ": unknown obj_id " + fields[2] + " (not in domain.json)");
     const int obj_id = static_cast<int>(obj);
     if (domain.FindObjectById(obj_id) == nullptr) Fail(file, where + ": unknown obj_id " + fields[2] + " (not in domain.json)");
     auto numbers = [&](const std::string& field, size_t expected, const char* name) {
