@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include "app/progress.h"
+
 #include "motive/version.h"
 
 #include <iostream>
@@ -82,7 +84,7 @@ int RunCommandLine(int argc, char** argv) {
   CommandEnv env;
   env.out = &std::cout;
   env.err = &std::cerr;
-  env.progress = true;
+  env.progress = ProgressBar::StderrIsTerminal();  // never into logs or pipes
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) args.push_back("--help");
   return RunCommand(args, env);

@@ -98,7 +98,7 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
                        " task(s) with usable demos; the splits need at least two");
 
   const bool plan = std::any_of(methods.begin(), methods.end(), [](const std::string& m) { return MethodNeedsPlanning(m); });
-  const bool progress = env.progress && ProgressBar::StderrIsTerminal();
+  const bool progress = env.progress;
   const auto cases = PrepareCases(*db, domain, demos, config, plan, jobs, progress);
   const double prepare_seconds = Seconds(started);
   int planner_queries = 0;

@@ -116,7 +116,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   options.layers = layers;
   options.force = o.force;
   options.codec = o.codec;
-  const bool progress = env.progress && ProgressBar::StderrIsTerminal();
+  const bool progress = env.progress;
   for (size_t i = 0; i < demos.size(); ++i) {
     const DemoRecord& demo = demos[i];
     ProgressBar bar("video " + demo.info.id, demo.info.num_frames, progress);
