@@ -197,6 +197,12 @@ void KitchenDemonstrator::LayOut() {
   // way, which is what makes the intent visible in the motion (with both
   // predicates true at the end pose, Eq. 2 compares C*(s→g) alone).
   const double hard_side = task_.blocker_to_storage ? -1.0 : 1.0;
+  // How far off the path's middle the blocker stands in those layouts: one
+  // that belongs in storage stands well off it on the far side, so storing
+  // it is clearly the longer errand (by 3-6 cm of path, several times the
+  // planner's error) rather than a near tie decided by sampling noise.
+  const double hard_offset =
+      hard_side * (task_.blocker_to_storage ? Uniform(rng_, 0.03, 0.045) : Uniform(rng_, 0.012, 0.025));
   Eigen::Vector2d p_f, p_b, p_bowl, p_stove, p_bowl_end;
   if (pour_blocked) {
     const double y_path = hard_layout_
@@ -205,16 +211,20 @@ void KitchenDemonstrator::LayOut() {
     p_f = {Uniform(rng_, 0.39, 0.43), y_path + Uniform(rng_, -0.004, 0.004)};
     p_bowl = {p_f.x() + Uniform(rng_, 0.28, 0.32), y_path + Uniform(rng_, -0.004, 0.004)};
     p_b = {0.5 * (p_f.x() + p_bowl.x()) + Uniform(rng_, -0.01, 0.01),
-           y_path + (hard_layout_ ? hard_side * Uniform(rng_, 0.012, 0.025) : Uniform(rng_, -0.015, 0.015))};
+           y_path + (hard_layout_ ? hard_offset : Uniform(rng_, -0.015, 0.015))};
     p_stove = {Uniform(rng_, 1.06, 1.09), Uniform(rng_, 0.42, 0.48)};
     p_bowl_end = {p_bowl.x() + Uniform(rng_, -0.02, 0.05), Uniform(rng_, 0.16, 0.24)};
   } else if (hard_layout_) {
     const double y_path = kStorageFrontY + inside_storage - reach_b - kClearGap - bowl_radius - sway_allowance;
-    p_bowl = {Uniform(rng_, 0.58, 0.62), y_path};
+    // The bowl comes back from the stove to the left end of the workspace, so
+    // that its return trip leaves the far side of the blocked path open:
+    // otherwise it sweeps the places below the blocker and the nearest place
+    // clear of both trips is across the path, as far as storage is.
+    p_bowl = {Uniform(rng_, 0.66, 0.70), y_path};
     p_stove = {Uniform(rng_, 0.11, 0.14), y_path + Uniform(rng_, -0.008, 0.008)};
-    p_b = {Uniform(rng_, 0.36, 0.40), y_path + hard_side * Uniform(rng_, 0.012, 0.025)};
-    p_f = {p_bowl.x() + Uniform(rng_, 0.26, 0.29), y_path + Uniform(rng_, -0.02, 0.0)};
-    p_bowl_end = {Uniform(rng_, 0.46, 0.60), Uniform(rng_, 0.16, 0.24)};
+    p_b = {Uniform(rng_, 0.44, 0.48), y_path + hard_offset};
+    p_f = {p_bowl.x() + Uniform(rng_, 0.20, 0.23), y_path + Uniform(rng_, -0.02, 0.0)};
+    p_bowl_end = {Uniform(rng_, 0.32, 0.37), Uniform(rng_, 0.10, 0.20)};
   } else {
     p_bowl = {Uniform(rng_, 0.50, 0.55), Uniform(rng_, 0.20, 0.26)};
     p_stove = {Uniform(rng_, 0.11, 0.14), Uniform(rng_, 0.40, 0.46)};
