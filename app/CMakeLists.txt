@@ -3,12 +3,18 @@ file(GLOB MOTIVE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER MOTIVE_APP_SOURCES EXCLUDE REGEX "main\\.cc$")
 motive_add_library(app
   SOURCES ${MOTIVE_APP_SOURCES}
-  LINK motive_samples motive_exporters motive_store motive_render motive_rnn motive_reasoning
+  LINK motive_samples motive_exporters motive_store motive_render motive_reasoning
        CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE_LINK ${READLINE_LIBRARY})
+  PRIVATE_LINK ${READLINE_LIBRARY} ${CMAKE_DL_LIBS})
 if(TARGET motive_app AND MOTIVE_APP_SOURCES)
   target_include_directories(motive_app PRIVATE ${READLINE_INCLUDE_DIR})
 endif()
+# The rnn method comes from libmotive_rnn.so (reasoning/CMakeLists.txt),
+# loaded with dlopen when used (app/rnn_module.h): motive does not link it,
+# but building motive builds it, next to the executable.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rnn_module.cc PROPERTIES COMPILE_DEFINITIONS
+  "MOTIVE_RNN_MODULE_NAME=\"$<TARGET_FILE_NAME:motive_rnn>\";MOTIVE_RNN_MODULE_BUILD_PATH=\"$<TARGET_FILE:motive_rnn>\"")
 add_executable(motive main.cc)
 target_link_libraries(motive PRIVATE motive_app)
+add_dependencies(motive motive_rnn)
 motive_set_warnings(motive)

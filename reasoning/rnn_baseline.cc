@@ -11,6 +11,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <type_traits>
 
 namespace motive {
 
@@ -309,3 +310,9 @@ class RnnMethod : public GoalMethod {
 std::unique_ptr<GoalMethod> MakeRnnMethod(RnnParams params) { return std::make_unique<RnnMethod>(params); }
 
 }  // namespace motive
+
+extern "C" motive::GoalMethod* motive_rnn_make_method(uint64_t abi, const motive::RnnParams* params) {
+  static_assert(std::is_same_v<decltype(&motive_rnn_make_method), motive::RnnModuleFactory>);
+  if (abi != motive::kRnnModuleAbi) return nullptr;
+  return motive::MakeRnnMethod(params ? *params : motive::RnnParams{}).release();
+}
