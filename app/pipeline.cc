@@ -1,10 +1,10 @@
 #include "app/pipeline.h"
 
 #include "app/cli.h"
+#include "app/rnn_module.h"
 #include "motive/version.h"
 #include "reasoning/atoms.h"
 #include "reasoning/reason_demo.h"
-#include "reasoning/rnn_baseline.h"
 
 #include <nlohmann/json.hpp>
 
@@ -25,14 +25,67 @@ bool Overlaps(const Segment& a, const Segment& b) {
   return a.obj_id == b.obj_id && a.start_frame <= b.end_frame && b.start_frame <= a.end_frame;
 }
 
-/// Everything one demo's reasoning reads, loaded on the calling thread.
-struct DemoJob {
+/// How often reason reads, computes and tries to write before it gives up
+/// because other commands keep changing what it read.
+constexpr int kMaxReasonAttempts = 4;
+
+/// One demo's inputs as one read snapshot showed them.
+struct DemoInput {
   DemoRecord demo;
-  DemoTracks tracks;
+  std::string fingerprint;  ///< Database::ReadDemoFingerprint at the read
+  DemoTracks tracks;        ///< read when a computation needs them
+  /// The stored segments; for a demo that had none, the automatic ones
+  /// computed here (ids 0 until StoreComputedSegments).
   std::vector<Segment> segments;
-  std::vector<StoredDecision> kept;     ///< by segment index; segment_id 0 when missing
-  std::vector<int> to_compute;          ///< segment indices
+  bool segment_here = false;
+  bool has_tracks = false;
+};
+
+/// Reads a demo by name in the caller's snapshot: its record, fingerprint
+/// (with `run_id`'s decisions when > 0), segments, and its poses when asked
+/// or when it has no segments (they are computed from the poses).
+DemoInput ReadDemoInput(Database& db, const std::string& name, int64_t run_id, bool with_tracks,
+                        const std::string& command) {
+  DemoInput input;
+  auto record = db.ReadDemo(name);
+  if (!record)
+    throw CommandError(command + ": demo " + name + " is no longer in " + db.path() +
+                       " (another command removed it); nothing was written");
+  input.demo = *record;
+  input.fingerprint = db.ReadDemoFingerprint(input.demo.id, run_id);
+  input.segments = db.ReadSegments(input.demo.id);
+  input.segment_here = input.segments.empty();
+  if (with_tracks || input.segment_here) {
+    input.tracks = db.ReadTracks(input.demo.id);
+    input.has_tracks = true;
+  }
+  return input;
+}
+
+/// Stores the automatic segments computed for a demo that had none (inside
+/// the caller's write transaction) and gives `input.segments` the stored ids
+/// and revisions. Returns how many were stored.
+int StoreComputedSegments(Database& db, DemoInput& input) {
+  db.ReplaceAutomaticSegments(input.demo.id, input.segments);
+  const std::vector<Segment> stored = db.ReadSegments(input.demo.id);
+  // SegmentDemo sorts as the store does, so indices do not move.
+  bool same = stored.size() == input.segments.size();
+  for (size_t i = 0; same && i < stored.size(); ++i)
+    same = stored[i].obj_id == input.segments[i].obj_id && stored[i].start_frame == input.segments[i].start_frame &&
+           stored[i].end_frame == input.segments[i].end_frame;
+  if (!same) throw std::logic_error("demo " + input.demo.info.id + ": stored segments are not in computed order");
+  input.segments = stored;
+  input.segment_here = false;
+  return static_cast<int>(stored.size());
+}
+
+/// Everything one demo's reasoning (ours) needs, and its results.
+struct DemoJob {
+  DemoInput input;
+  std::vector<StoredDecision> kept;  ///< by segment index; segment_id 0 when missing
+  std::vector<int> to_compute;       ///< segment indices
   bool goal_needed = false;
+  bool done = false;  ///< computed from `input`
   // Results.
   std::vector<SegmentDecision> computed;
   std::vector<std::string> goal;
@@ -73,6 +126,33 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& body) {
 }
 
 
+/// Prepares the cases of `inputs` (DemoCase) in parallel: for a demo with no
+/// segments the automatic ones (kept in its input, to be stored with the
+/// results), and with `plan` every planner cost ours and ours-no-motion need.
+/// The poses move into the cases.
+std::vector<std::unique_ptr<DemoCase>> BuildCases(const Domain& domain, std::vector<DemoInput>& inputs,
+                                                  const MethodConfig& config, bool plan, int jobs, bool progress) {
+  const ReasoningParams reasoning = config.Reasoning();
+  const SegmentationParams segmentation = config.Segmentation();
+  std::vector<std::unique_ptr<DemoCase>> cases(inputs.size());
+  ProgressBar bar(plan ? "preparing and planning" : "preparing", static_cast<int64_t>(inputs.size()), progress);
+  ParallelFor(inputs.size(), jobs, [&](size_t i) {
+    const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
+    DemoInput& input = inputs[i];
+    try {
+      if (input.segment_here) input.segments = SegmentDemo(domain, input.tracks, segmentation);
+      auto demo = PrepareCase(domain, input.demo.info, std::move(input.tracks), input.segments, reasoning, geometry);
+      input.has_tracks = false;
+      if (plan) PlanCosts(*demo, reasoning, config.seed, geometry, PlanOptimalPath);
+      cases[i] = std::move(demo);
+    } catch (const std::exception& e) {
+      throw CommandError("demo " + input.demo.info.id + ": " + e.what());
+    }
+    bar.Advance();
+  });
+  bar.Finish();
+  return cases;
+}
 }  // namespace
 
 MethodConfig MethodConfig::Defaults(const std::string& method) {
@@ -151,7 +231,7 @@ RunRecord SelectRun(Database& db, int64_t run_id, const std::string& command) {
 }
 
 std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params) {
-  if (name == "rnn") return MakeRnnMethod();
+  if (name == "rnn") return LoadRnnMethod();
   try {
     return MakeMethod(name, params);
   } catch (const std::invalid_argument& e) {
@@ -162,151 +242,192 @@ std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const Reason
 std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& domain,
                                                     const std::vector<DemoRecord>& demos, const MethodConfig& config,
                                                     bool plan, int jobs, bool progress) {
-  const ReasoningParams reasoning = config.Reasoning();
-  const SegmentationParams segmentation = config.Segmentation();
-  struct Input {
-    DemoInfo info;
-    DemoTracks tracks;
-    std::vector<Segment> segments;
-    bool segment_here = false;
-  };
-  std::vector<Input> inputs;
-  for (const auto& demo : demos) {
-    Input input;
-    input.info = demo.info;
-    input.tracks = db.ReadTracks(demo.id);
-    input.segments = db.ReadSegments(demo.id);
-    input.segment_here = input.segments.empty();
-    inputs.push_back(std::move(input));
+  std::vector<DemoInput> inputs;
+  {
+    ReadSnapshot snapshot(db);
+    for (const auto& demo : demos) inputs.push_back(ReadDemoInput(db, demo.info.id, 0, true, "prepare"));
+    snapshot.End();
   }
-  std::vector<std::unique_ptr<DemoCase>> cases(inputs.size());
-  ProgressBar bar(plan ? "preparing and planning" : "preparing", static_cast<int64_t>(inputs.size()), progress);
-  ParallelFor(inputs.size(), jobs, [&](size_t i) {
-    const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
-    Input& input = inputs[i];
-    try {
-      if (input.segment_here) input.segments = SegmentDemo(domain, input.tracks, segmentation);
-      auto demo = PrepareCase(domain, std::move(input.info), std::move(input.tracks), std::move(input.segments),
-                              reasoning, geometry);
-      if (plan) PlanCosts(*demo, reasoning, config.seed, geometry, PlanOptimalPath);
-      cases[i] = std::move(demo);
-    } catch (const std::exception& e) {
-      throw CommandError("demo " + demos[i].info.id + ": " + e.what());
-    }
-    bar.Advance();
-  });
-  bar.Finish();
-  return cases;
+  return BuildCases(domain, inputs, config, plan, jobs, progress);
 }
 
 namespace {
 
+/// The newest complete run with this method, parameters and seed (id 0 when none).
+RunRecord FindReusableRun(Database& db, const MethodConfig& config, const std::string& params_json) {
+  RunRecord run;
+  run.id = 0;
+  for (const auto& r : db.ReadRuns())
+    if (r.status == "complete" && r.method == config.method && r.seed == config.seed && r.params_json == params_json)
+      run = r;
+  return run;
+}
+
+std::string InputsChangedError(const std::vector<std::string>& demos) {
+  std::string list;
+  for (size_t i = 0; i < demos.size() && i < 3; ++i) list += (i ? ", " : "") + demos[i];
+  if (demos.size() > 3) list += " and " + std::to_string(demos.size() - 3) + " more";
+  return "reason: other commands changed the inputs (demos " + list + ") each of the " +
+         std::to_string(kMaxReasonAttempts) + " times reasoning finished; nothing was written (run it again)";
+}
+
 /// A baseline (or ours-no-motion): trains or takes stored parameters, runs
 /// on every selected demo and stores the run with its decisions and goals.
+/// Reads in a snapshot, computes with no lock held, and writes in one short
+/// transaction if nothing it read has changed; else reads and computes again.
 ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
                            bool progress) {
-  const Domain domain = db.ReadDomain();
-  ReasonReport report;
-  Transaction tx(db);
   const ReasoningParams reasoning = config.Reasoning();
-  std::unique_ptr<GoalMethod> method = MakeGoalMethod(config.method, reasoning);
+  const std::string started_at = UtcNow();
+  std::vector<std::string> changed;
+  for (int attempt = 1; attempt <= kMaxReasonAttempts; ++attempt) {
+    ReasonReport report;
+    std::unique_ptr<GoalMethod> method = MakeGoalMethod(config.method, reasoning);
 
-  // The training demos: every demo with a ground-truth goal, or those of --train-tasks.
-  std::vector<DemoRecord> training;
-  if (method->Trains()) {
-    const std::set<std::string> wanted(config.train_tasks.begin(), config.train_tasks.end());
-    std::set<std::string> found;
-    for (const auto& d : db.ReadAllDemos()) {
-      if (!d.info.has_goal) continue;
-      if (!wanted.empty() && !wanted.count(d.info.task)) continue;
-      training.push_back(d);
-      found.insert(d.info.task);
+    // Read: one snapshot of everything the method looks at.
+    ReadSnapshot snapshot(db);
+    const std::string domain_sha = db.ReadDomainSha256();
+    const Domain domain = db.ReadDomain();
+    // The training demos: every demo with a ground-truth goal, or those of --train-tasks.
+    std::vector<std::string> training;
+    if (method->Trains()) {
+      const std::set<std::string> wanted(config.train_tasks.begin(), config.train_tasks.end());
+      std::set<std::string> found;
+      for (const auto& d : db.ReadAllDemos()) {
+        if (!d.info.has_goal) continue;
+        if (!wanted.empty() && !wanted.count(d.info.task)) continue;
+        training.push_back(d.info.id);
+        found.insert(d.info.task);
+      }
+      for (const auto& t : wanted)
+        if (!found.count(t))
+          throw CommandError("reason: --train-tasks names \"" + t + "\", which no demo with a ground-truth goal has");
     }
-    for (const auto& t : wanted)
-      if (!found.count(t))
-        throw CommandError("reason: --train-tasks names \"" + t + "\", which no demo with a ground-truth goal has");
-  }
-  std::vector<DemoRecord> all = demos;
-  std::set<int64_t> selected;
-  for (const auto& d : demos) selected.insert(d.id);
-  for (const auto& d : training)
-    if (!selected.count(d.id)) all.push_back(d);
-  report.segments_written_by_segmentation = SegmentDemos(db, domain, all, config.Segmentation(), true);
-  const auto cases = PrepareCases(db, domain, all, config, MethodNeedsPlanning(config.method), jobs, progress);
+    std::vector<DemoInput> inputs;
+    std::set<std::string> selected;
+    for (const auto& d : demos) {
+      inputs.push_back(ReadDemoInput(db, d.info.id, 0, true, "reason"));
+      selected.insert(d.info.id);
+    }
+    for (const auto& name : training)
+      if (!selected.count(name)) inputs.push_back(ReadDemoInput(db, name, 0, true, "reason"));
+    const std::optional<RunRecord> stored = method->Trains() ? db.ReadLatestRun(config.method) : std::nullopt;
+    snapshot.End();
 
-  std::string learned_json = "{}";
-  if (method->Trains()) {
-    std::vector<const DemoCase*> train_cases;
-    std::set<int64_t> training_ids;
-    for (const auto& d : training) training_ids.insert(d.id);
-    std::set<std::string> tasks;
-    for (size_t i = 0; i < all.size(); ++i) {
-      if (!training_ids.count(all[i].id)) continue;
-      train_cases.push_back(cases[i].get());
-      tasks.insert(all[i].info.task);
+    // Compute, with no lock held.
+    const auto cases = BuildCases(domain, inputs, config, MethodNeedsPlanning(config.method), jobs, progress);
+    std::string learned_json = "{}";
+    if (method->Trains()) {
+      std::vector<const DemoCase*> train_cases;
+      const std::set<std::string> training_names(training.begin(), training.end());
+      std::set<std::string> tasks;
+      for (size_t i = 0; i < inputs.size(); ++i) {
+        if (!training_names.count(inputs[i].demo.info.id)) continue;
+        train_cases.push_back(cases[i].get());
+        tasks.insert(inputs[i].demo.info.task);
+      }
+      if (!train_cases.empty()) {
+        method->Train(train_cases, config.seed);
+        report.training_demos = static_cast<int>(train_cases.size());
+        report.note = config.method + ": trained on " + std::to_string(train_cases.size()) +
+                      " demos with a ground-truth goal (" + std::to_string(tasks.size()) + " tasks" +
+                      (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
+      } else if (stored) {
+        const nlohmann::json params = nlohmann::json::parse(stored->params_json, nullptr, false);
+        if (params.is_discarded() || !params.contains("learned"))
+          throw CommandError("reason: no demo has a ground-truth goal, and run " + std::to_string(stored->id) +
+                             " of " + config.method + " stored no parameters to reuse");
+        method->LoadParametersJson(params["learned"].dump());
+        report.note = config.method + ": no demo has a ground-truth goal; parameters of run " +
+                      std::to_string(stored->id) + " reused";
+      } else if (config.method == "rnn" || config.method == "dgm") {
+        throw CommandError("reason: " + config.method +
+                           " learns from demos with a ground-truth goal, and there are none (and no earlier " +
+                           config.method + " run to take its parameters from)");
+      } else {
+        report.note = config.method + ": no demo has a ground-truth goal; default parameters";
+      }
+      learned_json = method->ParametersJson();
     }
-    if (!train_cases.empty()) {
-      method->Train(train_cases, config.seed);
-      report.training_demos = static_cast<int>(train_cases.size());
-      report.note = config.method + ": trained on " + std::to_string(train_cases.size()) + " demos with a ground-truth goal (" +
-                    std::to_string(tasks.size()) + " tasks" +
-                    (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
-    } else if (auto stored = db.ReadLatestRun(config.method)) {
-      const nlohmann::json params = nlohmann::json::parse(stored->params_json, nullptr, false);
-      if (params.is_discarded() || !params.contains("learned"))
-        throw CommandError("reason: no demo has a ground-truth goal, and run " + std::to_string(stored->id) +
-                           " of " + config.method + " stored no parameters to reuse");
-      method->LoadParametersJson(params["learned"].dump());
-      report.note = config.method + ": no demo has a ground-truth goal; parameters of run " +
-                    std::to_string(stored->id) + " reused";
-    } else if (config.method == "rnn" || config.method == "dgm") {
-      throw CommandError("reason: " + config.method +
-                         " learns from demos with a ground-truth goal, and there are none (and no earlier " +
-                         config.method + " run to take its parameters from)");
-    } else {
-      report.note = config.method + ": no demo has a ground-truth goal; default parameters";
-    }
-    learned_json = method->ParametersJson();
-  }
+    std::vector<MethodOutput> outputs(demos.size());
+    ParallelFor(demos.size(), method->name() == "rnn" ? 1 : jobs, [&](size_t i) { outputs[i] = method->Run(*cases[i]); });
 
-  nlohmann::json params = nlohmann::json::parse(config.ParamsJson());
-  if (method->Trains()) {
-    params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
-                                                       : nlohmann::json(config.train_tasks);
-    params["training_demos"] = report.training_demos;
-    params["learned"] = nlohmann::json::parse(learned_json);
-  }
-  RunRecord run;
-  run.method = config.method;
-  run.params_json = params.dump();
-  run.seed = config.seed;
-  run.program_version = MOTIVE_VERSION;
-  run.status = "running";
-  run.note = report.note;
-  run.id = db.WriteRun(run);
-  report.run_id = run.id;
-  report.demos = static_cast<int>(demos.size());
+    // Write, if nothing read has changed since; else read and compute again.
+    Transaction tx(db);
+    changed.clear();
+    if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
+    for (const auto& input : inputs)
+      if (db.ReadDemoFingerprint(input.demo.id, 0) != input.fingerprint) changed.push_back(input.demo.info.id);
+    if (!changed.empty()) continue;  // rolls back: nothing was written
 
-  std::vector<MethodOutput> outputs(demos.size());
-  ParallelFor(demos.size(), method->name() == "rnn" ? 1 : jobs, [&](size_t i) { outputs[i] = method->Run(*cases[i]); });
-  for (size_t i = 0; i < demos.size(); ++i) {
-    const DemoCase& c = *cases[i];
-    report.planner_queries += c.planner_queries;
-    std::vector<int64_t> ids;
-    for (const auto& s : c.segments) ids.push_back(s.id);
-    for (const SegmentDecision& d : outputs[i].decisions) {
-      const Segment& segment = c.segments[static_cast<size_t>(d.segment_index)];
-      db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+    for (auto& input : inputs)
+      if (input.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, input);
+    nlohmann::json params = nlohmann::json::parse(config.ParamsJson());
+    if (method->Trains()) {
+      params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
+                                                         : nlohmann::json(config.train_tasks);
+      params["training_demos"] = report.training_demos;
+      params["learned"] = nlohmann::json::parse(learned_json);
     }
-    db.WriteGoal(run.id, demos[i].id, outputs[i].goal);
-    report.demos_recomputed += 1;
-    report.segments_recomputed += static_cast<int>(outputs[i].decisions.size());
+    RunRecord run;
+    run.method = config.method;
+    run.params_json = params.dump();
+    run.seed = config.seed;
+    run.program_version = MOTIVE_VERSION;
+    run.started_at = started_at;
+    run.finished_at = UtcNow();
+    run.status = "complete";
+    run.note = report.note;
+    run.id = db.WriteRun(run);
+    report.run_id = run.id;
+    report.demos = static_cast<int>(demos.size());
+    for (size_t i = 0; i < demos.size(); ++i) {
+      const DemoCase& c = *cases[i];
+      const std::vector<Segment>& segments = inputs[i].segments;  // with the ids just stored
+      report.planner_queries += c.planner_queries;
+      std::vector<int64_t> ids;
+      for (const auto& s : segments) ids.push_back(s.id);
+      for (const SegmentDecision& d : outputs[i].decisions) {
+        const Segment& segment = segments.at(static_cast<size_t>(d.segment_index));
+        db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+      }
+      db.WriteGoal(run.id, inputs[i].demo.id, outputs[i].goal);
+      report.demos_recomputed += 1;
+      report.segments_recomputed += static_cast<int>(outputs[i].decisions.size());
+    }
+    tx.Commit();
+    return report;
   }
-  run.status = "complete";
-  run.finished_at = UtcNow();
-  db.UpdateRun(run);
-  tx.Commit();
-  return report;
+  throw CommandError(InputsChangedError(changed));
+}
+
+/// Reads one demo's job for `run` (id 0: a new run) in the caller's snapshot:
+/// which decisions are missing, stale or for an older revision.
+void ReadJob(Database& db, DemoJob& job, const RunRecord& run) {
+  const bool reuse = run.id != 0;
+  job.input = ReadDemoInput(db, job.input.demo.info.id, run.id, false, "reason");
+  const std::vector<Segment>& segments = job.input.segments;
+  job.kept.assign(segments.size(), StoredDecision());
+  if (reuse)
+    for (auto& s : db.ReadDecisions(run.id, job.input.demo.id))
+      job.kept[static_cast<size_t>(s.decision.segment_index)] = std::move(s);
+  job.to_compute.clear();
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const StoredDecision& k = job.kept[i];
+    const bool valid = k.segment_id == segments[i].id && k.segment_revision == segments[i].revision && !k.stale;
+    if (!valid) job.to_compute.push_back(static_cast<int>(i));
+  }
+  const auto goal = reuse ? db.ReadGoal(run.id, job.input.demo.id) : std::nullopt;
+  job.goal_needed = !job.to_compute.empty() || !goal || goal->stale;
+  if (job.goal_needed && !job.input.has_tracks) {
+    job.input.tracks = db.ReadTracks(job.input.demo.id);
+    job.input.has_tracks = true;
+  }
+  job.computed.clear();
+  job.goal.clear();
+  job.planner_queries = 0;
+  job.error.clear();
+  job.done = false;
 }
 
 }  // namespace
@@ -317,65 +438,73 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
     if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
     return RunGoalMethod(db, demos, config, jobs, progress);
   }
-  const Domain domain = db.ReadDomain();
   const ReasoningParams reasoning = config.Reasoning();
-  ReasonReport report;
-  Transaction tx(db);
-  report.segments_written_by_segmentation = SegmentDemos(db, domain, demos, config.Segmentation(), true);
-
-  // The run: the complete one with the same configuration, or a new one.
+  const SegmentationParams segmentation = config.Segmentation();
   const std::string params_json = config.ParamsJson();
-  RunRecord run;
-  for (const auto& r : db.ReadRuns())
-    if (r.status == "complete" && r.method == config.method && r.seed == config.seed && r.params_json == params_json)
-      run = r;
-  if (run.id != 0) {
-    report.reused_run = true;
-  } else {
-    run.method = config.method;
-    run.params_json = params_json;
-    run.seed = config.seed;
-    run.program_version = MOTIVE_VERSION;
-    run.status = "running";
-    run.id = db.WriteRun(run);
-  }
-  report.run_id = run.id;
+  const std::string started_at = UtcNow();
 
-  std::vector<DemoJob> work;
-  for (const auto& demo : demos) {
-    DemoJob job;
-    job.demo = demo;
-    job.segments = db.ReadSegments(demo.id);
-    const auto stored = db.ReadDecisions(run.id, demo.id);
-    job.kept.resize(job.segments.size());
-    for (const auto& s : stored) job.kept[static_cast<size_t>(s.decision.segment_index)] = s;
-    for (size_t i = 0; i < job.segments.size(); ++i) {
-      const StoredDecision& k = job.kept[i];
-      const bool valid = k.segment_id == job.segments[i].id && k.segment_revision == job.segments[i].revision && !k.stale;
-      if (!valid) job.to_compute.push_back(static_cast<int>(i));
+  // Each demo is read, computed and checked on its own: when another command
+  // changes one demo while the others are reasoned about, only that one is
+  // read and computed again.
+  std::vector<DemoJob> work(demos.size());
+  for (size_t i = 0; i < demos.size(); ++i) work[i].input.demo = demos[i];
+  std::vector<bool> read(demos.size(), false);
+  Domain domain;
+  std::string domain_sha;
+  int64_t run_id_read = -1;
+  std::vector<std::string> changed;
+  for (int attempt = 1; attempt <= kMaxReasonAttempts; ++attempt) {
+    // Read: one snapshot of the run and of the demos not read yet or changed.
+    RunRecord run;
+    {
+      ReadSnapshot snapshot(db);
+      const std::string sha = db.ReadDomainSha256();
+      if (sha != domain_sha) {
+        domain = db.ReadDomain();
+        domain_sha = sha;
+        std::fill(read.begin(), read.end(), false);
+      }
+      run = FindReusableRun(db, config, params_json);
+      if (run.id != run_id_read) {
+        run_id_read = run.id;
+        std::fill(read.begin(), read.end(), false);
+      }
+      for (size_t i = 0; i < work.size(); ++i)
+        if (!read[i]) {
+          ReadJob(db, work[i], run);
+          read[i] = true;
+        }
+      snapshot.End();
     }
-    const auto goal = db.ReadGoal(run.id, demo.id);
-    job.goal_needed = !job.to_compute.empty() || !goal || goal->stale;
-    report.segments_kept += static_cast<int>(job.segments.size() - job.to_compute.size());
-    if (job.goal_needed) {
-      job.tracks = db.ReadTracks(demo.id);
-      work.push_back(std::move(job));
-    }
-  }
-  report.demos = static_cast<int>(demos.size());
 
-  ProgressBar bar("reasoning", static_cast<int64_t>(work.size()), progress);
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
-    for (size_t i = next++; i < work.size(); i = next++) {
-      DemoJob& job = work[i];
+    // Compute, with no lock held: every demo to segment or whose goal must be recomputed.
+    std::vector<DemoJob*> pending;
+    for (auto& job : work)
+      if ((job.goal_needed || job.input.segment_here) && !job.done) pending.push_back(&job);
+    ProgressBar bar("reasoning", static_cast<int64_t>(pending.size()), progress);
+    ParallelFor(pending.size(), jobs, [&](size_t p) {
+      DemoJob& job = *pending[p];
+      const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
       try {
-        const DemoEvidence evidence = PrepareDemo(domain, job.tracks, job.segments, reasoning, geometry);
-        std::vector<SegmentDecision> all(job.segments.size());
-        for (size_t s = 0; s < job.segments.size(); ++s) all[s] = job.kept[s].decision;
+        if (job.input.segment_here) {
+          // As if segmented first: new segments have no decisions yet.
+          job.input.segments = SegmentDemo(domain, job.input.tracks, segmentation);
+          job.kept.assign(job.input.segments.size(), StoredDecision());
+          job.to_compute.clear();
+          for (size_t s = 0; s < job.input.segments.size(); ++s) job.to_compute.push_back(static_cast<int>(s));
+          job.goal_needed = job.goal_needed || !job.to_compute.empty();
+        }
+        if (!job.goal_needed) {
+          job.done = true;
+          bar.Advance();
+          return;
+        }
+        const std::vector<Segment>& segments = job.input.segments;
+        const DemoEvidence evidence = PrepareDemo(domain, job.input.tracks, segments, reasoning, geometry);
+        std::vector<SegmentDecision> all(segments.size());
+        for (size_t s = 0; s < segments.size(); ++s) all[s] = job.kept[s].decision;
         for (int index : job.to_compute) {
-          SegmentDecision d = DecideSegment(evidence, index, reasoning, run.seed, job.demo.info.id, geometry,
+          SegmentDecision d = DecideSegment(evidence, index, reasoning, config.seed, job.input.demo.info.id, geometry,
                                             PlanOptimalPath);
           job.planner_queries += CountQueries(d);
           all[static_cast<size_t>(index)] = d;
@@ -383,36 +512,63 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
         }
         job.goal = PoolDecisions(evidence, all);
       } catch (const std::exception& e) {
-        job.error = "demo " + job.demo.info.id + ": " + e.what();
+        job.error = "demo " + job.input.demo.info.id + ": " + e.what();
       }
+      job.done = true;
       bar.Advance();
-    }
-  };
-  const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(work.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  bar.Finish();
+    });
+    bar.Finish();
+    for (const auto& job : work)
+      if (!job.error.empty()) throw CommandError("reason: " + job.error);
 
-  for (auto& job : work) {
-    if (!job.error.empty()) throw CommandError("reason: " + job.error);
-    std::vector<int64_t> ids;
-    for (const auto& s : job.segments) ids.push_back(s.id);
-    for (const auto& d : job.computed) {
-      const Segment& segment = job.segments[static_cast<size_t>(d.segment_index)];
-      db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+    // Write, if nothing read has changed since; else read again what changed.
+    Transaction tx(db);
+    changed.clear();
+    if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
+    if (FindReusableRun(db, config, params_json).id != run.id) changed.push_back("the run");
+    for (size_t i = 0; i < work.size(); ++i)
+      if (db.ReadDemoFingerprint(work[i].input.demo.id, run.id) != work[i].input.fingerprint) {
+        changed.push_back(work[i].input.demo.info.id);
+        read[i] = false;
+      }
+    if (!changed.empty()) continue;  // rolls back: nothing was written
+
+    ReasonReport report;
+    report.demos = static_cast<int>(demos.size());
+    report.reused_run = run.id != 0;
+    for (auto& job : work)
+      if (job.input.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, job.input);
+    if (run.id == 0) {
+      run.method = config.method;
+      run.params_json = params_json;
+      run.seed = config.seed;
+      run.program_version = MOTIVE_VERSION;
+      run.started_at = started_at;
+      run.status = "running";
+      run.id = db.WriteRun(run);
     }
-    db.WriteGoal(run.id, job.demo.id, job.goal);
-    report.demos_recomputed += 1;
-    report.segments_recomputed += static_cast<int>(job.computed.size());
-    report.planner_queries += job.planner_queries;
+    report.run_id = run.id;
+    for (const auto& job : work) {
+      report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
+      if (!job.goal_needed) continue;
+      std::vector<int64_t> ids;
+      for (const auto& s : job.input.segments) ids.push_back(s.id);
+      for (const auto& d : job.computed) {
+        const Segment& segment = job.input.segments.at(static_cast<size_t>(d.segment_index));
+        db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+      }
+      db.WriteGoal(run.id, job.input.demo.id, job.goal);
+      report.demos_recomputed += 1;
+      report.segments_recomputed += static_cast<int>(job.computed.size());
+      report.planner_queries += job.planner_queries;
+    }
+    run.status = "complete";
+    run.finished_at = UtcNow();
+    db.UpdateRun(run);
+    tx.Commit();
+    return report;
   }
-  run.status = "complete";
-  run.finished_at = UtcNow();
-  db.UpdateRun(run);
-  tx.Commit();
-  return report;
+  throw CommandError(InputsChangedError(changed));
 }
 
 }  // namespace motive
