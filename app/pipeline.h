@@ -1,7 +1,8 @@
 // The glue between the store and the pure reasoning: segmentation of demos
 // that have none, and runs of a method that recompute only what is missing
 // or out of date. Demos are reasoned in parallel; all writes happen on the
-// calling thread, in the caller's transaction.
+// calling thread. A run reads in a snapshot, computes holding no lock and
+// writes in one short transaction (docs/reliability.md, Concurrency).
 #pragma once
 
 #include "app/progress.h"
@@ -60,10 +61,11 @@ struct ReasonReport {
 /// Any method by name (MethodNames()), the rnn included.
 std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params);
 
-/// Reads and prepares `demos` for the methods (DemoCase), in parallel:
-/// stored segments, or automatic ones computed here (not stored) for a demo
-/// that has none; with `plan`, also every planner cost ours and
-/// ours-no-motion need, seeded from `seed`. The cases point into `domain`.
+/// Reads (in one snapshot) and prepares `demos` for the methods (DemoCase),
+/// in parallel: stored segments, or automatic ones computed here (not
+/// stored) for a demo that has none; with `plan`, also every planner cost
+/// ours and ours-no-motion need, seeded from `seed`. The cases point into
+/// `domain`.
 std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& domain,
                                                     const std::vector<DemoRecord>& demos, const MethodConfig& config,
                                                     bool plan, int jobs, bool progress);
@@ -71,7 +73,10 @@ std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& 
 /// Runs `config` over `demos`: reuses the complete run with the same method,
 /// parameters and seed when there is one (recomputing only decisions whose
 /// segment changed, that are stale, or missing), else starts a new run.
-/// Opens and commits its own transaction.
+/// Reads in a ReadSnapshot, computes with no lock held, and writes in one
+/// short transaction after checking that nothing it read has changed
+/// (Database::ReadDemoFingerprint); what changed is read and computed again,
+/// up to 4 times in all, then it throws CommandError having written nothing.
 ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
                        bool progress);
 

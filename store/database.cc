@@ -107,7 +107,7 @@ Transaction::Transaction(Database& db) : db_(&db) {
   // that another process has since committed past fails at once with
   // SQLITE_BUSY_SNAPSHOT ("database is locked"), without waiting for the
   // busy timeout: release every snapshot first, so BEGIN IMMEDIATE waits.
-  for (auto& entry : db_->statements_) entry.second.Reset();
+  db_->ResetStatements();
   sqlite::Exec(db_->db_, "BEGIN IMMEDIATE");
 }
 
@@ -118,6 +118,30 @@ Transaction::~Transaction() {
 void Transaction::Commit() {
   sqlite::Exec(db_->db_, "COMMIT");
   open_ = false;
+}
+
+ReadSnapshot::ReadSnapshot(Database& db) : db_(&db) {
+  // A statement left unfinished before would hold an older snapshot of its own.
+  db_->ResetStatements();
+  sqlite::Exec(db_->db_, "BEGIN DEFERRED");
+}
+
+ReadSnapshot::~ReadSnapshot() {
+  if (!open_) return;
+  db_->ResetStatements();
+  sqlite3_exec(db_->db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void ReadSnapshot::End() {
+  if (!open_) return;
+  // An unfinished statement would keep the snapshot alive after the end.
+  db_->ResetStatements();
+  open_ = false;
+  sqlite::Exec(db_->db_, "COMMIT");
+}
+
+void Database::ResetStatements() {
+  for (auto& entry : statements_) entry.second.Reset();
 }
 
 // ------------------------------------------------------------------- Opening
@@ -818,6 +842,43 @@ void Database::MarkStale(int64_t demo_id, const std::vector<int64_t>& segment_id
   for (int64_t id : segment_ids)
     Prepared("decisions.stale", "UPDATE decisions SET stale = 1 WHERE segment_id = ?1").Bind(1, id).Run();
   Prepared("goals.stale", "UPDATE goals SET stale = 1 WHERE demo_id = ?1").Bind(1, demo_id).Run();
+}
+
+std::string Database::ReadDemoFingerprint(int64_t demo_id, int64_t run_id) {
+  auto& d = Prepared("fingerprint.demo",
+                     "SELECT name, task, fps, num_frames, COALESCE(goal, 'null'), blocking_object, source_sha256, "
+                     "pose_source, imported_at FROM demos WHERE id = ?1");
+  d.Bind(1, demo_id);
+  if (!d.Step()) return std::string();
+  // JSON keeps the fields apart whatever text they hold.
+  json fingerprint = json::array();
+  json row = json::array();
+  for (int column = 0; column < 9; ++column)
+    row.push_back(column == 2 ? json(d.ColumnDouble(column)) : json(d.ColumnText(column)));
+  fingerprint.push_back(row);
+  d.Reset();
+  json segments = json::array();
+  auto& s = Prepared("fingerprint.segments",
+                     "SELECT id, obj_id, start_frame, end_frame, origin, revision FROM segments WHERE demo_id = ?1 "
+                     "ORDER BY id");
+  s.Bind(1, demo_id);
+  while (s.Step())
+    segments.push_back({s.ColumnInt(0), s.ColumnInt(1), s.ColumnInt(2), s.ColumnInt(3), s.ColumnText(4), s.ColumnInt(5)});
+  fingerprint.push_back(segments);
+  if (run_id > 0) {
+    json decisions = json::array();
+    auto& r = Prepared("fingerprint.decisions",
+                       "SELECT segment_id, segment_revision, stale FROM decisions WHERE run_id = ?1 AND segment_id IN "
+                       "(SELECT id FROM segments WHERE demo_id = ?2) ORDER BY segment_id");
+    r.Bind(1, run_id).Bind(2, demo_id);
+    while (r.Step()) decisions.push_back({r.ColumnInt(0), r.ColumnInt(1), r.ColumnInt(2)});
+    fingerprint.push_back(decisions);
+    auto& g = Prepared("fingerprint.goal", "SELECT stale FROM goals WHERE run_id = ?1 AND demo_id = ?2");
+    g.Bind(1, run_id).Bind(2, demo_id);
+    fingerprint.push_back(g.Step() ? json(g.ColumnInt(0)) : json(nullptr));
+    g.Reset();
+  }
+  return fingerprint.dump();
 }
 
 // --------------------------------------------------------------------- Edits

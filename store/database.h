@@ -111,6 +111,23 @@ class Transaction {
   bool open_ = true;
 };
 
+/// A read transaction (BEGIN DEFERRED, reads only): every read until End()
+/// sees the file as one commit left it, whatever other processes commit
+/// meanwhile (a WAL snapshot). It takes no lock a writer waits for.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(Database& db);
+  ~ReadSnapshot();
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+  /// Ends the snapshot (also done by the destructor).
+  void End();
+
+ private:
+  Database* db_;
+  bool open_ = true;
+};
+
 class Database {
  public:
   enum class Mode { kReadOnly, kReadWrite, kCreate };
@@ -195,6 +212,14 @@ class Database {
   /// Marks stale the decisions of the given segments and the goals of the demo, in every run.
   void MarkStale(int64_t demo_id, const std::vector<int64_t>& segment_ids);
 
+  /// A text that changes whenever anything a method reads of the demo
+  /// changes: its row (a re-import, which also rewrites its poses, changes
+  /// source_sha256 and imported_at), its segments (ids, frames, objects,
+  /// origins, revisions) and, with `run_id` > 0, the revision and stale flag
+  /// of each of the run's decisions and its goal. Labels are left out: no
+  /// method reads them. Empty when there is no such demo.
+  std::string ReadDemoFingerprint(int64_t demo_id, int64_t run_id);
+
   // Edit history.
   int64_t WriteEdit(const EditRecord& edit);
   std::vector<EditRecord> ReadEdits(std::optional<int64_t> demo_id = std::nullopt);
@@ -207,6 +232,9 @@ class Database {
 
  private:
   friend class Transaction;
+  friend class ReadSnapshot;
+  /// Resets every prepared statement, so that none keeps a read snapshot.
+  void ResetStatements();
   Database(sqlite3* db, std::string path);
   void Configure(Mode mode);
   void CreateSchema();
