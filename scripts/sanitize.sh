@@ -1,23 +1,40 @@
 #!/usr/bin/env bash
 # Builds motive and its tests with AddressSanitizer and UndefinedBehaviorSanitizer
-# (MOTIVE_SANITIZE=ON, GCC) into build-asan/ and runs the unit tests under them.
-#   scripts/sanitize.sh              every test
-#   scripts/sanitize.sh REGEX        only the ctest names matching REGEX (e.g. 'store/|exporters/')
-# Any sanitizer report fails its test. Leaks are checked, except inside Mesa,
-# LibTorch and FFmpeg (scripts/lsan.supp: once-per-process driver state).
+# (MOTIVE_SANITIZE=ON, GCC) and runs the unit tests under them.
+#   scripts/sanitize.sh              every suite (the whole build, in build-asan/)
+#   scripts/sanitize.sh --quick      the CI subset: only the libraries and test
+#                                    executables of reasoning, store, exporters and
+#                                    samples are built, and only their tests run
+#   scripts/sanitize.sh REGEX        the whole build; only the ctest names matching
+#                                    REGEX run (e.g. 'store/|exporters/')
+# MOTIVE_ASAN_DIR chooses the build folder (default build-asan), MOTIVE_JOBS the
+# parallelism (default 2). Any sanitizer report fails its test. Leaks are
+# checked, except inside Mesa, LibTorch and FFmpeg (scripts/lsan.supp:
+# once-per-process library state). docs/reliability.md, "Sanitizers".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${MOTIVE_JOBS:-2}"
-regex="${1:-.}"
+dir="${MOTIVE_ASAN_DIR:-build-asan}"
+targets=()
+regex="."
+case "${1:-}" in
+  --quick)
+    targets=(--target test_reasoning_all test_store_all test_exporters_all test_samples_all)
+    regex='^(reasoning|store|exporters|samples)/'
+    ;;
+  -*) echo "sanitize.sh: unknown option $1 (use --quick or a ctest regex)" >&2; exit 2 ;;
+  "") ;;
+  *) regex="$1" ;;
+esac
 start=$(date +%s)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIVE_SANITIZE=ON -DMOTIVE_BUILD_BENCH=OFF >/dev/null
-cmake --build build-asan -j"$jobs"
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIVE_SANITIZE=ON -DMOTIVE_BUILD_BENCH=OFF >/dev/null
+cmake --build "$dir" -j"$jobs" "${targets[@]}"
 built=$(date +%s)
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 status=0
-ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 1800 -R "$regex" || status=$?
+ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1800 -R "$regex" || status=$?
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s"
 exit $status
