@@ -120,6 +120,59 @@ std::string Plural(const std::vector<int>& v, const char* one, const char* many)
 
 }  // namespace
 
+PlanningQuery SegmentPlanningQuery(const Domain& domain, const DemoTracks& tracks, const Segment& segment,
+                                   const ReasoningParams& params) {
+  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
+  if (!model) throw std::invalid_argument("segment of unknown object " + std::to_string(segment.obj_id));
+  PlanningQuery query;
+  query.obj_id = segment.obj_id;
+  query.moved_mesh = &model->mesh;
+  query.bounds_min = domain.table_min;
+  query.bounds_max = domain.table_max;
+  query.planar = params.planar;
+  query.max_lift = params.max_lift;
+  for (const ObjectModel& other : domain.objects) {
+    if (other.obj_id == segment.obj_id || other.mesh.empty()) continue;
+    const ObjectTrack* track = tracks.Find(other.obj_id);
+    const PoseSample* sample = track ? NearestKnownSample(*track, segment.start_frame) : nullptr;
+    if (sample) query.obstacles.push_back({other.obj_id, &other.mesh, sample->X_WO});
+  }
+  return query;
+}
+
+GoalRegion TaskGoalRegion(const Domain& domain, const std::string& atom) {
+  const RegionPredicate* predicate = domain.FindRegionPredicate(ParseAtom(atom).name);
+  if (!predicate) throw std::invalid_argument("TaskGoalRegion: " + atom + " is not a region atom");
+  GoalRegion goal;
+  goal.kind = GoalRegion::Kind::kInsidePolygons;
+  for (const std::string& region_name : predicate->regions) {
+    const Region* region = domain.FindRegion(region_name);
+    if (!region) throw std::invalid_argument("TaskGoalRegion: no region " + region_name + " for " + atom);
+    goal.polygons.push_back(region->polygon);
+  }
+  return goal;
+}
+
+void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, const Eigen::Isometry3d& X_WO_start,
+                    const Eigen::Isometry3d& X_WO_end, double observed_cost, const ReasoningParams& params,
+                    uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
+                    const CostOracle& plan) {
+  query.goal = goal;
+  PlannerOptions options = params.planner;
+  query.X_WO_start = X_WO_start;
+  options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, false);
+  const PlanResult from_start = plan(query, options);
+  query.X_WO_start = X_WO_end;
+  options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, true);
+  const PlanResult from_end = plan(query, options);
+  h.cost_from_start = from_start.cost;
+  h.cost_from_end = from_end.cost;
+  h.path_from_start = from_start.path;
+  h.path_from_end = from_end.path;
+  h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " + ToString(from_end.status);
+  h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, observed_cost, h.cost_from_end);
+}
+
 SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
                               uint64_t run_seed, std::string_view demo_id,
                               const MotionGeometry& geometry, const CostOracle& plan) {
@@ -188,52 +241,19 @@ SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const Rea
   }
 
   // The hard case: compare each region task predicate with the motion predicate.
-  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
-  PlanningQuery query;
-  query.obj_id = segment.obj_id;
-  query.moved_mesh = &model->mesh;
-  query.bounds_min = domain.table_min;
-  query.bounds_max = domain.table_max;
-  query.planar = params.planar;
-  query.max_lift = params.max_lift;
-  for (const ObjectModel& other : domain.objects) {
-    if (other.obj_id == segment.obj_id || other.mesh.empty()) continue;
-    const ObjectTrack* track = tracks.Find(other.obj_id);
-    const PoseSample* sample = track ? NearestKnownSample(*track, segment.start_frame) : nullptr;
-    if (sample) query.obstacles.push_back({other.obj_id, &other.mesh, sample->X_WO});
-  }
+  const PlanningQuery query = SegmentPlanningQuery(domain, tracks, segment, params);
   const Eigen::Isometry3d X_WO_start = SegmentStartPose(tracks, segment);
   const Eigen::Isometry3d X_WO_end = SegmentEndPose(tracks, segment);
-
   const auto plan_hypothesis = [&](Hypothesis& h, const GoalRegion& goal, int hypothesis_index) {
-    query.goal = goal;
-    PlannerOptions options = params.planner;
-    query.X_WO_start = X_WO_start;
-    options.seed = QuerySeed(run_seed, demo_id, index, hypothesis_index, false);
-    const PlanResult from_start = plan(query, options);
-    query.X_WO_start = X_WO_end;
-    options.seed = QuerySeed(run_seed, demo_id, index, hypothesis_index, true);
-    const PlanResult from_end = plan(query, options);
-    h.cost_from_start = from_start.cost;
-    h.cost_from_end = from_end.cost;
-    h.path_from_start = from_start.path;
-    h.path_from_end = from_end.path;
-    h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " +
-                       ToString(from_end.status);
-    h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, decision.observed_cost,
-                                     h.cost_from_end);
+    PlanHypothesis(h, query, goal, X_WO_start, X_WO_end, decision.observed_cost, params, run_seed, demo_id, index,
+                   hypothesis_index, plan);
   };
 
   std::vector<double> task_scores;
   int hypothesis_index = 0;
   for (const std::string& atom : region_atoms) {
     Hypothesis h = unplanned(HypothesisKind::kTask, atom, "");
-    GoalRegion goal;
-    goal.kind = GoalRegion::Kind::kInsidePolygons;
-    const RegionPredicate* predicate = domain.FindRegionPredicate(ParseAtom(atom).name);
-    for (const std::string& region_name : predicate->regions)
-      goal.polygons.push_back(domain.FindRegion(region_name)->polygon);
-    plan_hypothesis(h, goal, hypothesis_index++);
+    plan_hypothesis(h, TaskGoalRegion(domain, atom), hypothesis_index++);
     task_scores.push_back(h.log_likelihood + h.log_prior);
     decision.hypotheses.push_back(std::move(h));
   }

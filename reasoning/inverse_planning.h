@@ -66,6 +66,27 @@ double ObservedCost(const DemoTracks& tracks, const Segment& segment, bool plana
 double LogLikelihood(double beta, double cost_from_start, double observed_cost,
                      double cost_from_end);
 
+/// The planning problem of segment `segment`'s object for the C* queries of
+/// Eq. 2: the other objects at their poses of the segment's start frame (the
+/// paper's configuration space at t) as obstacles, the table as bounds; the
+/// start pose and the goal are the caller's. Throws std::invalid_argument
+/// for an object the domain does not have.
+PlanningQuery SegmentPlanningQuery(const Domain& domain, const DemoTracks& tracks, const Segment& segment,
+                                   const ReasoningParams& params);
+
+/// The goal region of a region atom such as in_storage(X): inside any of its
+/// predicate's polygons. Throws std::invalid_argument for another atom.
+GoalRegion TaskGoalRegion(const Domain& domain, const std::string& atom);
+
+/// Plans C*(s→g) and C*(q→g) of Eq. 2 for `h` towards `goal` from the
+/// segment's start and end poses, seeded by QuerySeed(run_seed, demo_id,
+/// segment_index, hypothesis_index, from_end), and fills its costs, paths,
+/// planner status and log-likelihood.
+void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, const Eigen::Isometry3d& X_WO_start,
+                    const Eigen::Isometry3d& X_WO_end, double observed_cost, const ReasoningParams& params,
+                    uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
+                    const CostOracle& plan);
+
 /// The decision for segment `index`. Easy cases need no planning: no
 /// unblocked segment → "task" (or "none" without task predicates); no task
 /// predicate but unblocks → "motion". Otherwise each region task predicate

@@ -37,29 +37,6 @@ std::string Number(double value) {
   return out.str();
 }
 
-// The query DecideSegment builds for segment `index` (same obstacles, same
-// bounds), so that ours-no-motion's costs are those ours would plan.
-PlanningQuery SegmentQuery(const DemoCase& demo, int index, const ReasoningParams& params) {
-  const Domain& domain = *demo.domain;
-  const Segment& segment = demo.segments[static_cast<size_t>(index)];
-  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
-  if (!model) throw std::invalid_argument("segment of unknown object " + std::to_string(segment.obj_id));
-  PlanningQuery query;
-  query.obj_id = segment.obj_id;
-  query.moved_mesh = &model->mesh;
-  query.bounds_min = domain.table_min;
-  query.bounds_max = domain.table_max;
-  query.planar = params.planar;
-  query.max_lift = params.max_lift;
-  for (const ObjectModel& other : domain.objects) {
-    if (other.obj_id == segment.obj_id || other.mesh.empty()) continue;
-    const ObjectTrack* track = demo.tracks.Find(other.obj_id);
-    const PoseSample* sample = track ? NearestKnownSample(*track, segment.start_frame) : nullptr;
-    if (sample) query.obstacles.push_back({other.obj_id, &other.mesh, sample->X_WO});
-  }
-  return query;
-}
-
 int CountPlanned(const std::vector<Hypothesis>& hypotheses) {
   int n = 0;
   for (const Hypothesis& h : hypotheses) n += WasPlanned(h) ? 2 : 0;
@@ -134,30 +111,16 @@ void PlanCosts(DemoCase& demo, const ReasoningParams& params, uint64_t run_seed,
       for (const std::string& atom : d.task_predicates) {
         if (!IsRegionAtom(domain, atom)) continue;
         if (!query_built) {
-          query = SegmentQuery(demo, i, params);
+          query = SegmentPlanningQuery(domain, demo.tracks, segment, params);
           query_built = true;
         }
         Hypothesis h;
         h.kind = HypothesisKind::kTask;
         h.atom = atom;
         h.log_prior = params.LogPriorTask();
-        query.goal = GoalRegion{};
-        query.goal.kind = GoalRegion::Kind::kInsidePolygons;
-        for (const std::string& region : domain.FindRegionPredicate(ParseAtom(atom).name)->regions)
-          query.goal.polygons.push_back(domain.FindRegion(region)->polygon);
-        PlannerOptions options = params.planner;
-        query.X_WO_start = SegmentStartPose(demo.tracks, segment);
-        options.seed = QuerySeed(run_seed, demo.info.id, i, k, false);
-        const PlanResult from_start = plan(query, options);
-        query.X_WO_start = SegmentEndPose(demo.tracks, segment);
-        options.seed = QuerySeed(run_seed, demo.info.id, i, k, true);
-        const PlanResult from_end = plan(query, options);
-        h.cost_from_start = from_start.cost;
-        h.cost_from_end = from_end.cost;
-        h.path_from_start = from_start.path;
-        h.path_from_end = from_end.path;
-        h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " + ToString(from_end.status);
-        h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, d.observed_cost, h.cost_from_end);
+        PlanHypothesis(h, query, TaskGoalRegion(domain, atom), SegmentStartPose(demo.tracks, segment),
+                       SegmentEndPose(demo.tracks, segment), d.observed_cost, params, run_seed, demo.info.id, i, k,
+                       plan);
         demo.planner_queries += 2;
         task.push_back(std::move(h));
         ++k;
