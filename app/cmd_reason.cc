@@ -97,6 +97,9 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
   const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   const ReasonReport report = RunMethod(*db, demos, config, jobs, env.progress && !options.json_output);
   if (!report.note.empty()) *env.err << report.note << "\n";
+  if (report.attempts > 1)
+    *env.err << "reason: other commands changed what it had read meanwhile; that was read and computed again ("
+             << report.attempts << " attempts)\n";
   if (options.json_output) {
     *env.out << json{{"run", report.run_id},
                      {"reused_run", report.reused_run},
@@ -108,7 +111,8 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
                      {"planner_queries", report.planner_queries},
                      {"method", config.method},
                      {"training_demos", report.training_demos},
-                     {"note", report.note}}
+                     {"note", report.note},
+                     {"attempts", report.attempts}}
                     .dump(2)
              << "\n";
   } else {

@@ -276,7 +276,7 @@ std::string InputsChangedError(const std::vector<std::string>& demos) {
 /// Reads in a snapshot, computes with no lock held, and writes in one short
 /// transaction if nothing it read has changed; else reads and computes again.
 ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
-                           bool progress) {
+                           bool progress, const BeforeWriteHook& before_write) {
   const ReasoningParams reasoning = config.Reasoning();
   const std::string started_at = UtcNow();
   std::vector<std::string> changed;
@@ -353,6 +353,7 @@ ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, c
     ParallelFor(demos.size(), method->name() == "rnn" ? 1 : jobs, [&](size_t i) { outputs[i] = method->Run(*cases[i]); });
 
     // Write, if nothing read has changed since; else read and compute again.
+    if (before_write) before_write(attempt);
     Transaction tx(db);
     changed.clear();
     if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
@@ -396,6 +397,7 @@ ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, c
       report.segments_recomputed += static_cast<int>(outputs[i].decisions.size());
     }
     tx.Commit();
+    report.attempts = attempt;
     return report;
   }
   throw CommandError(InputsChangedError(changed));
@@ -433,10 +435,10 @@ void ReadJob(Database& db, DemoJob& job, const RunRecord& run) {
 }  // namespace
 
 ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
-                       bool progress) {
+                       bool progress, const BeforeWriteHook& before_write) {
   if (config.method != "ours") {
     if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
-    return RunGoalMethod(db, demos, config, jobs, progress);
+    return RunGoalMethod(db, demos, config, jobs, progress, before_write);
   }
   const ReasoningParams reasoning = config.Reasoning();
   const SegmentationParams segmentation = config.Segmentation();
@@ -522,6 +524,7 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
       if (!job.error.empty()) throw CommandError("reason: " + job.error);
 
     // Write, if nothing read has changed since; else read again what changed.
+    if (before_write) before_write(attempt);
     Transaction tx(db);
     changed.clear();
     if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
@@ -534,6 +537,7 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
     if (!changed.empty()) continue;  // rolls back: nothing was written
 
     ReasonReport report;
+    report.attempts = attempt;
     report.demos = static_cast<int>(demos.size());
     report.reused_run = run.id != 0;
     for (auto& job : work)

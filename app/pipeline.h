@@ -13,6 +13,7 @@
 #include "store/database.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -56,7 +57,15 @@ struct ReasonReport {
   int segments_written_by_segmentation = 0;
   int training_demos = 0;  ///< methods that learn or tune
   std::string note;        ///< what the run trained on, or why it did not
+  /// Reads and computations it took: 1, plus one for each time another
+  /// command changed what it had read before it could write.
+  int attempts = 0;
 };
+
+/// Called by RunMethod after each computation, before its write
+/// transaction, with the attempt (1 first); no lock is held. Tests change
+/// the inputs there, at the moment another process could.
+using BeforeWriteHook = std::function<void(int attempt)>;
 
 /// Any method by name (MethodNames()), the rnn included.
 std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params);
@@ -78,7 +87,7 @@ std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& 
 /// (Database::ReadDemoFingerprint); what changed is read and computed again,
 /// up to 4 times in all, then it throws CommandError having written nothing.
 ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
-                       bool progress);
+                       bool progress, const BeforeWriteHook& before_write = nullptr);
 
 /// The demos a command names: `demo` alone, or all of them.
 std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool all, const std::string& command);
