@@ -196,5 +196,30 @@ TEST_F(ReasonInterleaving, InputsThatKeepChangingFailWithOneLineAndReasonWritesN
   EXPECT_TRUE(store->CheckIntegrity().empty());
 }
 
+TEST(ReadSnapshot, SeesOneCommitWhileAnotherConnectionWritesUnblocked) {
+  const fs::path dir = testing::MakeTempDir("snapshot");
+  const std::string db = (dir / "snapshot.db").string();
+  testing::WriteMiniBundle(dir / "bundle");
+  ASSERT_EQ(RunInProcess({"import", (dir / "bundle").string(), "--db", db}).code, 0);
+  auto reader = Database::Open(db, Database::Mode::kReadWrite);
+  auto writer = Database::Open(db, Database::Mode::kReadWrite);
+  {
+    ReadSnapshot snapshot(*reader);
+    EXPECT_EQ(reader->NumRuns(), 0);
+    // The writer commits while the snapshot is open (it would wait, then
+    // fail with "database is locked", were the snapshot a lock writers wait for).
+    Transaction tx(*writer);
+    RunRecord run;
+    run.method = "ours";
+    run.status = "complete";
+    writer->WriteRun(run);
+    tx.Commit();
+    EXPECT_EQ(reader->NumRuns(), 0) << "a snapshot sees the file as one commit left it";
+    snapshot.End();
+  }
+  EXPECT_EQ(reader->NumRuns(), 1);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace motive
