@@ -7,8 +7,10 @@
 #include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
 #include "reasoning/predicates.h"
+#include "reasoning/reason_demo.h"
 #include "reasoning/segmentation.h"
 #include "reasoning/tracks.h"
+#include "reasoning/visibility.h"
 #include "render/mesh_io.h"
 #include "samples/demonstrator.h"
 #include "samples/procedural_meshes.h"
@@ -20,6 +22,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -515,6 +518,48 @@ TEST_F(AllKitchenDemos, PredicatesOnTheTruePosesGiveTheGoalFacts) {
     for (const auto& atom : final_state)
       EXPECT_TRUE(atom.rfind("in_storage(", 0) != 0 || atom == "in_storage(" + task.blocker + ")") << atom;
   }
+}
+
+// The sample's demonstrations are legible (the paper's assumption): with
+// exact optimal costs on the true poses, Eq. 2 recovers every demo's goal,
+// and a blocker's decision is never a near tie (at least 1 cm of optimal
+// path between its hypotheses). A layout that lets clearing the way cost
+// what storing costs fails here, whatever the planner's noise.
+TEST_F(AllKitchenDemos, IntentShowsInTheMotionWithExactCosts) {
+  const CostOracle exact = [](const PlanningQuery& query, const PlannerOptions&) {
+    const ExactPlanarPath optimum = ExactShortestPath(query);
+    PlanResult result;
+    if (!optimum.reachable) return result;
+    result.cost = optimum.length;
+    result.status = optimum.length == 0.0 ? PlanStatus::kAlreadySatisfied : PlanStatus::kExactSolution;
+    for (const auto& p : optimum.path) result.path.emplace_back(p.x(), p.y(), query.X_WO_start.translation().z());
+    return result;
+  };
+  const ReasoningParams params;
+  int hard_decisions = 0;
+  for (const auto& demo : *demos_) {
+    SCOPED_TRACE(demo.info.id + " " + demo.info.task);
+    DemoTracks tracks;
+    tracks.num_frames = demo.info.num_frames;
+    tracks.fps = demo.info.fps;
+    for (size_t i = 0; i < domain_->objects.size(); ++i) {
+      ObjectTrack track;
+      track.obj_id = domain_->objects[i].obj_id;
+      for (const auto& frame : demo.X_WO) track.samples.push_back({frame[i], 1.0, PoseStatus::kObserved});
+      tracks.tracks.push_back(std::move(track));
+    }
+    const std::vector<Segment> segments = SegmentDemo(*domain_, tracks, SegmentationParams{});
+    const DemoReasoning reasoning = ReasonDemo(*domain_, demo.info, tracks, segments, params, 1, exact);
+    EXPECT_EQ(reasoning.goal, demo.info.goal);
+    const int blocker = domain_->FindObject(demo.info.blocking_object)->obj_id;
+    for (size_t k = 0; k < segments.size(); ++k) {
+      if (segments[k].obj_id != blocker || !std::isfinite(reasoning.decisions[k].margin)) continue;
+      ++hard_decisions;
+      EXPECT_GT(reasoning.decisions[k].margin, params.beta * 0.01) << reasoning.decisions[k].reason;
+    }
+  }
+  // Every blocker both achieves in_storage and clears the way in the layouts by storage.
+  EXPECT_GE(hard_decisions, 48);
 }
 
 TEST(GenerateKitchen, WritesAVideoWithOneFramePerPose) {
