@@ -228,6 +228,7 @@ void Database::CreateSchema() {
     return;
   }
   sqlite::Exec(db_, schema::kCreateV1);
+  for (const char* step : schema::Migrations()) sqlite::Exec(db_, step);
   sqlite::Exec(db_, "PRAGMA application_id = " + std::to_string(kApplicationId));
   sqlite::Exec(db_, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
   Prepared("meta.put", "INSERT OR REPLACE INTO meta(key, value) VALUES (?1, ?2)")
@@ -237,11 +238,20 @@ void Database::CreateSchema() {
 
 void Database::Migrate(int from_version) {
   // Each step upgrades one version; all of them run in one transaction, so
-  // a failure leaves the file at its old version. Version 1 is the first
-  // released schema: there is nothing older to upgrade yet.
+  // a failure leaves the file at its old version. Another process may have
+  // migrated the file since Configure read `from_version`: read it again
+  // under the write lock.
   Transaction tx(*this);
-  for (int version = from_version; version < kSchemaVersion; ++version) {
-    throw StoreError(path_ + ": no migration from schema version " + std::to_string(version));
+  const int64_t version_now = QueryInt(db_, "PRAGMA user_version");
+  if (version_now != from_version && version_now >= kSchemaVersion) {
+    tx.Commit();
+    return;
+  }
+  const auto& steps = schema::Migrations();
+  for (int64_t version = version_now; version < kSchemaVersion; ++version) {
+    if (version < 1 || static_cast<size_t>(version - 1) >= steps.size())
+      throw StoreError(path_ + ": no migration from schema version " + std::to_string(version));
+    sqlite::Exec(db_, steps[static_cast<size_t>(version - 1)]);
   }
   sqlite::Exec(db_, "PRAGMA user_version = " + std::to_string(kSchemaVersion));
   tx.Commit();

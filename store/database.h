@@ -19,7 +19,7 @@
 namespace motive {
 
 /// The schema version this program writes (PRAGMA user_version).
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 /// PRAGMA application_id of a motive project file ("MOTV").
 constexpr int32_t kApplicationId = 0x4D4F5456;
 

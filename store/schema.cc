@@ -186,4 +186,30 @@ SELECT d.name AS demo, o.name AS object, p.frame, p.x, p.y, p.z, p.qw, p.qx, p.q
 FROM poses p JOIN demos d ON d.id = p.demo_id JOIN objects o ON o.obj_id = p.obj_id;
 )SQL";
 
+const char* const kMigrateV1ToV2 = R"SQL(
+-- Version 2: edit ids are never reused. Version 1 gave a new edit max(id) + 1,
+-- so after an undo and a new edit (which drops the undone ones) the new edit
+-- took the id of a dropped one, and an id quoted from `motive history` could
+-- name another edit later. SQLite cannot add AUTOINCREMENT to a table: it is
+-- rebuilt, its rows and ids kept (sqlite_sequence starts at their maximum).
+CREATE TABLE edits_v2 (
+  id      INTEGER PRIMARY KEY AUTOINCREMENT,
+  demo_id INTEGER NOT NULL REFERENCES demos(id) ON DELETE CASCADE,
+  kind    TEXT NOT NULL,
+  before  TEXT NOT NULL,             -- JSON
+  after   TEXT NOT NULL,             -- JSON
+  at      TEXT NOT NULL,
+  undone  INTEGER NOT NULL DEFAULT 0
+);
+INSERT INTO edits_v2(id, demo_id, kind, before, after, at, undone)
+  SELECT id, demo_id, kind, before, after, at, undone FROM edits ORDER BY id;
+DROP TABLE edits;
+ALTER TABLE edits_v2 RENAME TO edits;
+)SQL";
+
+const std::vector<const char*>& Migrations() {
+  static const std::vector<const char*> steps = {kMigrateV1ToV2};
+  return steps;
+}
+
 }  // namespace motive::schema

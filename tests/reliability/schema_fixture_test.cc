@@ -103,11 +103,71 @@ TEST(SchemaFixtures, EveryVersionOpensMigratesAndReadsBack) {
     const auto info = testing::RunInProcess({"info", "--db", db});
     EXPECT_EQ(info.code, 0) << info.err;
     const auto exported = testing::RunInProcess(
-        {"export", "decisions", "--db", db, "--format", "json", "-o", (dir / "d.json").string()});
+        {"export", "decisions", "--db", db, "--format", "json", "-o", (dir / ("d_v" + std::to_string(version) + ".json")).string()});
     EXPECT_EQ(exported.code, 0) << exported.err;
     EXPECT_EQ(testing::ReadFile(fixture), before) << "the fixture itself was changed";
   }
   EXPECT_EQ(found, kSchemaVersion);
+  fs::remove_all(dir);
+}
+
+// Version 2 rebuilt `edits` with AUTOINCREMENT; a migrated version-1 file
+// keeps its edits and ids, has the same schema as a new file, and no longer
+// reuses the id of a dropped edit.
+TEST(SchemaFixtures, VersionOneMigratesToTheSchemaOfANewFile) {
+  const auto dir = testing::MakeTempDir("fixtures");
+  const std::string migrated = CopyOf(FixturePath(1), dir);
+  const std::string fresh = (dir / "fresh.db").string();
+  std::vector<int64_t> ids_before;
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(migrated.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* statement = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT id FROM edits ORDER BY id", -1, &statement, nullptr), SQLITE_OK);
+    while (sqlite3_step(statement) == SQLITE_ROW) ids_before.push_back(sqlite3_column_int64(statement, 0));
+    sqlite3_finalize(statement);
+    sqlite3_close(raw);
+  }
+  ASSERT_FALSE(ids_before.empty());
+  const auto schema_of = [](const std::string& path) {
+    sqlite3* raw = nullptr;
+    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* statement = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(raw,
+                                 "SELECT type || ' ' || name || ': ' || sql FROM sqlite_master "
+                                 "WHERE name NOT LIKE 'sqlite_%' ORDER BY type, name",
+                                 -1, &statement, nullptr),
+              SQLITE_OK);
+    std::vector<std::string> rows;
+    while (sqlite3_step(statement) == SQLITE_ROW)
+      rows.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(statement, 0)));
+    sqlite3_finalize(statement);
+    sqlite3_close(raw);
+    return rows;
+  };
+  {
+    auto store = Database::Open(migrated, Database::Mode::kReadWrite);
+    EXPECT_EQ(store->SchemaVersion(), 2);
+    std::vector<int64_t> ids_after;
+    for (const auto& edit : store->ReadEdits()) ids_after.push_back(edit.id);
+    EXPECT_EQ(ids_after, ids_before);
+    // Undo the newest edit's row, drop it as a new edit would, add one: a new id.
+    Transaction tx(*store);
+    const int64_t newest = ids_before.back();
+    const int64_t demo_id = store->ReadEdits().back().demo_id;
+    store->SetEditUndone(newest, true);
+    store->DeleteUndoneEdits();
+    EXPECT_GT(store->WriteEdit({0, demo_id, "label", "{}", "{}", "", false}), newest);
+    tx.Commit();
+    EXPECT_TRUE(store->CheckIntegrity().empty());
+  }
+  Database::Open(fresh, Database::Mode::kCreate);
+  const auto migrated_schema = schema_of(migrated);
+  EXPECT_EQ(migrated_schema, schema_of(fresh));
+  bool autoincrement = false;
+  for (const auto& row : migrated_schema)
+    if (row.rfind("table edits:", 0) == 0) autoincrement = row.find("AUTOINCREMENT") != std::string::npos;
+  EXPECT_TRUE(autoincrement);
   fs::remove_all(dir);
 }
 

@@ -300,6 +300,28 @@ TEST(Database, DeletingADemoCascadesAndKeepsForeignKeysClean) {
   EXPECT_TRUE(db->CheckIntegrity().empty());
 }
 
+// `motive history` shows edit ids; one must never come to name another
+// edit after the redo branch it was on is dropped.
+TEST(Database, EditIdsAreNeverReusedAfterTheRedoBranchIsDropped) {
+  const auto dir = MakeTempDir("db");
+  auto db = Database::Open((dir / "p.db").string());
+  Transaction tx(*db);
+  db->WriteDomain(SmallDomain(), "{}", "sha");
+  const int64_t demo_id = db->WriteDemo(SmallDemo("000001", 100));
+  const int64_t first = db->WriteEdit({0, demo_id, "label", "{}", "{}", "", false});
+  const int64_t second = db->WriteEdit({0, demo_id, "label", "{}", "{}", "", false});
+  db->SetEditUndone(second, true);
+  db->DeleteUndoneEdits();  // a new edit after the undo drops the redo branch
+  const int64_t third = db->WriteEdit({0, demo_id, "label", "{}", "{}", "", false});
+  tx.Commit();
+  EXPECT_GT(second, first);
+  EXPECT_GT(third, second);
+  const auto edits = db->ReadEdits();
+  ASSERT_EQ(edits.size(), 2u);
+  EXPECT_EQ(edits[0].id, first);
+  EXPECT_EQ(edits[1].id, third);
+}
+
 TEST(Database, DuplicateDemoNameIsAStoreError) {
   const auto dir = MakeTempDir("db");
   auto db = Database::Open((dir / "p.db").string());
