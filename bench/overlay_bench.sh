@@ -5,9 +5,9 @@
 #   bench/overlay_bench.sh [BUILD_DIR] [WORK_DIR] [CODEC]
 # CODEC is avc1 (H.264, ffmpeg's libx264) or mp4v (MPEG-4, ffmpeg's mpeg4);
 # default: avc1. Each side runs three times; the fastest run counts. Measured
-# on one demo (one motive process, whose start-up, about 0.8 s of CPU for
-# loading LibTorch, is part of the cost) and on three demos (`--all`, one
-# process, against three ffmpeg runs).
+# on one demo (one motive process, whose start-up, about 0.5 s for loading
+# its libraries, mostly OpenCV's codec back-ends, is part of the cost) and on
+# three demos (`--all`, one process, against three ffmpeg runs).
 set -euo pipefail
 build="${1:-build}"
 work="${2:-$(mktemp -d)}"
@@ -62,7 +62,7 @@ printf "video:     %s frames, %s, %s (%s)\n" "$frames" "$size" "$codec" "$ffmpeg
 printf "overlay:   motive export video  %.2f s = %.0f frames/s (%s frames written)\n" "$overlay_s" "$(echo "$frames / $overlay_s" | bc -l)" "$out_frames"
 printf "reference: ffmpeg transcode     %.2f s = %.0f frames/s\n" "$ffmpeg_s" "$(echo "$frames / $ffmpeg_s" | bc -l)"
 printf "ratio:     the overlay export costs %.2f x the plain transcode\n" "$(echo "$overlay_s / $ffmpeg_s" | bc -l)"
-printf "start-up:  motive --version     %.2f s (loading its libraries, LibTorch among them); net of it: %.2f x\n" \
+printf "start-up:  motive --version     %.2f s (loading its libraries); net of it: %.2f x\n" \
   "$startup_s" "$(echo "($overlay_s - $startup_s) / $ffmpeg_s" | bc -l)"
 printf "all:       %s demos, %s frames: export video --all %.2f s, ffmpeg %.2f s, ratio %.2f x\n" \
   "$(ls -d "$work"/kitchen/demos/*/ | wc -l)" "$all_frames" "$all_s" "$ffmpeg_all_s" "$(echo "$all_s / $ffmpeg_all_s" | bc -l)"

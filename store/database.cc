@@ -211,7 +211,7 @@ void Database::Configure(Mode mode) {
     if (mode == Mode::kReadOnly)
       throw StoreError(path_ + ": schema version " + std::to_string(user_version) +
                        " needs migrating; open it for writing once");
-    Migrate(static_cast<int>(user_version));
+    Migrate();
   }
 }
 
@@ -236,14 +236,14 @@ void Database::CreateSchema() {
   tx.Commit();
 }
 
-void Database::Migrate(int from_version) {
+void Database::Migrate() {
   // Each step upgrades one version; all of them run in one transaction, so
   // a failure leaves the file at its old version. Another process may have
-  // migrated the file since Configure read `from_version`: read it again
-  // under the write lock.
+  // migrated the file since Configure read its version: read it again under
+  // the write lock.
   Transaction tx(*this);
   const int64_t version_now = QueryInt(db_, "PRAGMA user_version");
-  if (version_now != from_version && version_now >= kSchemaVersion) {
+  if (version_now >= kSchemaVersion) {
     tx.Commit();
     return;
   }

@@ -238,7 +238,7 @@ class Database {
   Database(sqlite3* db, std::string path);
   void Configure(Mode mode);
   void CreateSchema();
-  void Migrate(int from_version);
+  void Migrate();
   sqlite::Statement& Prepared(const char* key, std::string_view sql);
 
   sqlite3* db_ = nullptr;
