@@ -2,9 +2,9 @@
 # Builds motive and its tests with AddressSanitizer and UndefinedBehaviorSanitizer
 # (MOTIVE_SANITIZE=ON, GCC) and runs the unit tests under them.
 #   scripts/sanitize.sh              every suite (the whole build, in build-asan/)
-#   scripts/sanitize.sh --quick      the CI subset: only the libraries and test
-#                                    executables of reasoning, store, exporters and
-#                                    samples are built, and only their tests run
+#   scripts/sanitize.sh --quick      the CI subset (scripts/test.sh runs it): only the
+#                                    libraries and test executables of reasoning and
+#                                    store are built, and only their tests run
 #   scripts/sanitize.sh REGEX        the whole build; only the ctest names matching
 #                                    REGEX run (e.g. 'store/|exporters/')
 # MOTIVE_ASAN_DIR chooses the build folder (default build-asan), MOTIVE_JOBS the
@@ -16,11 +16,15 @@ cd "$(dirname "$0")/.."
 jobs="${MOTIVE_JOBS:-2}"
 dir="${MOTIVE_ASAN_DIR:-build-asan}"
 targets=()
+suites=()
 regex="."
 case "${1:-}" in
   --quick)
-    targets=(--target test_reasoning_all test_store_all test_exporters_all test_samples_all)
-    regex='^(reasoning|store|exporters|samples)/'
+    targets=(--target test_reasoning_all test_store_all)
+    # One process per suite, not ctest's one per test: an instrumented start
+    # of test_reasoning_all (which loads LibTorch) costs about 15 s here, and
+    # 118 of them would cost more than the whole CI budget.
+    suites=(reasoning store)
     ;;
   -*) echo "sanitize.sh: unknown option $1 (use --quick or a ctest regex)" >&2; exit 2 ;;
   "") ;;
@@ -34,7 +38,14 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 status=0
-ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1800 -R "$regex" || status=$?
+if ((${#suites[@]})); then
+  for suite in "${suites[@]}"; do
+    # As ctest would run it: from the tests folder, with the test environment.
+    (cd "$dir/tests" && MOTIVE_TEST=1 "./test_${suite}_all" --gtest_brief=1) || { echo "sanitize.sh: $suite suite FAILED" >&2; status=1; }
+  done
+else
+  ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 1800 -R "$regex" || status=$?
+fi
 end=$(date +%s)
 echo "sanitize.sh: build $((built - start)) s, tests $((end - built)) s"
 exit $status

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds motive and runs every test.
+# Installs the dependencies, builds motive and runs every test; then builds the
+# reasoning and store suites with ASan and UBSan (build-asan/) and runs them
+# under the sanitizers (scripts/sanitize.sh --quick; docs/reliability.md).
 # This is the README's test command; .ci/run calls it and nothing else.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j2 --timeout 900
+bash scripts/sanitize.sh --quick
