@@ -22,8 +22,9 @@ case "${1:-}" in
   --quick)
     targets=(--target test_reasoning_all test_store_all)
     # One process per suite, not ctest's one per test: an instrumented start
-    # of test_reasoning_all (which loads LibTorch) costs about 15 s here, and
-    # 118 of them would cost more than the whole CI budget.
+    # costs seconds on a loaded machine. The rnn suite (tests/rnn, LibTorch)
+    # is not in this subset: instrumenting LibTorch's translation unit alone
+    # costs about 7 min of CPU.
     suites=(reasoning store)
     ;;
   -*) echo "sanitize.sh: unknown option $1 (use --quick or a ctest regex)" >&2; exit 2 ;;

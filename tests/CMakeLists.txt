@@ -1,5 +1,9 @@
 # One GoogleTest executable per module folder; ctest names read module/Suite.Test.
-set(MOTIVE_TEST_LINK_reasoning motive_reasoning motive_rnn)
+set(MOTIVE_TEST_LINK_reasoning motive_reasoning)
+# The rnn baseline's tests have their own executable: it alone loads
+# LibTorch, so the reasoning suite (run under the sanitizers in CI) builds
+# and starts without it.
+set(MOTIVE_TEST_LINK_rnn motive_rnn)
 set(MOTIVE_TEST_LINK_store motive_store)
 set(MOTIVE_TEST_LINK_render motive_render)
 set(MOTIVE_TEST_LINK_exporters motive_exporters)
@@ -7,7 +11,7 @@ set(MOTIVE_TEST_LINK_samples motive_samples)
 set(MOTIVE_TEST_LINK_app motive_app)
 set(MOTIVE_TEST_LINK_e2e motive_app)
 set(MOTIVE_TEST_LINK_reliability motive_app)
-foreach(module reasoning store render exporters samples app e2e reliability)
+foreach(module reasoning rnn store render exporters samples app e2e reliability)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc)
   if(sources)
     motive_add_test(${module} all SOURCES ${sources} LINK ${MOTIVE_TEST_LINK_${module}})
