@@ -4,7 +4,8 @@
 # measured side by side in the same run; the target is at most about 1.5x.
 #   bench/overlay_bench.sh [BUILD_DIR] [WORK_DIR] [CODEC]
 # CODEC is avc1 (H.264, ffmpeg's libx264) or mp4v (MPEG-4, ffmpeg's mpeg4);
-# default: avc1. Each side runs three times; the fastest run counts. Measured
+# default: avc1. Each side runs three times, alternating with the other; the
+# fastest run counts. Measured
 # on one demo (one motive process, whose start-up, about 0.5 s for loading
 # its libraries, mostly OpenCV's codec back-ends, is part of the cost) and on
 # three demos (`--all`, one process, against three ffmpeg runs).
@@ -40,18 +41,21 @@ time_of() {  # seconds of wall time of the command
   end=$(date +%s.%N)
   echo "$end - $start" | bc -l
 }
-overlay_s=$(for i in 1 2 3; do
-  time_of "$motive" export video 000001 --db "$work/kitchen.db" -o "$work/overlay.mp4" --codec "$codec" --force
-done | best)
-ffmpeg_s=$(for i in 1 2 3; do
-  time_of ffmpeg -nostdin -y -v error -i "$video" -c:v "$ffmpeg_codec" -pix_fmt yuv420p "$work/transcode.mp4"
-done | best)
-all_s=$(for i in 1 2 3; do
-  time_of "$motive" export video --all --db "$work/kitchen.db" --out-dir "$work/all" --codec "$codec" --force
-done | best)
-ffmpeg_all_s=$(for i in 1 2 3; do
-  time_of bash -c "for v in '$work'/kitchen/demos/*/rgb.mp4; do ffmpeg -nostdin -y -v error -i \"\$v\" -c:v $ffmpeg_codec -pix_fmt yuv420p '$work/transcode.mp4' || exit 1; done"
-done | best)
+# The two sides alternate, run by run, so that both see the same load on a
+# shared machine; the fastest run of each side counts.
+overlay_runs=() ffmpeg_runs=() all_runs=() ffmpeg_all_runs=()
+for i in 1 2 3; do
+  overlay_runs+=("$(time_of "$motive" export video 000001 --db "$work/kitchen.db" -o "$work/overlay.mp4" --codec "$codec" --force)")
+  ffmpeg_runs+=("$(time_of ffmpeg -nostdin -y -v error -i "$video" -c:v "$ffmpeg_codec" -pix_fmt yuv420p "$work/transcode.mp4")")
+done
+for i in 1 2 3; do
+  all_runs+=("$(time_of "$motive" export video --all --db "$work/kitchen.db" --out-dir "$work/all" --codec "$codec" --force)")
+  ffmpeg_all_runs+=("$(time_of bash -c "for v in '$work'/kitchen/demos/*/rgb.mp4; do ffmpeg -nostdin -y -v error -i \"\$v\" -c:v $ffmpeg_codec -pix_fmt yuv420p '$work/transcode.mp4' || exit 1; done")")
+done
+overlay_s=$(printf '%s\n' "${overlay_runs[@]}" | best)
+ffmpeg_s=$(printf '%s\n' "${ffmpeg_runs[@]}" | best)
+all_s=$(printf '%s\n' "${all_runs[@]}" | best)
+ffmpeg_all_s=$(printf '%s\n' "${ffmpeg_all_runs[@]}" | best)
 all_frames=0
 for v in "$work"/kitchen/demos/*/rgb.mp4; do
   all_frames=$((all_frames + $(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$v")))
