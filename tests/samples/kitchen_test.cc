@@ -396,6 +396,20 @@ TEST(GenerateKitchen, RejectsBadOptions) {
   EXPECT_FALSE(fs::exists(options.out_dir));
 }
 
+// A demo's true poses as tracks, every pose observed.
+DemoTracks TruePoseTracks(const Domain& domain, const KitchenDemo& demo) {
+  DemoTracks tracks;
+  tracks.num_frames = demo.info.num_frames;
+  tracks.fps = demo.info.fps;
+  for (size_t i = 0; i < domain.objects.size(); ++i) {
+    ObjectTrack track;
+    track.obj_id = domain.objects[i].obj_id;
+    for (const auto& frame : demo.X_WO) track.samples.push_back({frame[i], 1.0, PoseStatus::kObserved});
+    tracks.tracks.push_back(std::move(track));
+  }
+  return tracks;
+}
+
 // What every demonstration of the full dataset must show, checked in the
 // world frame on the true poses of all 96 demos.
 class AllKitchenDemos : public ::testing::Test {
@@ -491,15 +505,7 @@ TEST_F(AllKitchenDemos, PredicatesOnTheTruePosesGiveTheGoalFacts) {
   for (const auto& demo : *demos_) {
     SCOPED_TRACE(demo.info.id);
     const KitchenTask& task = KitchenTaskOfDemo(std::stoi(demo.info.id), 4);
-    DemoTracks tracks;
-    tracks.num_frames = demo.info.num_frames;
-    tracks.fps = demo.info.fps;
-    for (size_t i = 0; i < domain_->objects.size(); ++i) {
-      ObjectTrack track;
-      track.obj_id = domain_->objects[i].obj_id;
-      for (const auto& frame : demo.X_WO) track.samples.push_back({frame[i], 1.0, PoseStatus::kObserved});
-      tracks.tracks.push_back(std::move(track));
-    }
+    const DemoTracks tracks = TruePoseTracks(*domain_, demo);
     const std::vector<Segment> segments = SegmentDemo(*domain_, tracks, params);
     // B once, F once (carried, poured, set down), the bowl twice.
     std::map<int, int> per_object;
@@ -539,15 +545,7 @@ TEST_F(AllKitchenDemos, IntentShowsInTheMotionWithExactCosts) {
   int hard_decisions = 0;
   for (const auto& demo : *demos_) {
     SCOPED_TRACE(demo.info.id + " " + demo.info.task);
-    DemoTracks tracks;
-    tracks.num_frames = demo.info.num_frames;
-    tracks.fps = demo.info.fps;
-    for (size_t i = 0; i < domain_->objects.size(); ++i) {
-      ObjectTrack track;
-      track.obj_id = domain_->objects[i].obj_id;
-      for (const auto& frame : demo.X_WO) track.samples.push_back({frame[i], 1.0, PoseStatus::kObserved});
-      tracks.tracks.push_back(std::move(track));
-    }
+    const DemoTracks tracks = TruePoseTracks(*domain_, demo);
     const std::vector<Segment> segments = SegmentDemo(*domain_, tracks, SegmentationParams{});
     const DemoReasoning reasoning = ReasonDemo(*domain_, demo.info, tracks, segments, params, 1, exact);
     EXPECT_EQ(reasoning.goal, demo.info.goal);
