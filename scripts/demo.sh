@@ -17,7 +17,7 @@ if [ ! -f "$out/domain.json" ]; then
 fi
 $motive import "$out" --db "$db"
 $motive reason --all --db "$db"
-$motive info --db "$db" | head -8
+$motive info --db "$db"
 echo
 $motive goal 000001 --db "$db"
 echo
