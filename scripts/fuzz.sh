@@ -4,6 +4,8 @@
 #   scripts/fuzz.sh            each target for 10 s (the quick mode)
 #   scripts/fuzz.sh --long     each target for 10 min (MOTIVE_FUZZ_SECONDS overrides)
 #   scripts/fuzz.sh TARGET...  only these (domain_json demo_json scene_camera scene_gt poses_csv shell_tokenizer)
+# MOTIVE_FUZZ_SEED=N fixes libFuzzer's seed (CI uses 1, so that a CI run can
+# be repeated exactly); without it each run draws its own.
 # New inputs go to build-fuzz/corpus/NAME (the seeds in the repository stay
 # as they are); a crash leaves build-fuzz/artifacts/NAME/crash-* and exits 1.
 # Every crash found becomes a regression input under tests/fuzz/regressions/
@@ -32,12 +34,14 @@ cmake --build build-fuzz -j"$jobs" --target "${targets[@]/#/fuzz_}"
 # a static that lives as long as the process.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+seed_flag=()
+[ -n "${MOTIVE_FUZZ_SEED:-}" ] && seed_flag=(-seed="$MOTIVE_FUZZ_SEED")
 status=0
 for name in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$name" "build-fuzz/artifacts/$name"
   echo "== fuzz_$name: ${seconds} s"
   if ! "build-fuzz/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
-      -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$name/" \
+      "${seed_flag[@]}" -print_final_stats=1 -artifact_prefix="build-fuzz/artifacts/$name/" \
       "build-fuzz/corpus/$name" "tests/fuzz/corpus/$name" 2> "build-fuzz/artifacts/$name/log.txt"; then
     echo "fuzz_$name FAILED: see build-fuzz/artifacts/$name/log.txt" >&2
     tail -40 "build-fuzz/artifacts/$name/log.txt" >&2
