@@ -29,6 +29,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# imgcodecs and videoio only for the tests, which check pictures and videos
+# with OpenCV independently of motive's own PNG and libav code.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(ompl REQUIRED)
 find_package(fcl REQUIRED)
@@ -37,6 +39,10 @@ find_package(assimp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLESV2 REQUIRED IMPORTED_TARGET glesv2)
+# The overlay video's encoder and muxer (exporters/mp4_writer).
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+# PNG pictures (exporters/png_io): OpenCV's imgcodecs stays out of the tool.
+pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng16)
 find_path(READLINE_INCLUDE_DIR readline/readline.h REQUIRED)
 find_library(READLINE_LIBRARY readline REQUIRED)
 

@@ -1,11 +1,12 @@
 #include "exporters/bundle_reader.h"
 
+#include "exporters/png_io.h"
 #include "exporters/sha256.h"
+#include "exporters/video_reader.h"
 #include "reasoning/polygon2.h"
 #include "render/mesh_io.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -631,23 +632,31 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
       video.frame_count = count;
       video.codec = "images";
       video.fps = info.fps;
-      cv::VideoCapture capture((path / "%06d.png").string(), cv::CAP_IMAGES);
-      if (!capture.isOpened()) Fail(file, "image sequence does not open (expected 000000.png, 000001.png, ...)");
-      video.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
-      video.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+      cv::Mat first;
+      try {
+        first = ReadPng((path / "000000.png").string());
+      } catch (const std::runtime_error&) {
+        Fail(file, "image sequence does not open (expected 000000.png, 000001.png, ...)");
+      }
+      video.width = first.cols;
+      video.height = first.rows;
       video.sha256 = Sha256Hex(std::to_string(count));
     } else {
-      cv::VideoCapture capture(path.string(), cv::CAP_FFMPEG);
-      if (!capture.isOpened()) Fail(file, "video does not open");
-      video.frame_count = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
-      video.fps = capture.get(cv::CAP_PROP_FPS);
-      video.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
-      video.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-      const int fourcc = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
-      for (int i = 0; i < 4; ++i) {
-        const char c = static_cast<char>((fourcc >> (8 * i)) & 0xFF);
-        if (c > ' ' && c < 127) video.codec.push_back(c);
+      VideoInfo probe;
+      try {
+        probe = ProbeVideo(path.string());
+      } catch (const std::runtime_error& e) {
+        // e.what() begins with the absolute path; the message names the bundle's file.
+        std::string why = e.what();
+        const std::string absolute = path.string() + ": ";
+        if (why.rfind(absolute, 0) == 0) why = why.substr(absolute.size());
+        Fail(file, why);
       }
+      video.frame_count = probe.frame_count;
+      video.fps = probe.fps;
+      video.width = probe.width;
+      video.height = probe.height;
+      video.codec = probe.codec;
       video.sha256 = Sha256OfFile(path.string());
       if (video.width <= 0 || video.height <= 0) Fail(file, "video has no frames of a known size");
     }

@@ -1,9 +1,9 @@
 #include "exporters/eval_export.h"
 
 #include "exporters/decisions_export.h"
+#include "exporters/png_io.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -215,9 +215,13 @@ void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool
     cv::rectangle(image, cv::Point(x, 42), cv::Point(x + 16, 54), colours[k], cv::FILLED);
     cv::putText(image, names[k], {x + 22, 54}, font, 0.45, black, 1, cv::LINE_AA);
   }
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error(png_path + ": PNG encoding failed");
-  WriteOutputFile(png_path, std::string(png.begin(), png.end()), force);
+  std::string png;
+  try {
+    png = EncodePng(image);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(png_path + ": " + e.what());
+  }
+  WriteOutputFile(png_path, png, force);
 }
 
 }  // namespace motive

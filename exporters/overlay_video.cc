@@ -1,11 +1,14 @@
 #include "exporters/overlay_video.h"
 
+#include "exporters/mp4_writer.h"
+#include "exporters/png_io.h"
+#include "exporters/video_reader.h"
+
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -36,20 +39,66 @@ void RefuseExisting(const std::string& path, bool force) {
     throw std::runtime_error(path + ": folder " + parent.string() + " does not exist");
 }
 
+// A demo's frames in order: its video, decoded through libav, or its image
+// sequence 000000.png, 000001.png, ...
+class FrameSource {
+ public:
+  FrameSource(const VideoRecord& video, const std::string& demo_id) : demo_id_(demo_id) {
+    if (video.codec == "images") {
+      images_ = video.path;
+    } else {
+      try {
+        reader_.emplace(video.path);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("video of demo " + demo_id + ": " + e.what());
+      }
+    }
+  }
+
+  /// The next frame in `bgr` (its buffer reused where the decoder allows);
+  /// false after the last.
+  bool Read(cv::Mat& bgr) {
+    if (reader_) {
+      try {
+        return reader_->Read(bgr);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error("video of demo " + demo_id_ + ": " + e.what());
+      }
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", next_image_);
+    const fs::path file = images_ / name;
+    if (!fs::exists(file)) return false;
+    try {
+      bgr = ReadPng(file.string());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("video of demo " + demo_id_ + ": " + e.what());
+    }
+    ++next_image_;
+    return true;
+  }
+
+ private:
+  std::string demo_id_;
+  std::optional<VideoReader> reader_;
+  fs::path images_;
+  int next_image_ = 0;
+};
+
 // Opens the demo's video for sequential decoding; nullopt without video.
-std::optional<cv::VideoCapture> OpenVideo(Database& db, const DemoRecord& demo) {
+std::optional<FrameSource> OpenVideo(Database& db, const DemoRecord& demo) {
   const auto video = db.ReadVideo(demo.id);
   if (!video || video->path.empty()) return std::nullopt;
   if (!fs::exists(video->path))
     throw std::runtime_error("video " + video->path + " of demo " + demo.info.id +
                              " is missing (it was there at import; re-import from its new place)");
-  cv::VideoCapture capture;
-  if (video->codec == "images")
-    capture.open((fs::path(video->path) / "%06d.png").string(), cv::CAP_IMAGES);
-  else
-    capture.open(video->path, cv::CAP_FFMPEG);
-  if (!capture.isOpened()) throw std::runtime_error("video " + video->path + " of demo " + demo.info.id + " does not open");
-  return capture;
+  return std::optional<FrameSource>(std::in_place, *video, demo.info.id);
+}
+
+// The writer's messages name the temporary file; the user asked for the other.
+std::string NamingTheOutput(const std::string& message, const std::string& partial, const std::string& out_path) {
+  if (message.rfind(partial, 0) == 0) return out_path + message.substr(partial.size());
+  return message;
 }
 
 std::runtime_error EndedEarly(const DemoRecord& demo, int decoded, int expected) {
@@ -167,11 +216,11 @@ namespace {
 
 // Decodes frames 0..frame in order and keeps the last; nullopt without video.
 std::optional<cv::Mat> DecodeFrame(Database& db, const DemoRecord& demo, int frame) {
-  auto capture = OpenVideo(db, demo);
-  if (!capture) return std::nullopt;
+  auto source = OpenVideo(db, demo);
+  if (!source) return std::nullopt;
   cv::Mat image;
   for (int f = 0; f <= frame; ++f)
-    if (!capture->read(image) || image.empty()) throw EndedEarly(demo, f, frame + 1);
+    if (!source->Read(image)) throw EndedEarly(demo, f, frame + 1);
   return image;
 }
 
@@ -216,10 +265,12 @@ void WritePngFile(const std::string& path, const cv::Mat& image, bool force) {
   if (!EndsWithIgnoringCase(path, ".png")) throw std::runtime_error(path + ": the picture's name must end in .png");
   RefuseExisting(path, force);
   const std::string partial = path + ".partial.png";
-  if (!cv::imwrite(partial, image)) {
+  try {
+    WritePng(partial, image);
+  } catch (const std::runtime_error& e) {
     std::error_code ignored;
     fs::remove(partial, ignored);
-    throw std::runtime_error("cannot write " + path);
+    throw std::runtime_error(NamingTheOutput(e.what(), partial, path));
   }
   fs::rename(partial, path);
 }
@@ -235,35 +286,34 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
   const int num_frames = data.tracks.num_frames;
   const auto video = db.ReadVideo(demo.id);
-  std::optional<cv::VideoCapture> capture = OpenVideo(db, demo);
+  std::optional<FrameSource> source = OpenVideo(db, demo);
   OverlayVideoResult result;
   result.path = out_path;
   result.fps = video && video->fps > 0 ? video->fps
                                        : (demo.info.fps > 0 ? demo.info.fps : (data.tracks.fps > 0 ? data.tracks.fps : 30.0));
-  result.video_background = capture.has_value();
+  result.video_background = source.has_value();
   result.width = data.camera.width;
   result.height = data.camera.height;
   if (result.width <= 0 || result.height <= 0)
     throw std::runtime_error("demo " + demo.info.id + " has no image size (its camera has no width and height)");
 
-  // cv::VideoWriter picks the container from the name, so the partial file ends in .mp4 too.
   const std::string partial = out_path + ".partial.mp4";
-  cv::VideoWriter writer;
-  const std::vector<std::string> codecs =
-      options.codec == "auto" ? std::vector<std::string>{"avc1", "mp4v"} : std::vector<std::string>{options.codec};
-  for (const std::string& codec : codecs) {
-    writer.open(partial, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), result.fps,
-                cv::Size(result.width, result.height));
-    if (writer.isOpened()) {
-      result.codec = codec;
-      break;
-    }
-  }
   std::error_code ignored;
-  if (!writer.isOpened()) {
+  std::optional<Mp4Writer> writer;
+  try {
+    Mp4WriterSettings settings;
+    settings.codec = options.codec;
+    settings.width = result.width;
+    settings.height = result.height;
+    settings.fps = result.fps;
+    settings.crf = options.crf;
+    writer.emplace(partial, settings);
+  } catch (const std::runtime_error& e) {
+    writer.reset();
     fs::remove(partial, ignored);
-    throw std::runtime_error("cannot open an MP4 writer for " + out_path + " with codec " + options.codec);
+    throw std::runtime_error(NamingTheOutput(e.what(), partial, out_path));
   }
+  result.codec = writer->codec();
 
   // Three stages on three threads: decoding, drawing (the GL context's
   // thread), encoding. The decoder starts first and runs ahead while the
@@ -274,10 +324,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   FirstError error;
   std::thread decoder([&] {
     try {
-      if (capture) {
+      if (source) {
         for (int f = 0; f < num_frames; ++f) {
           cv::Mat frame = recycled.TryPop().value_or(cv::Mat());
-          if (!capture->read(frame) || frame.empty()) throw EndedEarly(demo, f, num_frames);
+          if (!source->Read(frame)) throw EndedEarly(demo, f, num_frames);
           if (!decoded.Push(std::move(frame))) break;
         }
       }
@@ -291,7 +341,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   std::thread encoder([&] {
     try {
       while (auto image = drawn.Pop()) {
-        writer.write(*image);
+        writer->Write(*image);
         recycled.TryPush(std::move(*image));
         ++result.frames;
         if (options.on_frame) options.on_frame();
@@ -308,7 +358,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     OverlayPainter painter(std::move(data), overlay_options);
     for (int f = 0; f < num_frames; ++f) {
       cv::Mat image;
-      if (capture) {
+      if (source) {
         std::optional<cv::Mat> background = decoded.Pop();
         if (!background) break;  // the decoder failed
         image = std::move(*background);
@@ -325,14 +375,19 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   drawn.Close();
   decoder.join();
   encoder.join();
-  writer.release();
   try {
     error.RethrowIfAny();
+    writer->Finish();
     if (result.frames != num_frames)
       throw std::runtime_error("wrote " + std::to_string(result.frames) + " of " + std::to_string(num_frames) +
                                " frames of " + out_path);
     fs::rename(partial, out_path);
+  } catch (const std::runtime_error& e) {
+    writer.reset();
+    fs::remove(partial, ignored);
+    throw std::runtime_error(NamingTheOutput(e.what(), partial, out_path));
   } catch (...) {
+    writer.reset();
     fs::remove(partial, ignored);
     throw;
   }

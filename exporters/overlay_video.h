@@ -1,7 +1,8 @@
 // Overlay pictures and videos of a stored demo: reads the demo and a run's
 // decisions from the store, decodes its video sequentially (frame i of the
 // video is pose frame i: no seeking, no drift), draws render/overlay over
-// each frame and writes PNG or MP4 (H.264 'avc1', else MPEG-4 'mp4v').
+// each frame and writes PNG or MP4 (H.264 'avc1', else MPEG-4 'mp4v',
+// encoded by exporters/mp4_writer with ffmpeg's default settings).
 #pragma once
 
 #include "render/overlay.h"
@@ -35,7 +36,8 @@ void WritePngFile(const std::string& path, const cv::Mat& image, bool force);
 struct OverlayVideoOptions {
   OverlayLayers layers;
   bool force = false;      ///< overwrite an existing output
-  std::string codec = "auto";  ///< "avc1", "mp4v", or "auto": avc1 where the backend has it, else mp4v
+  std::string codec = "auto";  ///< "avc1", "mp4v", or "auto": avc1 where libavcodec has libx264, else mp4v
+  int crf = 23;                ///< H.264's constant rate factor (0-51; lower is better and bigger)
   std::function<void()> on_frame;  ///< called after each frame is written (a progress bar)
 };
 

@@ -2,5 +2,5 @@
 file(GLOB MOTIVE_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 motive_add_library(render
   SOURCES ${MOTIVE_RENDER_SOURCES}
-  LINK motive_reasoning opencv_core opencv_imgproc opencv_imgcodecs
+  LINK motive_reasoning opencv_core opencv_imgproc
   PRIVATE_LINK PkgConfig::EGL PkgConfig::GLESV2 assimp::assimp)

@@ -3,4 +3,4 @@ file(GLOB MOTIVE_SAMPLES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 motive_add_library(samples
   SOURCES ${MOTIVE_SAMPLES_SOURCES}
   LINK motive_exporters motive_render motive_reasoning nlohmann_json::nlohmann_json
-       opencv_core opencv_imgproc opencv_videoio)
+       opencv_core opencv_imgproc)

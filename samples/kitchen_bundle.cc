@@ -3,11 +3,11 @@
 // seed gives byte-identical JSON and CSV files.
 #include "samples/kitchen.h"
 
+#include "exporters/mp4_writer.h"
 #include "render/mesh_io.h"
 #include "render/scene_renderer.h"
 
 #include <nlohmann/json.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -206,16 +206,6 @@ std::string PosesCsv(const Domain& domain, const CameraFrame& camera, const Kitc
   return text;
 }
 
-// Opens an MP4 writer with H.264 where OpenCV's backend has it, else MPEG-4 part 2.
-std::string OpenVideoWriter(cv::VideoWriter& writer, const fs::path& path, int width, int height, double fps) {
-  for (const char* codec : {"avc1", "mp4v"}) {
-    writer.open(path.string(), cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), fps,
-                cv::Size(width, height));
-    if (writer.isOpened()) return codec;
-  }
-  throw std::runtime_error("cannot open a video writer for " + path.string() + " (neither avc1 nor mp4v)");
-}
-
 void Validate(const KitchenOptions& options) {
   if (options.out_dir.empty()) throw std::invalid_argument("kitchen: the output folder is empty");
   if (options.demos_per_task < 1) throw std::invalid_argument("kitchen: demos_per_task must be at least 1");
@@ -274,9 +264,15 @@ KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgr
     fs::create_directories(folder);
     if (renderer) {
       demo.info.video = "rgb.mp4";
-      cv::VideoWriter writer;
-      summary.video_codec = OpenVideoWriter(writer, folder / demo.info.video, options.width, options.height,
-                                            demo.info.fps);
+      // H.264 where libavcodec has libx264, else MPEG-4 part 2; a fixed
+      // thread count, so that the same seed gives the same bytes anywhere.
+      Mp4WriterSettings video;
+      video.width = options.width;
+      video.height = options.height;
+      video.fps = demo.info.fps;
+      video.threads = 2;
+      Mp4Writer writer((folder / demo.info.video).string(), video);
+      summary.video_codec = writer.codec();
       RenderScene scene;
       scene.domain = &domain;
       scene.clear_color = cv::Scalar(235, 235, 235);
@@ -285,9 +281,9 @@ KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgr
         scene.objects.clear();
         for (size_t i = 0; i < domain.objects.size(); ++i) scene.objects.push_back({domain.objects[i].obj_id, frame[i]});
         renderer->Render(camera, scene, image);
-        writer.write(image);
+        writer.Write(image);
       }
-      writer.release();
+      writer.Finish();
     } else {
       fs::remove(folder / "rgb.mp4");
     }

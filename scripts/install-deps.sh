@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config git ca-certificates
   libeigen3-dev
   libopencv-dev
+  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libpng-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libccd-dev
   libqhull-dev

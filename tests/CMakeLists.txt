@@ -16,6 +16,9 @@ foreach(module reasoning rnn store render exporters samples app e2e reliability)
   if(sources)
     motive_add_test(${module} all SOURCES ${sources} LINK ${MOTIVE_TEST_LINK_${module}})
     target_include_directories(test_${module}_all PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # Tests check videos with OpenCV's reader and writer, independently of
+    # motive's own libav-based ones.
+    target_link_libraries(test_${module}_all PRIVATE opencv_imgcodecs opencv_videoio)
     if(module STREQUAL "app" OR module STREQUAL "e2e" OR module STREQUAL "reliability")
       add_dependencies(test_${module}_all motive)
     endif()

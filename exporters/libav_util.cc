@@ -1,0 +1,50 @@
+#include "exporters/libav_util.h"
+
+extern "C" {
+#include <libavutil/error.h>
+#include <libavutil/log.h>
+}
+
+#include <cstdarg>
+#include <mutex>
+
+namespace motive {
+namespace libav {
+namespace {
+
+std::mutex g_log_mutex;
+std::string g_last_error;
+
+void KeepErrors(void* context, int level, const char* format, va_list args) {
+  if (level > AV_LOG_ERROR) return;
+  char line[1024];
+  int print_prefix = 0;  // the message alone, without "[mov,mp4,... @ 0x...]"
+  av_log_format_line(context, level, format, args, line, sizeof line, &print_prefix);
+  std::string text(line);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  std::lock_guard<std::mutex> lock(g_log_mutex);
+  g_last_error = text;
+}
+
+}  // namespace
+
+void KeepLogQuiet() {
+  static std::once_flag once;
+  std::call_once(once, [] { av_log_set_callback(KeepErrors); });
+}
+
+std::string ErrorText(int code) {
+  char text[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, text, sizeof text);
+  std::string message = text;
+  std::string log;
+  {
+    std::lock_guard<std::mutex> lock(g_log_mutex);
+    log.swap(g_last_error);
+  }
+  if (!log.empty()) message += " (" + log + ")";
+  return message;
+}
+
+}  // namespace libav
+}  // namespace motive

@@ -1,0 +1,20 @@
+// What exporters/mp4_writer and exporters/video_reader share about libav:
+// its log, kept out of the terminal, and its error codes as text.
+#pragma once
+
+#include <string>
+
+namespace motive {
+namespace libav {
+
+/// Installs, once per process, an av_log callback that prints nothing and
+/// keeps the last error-level line for ErrorText (library code does not
+/// print; OpenCV's FFmpeg back-end does the same).
+void KeepLogQuiet();
+
+/// av_strerror's text for `code`, with the last error line libav logged
+/// since the previous call, if any.
+std::string ErrorText(int code);
+
+}  // namespace libav
+}  // namespace motive
