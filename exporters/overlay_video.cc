@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <pthread.h>
 #include <stdexcept>
 #include <thread>
 
@@ -323,6 +324,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   BoundedQueue<cv::Mat> recycled(12);
   FirstError error;
   std::thread decoder([&] {
+    pthread_setname_np(pthread_self(), "motive-decode");  // for top and perf
     try {
       if (source) {
         for (int f = 0; f < num_frames; ++f) {
@@ -339,6 +341,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     decoded.Close();
   });
   std::thread encoder([&] {
+    pthread_setname_np(pthread_self(), "motive-encode");
     try {
       while (auto image = drawn.Pop()) {
         writer->Write(*image);

@@ -39,14 +39,18 @@ cv::Mat ReadPng(const std::string& path) {
   png.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_file(&png, path.c_str()))
     throw std::runtime_error(path + ": not a readable PNG (" + png.message + ")");
-  png.format = PNG_FORMAT_BGR;
-  cv::Mat image(static_cast<int>(png.height), static_cast<int>(png.width), CV_8UC3);
+  // 16-bit pictures are read at 16 bits and scaled: asked for 8 bits, libpng
+  // would take them as linear light and apply the sRGB curve.
+  const bool deep = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
+  png.format = deep ? PNG_FORMAT_LINEAR_RGB | PNG_FORMAT_FLAG_BGR : PNG_FORMAT_BGR;
+  cv::Mat image(static_cast<int>(png.height), static_cast<int>(png.width), deep ? CV_16UC3 : CV_8UC3);
   const png_color black = {0, 0, 0};
   if (!png_image_finish_read(&png, &black, image.data, RowStride(image), nullptr)) {
     const std::string message = png.message;
     png_image_free(&png);
     throw std::runtime_error(path + ": the PNG is damaged (" + message + ")");
   }
+  if (deep) image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }
 

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
@@ -153,6 +155,27 @@ TEST_F(ImportTest, VideoMetadataIsStoredAndFrameCountChecked) {
   EXPECT_EQ(record->sha256.size(), 64u);
 }
 
+// A demo whose video is a folder of PNG frames, rgb/000000.png, ...
+TEST_F(ImportTest, AnImageSequenceIsTheDemosVideo) {
+  const fs::path frames = bundle_ / "demos/000001/rgb";
+  fs::create_directories(frames);
+  for (int f = 0; f < 30; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    ASSERT_TRUE(cv::imwrite((frames / name).string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(f, 2 * f, 3 * f))));
+  }
+  ASSERT_EQ(Import().code, 0);
+  auto db = Database::Open(db_, Database::Mode::kReadOnly);
+  const auto demo = db->ReadDemo("000001");
+  const auto record = db->ReadVideo(demo->id);
+  ASSERT_TRUE(record.has_value());
+  EXPECT_EQ(record->codec, "images");
+  EXPECT_EQ(record->frame_count, 30);
+  EXPECT_EQ(record->width, 64);
+  EXPECT_EQ(record->height, 48);
+  EXPECT_EQ(demo->width, 64);
+}
+
 TEST_F(ImportTest, ForeignProjectFileIsRefusedUntouched) {
   WriteFile(db_, "not a database at all, definitely not SQLite, but long enough to look like a file......");
   const std::string before = ReadFile(db_);
@@ -240,6 +263,19 @@ std::vector<BadInputCase> BadInputCases() {
          for (int f = 0; f < 12; ++f) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
        },
        {"demos/000002/rgb.mp4", "video has 12 frames, demo.json says num_frames 30"}},
+      {"image_sequence_does_not_open",
+       [](const fs::path& b) { WriteFile(b / "demos/000002/rgb/000000.png", "garbage, not a picture"); },
+       {"demos/000002/rgb", "image sequence does not open"}},
+      {"image_sequence_frame_count_differs",
+       [](const fs::path& b) {
+         fs::create_directories(b / "demos/000002/rgb");
+         for (int f = 0; f < 7; ++f) {
+           char name[32];
+           std::snprintf(name, sizeof name, "%06d.png", f);
+           cv::imwrite((b / "demos/000002/rgb" / name).string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
+         }
+       },
+       {"demos/000002/rgb", "video has 7 frames, demo.json says num_frames 30"}},
       {"path_leaves_demo_folder",
        [](const fs::path& b) {
          EditJson(b / "demos/000002/demo.json", [](auto& j) { j["video"] = "../000001/rgb.mp4"; });

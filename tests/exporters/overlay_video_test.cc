@@ -52,8 +52,22 @@ Eigen::Isometry3d At(double x, double y) {
   return X_WO;
 }
 
-// Two demos of one bowl moved across a small table, one with a video.
-Project MakeProject(int video_frames = kFrames) {
+// Frame f of the source as PNG pictures rgb/000000.png, ... (the image
+// sequences of FORMATS.md), written by OpenCV.
+void WriteSourceImages(const fs::path& folder, int frames) {
+  fs::create_directories(folder);
+  for (int f = 0; f < frames; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", f);
+    ASSERT_TRUE(cv::imwrite((folder / name).string(), cv::Mat(kHeight, kWidth, CV_8UC3, cv::Scalar::all(GreyOfFrame(f)))));
+  }
+}
+
+enum class Source { kVideo, kImages };
+
+// Two demos of one bowl moved across a small table, one with a video (an
+// MP4, or an image sequence).
+Project MakeProject(int video_frames = kFrames, Source source = Source::kVideo) {
   Project p;
   p.dir = testing::MakeTempDir("overlay_video");
   p.db = Database::Open((p.dir / "project.db").string(), Database::Mode::kCreate);
@@ -107,7 +121,12 @@ Project MakeProject(int video_frames = kFrames) {
     demo.id = p.db->WriteDemo(demo);
     p.db->WriteCamera(demo.id, demo_camera);
     p.db->WriteTracks(demo.id, tracks);
-    if (k == 0) {
+    if (k == 0 && source == Source::kImages) {
+      const fs::path images = p.dir / "rgb";
+      WriteSourceImages(images, video_frames);
+      p.db->WriteVideo(demo.id, {images.string(), "0", kFrames, kFps, kWidth, kHeight, "images"});
+      p.with_video = demo;
+    } else if (k == 0) {
       const fs::path video = p.dir / "rgb.mp4";
       WriteSourceVideo(video, video_frames);
       p.db->WriteVideo(demo.id, {video.string(), "0", kFrames, kFps, kWidth, kHeight, "mp4v"});
@@ -200,9 +219,11 @@ TEST(OverlayVideo, EveryFrameAtTheSourceRateAndSize) {
 }
 
 // Frame f of the output is drawn over frame f of the source: no frame is
-// dropped, doubled or shifted.
-TEST(OverlayVideo, FramesStayMatchedToTheirPoseFrames) {
-  Project p = MakeProject();
+// dropped, doubled or shifted, from a video or from an image sequence.
+class OverlaySources : public ::testing::TestWithParam<Source> {};
+
+TEST_P(OverlaySources, FramesStayMatchedToTheirPoseFrames) {
+  Project p = MakeProject(kFrames, GetParam());
   const fs::path out = p.dir / "plain.mp4";
   OverlayVideoOptions options;
   options.layers = OverlayLayers::None();
@@ -216,8 +237,8 @@ TEST(OverlayVideo, FramesStayMatchedToTheirPoseFrames) {
   EXPECT_FALSE(capture.read(frame));
 }
 
-TEST(OverlayVideo, OnePictureIsTheSequentiallyDecodedFrame) {
-  Project p = MakeProject();
+TEST_P(OverlaySources, OnePictureIsTheSequentiallyDecodedFrame) {
+  Project p = MakeProject(kFrames, GetParam());
   for (int f : {0, 7, kFrames - 1}) {
     const cv::Mat plain = RenderOverlayFrame(*p.db, p.with_video, &p.run, f, OverlayLayers::None());
     EXPECT_NEAR(cv::mean(plain)[1], GreyOfFrame(f), 4.9) << "frame " << f;
@@ -225,6 +246,9 @@ TEST(OverlayVideo, OnePictureIsTheSequentiallyDecodedFrame) {
     EXPECT_GT(cv::norm(drawn, plain, cv::NORM_L1), 0.0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(OverlayVideo, OverlaySources, ::testing::Values(Source::kVideo, Source::kImages),
+                         [](const auto& info) { return info.param == Source::kVideo ? "Mp4" : "ImageSequence"; });
 
 TEST(OverlayVideo, DemoWithoutVideoGetsTheRenderedScene) {
   Project p = MakeProject();
@@ -267,6 +291,17 @@ TEST(OverlayVideo, BadRequestsWriteNothing) {
   force.force = true;
   ExportOverlayVideo(*p.db, p.with_video, &p.run, existing.string(), force);
   EXPECT_EQ(ProbeWithOpenCv(existing).frames, kFrames);
+}
+
+TEST(OverlayVideo, AShortImageSequenceFailsToo) {
+  Project p = MakeProject(kFrames - 3, Source::kImages);
+  try {
+    ExportOverlayVideo(*p.db, p.with_video, &p.run, (p.dir / "overlay.mp4").string(), {});
+    FAIL() << "an image sequence shorter than its poses was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("ended after 21 frames"));
+  }
+  EXPECT_FALSE(fs::exists(p.dir / "overlay.mp4"));
 }
 
 TEST(OverlayVideo, AShortVideoFailsAndLeavesNoPartialFile) {
