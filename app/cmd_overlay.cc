@@ -86,6 +86,7 @@ int RunRender(RenderOptions o, CommandEnv& env) {
 
 struct VideoOptions {
   std::string db, demo, output, out_dir, layers = "all", codec = "auto";
+  int crf = 23;
   bool all = false;
   int64_t run = 0;
   bool force = false;
@@ -116,6 +117,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   options.layers = layers;
   options.force = o.force;
   options.codec = o.codec;
+  options.crf = o.crf;
   const bool progress = env.progress;
   for (size_t i = 0; i < demos.size(); ++i) {
     const DemoRecord& demo = demos[i];
@@ -167,6 +169,9 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
       ->capture_default_str();
   v->add_option("--codec", o->codec, "avc1 (H.264), mp4v (MPEG-4), or auto: avc1 where available")
       ->check(CLI::IsMember({"auto", "avc1", "mp4v"}))
+      ->capture_default_str();
+  v->add_option("--crf", o->crf, "H.264's quality: 0 (lossless) to 51, lower is better and bigger (ffmpeg's default)")
+      ->check(CLI::Range(0, 51))
       ->capture_default_str();
   v->add_flag("--force", o->force, "overwrite existing videos");
   return {v, [o, &env] { return RunExportVideo(*o, env); }};

@@ -155,6 +155,20 @@ TEST_F(OverlayCli, ExportVideoHasTheSourceFramesAndRate) {
   EXPECT_EQ(CountFrames(folder / "000001.mp4"), source_frames);
 }
 
+// --crf is H.264's quality: a lower value keeps more detail in more bytes.
+TEST_F(OverlayCli, ExportVideoCrfTradesSizeForDetail) {
+  const fs::path fine = dir_ / "fine.mp4", coarse = dir_ / "coarse.mp4";
+  const CommandResult a = Run({"export", "video", "000001", "-o", fine.string(), "--codec", "avc1", "--crf", "12"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const CommandResult b = Run({"export", "video", "000001", "-o", coarse.string(), "--codec", "avc1", "--crf", "40"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_GT(fs::file_size(fine), 2 * fs::file_size(coarse));
+  EXPECT_EQ(CountFrames(fine), CountFrames(coarse));
+  const CommandResult bad = Run({"export", "video", "000001", "-o", (dir_ / "bad.mp4").string(), "--crf", "52"});
+  EXPECT_NE(bad.code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "bad.mp4"));
+}
+
 TEST_F(OverlayCli, BadRequestsFailWithOneLineAndWriteNothing) {
   const fs::path png = dir_ / "out.png";
   const struct {
