@@ -3,20 +3,21 @@
 # against a plain transcode of the same video by ffmpeg with the same codec,
 # measured side by side in the same run; the target is at most about 1.5x.
 #   bench/overlay_bench.sh [BUILD_DIR] [WORK_DIR] [CODEC]
-# CODEC is avc1 (H.264, ffmpeg's libx264) or mp4v (MPEG-4, ffmpeg's mpeg4);
-# default: avc1. Each side runs three times, alternating with the other; the
-# fastest run counts. Measured
-# on one demo (one motive process, whose start-up, about 0.5 s for loading
-# its libraries, mostly OpenCV's codec back-ends, is part of the cost) and on
-# three demos (`--all`, one process, against three ffmpeg runs).
+# CODEC is avc1 (H.264: ffmpeg's libx264 with its defaults, preset medium and
+# CRF 23, as motive's writer) or mp4v (MPEG-4 part 2 at quantiser 3 on both
+# sides); default: avc1. Each side runs three times, alternating with the
+# other; the fastest run counts. Measured on one demo (one motive process,
+# whose start-up, about 0.1 s for loading its libraries, is part of the cost)
+# and on three demos (`--all`, one process, against three ffmpeg runs). CPU
+# time (user + system) is given beside the wall time.
 set -euo pipefail
 build="${1:-build}"
 work="${2:-$(mktemp -d)}"
 codec="${3:-avc1}"
 motive="$build/app/motive"
 case "$codec" in
-  avc1) ffmpeg_codec=libx264 ;;
-  mp4v) ffmpeg_codec=mpeg4 ;;
+  avc1) ffmpeg_codec=libx264; ffmpeg_args=(-c:v libx264) ;;
+  mp4v) ffmpeg_codec=mpeg4; ffmpeg_args=(-c:v mpeg4 -q:v 3) ;;
   *) echo "codec must be avc1 or mp4v, not $codec" >&2; exit 2 ;;
 esac
 command -v ffmpeg >/dev/null || { echo "ffmpeg is not installed" >&2; exit 1; }
@@ -34,11 +35,14 @@ frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream
 size=$(ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=s=x:p=0 "$video")
 
 best() { sort -g | head -1; }
-time_of() {  # seconds of wall time of the command
+cpu_log="$work/cpu.log"
+: > "$cpu_log"
+time_of() {  # seconds of wall time of the command; its CPU seconds go to cpu.log
   local start end
   start=$(date +%s.%N)
-  "$@" >/dev/null 2>&1
+  /usr/bin/time -f "%U %S" -o "$work/time.out" "$@" >/dev/null 2>&1
   end=$(date +%s.%N)
+  echo "$1 $(awk '{print $1 + $2}' "$work/time.out")" >> "$cpu_log"
   echo "$end - $start" | bc -l
 }
 # The two sides alternate, run by run, so that both see the same load on a
@@ -46,11 +50,11 @@ time_of() {  # seconds of wall time of the command
 overlay_runs=() ffmpeg_runs=() all_runs=() ffmpeg_all_runs=()
 for i in 1 2 3; do
   overlay_runs+=("$(time_of "$motive" export video 000001 --db "$work/kitchen.db" -o "$work/overlay.mp4" --codec "$codec" --force)")
-  ffmpeg_runs+=("$(time_of ffmpeg -nostdin -y -v error -i "$video" -c:v "$ffmpeg_codec" -pix_fmt yuv420p "$work/transcode.mp4")")
+  ffmpeg_runs+=("$(time_of ffmpeg -nostdin -y -v error -i "$video" "${ffmpeg_args[@]}" -pix_fmt yuv420p "$work/transcode.mp4")")
 done
 for i in 1 2 3; do
   all_runs+=("$(time_of "$motive" export video --all --db "$work/kitchen.db" --out-dir "$work/all" --codec "$codec" --force)")
-  ffmpeg_all_runs+=("$(time_of bash -c "for v in '$work'/kitchen/demos/*/rgb.mp4; do ffmpeg -nostdin -y -v error -i \"\$v\" -c:v $ffmpeg_codec -pix_fmt yuv420p '$work/transcode.mp4' || exit 1; done")")
+  ffmpeg_all_runs+=("$(time_of bash -c "for v in '$work'/kitchen/demos/*/rgb.mp4; do ffmpeg -nostdin -y -v error -i \"\$v\" ${ffmpeg_args[*]} -pix_fmt yuv420p '$work/transcode.mp4' || exit 1; done")")
 done
 overlay_s=$(printf '%s\n' "${overlay_runs[@]}" | best)
 ffmpeg_s=$(printf '%s\n' "${ffmpeg_runs[@]}" | best)
@@ -66,6 +70,10 @@ printf "video:     %s frames, %s, %s (%s)\n" "$frames" "$size" "$codec" "$ffmpeg
 printf "overlay:   motive export video  %.2f s = %.0f frames/s (%s frames written)\n" "$overlay_s" "$(echo "$frames / $overlay_s" | bc -l)" "$out_frames"
 printf "reference: ffmpeg transcode     %.2f s = %.0f frames/s\n" "$ffmpeg_s" "$(echo "$frames / $ffmpeg_s" | bc -l)"
 printf "ratio:     the overlay export costs %.2f x the plain transcode\n" "$(echo "$overlay_s / $ffmpeg_s" | bc -l)"
+# CPU seconds of the one-demo runs (fastest of three, each side).
+overlay_cpu=$(awk -v m="$motive" '$1 == m {print $2}' "$cpu_log" | head -3 | best)
+ffmpeg_cpu=$(awk '$1 == "ffmpeg" {print $2}' "$cpu_log" | head -3 | best)
+printf "cpu:       export %.2f s, transcode %.2f s of CPU: %.2f x\n" "$overlay_cpu" "$ffmpeg_cpu" "$(echo "$overlay_cpu / $ffmpeg_cpu" | bc -l)"
 printf "start-up:  motive --version     %.2f s (loading its libraries); net of it: %.2f x\n" \
   "$startup_s" "$(echo "($overlay_s - $startup_s) / $ffmpeg_s" | bc -l)"
 printf "all:       %s demos, %s frames: export video --all %.2f s, ffmpeg %.2f s, ratio %.2f x\n" \
