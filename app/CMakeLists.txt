@@ -12,9 +12,16 @@ endif()
 # The rnn method comes from libmotive_rnn.so (reasoning/CMakeLists.txt),
 # loaded with dlopen when used (app/rnn_module.h): motive does not link it,
 # but building motive builds it, next to the executable.
+# Installed, motive goes to bin/ and the module to lib/motive/; the loader
+# finds it there through the path from one to the other.
+include(GNUInstallDirs)
+set(MOTIVE_RNN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/motive)
+file(RELATIVE_PATH MOTIVE_RNN_MODULE_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${MOTIVE_RNN_INSTALL_DIR})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rnn_module.cc PROPERTIES COMPILE_DEFINITIONS
-  "MOTIVE_RNN_MODULE_NAME=\"$<TARGET_FILE_NAME:motive_rnn>\";MOTIVE_RNN_MODULE_BUILD_PATH=\"$<TARGET_FILE:motive_rnn>\"")
+  "MOTIVE_RNN_MODULE_NAME=\"$<TARGET_FILE_NAME:motive_rnn>\";MOTIVE_RNN_MODULE_BUILD_PATH=\"$<TARGET_FILE:motive_rnn>\";MOTIVE_RNN_MODULE_FROM_BIN=\"${MOTIVE_RNN_MODULE_FROM_BIN}\"")
 add_executable(motive main.cc)
 target_link_libraries(motive PRIVATE motive_app)
 add_dependencies(motive motive_rnn)
 motive_set_warnings(motive)
+install(TARGETS motive RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS motive_rnn LIBRARY DESTINATION ${MOTIVE_RNN_INSTALL_DIR})

@@ -51,7 +51,14 @@ std::string RnnModulePath() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   const fs::path beside = ec ? fs::path(name) : exe.parent_path() / name;
-  if (!fs::exists(beside, ec) && fs::exists(MOTIVE_RNN_MODULE_BUILD_PATH, ec)) return MOTIVE_RNN_MODULE_BUILD_PATH;
+  if (fs::exists(beside, ec)) return beside.string();
+  // Installed: bin/motive and lib/motive/libmotive_rnn.so (cmake --install).
+  if (!exe.empty()) {
+    const fs::path installed = (exe.parent_path() / MOTIVE_RNN_MODULE_FROM_BIN / name).lexically_normal();
+    if (fs::exists(installed, ec)) return installed.string();
+  }
+  // The build tree's copy, for a motive run from elsewhere in the build.
+  if (fs::exists(MOTIVE_RNN_MODULE_BUILD_PATH, ec)) return MOTIVE_RNN_MODULE_BUILD_PATH;
   return beside.string();
 }
 

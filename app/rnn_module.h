@@ -15,9 +15,10 @@ namespace motive {
 inline constexpr char kRnnModuleEnv[] = "MOTIVE_RNN_MODULE";
 
 /// The module LoadRnnMethod loads: $MOTIVE_RNN_MODULE when set; otherwise
-/// libmotive_rnn.so in the executable's directory (/proc/self/exe), or, when
-/// there is none there, where the build wrote it (for the test programs,
-/// which run commands in their own process from another directory).
+/// the first that exists of libmotive_rnn.so in the executable's directory
+/// (/proc/self/exe), in ../lib/motive/ from it (where `cmake --install` puts
+/// it), and where the build wrote it (for the test programs, which run
+/// commands in their own process from another directory).
 std::string RnnModulePath();
 
 /// MakeRnnMethod(params) through the module, which is loaded (once, and
