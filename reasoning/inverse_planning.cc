@@ -102,9 +102,23 @@ std::string JoinAtoms(const std::vector<std::string>& atoms) {
   return text;
 }
 
-std::string JoinIndices(const std::vector<int>& indices) {
+// Later segments named by object and frames, not by index: the sentence is
+// stored, and an edit elsewhere in the demo renumbers segments (a split, a
+// merge) without making it untrue. ("the bowl's move over frames 40–80")
+std::string DescribeSegments(const Domain& domain, const std::vector<Segment>& segments,
+                             const std::vector<int>& indices) {
+  std::vector<std::string> parts;
+  for (int i : indices) {
+    if (i < 0 || i >= static_cast<int>(segments.size())) continue;
+    const Segment& s = segments[static_cast<size_t>(i)];
+    const ObjectModel* model = domain.FindObjectById(s.obj_id);
+    const std::string name = model != nullptr ? model->name : "object " + std::to_string(s.obj_id);
+    parts.push_back("the " + name + "'s move over frames " + std::to_string(s.start_frame) + "–" +
+                    std::to_string(s.end_frame));
+  }
   std::string text;
-  for (int i : indices) text += (text.empty() ? "" : ", ") + std::to_string(i);
+  for (size_t k = 0; k < parts.size(); ++k)
+    text += (k == 0 ? "" : (k + 1 == parts.size() ? " and " : ", ")) + parts[k];
   return text;
 }
 
@@ -112,10 +126,6 @@ std::string Number(double value) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3) << value;
   return out.str();
-}
-
-std::string Plural(const std::vector<int>& v, const char* one, const char* many) {
-  return v.size() == 1 ? one : many;
 }
 
 }  // namespace
@@ -208,8 +218,7 @@ SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const Rea
     return h;
   };
   const bool unblocks = !decision.unblocks.empty();
-  const std::string unblocked_text = Plural(decision.unblocks, "segment ", "segments ") +
-                                     JoinIndices(decision.unblocks);
+  const std::string unblocked_text = DescribeSegments(domain, segments, decision.unblocks);
 
   // Easy cases (paper, "Motion Reasoning"): one explanation only.
   if (!unblocks || region_atoms.empty()) {

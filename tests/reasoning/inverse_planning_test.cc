@@ -47,7 +47,8 @@ TEST(InversePlanningTest, ObservedCostIsTheHorizontalPathWhenPlanningIsPlanar) {
 }
 
 TEST(InversePlanningTest, FigureOneClearingTheWayIsMotion) {
-  const Outcome outcome = ReasonWithExactCosts(FigureOneMotion());
+  const test::FigureOneScene scene = FigureOneMotion();
+  const Outcome outcome = ReasonWithExactCosts(scene);
   const auto& decisions = outcome.reasoning.decisions;
   ASSERT_EQ(decisions.size(), 2u);
   const SegmentDecision& box = decisions[0];
@@ -71,7 +72,12 @@ TEST(InversePlanningTest, FigureOneClearingTheWayIsMotion) {
   EXPECT_NEAR(box.margin, motion.log_likelihood - task.log_likelihood, 1e-9);
   EXPECT_GT(box.margin, 0.2);
   EXPECT_FALSE(task.path_from_start.empty());
-  EXPECT_NE(box.reason.find("clearing the way for segment 1"), std::string::npos) << box.reason;
+  // The blocked segment by object and frames, which stay true when an edit renumbers segments.
+  const Segment& bowl = scene.segments[1];
+  EXPECT_NE(box.reason.find("clearing the way for the bowl's move over frames " + std::to_string(bowl.start_frame) +
+                            "–" + std::to_string(bowl.end_frame)),
+            std::string::npos)
+      << box.reason;
   EXPECT_EQ(outcome.planner_calls, 4);  // two hypotheses, from s and from q
   // The bowl unblocks nothing: its task predicate is intended without planning.
   EXPECT_EQ(decisions[1].decision, "task");
@@ -122,7 +128,7 @@ TEST(InversePlanningTest, EasyCaseMotionWithoutTaskPredicate) {
   EXPECT_EQ(box.decision, "motion");
   EXPECT_TRUE(box.intended.empty());
   EXPECT_EQ(outcome.planner_calls, 0);
-  EXPECT_NE(box.reason.find("achieves no task predicate but unblocks segment 1"), std::string::npos)
+  EXPECT_NE(box.reason.find("achieves no task predicate but unblocks the bowl's move over frames"), std::string::npos)
       << box.reason;
 }
 
