@@ -15,40 +15,19 @@ namespace motive {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::RunExecutable;
 using testing::RunInProcess;
 
 /// The 24-task sample, generated and imported once per motive binary (ctest
 /// runs each test in its own process) and copied into `dir`.
 std::string TwentyFourTaskProject(const fs::path& dir) {
-  const auto stamp = fs::last_write_time(MOTIVE_EXE).time_since_epoch().count();
-  const fs::path cache = fs::path(MOTIVE_BINARY_DIR) / "test-cache" / ("kitchen24_" + std::to_string(stamp));
-  const fs::path cached_db = cache / "kitchen.db";
-  fs::create_directories(cache.parent_path());
-  const std::string lock_path = (cache.parent_path() / "kitchen24.lock").string();
-  const int lock = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
-  if (lock < 0) throw std::runtime_error("cannot open " + lock_path);
-  ::flock(lock, LOCK_EX);
-  std::string failure;
-  if (!fs::exists(cache / "done")) {
-    fs::remove_all(cache);
-    fs::create_directories(cache);
-    const std::string data = (cache / "kitchen").string();
-    const std::vector<std::vector<std::string>> steps = {
+  const fs::path cache = testing::CachedCommands("kitchen24", "the 24-task project", [](const fs::path& folder) {
+    const std::string data = (folder / "kitchen").string();
+    return std::vector<std::vector<std::string>>{
         {"samples", "kitchen", "--out", data, "--no-video", "--demos-per-task", "1"},
-        {"import", data, "--db", cached_db.string()}};
-    for (const auto& step : steps) {
-      const testing::CommandResult r = RunExecutable(step, "", cache);
-      if (r.code != 0) failure = "preparing the 24-task project failed: " + r.err;
-      if (!failure.empty()) break;
-    }
-    if (failure.empty()) testing::WriteFile(cache / "done", "ok\n");
-  }
-  ::flock(lock, LOCK_UN);
-  ::close(lock);
-  if (!failure.empty()) throw std::runtime_error(failure);
+        {"import", data, "--db", (folder / "kitchen.db").string()}};
+  });
   const fs::path copy = dir / "kitchen.db";
-  fs::copy_file(cached_db, copy, fs::copy_options::overwrite_existing);
+  fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
   return copy.string();
 }
 

@@ -3,16 +3,12 @@
 // files come out with the source's size, frame count and rate; bad requests
 // fail with one line and write nothing.
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 
@@ -21,28 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct CommandResult {
-  int code = 0;
-  std::string out;
-  std::string err;
-};
-
-std::string ShellQuote(const std::string& word) {
-  std::string quoted = "'";
-  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-// The built motive binary with `args`; its output goes through files in `dir`.
-CommandResult RunExecutable(const std::vector<std::string>& args, const fs::path& dir) {
-  const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  std::string command = ShellQuote(MOTIVE_EXE);
-  for (const auto& a : args) command += " " + ShellQuote(a);
-  command += " < /dev/null > " + ShellQuote(out.string()) + " 2> " + ShellQuote(err.string());
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, testing::ReadFile(out), testing::ReadFile(err)};
-}
+using testing::CommandResult;
+using testing::RunExecutable;
 
 // The reasoned one-demo sample with video, built once per motive binary.
 struct VideoSample {
@@ -51,36 +27,15 @@ struct VideoSample {
 };
 
 VideoSample CachedVideoSample() {
-  const auto stamp = fs::last_write_time(MOTIVE_EXE).time_since_epoch().count();
-  const fs::path cache = fs::path(MOTIVE_BINARY_DIR) / "test-cache" / ("kitchen_video1_" + std::to_string(stamp));
-  fs::create_directories(cache.parent_path());
-  const std::string lock_path = (cache.parent_path() / "kitchen_video1.lock").string();
-  const int lock = ::open(lock_path.c_str(), O_CREAT | O_RDWR, 0644);
-  if (lock < 0) throw std::runtime_error("cannot open " + lock_path);
-  ::flock(lock, LOCK_EX);
-  const std::string data = (cache / "kitchen").string();
-  const std::string db = (cache / "kitchen.db").string();
-  if (!fs::exists(cache / "done")) {
-    fs::remove_all(cache);
-    fs::create_directories(cache);
-    const std::vector<std::vector<std::string>> steps = {
+  const fs::path cache = testing::CachedCommands("kitchen_video1", "the video sample", [](const fs::path& folder) {
+    const std::string data = (folder / "kitchen").string(), db = (folder / "kitchen.db").string();
+    return std::vector<std::vector<std::string>>{
         {"samples", "kitchen", "--out", data, "--max-demos", "1", "--demos-per-task", "1", "--width", "160", "--height",
          "120"},
         {"import", data, "--db", db},
         {"reason", "--all", "--db", db, "--set", "planner_iterations=300"}};
-    for (const auto& step : steps) {
-      const CommandResult r = RunExecutable(step, cache);
-      if (r.code != 0) {
-        ::flock(lock, LOCK_UN);
-        ::close(lock);
-        throw std::runtime_error("preparing the video sample failed (" + step[0] + "): " + r.err);
-      }
-    }
-    testing::WriteFile(cache / "done", "ok\n");
-  }
-  ::flock(lock, LOCK_UN);
-  ::close(lock);
-  return {db, fs::path(data) / "demos" / "000001" / "rgb.mp4"};
+  });
+  return {cache / "kitchen.db", cache / "kitchen" / "demos" / "000001" / "rgb.mp4"};
 }
 
 class OverlayCli : public ::testing::Test {
