@@ -4,6 +4,7 @@
 // back to BOP files that read back as the stored poses.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 #include "exporters/bundle_reader.h"
 #include "samples/kitchen.h"
 #include "store/database.h"
@@ -18,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result RunMotive(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CommandEnv env;
-  env.out = &out;
-  env.err = &err;
-  const int code = RunCommand(args, env);
-  return {code, out.str(), err.str()};
-}
+using testing::CommandResult;
+using testing::RunInProcess;
 
 const char* kOtherKitchen = R"js({
   "name": "kitchen_b",
@@ -61,9 +50,9 @@ class ExportCommands : public ::testing::Test {
     db_ = new std::string((*dir_ / "motive.db").string());
     testing::WriteFile(*dir_ / "other" / "domain.json", kOtherKitchen);
     // The tracker's poses have dropouts, so that some poses are interpolated.
-    const Result imported = RunMotive({"import", options.out_dir, "--poses", "csv", "--db", *db_});
+    const CommandResult imported = RunInProcess({"import", options.out_dir, "--poses", "csv", "--db", *db_});
     ASSERT_EQ(imported.code, 0) << imported.err;
-    const Result reasoned = RunMotive({"reason", "--all", "--db", *db_, "--set", "planner_iterations=300"});
+    const CommandResult reasoned = RunInProcess({"reason", "--all", "--db", *db_, "--set", "planner_iterations=300"});
     ASSERT_EQ(reasoned.code, 0) << reasoned.err;
   }
   static void TearDownTestSuite() {
@@ -78,7 +67,7 @@ fs::path* ExportCommands::dir_ = nullptr;
 std::string* ExportCommands::db_ = nullptr;
 
 std::vector<std::string> RecognizedGoal(const std::string& db, const std::string& demo) {
-  const Result goal = RunMotive({"goal", demo, "--db", db, "--json"});
+  const CommandResult goal = RunInProcess({"goal", demo, "--db", db, "--json"});
   EXPECT_EQ(goal.code, 0) << goal.err;
   return json::parse(goal.out)["goal"].get<std::vector<std::string>>();
 }
@@ -88,8 +77,9 @@ TEST_F(ExportCommands, PddlForAnotherKitchenIsSolvedByPlan) {
   const std::string state = (*dir_ / "state.json").string();
   testing::WriteFile(state, R"js({"format": "motive.state/1", "objects": {"bowl": {"region": "shelf"},
       "cracker_box": {"xy": [1.5, 0.1]}}})js");
-  const Result exported = RunMotive({"export", "pddl", "000001", "--env", (*dir_ / "other" / "domain.json").string(),
-                                     "--state", state, "-o", out, "--db", *db_});
+  const CommandResult exported = RunInProcess({"export", "pddl", "000001", "--env",
+                                               (*dir_ / "other" / "domain.json").string(), "--state", state, "-o", out,
+                                               "--db", *db_});
   ASSERT_EQ(exported.code, 0) << exported.err;
   EXPECT_NE(exported.err.find("reaches the goal"), std::string::npos) << exported.err;
   ASSERT_TRUE(fs::exists(fs::path(out) / "domain.pddl"));
@@ -98,7 +88,7 @@ TEST_F(ExportCommands, PddlForAnotherKitchenIsSolvedByPlan) {
   EXPECT_NE(problem.find("(at bowl shelf)"), std::string::npos);
   EXPECT_NE(problem.find("(at cracker_box hob_1)"), std::string::npos);
 
-  const Result plan = RunMotive({"plan", out, "--json"});
+  const CommandResult plan = RunInProcess({"plan", out, "--json"});
   ASSERT_EQ(plan.code, 0) << plan.err;
   const json j = json::parse(plan.out);
   EXPECT_EQ(j["status"], "solved");
@@ -111,19 +101,19 @@ TEST_F(ExportCommands, PddlForAnotherKitchenIsSolvedByPlan) {
     for (const auto& step : j["plan"]) moved = moved || step.get<std::string>().find("bowl shelf counter") != std::string::npos;
     EXPECT_TRUE(moved) << plan.out;
   }
-  const Result text = RunMotive({"plan", out});
+  const CommandResult text = RunInProcess({"plan", out});
   ASSERT_EQ(text.code, 0);
   EXPECT_NE(text.out.find("reach the goal"), std::string::npos) << text.out;
 
   // Written again: refused without --force, accepted with it.
   const std::vector<std::string> again = {"export", "pddl", "000001", "--env",
                                           (*dir_ / "other" / "domain.json").string(), "-o", out, "--db", *db_};
-  const Result refused = RunMotive(again);
+  const CommandResult refused = RunInProcess(again);
   EXPECT_EQ(refused.code, 1);
   EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
   std::vector<std::string> forced = again;
   forced.push_back("--force");
-  EXPECT_EQ(RunMotive(forced).code, 0);
+  EXPECT_EQ(RunInProcess(forced).code, 0);
 }
 
 TEST_F(ExportCommands, GoalTheOtherKitchenCannotExpressFailsNamingTheAtom) {
@@ -132,8 +122,9 @@ TEST_F(ExportCommands, GoalTheOtherKitchenCannotExpressFailsNamingTheAtom) {
   kitchen.replace(kitchen.find(storage), storage.size(), "");
   testing::WriteFile(*dir_ / "no_storage" / "domain.json", kitchen);
   const auto goal = RecognizedGoal(*db_, "000001");
-  const Result r = RunMotive({"export", "pddl", "000001", "--env", (*dir_ / "no_storage" / "domain.json").string(),
-                              "-o", (*dir_ / "pddl_refused").string(), "--db", *db_});
+  const CommandResult r = RunInProcess({"export", "pddl", "000001", "--env",
+                                        (*dir_ / "no_storage" / "domain.json").string(), "-o",
+                                        (*dir_ / "pddl_refused").string(), "--db", *db_});
   const bool needs_storage = std::any_of(goal.begin(), goal.end(),
                                          [](const std::string& a) { return a.rfind("in_storage(", 0) == 0; });
   ASSERT_TRUE(needs_storage) << "the first task's goal puts the box into storage";
@@ -150,21 +141,22 @@ TEST_F(ExportCommands, PlanWithoutAPlanExitsOneWithTheReason) {
   kitchen.replace(kitchen.find(storage), storage.size(), R"("in_storage": [])");
   testing::WriteFile(*dir_ / "empty_storage" / "domain.json", kitchen);
   const fs::path out = *dir_ / "pddl_unreachable";
-  const Result exported = RunMotive({"export", "pddl", "000002", "--env",
-                                     (*dir_ / "empty_storage" / "domain.json").string(), "-o", out.string(), "--db", *db_});
+  const CommandResult exported = RunInProcess({"export", "pddl", "000002", "--env",
+                                               (*dir_ / "empty_storage" / "domain.json").string(), "-o", out.string(),
+                                               "--db", *db_});
   ASSERT_EQ(exported.code, 0) << exported.err;
   EXPECT_NE(exported.err.find("warning: no plan"), std::string::npos) << exported.err;
-  const Result plan = RunMotive({"plan", out.string()});
+  const CommandResult plan = RunInProcess({"plan", out.string()});
   EXPECT_EQ(plan.code, 1);
   EXPECT_NE(plan.err.find("no action can achieve (in_storage cracker_box)"), std::string::npos) << plan.err;
-  const Result missing = RunMotive({"plan", (*dir_ / "nowhere").string()});
+  const CommandResult missing = RunInProcess({"plan", (*dir_ / "nowhere").string()});
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("domain.pddl"), std::string::npos) << missing.err;
 }
 
 TEST_F(ExportCommands, BopFilesReadBackAsTheStoredPoses) {
   const fs::path out = *dir_ / "bop";
-  const Result r = RunMotive({"export", "bop", "--all", "-o", out.string(), "--db", *db_});
+  const CommandResult r = RunInProcess({"export", "bop", "--all", "-o", out.string(), "--db", *db_});
   ASSERT_EQ(r.code, 0) << r.err;
   auto db = Database::Open(*db_, Database::Mode::kReadOnly);
   const Domain domain = db->ReadDomain();
@@ -178,7 +170,8 @@ TEST_F(ExportCommands, BopFilesReadBackAsTheStoredPoses) {
     fs::path scene = folder / "scene_gt.json";
     if (observed_only) {
       const fs::path observed = *dir_ / "bop_observed";
-      ASSERT_EQ(RunMotive({"export", "bop", "000001", "--observed-only", "-o", observed.string(), "--db", *db_}).code, 0);
+      ASSERT_EQ(
+          RunInProcess({"export", "bop", "000001", "--observed-only", "-o", observed.string(), "--db", *db_}).code, 0);
       scene = observed / "demos" / "000001" / "scene_gt.json";
     }
     const CameraFramePoses poses = ParseSceneGt(testing::ReadFile(scene), "scene_gt.json", stored.num_frames, domain);
@@ -207,9 +200,9 @@ TEST_F(ExportCommands, BopFilesReadBackAsTheStoredPoses) {
   EXPECT_EQ(results.rfind("scene_id,im_id,obj_id,score,R,t,time\n", 0), 0u);
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 1 + known);
   // Existing files are kept without --force.
-  EXPECT_EQ(RunMotive({"export", "bop", "--all", "-o", out.string(), "--db", *db_}).code, 1);
+  EXPECT_EQ(RunInProcess({"export", "bop", "--all", "-o", out.string(), "--db", *db_}).code, 1);
   // The other exports still work beside the new ones.
-  EXPECT_EQ(RunMotive({"export", "goals", "--db", *db_, "--format", "csv"}).code, 0);
+  EXPECT_EQ(RunInProcess({"export", "goals", "--db", *db_, "--format", "csv"}).code, 0);
 }
 
 }  // namespace

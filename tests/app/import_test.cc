@@ -3,6 +3,7 @@
 // frame/line/key, and the project file exactly as it was.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 #include "store/database.h"
 
 #include <gtest/gtest.h>
@@ -17,23 +18,10 @@ namespace motive {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::CommandResult;
 using testing::ReadFile;
+using testing::RunInProcess;
 using testing::WriteFile;
-
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-Result RunMotive(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CommandEnv env;
-  env.out = &out;
-  env.err = &err;
-  const int code = RunCommand(args, env);
-  return {code, out.str(), err.str()};
-}
 
 /// Everything a user could observe in a project file.
 std::string Fingerprint(const std::string& db_path) {
@@ -58,17 +46,17 @@ class ImportTest : public ::testing::Test {
     db_ = (dir_ / "motive.db").string();
     testing::WriteMiniBundle(bundle_);
   }
-  Result Import(std::vector<std::string> extra = {}) {
+  CommandResult Import(std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"import", bundle_.string(), "--db", db_};
     args.insert(args.end(), extra.begin(), extra.end());
-    return RunMotive(args);
+    return RunInProcess(args);
   }
   fs::path dir_, bundle_;
   std::string db_;
 };
 
 TEST_F(ImportTest, ImportsDomainDemosAndWorldFramePoses) {
-  const Result r = Import();
+  const CommandResult r = Import();
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("2 demos added"), std::string::npos) << r.out;
   auto db = Database::Open(db_, Database::Mode::kReadOnly);
@@ -99,12 +87,12 @@ TEST_F(ImportTest, ImportsDomainDemosAndWorldFramePoses) {
 TEST_F(ImportTest, ReimportChangesNothingAndNewDemosAreAdded) {
   ASSERT_EQ(Import().code, 0);
   const std::string before = Fingerprint(db_);
-  const Result again = Import();
+  const CommandResult again = Import();
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("0 demos added, 0 replaced, 2 unchanged"), std::string::npos) << again.out;
   EXPECT_EQ(Fingerprint(db_), before);
   testing::WriteMiniBundle(dir_ / "bigger", 3);
-  const Result more = RunMotive({"import", (dir_ / "bigger").string(), "--db", db_});
+  const CommandResult more = RunInProcess({"import", (dir_ / "bigger").string(), "--db", db_});
   ASSERT_EQ(more.code, 0) << more.err;
   EXPECT_NE(more.out.find("1 demos added, 0 replaced, 2 unchanged"), std::string::npos) << more.out;
 }
@@ -115,12 +103,12 @@ TEST_F(ImportTest, ChangedDemoIsRefusedUnlessReplace) {
   auto demo = nlohmann::json::parse(ReadFile(bundle_ / "demos/000002/demo.json"));
   demo["task"] = "changed";
   WriteFile(bundle_ / "demos/000002/demo.json", demo.dump());
-  const Result refused = Import();
+  const CommandResult refused = Import();
   EXPECT_EQ(refused.code, 1);
   EXPECT_NE(refused.err.find("demos/000002"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("--replace"), std::string::npos) << refused.err;
   EXPECT_EQ(Fingerprint(db_), before);
-  const Result replaced = Import({"--replace"});
+  const CommandResult replaced = Import({"--replace"});
   ASSERT_EQ(replaced.code, 0) << replaced.err;
   EXPECT_NE(replaced.out.find("1 replaced"), std::string::npos) << replaced.out;
   auto db = Database::Open(db_, Database::Mode::kReadOnly);
@@ -128,7 +116,7 @@ TEST_F(ImportTest, ChangedDemoIsRefusedUnlessReplace) {
 }
 
 TEST_F(ImportTest, CsvPosesAreUsedOnRequest) {
-  const Result r = Import({"--poses", "csv"});
+  const CommandResult r = Import({"--poses", "csv"});
   ASSERT_EQ(r.code, 0) << r.err;
   auto db = Database::Open(db_, Database::Mode::kReadOnly);
   const auto demo = db->ReadDemo("000001");
@@ -179,7 +167,7 @@ TEST_F(ImportTest, AnImageSequenceIsTheDemosVideo) {
 TEST_F(ImportTest, ForeignProjectFileIsRefusedUntouched) {
   WriteFile(db_, "not a database at all, definitely not SQLite, but long enough to look like a file......");
   const std::string before = ReadFile(db_);
-  const Result r = Import();
+  const CommandResult r = Import();
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(db_), std::string::npos) << r.err;
   EXPECT_EQ(ReadFile(db_), before);
@@ -300,13 +288,13 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   // A project that already holds a good import of demo 000001 only.
   const fs::path good = dir_ / "good";
   testing::WriteMiniBundle(good, 1);
-  ASSERT_EQ(RunMotive({"import", good.string(), "--db", db_}).code, 0);
+  ASSERT_EQ(RunInProcess({"import", good.string(), "--db", db_}).code, 0);
   const std::string before = Fingerprint(db_);
 
   GetParam().damage(bundle_);
   std::vector<std::string> args = {"import", bundle_.string(), "--db", db_};
   args.insert(args.end(), GetParam().extra_args.begin(), GetParam().extra_args.end());
-  const Result r = RunMotive(args);
+  const CommandResult r = RunInProcess(args);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -316,7 +304,7 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   // And into a project file that does not exist yet: none is created.
   const std::string fresh = (dir_ / "fresh.db").string();
   args[3] = fresh;
-  EXPECT_EQ(RunMotive(args).code, 1);
+  EXPECT_EQ(RunInProcess(args).code, 1);
   EXPECT_FALSE(fs::exists(fresh));
 }
 

@@ -3,6 +3,7 @@
 // its ground truth matches its tasks.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 #include "store/database.h"
 
 #include <gtest/gtest.h>
@@ -14,23 +15,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunMotive(const std::vector<std::string>& args, std::string* out = nullptr) {
-  std::ostringstream o, e;
-  CommandEnv env;
-  env.out = &o;
-  env.err = &e;
-  const int code = RunCommand(args, env);
-  if (out) *out = o.str() + e.str();
-  return code;
-}
-
 TEST(MiniSample, ImportsWithVideosAndGoalsMatchingTheTasks) {
   const fs::path bundle = fs::path(MOTIVE_SOURCE_DIR) / "samples" / "kitchen-mini";
   ASSERT_TRUE(fs::exists(bundle / "domain.json")) << bundle;
   const fs::path dir = testing::MakeTempDir("mini_sample");
   const std::string db = (dir / "mini.db").string();
-  std::string out;
-  ASSERT_EQ(RunMotive({"import", bundle.string(), "--db", db, "--poses", "csv"}, &out), 0) << out;
+  const auto imported = testing::RunInProcess({"import", bundle.string(), "--db", db, "--poses", "csv"});
+  ASSERT_EQ(imported.code, 0) << imported.out + imported.err;
   auto store = Database::Open(db, Database::Mode::kReadOnly);
   const auto demos = store->ReadAllDemos();
   ASSERT_EQ(demos.size(), 4u);

@@ -2,6 +2,7 @@
 // explain, goal, export; incremental re-runs and determinism.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 #include "samples/kitchen.h"
 #include "store/database.h"
 
@@ -15,20 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result RunMotive(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CommandEnv env;
-  env.out = &out;
-  env.err = &err;
-  const int code = RunCommand(args, env);
-  return {code, out.str(), err.str()};
-}
+using testing::Cat;
+using testing::CommandResult;
+using testing::RunInProcess;
 
 class ReasonE2E : public ::testing::Test {
  protected:
@@ -48,7 +38,7 @@ class ReasonE2E : public ::testing::Test {
   std::string NewDb(const std::string& name) {
     const std::string db = (*dir_ / name).string();
     fs::remove(db);
-    EXPECT_EQ(RunMotive({"import", (*dir_ / "kitchen").string(), "--db", db}).code, 0);
+    EXPECT_EQ(RunInProcess({"import", (*dir_ / "kitchen").string(), "--db", db}).code, 0);
     return db;
   }
   static fs::path* dir_;
@@ -57,14 +47,9 @@ fs::path* ReasonE2E::dir_ = nullptr;
 
 const std::vector<std::string> kFast = {"--set", "planner_iterations=400"};
 
-std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 TEST_F(ReasonE2E, ReasonStoresARunWithADecisionPerSegmentAndAGoalPerDemo) {
   const std::string db = NewDb("a.db");
-  const Result r = RunMotive(Cat({"reason", "--all", "--db", db, "--json"}, kFast));
+  const CommandResult r = RunInProcess(Cat({"reason", "--all", "--db", db, "--json"}, kFast));
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(r.out);
   EXPECT_FALSE(report["reused_run"].get<bool>());
@@ -87,14 +72,14 @@ TEST_F(ReasonE2E, ReasonStoresARunWithADecisionPerSegmentAndAGoalPerDemo) {
 
 TEST_F(ReasonE2E, SameConfigurationRecomputesNothingAndANewSeedStartsANewRun) {
   const std::string db = NewDb("b.db");
-  ASSERT_EQ(RunMotive(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
-  const Result again = RunMotive(Cat({"reason", "--all", "--db", db, "--json"}, kFast));
+  ASSERT_EQ(RunInProcess(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
+  const CommandResult again = RunInProcess(Cat({"reason", "--all", "--db", db, "--json"}, kFast));
   ASSERT_EQ(again.code, 0) << again.err;
   const json report = json::parse(again.out);
   EXPECT_TRUE(report["reused_run"].get<bool>());
   EXPECT_EQ(report["segments_recomputed"].get<int>(), 0);
   EXPECT_EQ(report["planner_queries"].get<int>(), 0);
-  const Result other = RunMotive(Cat({"reason", "--all", "--db", db, "--seed", "2", "--json"}, kFast));
+  const CommandResult other = RunInProcess(Cat({"reason", "--all", "--db", db, "--seed", "2", "--json"}, kFast));
   ASSERT_EQ(other.code, 0) << other.err;
   EXPECT_NE(json::parse(other.out)["run"], report["run"]);
 }
@@ -102,10 +87,10 @@ TEST_F(ReasonE2E, SameConfigurationRecomputesNothingAndANewSeedStartsANewRun) {
 TEST_F(ReasonE2E, SameSeedGivesAByteIdenticalDecisionsExport) {
   const std::string db1 = NewDb("c1.db");
   const std::string db2 = NewDb("c2.db");
-  ASSERT_EQ(RunMotive(Cat({"reason", "--all", "--db", db1, "--jobs", "1"}, kFast)).code, 0);
-  ASSERT_EQ(RunMotive(Cat({"reason", "--all", "--db", db2, "--jobs", "2"}, kFast)).code, 0);
-  const Result e1 = RunMotive({"export", "decisions", "--db", db1});
-  const Result e2 = RunMotive({"export", "decisions", "--db", db2});
+  ASSERT_EQ(RunInProcess(Cat({"reason", "--all", "--db", db1, "--jobs", "1"}, kFast)).code, 0);
+  ASSERT_EQ(RunInProcess(Cat({"reason", "--all", "--db", db2, "--jobs", "2"}, kFast)).code, 0);
+  const CommandResult e1 = RunInProcess({"export", "decisions", "--db", db1});
+  const CommandResult e2 = RunInProcess({"export", "decisions", "--db", db2});
   ASSERT_EQ(e1.code, 0) << e1.err;
   EXPECT_EQ(e1.out, e2.out);
   const json decisions = json::parse(e1.out);
@@ -115,24 +100,24 @@ TEST_F(ReasonE2E, SameSeedGivesAByteIdenticalDecisionsExport) {
   for (const char* key : {"index", "start_frame", "end_frame", "object", "task_predicates", "unblocks",
                           "observed_cost", "hypotheses", "decision", "intended", "margin"})
     EXPECT_TRUE(segment.contains(key)) << key;
-  const Result csv = RunMotive({"export", "decisions", "--db", db1, "--format", "csv"});
+  const CommandResult csv = RunInProcess({"export", "decisions", "--db", db1, "--format", "csv"});
   ASSERT_EQ(csv.code, 0);
   EXPECT_EQ(csv.out.rfind("run,method,demo,task,goal,index", 0), 0u) << csv.out.substr(0, 80);
 }
 
 TEST_F(ReasonE2E, ExplainAndGoalAnswerInWordsAndJson) {
   const std::string db = NewDb("d.db");
-  ASSERT_EQ(RunMotive(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
-  const Result words = RunMotive({"explain", "000001", "0", "--db", db});
+  ASSERT_EQ(RunInProcess(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
+  const CommandResult words = RunInProcess({"explain", "000001", "0", "--db", db});
   ASSERT_EQ(words.code, 0) << words.err;
   EXPECT_NE(words.out.find("Demo 000001, segment 0:"), std::string::npos) << words.out;
   EXPECT_NE(words.out.find("Decision:"), std::string::npos) << words.out;
-  const Result j = RunMotive({"explain", "000001", "0", "--db", db, "--json"});
+  const CommandResult j = RunInProcess({"explain", "000001", "0", "--db", db, "--json"});
   ASSERT_EQ(j.code, 0) << j.err;
   const json segment = json::parse(j.out);
   EXPECT_EQ(segment["demo"], "000001");
   EXPECT_EQ(segment["index"], 0);
-  const Result goal = RunMotive({"goal", "000001", "--db", db, "--json"});
+  const CommandResult goal = RunInProcess({"goal", "000001", "--db", db, "--json"});
   ASSERT_EQ(goal.code, 0) << goal.err;
   const json g = json::parse(goal.out);
   EXPECT_TRUE(g["true_goal"].is_array());
@@ -141,25 +126,25 @@ TEST_F(ReasonE2E, ExplainAndGoalAnswerInWordsAndJson) {
 
 TEST_F(ReasonE2E, BadRequestsFailCleanlyAndChangeNothing) {
   const std::string db = NewDb("e.db");
-  Result r = RunMotive({"explain", "000001", "0", "--db", db});
+  CommandResult r = RunInProcess({"explain", "000001", "0", "--db", db});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("has no segments yet"), std::string::npos) << r.err;
-  r = RunMotive({"goal", "000001", "--db", db});
+  r = RunInProcess({"goal", "000001", "--db", db});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no complete run"), std::string::npos) << r.err;
-  r = RunMotive({"reason", "--demo", "999999", "--db", db});
+  r = RunInProcess({"reason", "--demo", "999999", "--db", db});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no demo \"999999\""), std::string::npos) << r.err;
-  r = RunMotive({"reason", "--all", "--db", db, "--set", "beta=-3"});
+  r = RunInProcess({"reason", "--all", "--db", db, "--set", "beta=-3"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("beta"), std::string::npos) << r.err;
-  r = RunMotive({"reason", "--all", "--db", db, "--set", "no_such_param=1"});
+  r = RunInProcess({"reason", "--all", "--db", db, "--set", "no_such_param=1"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no_such_param"), std::string::npos) << r.err;
-  r = RunMotive({"reason", "--db", db});
+  r = RunInProcess({"reason", "--db", db});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--all"), std::string::npos) << r.err;
-  r = RunMotive({"reason", "--all", "--demo", "000001", "--db", db});
+  r = RunInProcess({"reason", "--all", "--demo", "000001", "--db", db});
   EXPECT_EQ(r.code, 2) << r.err;
   auto store = Database::Open(db, Database::Mode::kReadOnly);
   EXPECT_EQ(store->NumRuns(), 0);
@@ -168,14 +153,14 @@ TEST_F(ReasonE2E, BadRequestsFailCleanlyAndChangeNothing) {
 
 TEST_F(ReasonE2E, ExportRefusesToOverwriteWithoutForce) {
   const std::string db = NewDb("f.db");
-  ASSERT_EQ(RunMotive(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
+  ASSERT_EQ(RunInProcess(Cat({"reason", "--all", "--db", db}, kFast)).code, 0);
   const std::string out = (*dir_ / "decisions.json").string();
   testing::WriteFile(out, "precious");
-  Result r = RunMotive({"export", "decisions", "--db", db, "-o", out});
+  CommandResult r = RunInProcess({"export", "decisions", "--db", db, "-o", out});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
   EXPECT_EQ(testing::ReadFile(out), "precious");
-  r = RunMotive({"export", "decisions", "--db", db, "-o", out, "--force"});
+  r = RunInProcess({"export", "decisions", "--db", db, "-o", out, "--force"});
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(testing::ReadFile(out))["format"], "motive.decisions/1");
 }

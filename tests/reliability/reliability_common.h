@@ -1,10 +1,12 @@
 // Shared set-up of the reliability tests: a small generated kitchen sample,
-// in-process commands, and the exported decisions of a run without the
-// fields that differ between equal runs (run id, revisions).
+// the command runners of common/run_motive.h, the child-process harness, and
+// the exported decisions of a run without the fields that differ between
+// equal runs (run id, revisions).
 #pragma once
 
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/run_motive.h"
 #include "reliability/child_process.h"
 #include "samples/kitchen.h"
 
@@ -13,26 +15,10 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace motive::testing {
-
-struct CommandResult {
-  int code;
-  std::string out, err;
-};
-
-/// One command through the command table, in this process.
-inline CommandResult RunInProcess(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CommandEnv env;
-  env.out = &out;
-  env.err = &err;
-  const int code = RunCommand(args, env);
-  return {code, out.str(), err.str()};
-}
 
 /// The 4-demo sample without video (one demo of each of the first tasks).
 inline void WriteSmallKitchen(const std::filesystem::path& out_dir, int max_demos = 4) {
