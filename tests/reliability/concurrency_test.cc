@@ -13,15 +13,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::Cat;
 using testing::Child;
 using testing::ChildResult;
 
 const std::vector<std::string> kFast = {"--set", "planner_iterations=300", "--jobs", "1"};
-
-std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
 
 bool MentionsLocking(const std::string& text) {
   return text.find("locked") != std::string::npos || text.find("busy") != std::string::npos;

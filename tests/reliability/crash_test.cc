@@ -15,14 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::Cat;
 using testing::ChildResult;
 
 const std::vector<std::string> kFast = {"--set", "planner_iterations=300", "--jobs", "2"};
-
-std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
 
 /// What a complete import and reason leave, from an uninterrupted run.
 struct Reference {

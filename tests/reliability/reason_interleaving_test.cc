@@ -16,14 +16,10 @@ namespace motive {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Cat;
 using testing::RunInProcess;
 
 const std::vector<std::string> kFast = {"--set", "planner_iterations=300", "--jobs", "1"};
-
-std::vector<std::string> Cat(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
 
 class ReasonInterleaving : public ::testing::Test {
  protected:
