@@ -7,6 +7,7 @@
 #include "reliability/reliability_common.h"
 #include "store/database.h"
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -152,7 +153,12 @@ TEST_F(CrashSafety, EveryKillLeavesAHealthyProjectAndTheNextCommandCompletes) {
       result = testing::RunChild(args, err);
       duration[kind] = result.seconds;
     } else {
-      result = testing::RunChildKilledAfter(args, err, duration[kind] * fraction(random));
+      const double delay = duration[kind] * fraction(random);
+      result = testing::RunChildKilledAfter(args, err, delay);
+      // It finished within `delay`: the first, uninterrupted run was slower
+      // than this one (a cold start, a busy machine), so later kills aim
+      // earlier; otherwise a fast machine sees mostly finished commands.
+      if (!result.killed) duration[kind] = std::min(duration[kind], delay);
     }
     if (result.killed) {
       ++kills;
