@@ -4,7 +4,6 @@
 #include "app/pipeline.h"
 #include "app/progress.h"
 #include "exporters/overlay_video.h"
-#include "render/egl_context.h"
 
 #include <filesystem>
 #include <memory>
@@ -70,7 +69,6 @@ int RunRender(RenderOptions o, CommandEnv& env) {
   if (o.frame < 0) throw CommandError("render: name a frame (--frame N)");
   const OverlayLayers layers = ParseLayers(o.layers, "render");
   RefuseExistingOutput(o.output, o.force, "render");
-  const EglWarmUp warm_up;  // the GL driver loads while the project is read and the video decoded
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, o.demo, "render");
   const auto run = PictureRun(*db, o.run, "render");
@@ -100,9 +98,6 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   if (!o.all && o.output.empty()) throw CommandError("export video: name the output (-o out.mp4)");
   if (o.all && o.out_dir.empty()) throw CommandError("export video: --all needs --out-dir DIR");
   if (o.all && !o.output.empty()) throw CommandError("export video: with --all name --out-dir, not -o");
-  // The GL driver loads (about 0.1 s with llvmpipe) while the project is
-  // read and the first video and encoder are opened.
-  const EglWarmUp warm_up;
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   std::vector<DemoRecord> demos;
   if (o.all) {
@@ -185,7 +180,6 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
 void WriteExplanationPng(const std::string& db_path, const std::string& demo_name, int segment, int64_t run_id,
                          const std::string& png, bool force, CommandEnv& env) {
   RefuseExistingOutput(png, force, "explain");
-  const EglWarmUp warm_up;
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, demo_name, "explain");
   const RunRecord run = SelectRun(*db, run_id, "explain");

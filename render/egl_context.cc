@@ -241,17 +241,4 @@ void EglContext::MakeCurrent() {
                       "); is the context current on another thread?");
 }
 
-EglWarmUp::EglWarmUp()
-    : thread_([] {
-        try {
-          EglContext context;
-        } catch (...) {
-          // Left to the context that is made for real: it throws with the details.
-        }
-      }) {}
-
-EglWarmUp::~EglWarmUp() {
-  if (thread_.joinable()) thread_.join();
-}
-
 }  // namespace motive

@@ -11,7 +11,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace motive {
 
@@ -45,23 +44,6 @@ class EglContext {
   std::unique_ptr<Impl> impl_;
   std::string platform_;
   std::string description_;
-};
-
-/// Starts the GL driver on a background thread: the first context of a
-/// process costs about 0.14 s with Mesa's llvmpipe (it loads LLVM), a later
-/// one about 0.04 s. A command that will render makes one of these first,
-/// so that the driver loads while it reads its project and opens its video.
-/// It creates and drops one context; a failure is ignored here (the real
-/// context reports it). Joined when destroyed.
-class EglWarmUp {
- public:
-  EglWarmUp();
-  ~EglWarmUp();
-  EglWarmUp(const EglWarmUp&) = delete;
-  EglWarmUp& operator=(const EglWarmUp&) = delete;
-
- private:
-  std::thread thread_;
 };
 
 }  // namespace motive

@@ -486,37 +486,5 @@ TEST(EglContextTest, OneRendererPerThreadRendersConcurrently) {
   }
 }
 
-// A command starts the driver early on another thread and makes its own
-// renderer meanwhile: the renderer's pictures are the same either way.
-TEST(EglWarmUpTest, ARendererMadeDuringOrAfterItDrawsTheSame) {
-  const Domain domain = OneBoxDomain(1, kBoxSize);
-  const CameraFrame camera = ObliqueCamera();
-  RenderScene scene;
-  scene.domain = &domain;
-  scene.objects.push_back({1, BoxPose()});
-  cv::Mat during, after;
-  {
-    const EglWarmUp warm_up;
-    during = Renderer({kWidth, kHeight}).Render(camera, scene);
-  }
-  const EglWarmUp another;
-  after = Renderer({kWidth, kHeight}).Render(camera, scene);
-  EXPECT_EQ(cv::norm(during, after, cv::NORM_INF), 0.0);
-  EXPECT_GT(cv::norm(during, cv::Mat(during.size(), during.type(), cv::Scalar::all(0)), cv::NORM_INF), 0.0);
-}
-
-// Its failures are not its to report: the real context says what is wrong.
-TEST(EglWarmUpTest, AFailureIsLeftToTheRealContext) {
-  ASSERT_EQ(setenv("MOTIVE_EGL_PLATFORM", "no-such-platform", 1), 0);
-  EXPECT_NO_THROW({ const EglWarmUp warm_up; });
-  try {
-    EglContext context;
-    ADD_FAILURE() << "an unknown platform name was accepted";
-  } catch (const RenderError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("no-such-platform"));
-  }
-  ASSERT_EQ(unsetenv("MOTIVE_EGL_PLATFORM"), 0);
-}
-
 }  // namespace
 }  // namespace motive
