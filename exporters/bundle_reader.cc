@@ -625,10 +625,10 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
     VideoRecord video;
     video.path = path.string();
     if (fs::is_directory(path)) {
-      // An image sequence rgb/000000.png ...; OpenCV reads it as a video.
+      // An image sequence rgb/000000.png ...: export and render read its frames in order.
       int count = 0;
       for (const auto& entry : fs::directory_iterator(path))
-        if (entry.path().extension() == ".png" || entry.path().extension() == ".jpg") ++count;
+        if (entry.path().extension() == ".png") ++count;  // only PNG frames are read (FORMATS.md)
       video.frame_count = count;
       video.codec = "images";
       video.fps = info.fps;

@@ -156,7 +156,8 @@ void Mp4Writer::Write(const cv::Mat& bgr) {
     m.Fail("frame " + std::to_string(m.next_pts) + " is " + std::to_string(bgr.cols) + "x" +
            std::to_string(bgr.rows) + " with " + std::to_string(bgr.channels()) + " channels, not 8-bit BGR " +
            std::to_string(m.encoder->width) + "x" + std::to_string(m.encoder->height));
-  // The encoder may still hold the previous picture (MPEG-4's B-frames).
+  // An encoder may keep a reference to the previous picture; then this
+  // allocates a fresh one rather than overwrite it.
   int status = av_frame_make_writable(m.frame);
   if (status < 0) m.Fail("cannot allocate a frame", status);
   const uint8_t* source[1] = {bgr.data};
