@@ -3,6 +3,8 @@
 extern "C" {
 #include <libavutil/error.h>
 #include <libavutil/log.h>
+#include <libavutil/pixfmt.h>
+#include <libswscale/swscale.h>
 }
 
 #include <cstdarg>
@@ -44,6 +46,17 @@ std::string ErrorText(int code) {
   }
   if (!log.empty()) message += " (" + log + ")";
   return message;
+}
+
+int SwsColourspace(int av_colorspace) {
+  switch (static_cast<AVColorSpace>(av_colorspace)) {
+    case AVCOL_SPC_BT709: return SWS_CS_ITU709;
+    case AVCOL_SPC_FCC: return SWS_CS_FCC;
+    case AVCOL_SPC_SMPTE240M: return SWS_CS_SMPTE240M;
+    case AVCOL_SPC_BT2020_NCL:
+    case AVCOL_SPC_BT2020_CL: return SWS_CS_BT2020;
+    default: return SWS_CS_ITU601;  // also what an untagged stream is taken to be
+  }
 }
 
 }  // namespace libav

@@ -16,5 +16,9 @@ void KeepLogQuiet();
 /// since the previous call, if any.
 std::string ErrorText(int code);
 
+/// swscale's SWS_CS_* matrix for an AVColorSpace; BT.601 for an untagged
+/// stream, as libav itself takes one.
+int SwsColourspace(int av_colorspace);
+
 }  // namespace libav
 }  // namespace motive

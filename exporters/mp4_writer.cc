@@ -9,6 +9,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <cstring>
 #include <stdexcept>
 
 namespace motive {
@@ -108,8 +109,12 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4WriterSettings& settings)
   m.encoder->time_base = av_inv_q(rate);
   m.encoder->framerate = rate;
   m.encoder->sample_aspect_ratio = AVRational{1, 1};
-  // The conversion below is BT.601 in limited range; say so in the stream.
-  m.encoder->colorspace = AVCOL_SPC_SMPTE170M;
+  // Limited range, in the matrix the frames are in (BGR ones are converted
+  // to it below); untagged is taken as BT.601 and tagged so.
+  const auto matrix = static_cast<AVColorSpace>(settings.colour.matrix);
+  m.encoder->colorspace = matrix == AVCOL_SPC_UNSPECIFIED ? AVCOL_SPC_SMPTE170M : matrix;
+  m.encoder->color_primaries = static_cast<AVColorPrimaries>(settings.colour.primaries);
+  m.encoder->color_trc = static_cast<AVColorTransferCharacteristic>(settings.colour.transfer);
   m.encoder->color_range = AVCOL_RANGE_MPEG;
   if (settings.threads < 0 || settings.threads > 64)
     m.Fail("the thread count " + std::to_string(settings.threads) + " is outside 0-64");
@@ -145,6 +150,14 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4WriterSettings& settings)
   m.convert = sws_getContext(settings.width, settings.height, AV_PIX_FMT_BGR24, settings.width, settings.height,
                              m.encoder->pix_fmt, SWS_BILINEAR, nullptr, nullptr, nullptr);
   if (m.convert == nullptr) m.Fail("cannot set up the colour conversion");
+  int* inv_table;
+  int* table;
+  int src_range, dst_range, brightness, contrast, saturation;
+  if (sws_getColorspaceDetails(m.convert, &inv_table, &src_range, &table, &dst_range, &brightness, &contrast,
+                               &saturation) >= 0) {
+    const int* coefficients = sws_getCoefficients(libav::SwsColourspace(m.encoder->colorspace));
+    sws_setColorspaceDetails(m.convert, inv_table, src_range, coefficients, 0, brightness, contrast, saturation);
+  }
 }
 
 Mp4Writer::~Mp4Writer() = default;
@@ -163,6 +176,30 @@ void Mp4Writer::Write(const cv::Mat& bgr) {
   const uint8_t* source[1] = {bgr.data};
   const int source_stride[1] = {static_cast<int>(bgr.step[0])};
   sws_scale(m.convert, source, source_stride, 0, bgr.rows, m.frame->data, m.frame->linesize);
+  m.frame->pts = m.next_pts++;
+  m.Encode(m.frame);
+}
+
+void Mp4Writer::WriteYuv420(const Yuv420Frame& yuv) {
+  Impl& m = *impl_;
+  if (m.finished) m.Fail("a frame after the end");
+  const int width = m.encoder->width, height = m.encoder->height;
+  const auto is_plane = [](const cv::Mat& plane, int w, int h) {
+    return plane.type() == CV_8UC1 && plane.cols == w && plane.rows == h;
+  };
+  if (m.encoder->pix_fmt != AV_PIX_FMT_YUV420P || !is_plane(yuv.y, width, height) ||
+      !is_plane(yuv.u, width / 2, height / 2) || !is_plane(yuv.v, width / 2, height / 2))
+    m.Fail("frame " + std::to_string(m.next_pts) + " has planes " + std::to_string(yuv.y.cols) + "x" +
+           std::to_string(yuv.y.rows) + ", " + std::to_string(yuv.u.cols) + "x" + std::to_string(yuv.u.rows) +
+           " and " + std::to_string(yuv.v.cols) + "x" + std::to_string(yuv.v.rows) + ", not 8-bit 4:2:0 of " +
+           std::to_string(width) + "x" + std::to_string(height));
+  int status = av_frame_make_writable(m.frame);
+  if (status < 0) m.Fail("cannot allocate a frame", status);
+  const cv::Mat* planes[3] = {&yuv.y, &yuv.u, &yuv.v};
+  for (int p = 0; p < 3; ++p)
+    for (int row = 0; row < planes[p]->rows; ++row)
+      std::memcpy(m.frame->data[p] + static_cast<ptrdiff_t>(row) * m.frame->linesize[p], planes[p]->ptr<uint8_t>(row),
+                  static_cast<size_t>(planes[p]->cols));
   m.frame->pts = m.next_pts++;
   m.Encode(m.frame);
 }

@@ -10,6 +10,8 @@
 // the writer's exceptions quote, and drops the rest.
 #pragma once
 
+#include "exporters/video_reader.h"
+
 #include <opencv2/core.hpp>
 
 #include <memory>
@@ -32,6 +34,10 @@ struct Mp4WriterSettings {
   /// default). x264's output depends on its thread count, so a fixed count
   /// gives the same bytes on every machine.
   int threads = 0;
+  /// The stream's colour tags, always limited range. BGR frames are
+  /// converted with this matrix (BT.601 where it is unspecified, and then
+  /// tagged so); Y'CbCr frames are taken to be in it already.
+  VideoColour colour{6, 2, 2};  // AVCOL_SPC_SMPTE170M (BT.601), unspecified primaries and transfer
 };
 
 /// True when libavcodec has an encoder for the codec ("avc1" or "mp4v").
@@ -53,6 +59,9 @@ class Mp4Writer {
   /// Encodes the next frame: 8-bit BGR (CV_8UC3) of the settings' size; its
   /// time stamp is the number of frames written before it over the fps.
   void Write(const cv::Mat& bgr);
+  /// Encodes the next frame from its Y'CbCr 4:2:0 planes, as they are (the
+  /// settings' size, even; not for the 4:4:4 of an odd size).
+  void WriteYuv420(const Yuv420Frame& frame);
   /// Drains the encoder, writes the MP4 index and closes the file.
   void Finish();
 

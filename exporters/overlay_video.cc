@@ -56,6 +56,21 @@ class FrameSource {
     }
   }
 
+  /// True when frames come as decoded 4:2:0 planes (ReadYuv420) that an
+  /// overlay can be composited on without converting them.
+  bool yuv420() const { return reader_ && reader_->yuv420(); }
+  int width() const { return reader_ ? reader_->width() : 0; }
+  int height() const { return reader_ ? reader_->height() : 0; }
+  VideoColour colour() const { return reader_ ? reader_->colour() : VideoColour{}; }
+
+  bool ReadYuv420(Yuv420Frame& yuv) {
+    try {
+      return reader_->ReadYuv420(yuv);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("video of demo " + demo_id_ + ": " + e.what());
+    }
+  }
+
   /// The next frame in `bgr` (its buffer reused where the decoder allows);
   /// false after the last.
   bool Read(cv::Mat& bgr) {
@@ -176,6 +191,78 @@ class FirstError {
   std::mutex mutex_;
   std::exception_ptr error_;
 };
+
+// The luma weights of a stream's matrix (as libav reads an untagged one:
+// BT.601).
+YuvMatrix MatrixOf(const VideoColour& colour) {
+  switch (colour.matrix) {
+    case 1: return {0.2126, 0.0722};   // AVCOL_SPC_BT709
+    case 4: return {0.30, 0.11};       // AVCOL_SPC_FCC
+    case 7: return {0.212, 0.087};     // AVCOL_SPC_SMPTE240M
+    case 9:                            // AVCOL_SPC_BT2020_NCL
+    case 10: return {0.2627, 0.0593};  // AVCOL_SPC_BT2020_CL
+    default: return {0.299, 0.114};    // BT.601 (BT470BG, SMPTE170M) and untagged
+  }
+}
+
+// Three stages on three threads: decoding (when `decode`), drawing (this
+// thread, the GL context's), encoding. The decoder starts first and runs
+// ahead while the painter sweeps hulls and GL starts; bounded queues keep
+// memory flat, and written frames go back to the decoder (no page faults
+// from fresh buffers). read(Frame&) -> bool, draw(frame index, Frame&) (the
+// decoded frame, drawn in place; empty without decoding), write(const Frame&).
+template <typename Frame, typename Read, typename Draw, typename Write>
+void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, FirstError& error) {
+  BoundedQueue<Frame> decoded(24), drawn(4), recycled(12);
+  std::thread decoder([&] {
+    pthread_setname_np(pthread_self(), "motive-decode");  // for top and perf
+    try {
+      if (decode) {
+        for (int f = 0; f < num_frames; ++f) {
+          Frame frame = recycled.TryPop().value_or(Frame());
+          if (!read(f, frame)) break;
+          if (!decoded.Push(std::move(frame))) break;
+        }
+      }
+    } catch (...) {
+      error.Set(std::current_exception());
+      decoded.Close();
+      drawn.Close();
+    }
+    decoded.Close();
+  });
+  std::thread encoder([&] {
+    pthread_setname_np(pthread_self(), "motive-encode");
+    try {
+      while (auto frame = drawn.Pop()) {
+        write(*frame);
+        recycled.TryPush(std::move(*frame));
+      }
+    } catch (...) {
+      error.Set(std::current_exception());
+      decoded.Close();
+      drawn.Close();
+    }
+  });
+  try {
+    for (int f = 0; f < num_frames; ++f) {
+      Frame frame;
+      if (decode) {
+        std::optional<Frame> input = decoded.Pop();
+        if (!input) break;  // the decoder failed
+        frame = std::move(*input);
+      }
+      draw(f, frame);
+      if (!drawn.Push(std::move(frame))) break;
+    }
+  } catch (...) {
+    error.Set(std::current_exception());
+    decoded.Close();
+  }
+  drawn.Close();
+  decoder.join();
+  encoder.join();
+}
 
 }  // namespace
 
@@ -298,11 +385,16 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   if (result.width <= 0 || result.height <= 0)
     throw std::runtime_error("demo " + demo.info.id + " has no image size (its camera has no width and height)");
 
+  // Over a 4:2:0 video of the output's size, the overlay is composited on
+  // the decoded planes (H.264 of an even size and MPEG-4 are 4:2:0 too).
+  result.yuv_passthrough = source && source->yuv420() && source->width() == result.width &&
+                           source->height() == result.height;
   const std::string partial = out_path + ".partial.mp4";
   std::error_code ignored;
   std::optional<Mp4Writer> writer;
   try {
     Mp4WriterSettings settings;
+    if (result.yuv_passthrough) settings.colour = source->colour();
     settings.codec = options.codec;
     settings.width = result.width;
     settings.height = result.height;
@@ -316,68 +408,66 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   }
   result.codec = writer->codec();
 
-  // Three stages on three threads: decoding, drawing (the GL context's
-  // thread), encoding. The decoder starts first and runs ahead while the
-  // painter sweeps hulls and compiles shaders; bounded queues keep memory flat.
-  BoundedQueue<cv::Mat> decoded(24), drawn(4);
-  // Written frames go back to the decoder: no page faults from fresh buffers.
-  BoundedQueue<cv::Mat> recycled(12);
   FirstError error;
-  std::thread decoder([&] {
-    pthread_setname_np(pthread_self(), "motive-decode");  // for top and perf
-    try {
-      if (source) {
-        for (int f = 0; f < num_frames; ++f) {
-          cv::Mat frame = recycled.TryPop().value_or(cv::Mat());
+  OverlayOptions overlay_options;
+  overlay_options.layers = options.layers;
+  const auto wrote = [&] {
+    ++result.frames;
+    if (options.on_frame) options.on_frame();
+  };
+  // Made on the first frame, once the decoder has started: its precomputing
+  // overlaps the first frames' decoding.
+  std::optional<OverlayPainter> painter_storage;
+  const auto painter = [&]() -> OverlayPainter& {
+    if (!painter_storage) painter_storage.emplace(std::move(data), overlay_options);
+    return *painter_storage;
+  };
+  if (result.yuv_passthrough) {
+    // The overlay goes straight onto the decoded planes: no colour
+    // conversion either way, and the video's pixels stay as they were.
+    const YuvMatrix matrix = MatrixOf(source->colour());
+    OverlayLayer layer;
+    RunStages<Yuv420Frame>(
+        num_frames, true,
+        [&](int f, Yuv420Frame& frame) {
+          if (!source->ReadYuv420(frame)) throw EndedEarly(demo, f, num_frames);
+          return true;
+        },
+        [&](int f, Yuv420Frame& frame) {
+          painter().DrawLayer(f, layer);
+          Yuv420Planes planes;
+          planes.y = frame.y.data;
+          planes.u = frame.u.data;
+          planes.v = frame.v.data;
+          planes.y_stride = static_cast<int>(frame.y.step[0]);
+          planes.u_stride = static_cast<int>(frame.u.step[0]);
+          planes.v_stride = static_cast<int>(frame.v.step[0]);
+          planes.width = frame.y.cols;
+          planes.height = frame.y.rows;
+          layer.CompositeOver(planes, matrix);
+        },
+        [&](const Yuv420Frame& frame) {
+          writer->WriteYuv420(frame);
+          wrote();
+        },
+        error);
+  } else {
+    RunStages<cv::Mat>(
+        num_frames, source.has_value(),
+        [&](int f, cv::Mat& frame) {
           if (!source->Read(frame)) throw EndedEarly(demo, f, num_frames);
-          if (!decoded.Push(std::move(frame))) break;
-        }
-      }
-    } catch (...) {
-      error.Set(std::current_exception());
-      decoded.Close();
-      drawn.Close();
-    }
-    decoded.Close();
-  });
-  std::thread encoder([&] {
-    pthread_setname_np(pthread_self(), "motive-encode");
-    try {
-      while (auto image = drawn.Pop()) {
-        writer->Write(*image);
-        recycled.TryPush(std::move(*image));
-        ++result.frames;
-        if (options.on_frame) options.on_frame();
-      }
-    } catch (...) {
-      error.Set(std::current_exception());
-      decoded.Close();
-      drawn.Close();
-    }
-  });
-  try {
-    OverlayOptions overlay_options;
-    overlay_options.layers = options.layers;
-    OverlayPainter painter(std::move(data), overlay_options);
-    for (int f = 0; f < num_frames; ++f) {
-      cv::Mat image;
-      if (source) {
-        std::optional<cv::Mat> background = decoded.Pop();
-        if (!background) break;  // the decoder failed
-        image = std::move(*background);
-        painter.DrawFrame(f, &image, image);  // in place: the decoded frame is ours
-      } else {
-        painter.DrawFrame(f, nullptr, image);
-      }
-      if (!drawn.Push(std::move(image))) break;
-    }
-  } catch (...) {
-    error.Set(std::current_exception());
-    decoded.Close();
+          return true;
+        },
+        [&](int f, cv::Mat& image) {
+          // In place over the decoded frame, which is ours.
+          painter().DrawFrame(f, source ? &image : nullptr, image);
+        },
+        [&](const cv::Mat& image) {
+          writer->Write(image);
+          wrote();
+        },
+        error);
   }
-  drawn.Close();
-  decoder.join();
-  encoder.join();
   try {
     error.RethrowIfAny();
     writer->Finish();

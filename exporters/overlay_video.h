@@ -49,6 +49,11 @@ struct OverlayVideoResult {
   int height = 0;
   std::string codec;            ///< the FourCC used
   bool video_background = false;  ///< false: the rendered scene (the demo has no video)
+  /// True when the overlay went straight onto the decoded 4:2:0 planes (a
+  /// limited-range yuv420p video of the camera's size): no colour
+  /// conversion, and the output keeps the source's colour tags. Otherwise
+  /// frames are converted to BGR, drawn on and converted back.
+  bool yuv_passthrough = false;
 };
 
 /// Every frame of the demo with overlays as an MP4 at `out_path` (which must

@@ -9,6 +9,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <cstring>
 #include <stdexcept>
 
 namespace motive {
@@ -53,17 +54,6 @@ std::string CodecName(const AVCodecParameters& parameters) {
   }
   if (fourcc.size() == 4) return fourcc;
   return avcodec_get_name(parameters.codec_id);
-}
-
-int SwsColourspace(AVColorSpace space) {
-  switch (space) {
-    case AVCOL_SPC_BT709: return SWS_CS_ITU709;
-    case AVCOL_SPC_FCC: return SWS_CS_FCC;
-    case AVCOL_SPC_SMPTE240M: return SWS_CS_SMPTE240M;
-    case AVCOL_SPC_BT2020_NCL:
-    case AVCOL_SPC_BT2020_CL: return SWS_CS_BT2020;
-    default: return SWS_CS_ITU601;  // also what an untagged stream is taken to be
-  }
 }
 
 }  // namespace
@@ -208,7 +198,7 @@ bool VideoReader::Read(cv::Mat& bgr) {
       int src_range, dst_range, brightness, contrast, saturation;
       if (sws_getColorspaceDetails(m.convert, &inv_table, &src_range, &table, &dst_range, &brightness, &contrast,
                                    &saturation) >= 0) {
-        const int* coefficients = sws_getCoefficients(SwsColourspace(picture.colorspace));
+        const int* coefficients = sws_getCoefficients(libav::SwsColourspace(picture.colorspace));
         const int full_range = picture.color_range == AVCOL_RANGE_JPEG || src_range;
         sws_setColorspaceDetails(m.convert, coefficients, full_range, table, dst_range, brightness, contrast,
                                  saturation);
@@ -219,6 +209,54 @@ bool VideoReader::Read(cv::Mat& bgr) {
   uint8_t* destination[1] = {bgr.data};
   const int destination_stride[1] = {static_cast<int>(bgr.step[0])};
   sws_scale(m.convert, picture.data, picture.linesize, 0, picture.height, destination, destination_stride);
+  av_frame_unref(m.frame);
+  ++m.frames_read;
+  return true;
+}
+
+bool VideoReader::yuv420() const {
+  const AVCodecContext& d = *impl_->decoder;
+  return d.pix_fmt == AV_PIX_FMT_YUV420P && d.color_range != AVCOL_RANGE_JPEG && d.width > 0 && d.height > 0 &&
+         d.width % 2 == 0 && d.height % 2 == 0;
+}
+
+VideoColour VideoReader::colour() const {
+  const AVCodecContext& d = *impl_->decoder;
+  VideoColour colour;
+  colour.matrix = d.colorspace;
+  colour.primaries = d.color_primaries;
+  colour.transfer = d.color_trc;
+  return colour;
+}
+
+bool VideoReader::ReadYuv420(Yuv420Frame& yuv) {
+  Impl& m = *impl_;
+  if (m.ended) return false;
+  if (!m.Decode()) {
+    m.ended = true;
+    return false;
+  }
+  const AVFrame& picture = *m.frame;
+  const auto format = static_cast<AVPixelFormat>(picture.format);
+  if (format != AV_PIX_FMT_YUV420P || picture.color_range == AVCOL_RANGE_JPEG || picture.width != m.width ||
+      picture.height != m.height) {
+    const char* name = av_get_pix_fmt_name(format);
+    throw std::runtime_error(m.container.path + ": frame " + std::to_string(m.frames_read) + " is " +
+                             std::to_string(picture.width) + "x" + std::to_string(picture.height) + " " +
+                             (name ? name : "of an unknown pixel format") +
+                             (picture.color_range == AVCOL_RANGE_JPEG ? " in full range" : "") +
+                             ", not limited-range yuv420p " + std::to_string(m.width) + "x" +
+                             std::to_string(m.height) + " as the stream said");
+  }
+  const int widths[3] = {picture.width, picture.width / 2, picture.width / 2};
+  const int heights[3] = {picture.height, picture.height / 2, picture.height / 2};
+  cv::Mat* planes[3] = {&yuv.y, &yuv.u, &yuv.v};
+  for (int p = 0; p < 3; ++p) {
+    planes[p]->create(heights[p], widths[p], CV_8UC1);
+    for (int row = 0; row < heights[p]; ++row)
+      std::memcpy(planes[p]->ptr<uint8_t>(row), picture.data[p] + static_cast<ptrdiff_t>(row) * picture.linesize[p],
+                  static_cast<size_t>(widths[p]));
+  }
   av_frame_unref(m.frame);
   ++m.frames_read;
   return true;

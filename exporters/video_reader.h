@@ -20,6 +20,21 @@ struct VideoInfo {
   std::string codec;  ///< the stream's FourCC ("avc1", "mp4v"), else libavcodec's codec name
 };
 
+/// How a stream's Y'CbCr is to be read, in libavutil's numbers
+/// (AVColorSpace, AVColorPrimaries, AVColorTransferCharacteristic; 2 is
+/// "unspecified" in each).
+struct VideoColour {
+  int matrix = 2;
+  int primaries = 2;
+  int transfer = 2;
+};
+
+/// A decoded 8-bit Y'CbCr 4:2:0 frame in memory of its own: luma
+/// width×height, Cb and Cr (width/2)×(height/2), each CV_8UC1.
+struct Yuv420Frame {
+  cv::Mat y, u, v;
+};
+
 /// The video's frame count, rate, size and codec, without decoding. Throws
 /// std::runtime_error naming the file when it does not open or has no video.
 VideoInfo ProbeVideo(const std::string& path);
@@ -38,6 +53,18 @@ class VideoReader {
   /// naming the file and the frame when the video is damaged or a frame's
   /// size differs from the first.
   bool Read(cv::Mat& bgr);
+
+  /// True when the stream decodes to 8-bit 4:2:0 in limited range at an
+  /// even size: ReadYuv420 then gives its frames as decoded, with no colour
+  /// conversion (an overlay composited on them keeps the video's own pixels).
+  bool yuv420() const;
+  /// The stream's matrix, primaries and transfer, as it is tagged.
+  VideoColour colour() const;
+  /// The next frame's planes, copied into `frame` (reallocated only when a
+  /// size differs); false after the last. Throws std::runtime_error naming
+  /// the file and the frame when it is damaged or is not limited-range
+  /// yuv420p of the stream's size. Do not mix with Read on one reader.
+  bool ReadYuv420(Yuv420Frame& frame);
 
   int width() const;
   int height() const;

@@ -233,6 +233,11 @@ EglContext::~EglContext() {
   eglDestroyContext(impl_->display, impl_->context);
 }
 
+void EglContext::Release() {
+  if (eglGetCurrentContext() == impl_->context)
+    eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 void EglContext::MakeCurrent() {
   if (eglGetCurrentContext() == impl_->context) return;
   eglBindAPI(EGL_OPENGL_ES_API);

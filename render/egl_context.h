@@ -33,6 +33,9 @@ class EglContext {
 
   /// Makes this context current on the calling thread (cheap when it is).
   void MakeCurrent();
+  /// Unbinds this context from the calling thread, if it is current there,
+  /// so that another thread can make it current.
+  void Release();
 
   /// "device", "surfaceless" or "default": the platform that worked.
   const std::string& platform() const { return platform_; }

@@ -1,13 +1,16 @@
 #include "render/overlay.h"
 
 #include "reasoning/motion_predicate.h"
+#include "render/overlay_layer.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <iomanip>
 #include <optional>
+#include <pthread.h>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -175,20 +178,18 @@ class TextCache {
  public:
   /// Draws `text` with its baseline starting at `origin`, optionally with a
   /// dark outline, as cv::putText with LINE_AA would.
-  void Draw(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
+  void Draw(OverlayLayer& layer, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
             bool outlined) {
-    const Sprite& sprite = Get(text, font_scale, outlined);
-    const cv::Point top_left = origin - sprite.origin;
-    if (outlined) Blend(image, sprite.outline, top_left, cv::Scalar(20, 20, 20));
-    Blend(image, sprite.fill, top_left, color);
+    const Sprite& sprite = Get(text, font_scale, outlined, color);
+    layer.DrawPremultiplied(sprite.picture.pixels(), origin - sprite.origin);
   }
   /// Draws `text` one cached character at a time: for text that changes
   /// every frame (frame numbers) from a small alphabet.
-  int DrawByCharacter(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale,
+  int DrawByCharacter(OverlayLayer& layer, const std::string& text, cv::Point origin, double font_scale,
                       const cv::Scalar& color) {
     for (char c : text) {
       const std::string one(1, c);
-      Draw(image, one, origin, font_scale, color, false);
+      Draw(layer, one, origin, font_scale, color, false);
       int baseline = 0;
       origin.x += cv::getTextSize(one, cv::FONT_HERSHEY_SIMPLEX, font_scale, 1, &baseline).width - 1;
     }
@@ -197,11 +198,14 @@ class TextCache {
 
  private:
   struct Sprite {
-    cv::Mat fill, outline;  ///< CV_8UC1 coverage
-    cv::Point origin;       ///< the text origin inside the sprite
+    OverlayLayer picture;  ///< the text in its colour, premultiplied
+    cv::Point origin;      ///< the text origin inside the sprite
   };
-  const Sprite& Get(const std::string& text, double font_scale, bool outlined) {
-    const std::string key = text + '\x1f' + std::to_string(font_scale) + (outlined ? "o" : "");
+  const Sprite& Get(const std::string& text, double font_scale, bool outlined, const cv::Scalar& color) {
+    const std::string key = text + '\x1f' + std::to_string(font_scale) + (outlined ? "o" : "") + '\x1f' +
+                            std::to_string(static_cast<int>(color[0])) + "," +
+                            std::to_string(static_cast<int>(color[1])) + "," +
+                            std::to_string(static_cast<int>(color[2]));
     auto found = sprites_.find(key);
     if (found != sprites_.end()) return found->second;
     if (sprites_.size() > 4096) sprites_.clear();  // labels of a long demo: keep memory bounded
@@ -211,41 +215,21 @@ class TextCache {
     Sprite sprite;
     sprite.origin = cv::Point(pad, pad + size.height);
     const cv::Size canvas(size.width + 2 * pad, size.height + baseline + 2 * pad);
-    sprite.fill = cv::Mat::zeros(canvas, CV_8UC1);
-    cv::putText(sprite.fill, text, sprite.origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(255), 1, cv::LINE_AA);
+    sprite.picture.Reset(canvas.width, canvas.height);
+    // Coverage masks first (OpenCV's antialiased strokes), then blended in
+    // colour: the outline under the fill.
+    cv::Mat coverage = cv::Mat::zeros(canvas, CV_8UC1);
     if (outlined) {
-      sprite.outline = cv::Mat::zeros(canvas, CV_8UC1);
-      cv::putText(sprite.outline, text, sprite.origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(255), 3,
-                  cv::LINE_AA);
+      cv::putText(coverage, text, sprite.origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(255), 3, cv::LINE_AA);
+      sprite.picture.BlendCoverage(coverage, cv::Point(0, 0), cv::Scalar(20, 20, 20));
+      coverage.setTo(0);
     }
+    cv::putText(coverage, text, sprite.origin, cv::FONT_HERSHEY_SIMPLEX, font_scale, cv::Scalar(255), 1, cv::LINE_AA);
+    sprite.picture.BlendCoverage(coverage, cv::Point(0, 0), color);
     return sprites_.emplace(key, std::move(sprite)).first->second;
-  }
-  static void Blend(cv::Mat& image, const cv::Mat& coverage, cv::Point top_left, const cv::Scalar& color) {
-    const cv::Rect target = cv::Rect(top_left, coverage.size()) & cv::Rect(0, 0, image.cols, image.rows);
-    if (target.area() <= 0) return;
-    const int c0 = static_cast<int>(color[0]), c1 = static_cast<int>(color[1]), c2 = static_cast<int>(color[2]);
-    for (int y = target.y; y < target.y + target.height; ++y) {
-      const uchar* a = coverage.ptr<uchar>(y - top_left.y) + (target.x - top_left.x);
-      uchar* p = image.ptr<uchar>(y) + 3 * target.x;
-      for (int x = 0; x < target.width; ++x, p += 3) {
-        const int w = a[x];
-        if (w == 0) continue;
-        p[0] = static_cast<uchar>(p[0] + ((c0 - p[0]) * w + 127) / 255);
-        p[1] = static_cast<uchar>(p[1] + ((c1 - p[1]) * w + 127) / 255);
-        p[2] = static_cast<uchar>(p[2] + ((c2 - p[2]) * w + 127) / 255);
-      }
-    }
   }
   std::unordered_map<std::string, Sprite> sprites_;
 };
-
-// Darkens a rectangle so that text over video stays readable.
-void ShadeRect(cv::Mat& image, cv::Rect rect, double keep = 0.35) {
-  rect &= cv::Rect(0, 0, image.cols, image.rows);
-  if (rect.area() <= 0) return;
-  cv::Mat roi = image(rect);
-  roi.convertTo(roi, -1, keep, 0.0);
-}
 
 }  // namespace
 
@@ -253,14 +237,19 @@ namespace {
 
 constexpr int kSubpixelBits = 4;  // cv::polylines in 1/16 pixel
 
-// A world polyline through the camera, drawn with OpenCV (antialiased,
-// alpha-blended within its bounding box, with a dark edge that keeps it
-// visible on any video); split where a point is behind the camera.
-// `canvas` is scratch of the image's size (no allocation per line).
-void DrawWorldPolyline(cv::Mat& image, const CameraFrame& camera, const std::vector<Eigen::Vector3d>& points_W,
-                       const cv::Scalar& color, double alpha, int thickness, std::vector<cv::Point>& scratch,
+// Opaque, for drawing on a layer.
+cv::Scalar Opaque(const cv::Scalar& bgr) { return cv::Scalar(bgr[0], bgr[1], bgr[2], 255); }
+
+// A world polyline through the camera, drawn with OpenCV on the layer
+// (antialiased, alpha-blended within its bounding box, with a dark edge that
+// keeps it visible on any video); split where a point is behind the camera.
+// `canvas` is scratch of the layer's size (no allocation per line).
+void DrawWorldPolyline(OverlayLayer& layer, const CameraFrame& camera, const std::vector<Eigen::Vector3d>& points_W,
+                       const cv::Scalar& bgr, double alpha, int thickness, std::vector<cv::Point>& scratch,
                        cv::Mat& canvas, bool edged = true) {
-  const cv::Scalar edge_color(25, 25, 25);
+  const cv::Scalar edge_color(25, 25, 25, 255);
+  const cv::Scalar color = Opaque(bgr);
+  cv::Mat& image = layer.pixels();
   std::vector<std::vector<cv::Point>> runs;
   scratch.clear();
   const auto flush = [&] {
@@ -278,11 +267,6 @@ void DrawWorldPolyline(cv::Mat& image, const CameraFrame& camera, const std::vec
   }
   flush();
   if (runs.empty()) return;
-  if (alpha >= 0.99) {
-    if (edged) cv::polylines(image, runs, false, edge_color, thickness + 2, cv::LINE_AA, kSubpixelBits);
-    cv::polylines(image, runs, false, color, thickness, cv::LINE_AA, kSubpixelBits);
-    return;
-  }
   cv::Rect box;
   for (const auto& run : runs)
     for (const auto& q : run) {
@@ -293,6 +277,12 @@ void DrawWorldPolyline(cv::Mat& image, const CameraFrame& camera, const std::vec
   box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
         cv::Rect(0, 0, image.cols, image.rows);
   if (box.area() <= 0) return;
+  layer.Touch(box);
+  if (alpha >= 0.99) {
+    if (edged) cv::polylines(image, runs, false, edge_color, thickness + 2, cv::LINE_AA, kSubpixelBits);
+    cv::polylines(image, runs, false, color, thickness, cv::LINE_AA, kSubpixelBits);
+    return;
+  }
   cv::Mat roi = image(box);
   canvas.create(image.size(), image.type());
   cv::Mat drawn = canvas(box);
@@ -323,7 +313,18 @@ struct OverlayPainter::State {
   int width = 0, height = 0;
   double scale = 1.0;  ///< image height / 480: line widths and fonts follow it
   bool moving_camera = false;
+  // The renderer is made on a thread of its own (loading the GL driver and
+  // compiling shaders is the dearest step before the first frame) while the
+  // painter precomputes and draws the frames that need no GL; Gl() waits.
+  std::future<std::unique_ptr<Renderer>> pending_renderer;
   std::unique_ptr<Renderer> renderer;
+  Renderer& Gl() {
+    if (!renderer) {
+      if (!pending_renderer.valid()) throw RenderError("overlay: the renderer failed before");
+      renderer = pending_renderer.get();  // rethrows the RenderError of a failed start
+    }
+    return *renderer;
+  }
 
   std::vector<const SegmentDecision*> decision_of;  ///< per segment; null without one
   std::vector<TriangleMesh> hull_meshes;            ///< per segment; empty when not needed
@@ -341,18 +342,21 @@ struct OverlayPainter::State {
     std::string atom;
   };
   std::vector<Onset> onsets;  ///< atoms becoming true, in frame order
-  cv::Mat strip;              ///< the timeline without the frame-dependent marks
+  cv::Mat strip;              ///< the timeline without the frame-dependent marks (BGR)
+  cv::Mat opaque_strip;       ///< the same with alpha, for the layer
   int strip_height = 0, strip_x0 = 0, strip_x1 = 0, tick_y0 = 0;
 
-  // The cached GL layer: what it shows, P, T and where T is not 1.
+  // The cached GL layer: what it shows, its premultiplied colour and alpha,
+  // and the box where it is not transparent.
   bool layer_valid = false;
   std::vector<int> layer_focus;
   int layer_frame = -1;
-  cv::Mat layer_premultiplied, layer_transmittance;
+  cv::Mat gl_layer;  ///< CV_8UC4 premultiplied
   cv::Rect layer_box;
 
   RenderScene scene;  ///< reused
-  cv::Mat over_black, over_white, composite_scratch;
+  cv::Mat over_black, over_white;
+  OverlayLayer layer;  ///< DrawFrame's and DrawExplanation's
   std::vector<cv::Point> point_scratch;
   cv::Mat canvas;
   TextCache text;
@@ -379,14 +383,15 @@ struct OverlayPainter::State {
   void BuildStrip();
   bool NeedsGlLayer(const std::vector<int>& focus) const;
   void AddGlLayer(const std::vector<int>& focus);
-  void CompositeGlLayer(int frame, const std::vector<int>& focus, cv::Mat& image);
-  void DrawTrajectories(int frame, int full_segment, cv::Mat& image);
-  void DrawSegmentLines(int segment_index, int frame, cv::Mat& image);
-  void Compose(int frame, const std::vector<int>& focus, int full_segment, const cv::Mat* background,
-               cv::Mat& image);
-  void DrawLabels(int frame, const std::vector<int>& focus, cv::Mat& image);
-  void DrawTimeline(int frame, cv::Mat& image);
-  void DrawNumbers(int segment_index, cv::Mat& image) const;
+  void PutGlLayer(int frame, const std::vector<int>& focus, OverlayLayer& layer);
+  void DrawTrajectories(int frame, int full_segment, OverlayLayer& layer);
+  void DrawSegmentLines(int segment_index, int frame, OverlayLayer& layer);
+  void Background(int frame, const std::vector<int>& focus, const cv::Mat* background, cv::Mat& image);
+  void DrawOverlay(int frame, const std::vector<int>& focus, int full_segment, bool gl_layer, OverlayLayer& layer);
+  void DrawLabels(int frame, const std::vector<int>& focus, OverlayLayer& layer);
+  void DrawTimeline(int frame, OverlayLayer& layer);
+  void DrawNumbers(int segment_index, OverlayLayer& layer);
+  std::vector<int> FocusAt(int frame) const;
 };
 
 void OverlayPainter::State::Precompute() {
@@ -504,6 +509,7 @@ void OverlayPainter::State::BuildStrip() {
       cv::putText(strip, index, cv::Point((x0 + x1 - size.width) / 2, y1 - (y1 - y0 - edge - size.height) / 2),
                   cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
   }
+  cv::cvtColor(strip, opaque_strip, cv::COLOR_BGR2BGRA);
 }
 
 bool OverlayPainter::State::NeedsGlLayer(const std::vector<int>& focus) const {
@@ -540,7 +546,9 @@ void OverlayPainter::State::AddGlLayer(const std::vector<int>& focus) {
   }
 }
 
-void OverlayPainter::State::CompositeGlLayer(int frame, const std::vector<int>& focus, cv::Mat& image) {
+// Puts the GL layer on the layer, which must still be transparent there:
+// it is the first thing drawn over the video.
+void OverlayPainter::State::PutGlLayer(int frame, const std::vector<int>& focus, OverlayLayer& layer) {
   if (!layer_valid || layer_focus != focus || (moving_camera && layer_frame != frame)) {
     scene = RenderScene{};
     scene.domain = &demo.domain;
@@ -549,25 +557,45 @@ void OverlayPainter::State::CompositeGlLayer(int frame, const std::vector<int>& 
     AddGlLayer(focus);
     const CameraFrame& camera = demo.camera.At(frame);
     scene.clear_color = cv::Scalar(0, 0, 0);
-    renderer->Render(camera, scene, over_black);
+    Gl().Render(camera, scene, over_black);
     scene.clear_color = cv::Scalar(255, 255, 255);
-    renderer->Render(camera, scene, over_white);
-    layer_premultiplied = over_black.clone();
-    cv::subtract(over_white, over_black, layer_transmittance);
-    cv::Mat covered;
-    cv::cvtColor(layer_transmittance, covered, cv::COLOR_BGR2GRAY);
-    layer_box = cv::boundingRect(covered < 255);
+    Gl().Render(camera, scene, over_white);
+    // Rendered over black, the layer gives its premultiplied colour P; over
+    // white, P + T with T the transmittance, grey for GL's alpha blending.
+    gl_layer.create(over_black.size(), CV_8UC4);
+    int x0 = over_black.cols, x1 = -1, y0 = over_black.rows, y1 = -1;
+    for (int y = 0; y < over_black.rows; ++y) {
+      const uchar* black = over_black.ptr<uchar>(y);
+      const uchar* white = over_white.ptr<uchar>(y);
+      uchar* out = gl_layer.ptr<uchar>(y);
+      for (int x = 0; x < over_black.cols; ++x, black += 3, white += 3, out += 4) {
+        const int transmittance = (std::max(0, white[0] - black[0]) + std::max(0, white[1] - black[1]) +
+                                   std::max(0, white[2] - black[2]) + 1) / 3;
+        out[0] = black[0];
+        out[1] = black[1];
+        out[2] = black[2];
+        out[3] = static_cast<uchar>(255 - std::min(255, transmittance));
+        if (out[3] != 0 || black[0] != 0 || black[1] != 0 || black[2] != 0) {
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          y0 = std::min(y0, y);
+          y1 = std::max(y1, y);
+        }
+      }
+    }
+    layer_box = x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
     layer_valid = true;
     layer_focus = focus;
     layer_frame = frame;
   }
   if (layer_box.area() <= 0) return;
-  cv::Mat roi = image(layer_box);
-  cv::multiply(roi, layer_transmittance(layer_box), composite_scratch, 1.0 / 255.0);
-  cv::add(composite_scratch, layer_premultiplied(layer_box), roi);
+  if (layer.width() != gl_layer.cols || layer.height() != gl_layer.rows)
+    throw std::invalid_argument("overlay: the layer is not the picture's size");
+  gl_layer(layer_box).copyTo(layer.pixels()(layer_box));
+  layer.Touch(layer_box);
 }
 
-void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, cv::Mat& image) {
+void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, OverlayLayer& layer) {
   const double fps = demo.tracks.fps > 0 ? demo.tracks.fps : 30.0;
   const double fade_frames = std::max(1.0, options.trajectory_fade_seconds * fps);
   const double min_alpha = std::clamp(options.trajectory_min_alpha, 0.0, 1.0);
@@ -588,7 +616,7 @@ void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, cv::Ma
     band.clear();
     const auto flush = [&] {
       if (band.size() >= 2)
-        DrawWorldPolyline(image, camera, band, color, min_alpha + (1.0 - min_alpha) * band_level / (kAlphaLevels - 1),
+        DrawWorldPolyline(layer, camera, band, color, min_alpha + (1.0 - min_alpha) * band_level / (kAlphaLevels - 1),
                           thickness, point_scratch, canvas);
       band.clear();
     };
@@ -616,14 +644,14 @@ void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, cv::Ma
 }
 
 // The RRT* paths of the segment's hypotheses and its s and q markers.
-void OverlayPainter::State::DrawSegmentLines(int i, int frame, cv::Mat& image) {
+void OverlayPainter::State::DrawSegmentLines(int i, int frame, OverlayLayer& layer) {
   const CameraFrame& camera = demo.camera.At(frame);
   const SegmentDecision* d = decision_of[static_cast<size_t>(i)];
   if (options.layers.paths && d != nullptr) {
     for (const Hypothesis& h : d->hypotheses) {
       const cv::Scalar color = HypothesisColor(h.kind);
-      DrawWorldPolyline(image, camera, h.path_from_end, color, 0.65, Thickness(2.0), point_scratch, canvas);
-      DrawWorldPolyline(image, camera, h.path_from_start, color, 1.0, Thickness(3.0), point_scratch, canvas);
+      DrawWorldPolyline(layer, camera, h.path_from_end, color, 0.65, Thickness(2.0), point_scratch, canvas);
+      DrawWorldPolyline(layer, camera, h.path_from_start, color, 1.0, Thickness(3.0), point_scratch, canvas);
     }
   }
   if (options.layers.poses) {
@@ -633,15 +661,20 @@ void OverlayPainter::State::DrawSegmentLines(int i, int frame, cv::Mat& image) {
       if (!pose) continue;
       const auto uv = ProjectToPixel(camera, pose->translation());
       if (!uv) continue;
+      if (std::abs(uv->x()) > 1e5 || std::abs(uv->y()) > 1e5) continue;
       const cv::Point centre(static_cast<int>(std::lround(uv->x() * 16)), static_cast<int>(std::lround(uv->y() * 16)));
-      cv::circle(image, centre, Thickness(6.0) * 16, k == 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(20, 20, 20),
-                 cv::FILLED, cv::LINE_AA, kSubpixelBits);
-      cv::circle(image, centre, Thickness(4.0) * 16, color, cv::FILLED, cv::LINE_AA, kSubpixelBits);
+      const int radius = Thickness(6.0);
+      const cv::Point pixel(centre.x >> kSubpixelBits, centre.y >> kSubpixelBits);
+      layer.Touch(cv::Rect(pixel.x - radius - 2, pixel.y - radius - 2, 2 * radius + 5, 2 * radius + 5));
+      cv::circle(layer.pixels(), centre, radius * 16,
+                 k == 0 ? cv::Scalar(255, 255, 255, 255) : cv::Scalar(20, 20, 20, 255), cv::FILLED, cv::LINE_AA,
+                 kSubpixelBits);
+      cv::circle(layer.pixels(), centre, Thickness(4.0) * 16, Opaque(color), cv::FILLED, cv::LINE_AA, kSubpixelBits);
     }
   }
 }
 
-void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus, cv::Mat& image) {
+void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus, OverlayLayer& layer) {
   const double font = FontScale(0.45);
   const int thickness = 1;
   const CameraFrame& camera = demo.camera.At(frame);
@@ -666,9 +699,9 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
     int baseline = 0;
     const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, thickness, &baseline);
     const int x = std::clamp(static_cast<int>(std::lround(uv->x())) - size.width / 2, 1,
-                             std::max(1, image.cols - size.width - 1));
-    const int y = std::clamp(static_cast<int>(std::lround(uv->y())), size.height + 1, image.rows - 1);
-    this->text.Draw(image, text, cv::Point(x, y), font, ObjectColor(track.obj_id), true);
+                             std::max(1, layer.width() - size.width - 1));
+    const int y = std::clamp(static_cast<int>(std::lround(uv->y())), size.height + 1, layer.height() - 1);
+    this->text.Draw(layer, text, cv::Point(x, y), font, ObjectColor(track.obj_id), true);
   }
 
   // s and q beside their markers.
@@ -677,8 +710,8 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
       for (int k = 0; k < 2; ++k) {
         const auto& pose = k == 0 ? start_pose[static_cast<size_t>(i)] : end_pose[static_cast<size_t>(i)];
         if (!pose) continue;
-        if (auto uv = ProjectToPixel(camera, pose->translation()))
-          text.Draw(image, k == 0 ? "s" : "q",
+        if (auto uv = ProjectToPixel(camera, pose->translation()); uv && std::abs(uv->x()) < 1e5 && std::abs(uv->y()) < 1e5)
+          text.Draw(layer, k == 0 ? "s" : "q",
                     cv::Point(static_cast<int>(std::lround(uv->x() + 8 * scale)),
                               static_cast<int>(std::lround(uv->y() + 14 * scale))),
                     font, cv::Scalar(255, 255, 255), true);
@@ -695,28 +728,29 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
   const cv::Size size = cv::getTextSize(prefix + number + suffix, cv::FONT_HERSHEY_SIMPLEX, header_font, thickness,
                                         &baseline);
   const int line = size.height + baseline;
-  ShadeRect(image, cv::Rect(0, 0, size.width + 8, line + 4));
+  layer.Shade(cv::Rect(0, 0, size.width + 8, line + 4), 0.35);
   const cv::Scalar header_color(235, 235, 235);
-  text.Draw(image, prefix, cv::Point(4, line), header_font, header_color, false);
+  text.Draw(layer, prefix, cv::Point(4, line), header_font, header_color, false);
   int x = 4 + cv::getTextSize(prefix, cv::FONT_HERSHEY_SIMPLEX, header_font, 1, &baseline).width - 1;
-  x = text.DrawByCharacter(image, number, cv::Point(x, line), header_font, header_color);
-  text.Draw(image, suffix, cv::Point(x, line), header_font, header_color, false);
+  x = text.DrawByCharacter(layer, number, cv::Point(x, line), header_font, header_color);
+  text.Draw(layer, suffix, cv::Point(x, line), header_font, header_color, false);
 }
 
-void OverlayPainter::State::DrawTimeline(int frame, cv::Mat& image) {
+void OverlayPainter::State::DrawTimeline(int frame, OverlayLayer& layer) {
   const cv::Rect rect(0, height - strip_height, width, strip_height);
-  cv::Mat roi = image(rect);
-  cv::addWeighted(roi, 0.2, strip, 0.8, 0.0, roi);
+  cv::Mat roi = layer.pixels()(rect);
+  layer.Touch(rect);
+  cv::addWeighted(roi, 0.2, opaque_strip, 0.8, 0.0, roi);
   // Atoms appear on the strip as they become true.
   std::vector<const Onset*> recent;
   for (const Onset& onset : onsets) {
     if (onset.frame > frame) break;
     const int x = StripX(onset.frame);
-    cv::line(roi, cv::Point(x, tick_y0), cv::Point(x, strip_height - 2), cv::Scalar(255, 255, 255), 1);
+    cv::line(roi, cv::Point(x, tick_y0), cv::Point(x, strip_height - 2), cv::Scalar(255, 255, 255, 255), 1);
     recent.push_back(&onset);
   }
   const int x = StripX(frame);
-  cv::line(roi, cv::Point(x, 0), cv::Point(x, strip_height - 1), cv::Scalar(255, 255, 255),
+  cv::line(roi, cv::Point(x, 0), cv::Point(x, strip_height - 1), cv::Scalar(255, 255, 255, 255),
            std::max(1, static_cast<int>(std::lround(2 * scale))));
   // The newest atoms that became true, just above the strip.
   const double font = FontScale(0.4);
@@ -726,12 +760,12 @@ void OverlayPainter::State::DrawTimeline(int frame, cv::Mat& image) {
   const size_t shown = std::min<size_t>(recent.size(), 3);
   for (size_t k = 0; k < shown; ++k, y -= line) {
     const Onset& onset = *recent[recent.size() - 1 - k];
-    text.Draw(image, "+" + onset.atom + " @" + std::to_string(onset.frame), cv::Point(4, y), font,
+    text.Draw(layer, "+" + onset.atom + " @" + std::to_string(onset.frame), cv::Point(4, y), font,
               k == 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(190, 190, 190), true);
   }
 }
 
-void OverlayPainter::State::DrawNumbers(int i, cv::Mat& image) const {
+void OverlayPainter::State::DrawNumbers(int i, OverlayLayer& layer) {
   const Segment& s = demo.segments[static_cast<size_t>(i)];
   const SegmentDecision* d = decision_of[static_cast<size_t>(i)];
   struct Line {
@@ -774,17 +808,22 @@ void OverlayPainter::State::DrawNumbers(int i, cv::Mat& image) const {
   int widest = 0;
   for (const Line& l : lines) widest = std::max(widest, cv::getTextSize(l.text, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width);
   const int top = line_height + 6;  // below the header
-  ShadeRect(image, cv::Rect(0, top, widest + 10, line_height * static_cast<int>(lines.size()) + 6), 0.3);
+  const cv::Rect panel(0, top, widest + 10, line_height * static_cast<int>(lines.size()) + 6);
+  layer.Shade(panel, 0.3);
+  // The strokes stay within the panel but for a pixel of antialiasing.
+  layer.Touch(cv::Rect(panel.x, panel.y - 2, panel.width + 2, panel.height + 4));
   int y = top + line_height;
   for (const Line& l : lines) {
-    cv::putText(image, l.text, cv::Point(5, y - 2), cv::FONT_HERSHEY_SIMPLEX, font, l.color, 1, cv::LINE_AA);
+    cv::putText(layer.pixels(), l.text, cv::Point(5, y - 2), cv::FONT_HERSHEY_SIMPLEX, font, Opaque(l.color), 1,
+                cv::LINE_AA);
     y += line_height;
   }
 }
 
-void OverlayPainter::State::Compose(int frame, const std::vector<int>& focus, int full_segment,
-                                    const cv::Mat* background, cv::Mat& image) {
-  const OverlayLayers& layers = options.layers;
+// The picture under the overlay: the video frame, or without one the scene
+// rendered at the frame's poses with the GL layer in the same pass.
+void OverlayPainter::State::Background(int frame, const std::vector<int>& focus, const cv::Mat* background,
+                                       cv::Mat& image) {
   if (background != nullptr) {
     if (background->empty() || background->depth() != CV_8U)
       throw std::invalid_argument("overlay: the background must be a non-empty 8-bit image");
@@ -799,39 +838,54 @@ void OverlayPainter::State::Compose(int frame, const std::vector<int>& focus, in
       cv::resize(*bgr, image, cv::Size(width, height), 0, 0, cv::INTER_LINEAR);
     else if (bgr != &image)
       bgr->copyTo(image);
-    if (NeedsGlLayer(focus)) CompositeGlLayer(frame, focus, image);
-  } else {
-    // No video: the scene itself, with the translucent layers in the same pass.
-    scene = RenderScene{};
-    scene.domain = &demo.domain;
-    scene.clear_color = cv::Scalar(235, 235, 235);
-    for (const ObjectTrack& track : demo.tracks.tracks)
-      if (demo.domain.FindObjectById(track.obj_id) != nullptr)
-        if (auto X_WO = PoseAt(track.obj_id, frame)) scene.objects.emplace_back(track.obj_id, *X_WO);
-    AddGlLayer(focus);
-    renderer->Render(demo.camera.At(frame), scene, image);
+    return;
   }
+  scene = RenderScene{};
+  scene.domain = &demo.domain;
+  scene.clear_color = cv::Scalar(235, 235, 235);
+  for (const ObjectTrack& track : demo.tracks.tracks)
+    if (demo.domain.FindObjectById(track.obj_id) != nullptr)
+      if (auto X_WO = PoseAt(track.obj_id, frame)) scene.objects.emplace_back(track.obj_id, *X_WO);
+  AddGlLayer(focus);
+  Gl().Render(demo.camera.At(frame), scene, image);
+}
 
+// Everything drawn over the picture, on the (cleared) layer; `gl_layer`:
+// with the translucent 3-D layer, which a rendered background already has.
+void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus, int full_segment, bool gl_layer,
+                                        OverlayLayer& layer) {
+  const OverlayLayers& layers = options.layers;
+  layer.Reset(width, height);
+  if (gl_layer && NeedsGlLayer(focus)) PutGlLayer(frame, focus, layer);
   const CameraFrame& camera = demo.camera.At(frame);
   if (layers.regions)
     for (const Outline& outline : outlines)
-      DrawWorldPolyline(image, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, canvas, false);
-  if (layers.trajectories) DrawTrajectories(frame, full_segment, image);
-  for (int i : focus) DrawSegmentLines(i, frame, image);
+      DrawWorldPolyline(layer, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, canvas,
+                        false);
+  if (layers.trajectories) DrawTrajectories(frame, full_segment, layer);
+  for (int i : focus) DrawSegmentLines(i, frame, layer);
   if (layers.regions)
     for (const Outline& outline : outlines) {
       const auto uv = ProjectToPixel(camera, outline.centroid_W);
-      if (!uv) continue;
+      if (!uv || std::abs(uv->x()) > 1e5 || std::abs(uv->y()) > 1e5) continue;
       const double font = FontScale(0.4);
       int baseline = 0;
       const cv::Size size = cv::getTextSize(outline.name, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
-      text.Draw(image, outline.name,
-                   cv::Point(static_cast<int>(std::lround(uv->x())) - size.width / 2,
-                             static_cast<int>(std::lround(uv->y())) + size.height / 2),
-                   font, RegionColor(outline.name), true);
+      text.Draw(layer, outline.name,
+                cv::Point(static_cast<int>(std::lround(uv->x())) - size.width / 2,
+                          static_cast<int>(std::lround(uv->y())) + size.height / 2),
+                font, RegionColor(outline.name), true);
     }
-  if (layers.timeline) DrawTimeline(frame, image);
-  if (layers.labels) DrawLabels(frame, focus, image);
+  if (layers.timeline) DrawTimeline(frame, layer);
+  if (layers.labels) DrawLabels(frame, focus, layer);
+}
+
+std::vector<int> OverlayPainter::State::FocusAt(int frame) const {
+  std::vector<int> focus;
+  for (size_t i = 0; i < demo.segments.size(); ++i)
+    if (demo.segments[i].start_frame <= frame && frame <= demo.segments[i].end_frame)
+      focus.push_back(static_cast<int>(i));
+  return focus;
 }
 
 OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) : state_(std::make_unique<State>()) {
@@ -844,28 +898,46 @@ OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) 
   s.height = options.height > 0 ? options.height : s.demo.camera.height;
   if (s.width <= 0 || s.height <= 0)
     throw std::invalid_argument("overlay: demo " + s.demo.demo_id + " has no image size (camera width and height)");
-  s.scale = s.height / 480.0;
-  if (s.demo.timeline.atoms.empty()) s.demo.timeline = EvaluatePredicates(s.demo.domain, s.demo.tracks, s.demo.segments);
-  s.Precompute();
   RendererOptions renderer_options;
   renderer_options.width = s.width;
   renderer_options.height = s.height;
   renderer_options.msaa_samples = options.msaa_samples;
-  s.renderer = std::make_unique<Renderer>(renderer_options);
+  s.pending_renderer = std::async(std::launch::async, [renderer_options] {
+    pthread_setname_np(pthread_self(), "motive-gl-start");  // for top and perf
+    auto renderer = std::make_unique<Renderer>(renderer_options);
+    renderer->ReleaseContext();  // the painter's thread binds it
+    return renderer;
+  });
+  s.scale = s.height / 480.0;
+  if (s.demo.timeline.atoms.empty()) s.demo.timeline = EvaluatePredicates(s.demo.domain, s.demo.tracks, s.demo.segments);
+  s.Precompute();
 }
 
 OverlayPainter::~OverlayPainter() = default;
 
+namespace {
+
+void CheckFrameIndex(int frame, int num_frames, const std::string& demo_id) {
+  if (frame < 0 || frame >= num_frames)
+    throw std::out_of_range("frame " + std::to_string(frame) + " is outside demo " + demo_id + " (frames 0-" +
+                            std::to_string(num_frames - 1) + ")");
+}
+
+}  // namespace
+
 void OverlayPainter::DrawFrame(int frame, const cv::Mat* background, cv::Mat& image_bgr) {
   State& s = *state_;
-  if (frame < 0 || frame >= s.demo.tracks.num_frames)
-    throw std::out_of_range("frame " + std::to_string(frame) + " is outside demo " + s.demo.demo_id + " (frames 0-" +
-                            std::to_string(s.demo.tracks.num_frames - 1) + ")");
-  std::vector<int> focus;
-  for (size_t i = 0; i < s.demo.segments.size(); ++i)
-    if (s.demo.segments[i].start_frame <= frame && frame <= s.demo.segments[i].end_frame)
-      focus.push_back(static_cast<int>(i));
-  s.Compose(frame, focus, -1, background, image_bgr);
+  CheckFrameIndex(frame, s.demo.tracks.num_frames, s.demo.demo_id);
+  const std::vector<int> focus = s.FocusAt(frame);
+  s.Background(frame, focus, background, image_bgr);
+  s.DrawOverlay(frame, focus, -1, background != nullptr, s.layer);
+  s.layer.CompositeOver(image_bgr);
+}
+
+void OverlayPainter::DrawLayer(int frame, OverlayLayer& layer) {
+  State& s = *state_;
+  CheckFrameIndex(frame, s.demo.tracks.num_frames, s.demo.demo_id);
+  s.DrawOverlay(frame, s.FocusAt(frame), -1, true, layer);
 }
 
 void OverlayPainter::DrawExplanation(int segment_index, const cv::Mat* background, cv::Mat& image_bgr) {
@@ -874,8 +946,11 @@ void OverlayPainter::DrawExplanation(int segment_index, const cv::Mat* backgroun
     throw std::out_of_range("demo " + s.demo.demo_id + " has no segment " + std::to_string(segment_index) + " (it has " +
                             std::to_string(s.demo.segments.size()) + ")");
   const int frame = KeyFrame(segment_index);
-  s.Compose(frame, {segment_index}, segment_index, background, image_bgr);
-  s.DrawNumbers(segment_index, image_bgr);
+  const std::vector<int> focus = {segment_index};
+  s.Background(frame, focus, background, image_bgr);
+  s.DrawOverlay(frame, focus, segment_index, background != nullptr, s.layer);
+  s.DrawNumbers(segment_index, s.layer);
+  s.layer.CompositeOver(image_bgr);
 }
 
 int OverlayPainter::KeyFrame(int segment_index) const {

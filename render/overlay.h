@@ -15,6 +15,7 @@
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/types.h"
+#include "render/overlay_layer.h"
 #include "render/scene_renderer.h"
 
 #include <opencv2/core.hpp>
@@ -85,9 +86,12 @@ cv::Scalar HypothesisColor(HypothesisKind kind);
 class OverlayPainter {
  public:
   /// Precomputes everything that does not change per frame (trajectories,
-  /// hulls, start and end poses, the timeline strip) and creates the
-  /// Renderer. Throws std::invalid_argument for a demo without frames or
-  /// camera, or whose segments lie outside its frames; RenderError from GL.
+  /// hulls, start and end poses, the timeline strip) and starts creating
+  /// the Renderer on a thread of its own; the first frame that needs GL
+  /// waits for it, and frames that do not (over video, before any segment
+  /// with hulls or poses) are drawn meanwhile. Throws std::invalid_argument
+  /// for a demo without frames or camera, or whose segments lie outside its
+  /// frames; the drawing calls throw RenderError when GL could not start.
   OverlayPainter(OverlayDemo demo, const OverlayOptions& options = {});
   ~OverlayPainter();
   OverlayPainter(const OverlayPainter&) = delete;
@@ -99,6 +103,12 @@ class OverlayPainter {
   /// objects are rendered at that frame's poses. Throws std::out_of_range
   /// for a frame outside the demo.
   void DrawFrame(int frame, const cv::Mat* background, cv::Mat& image_bgr);
+
+  /// What DrawFrame draws over a video frame, on `layer` alone (made the
+  /// image's size and cleared first), to composite over the frame yourself:
+  /// over its BGR picture, or over its decoded Y'CbCr planes without any
+  /// colour conversion. The overlay does not depend on the frame's pixels.
+  void DrawLayer(int frame, OverlayLayer& layer);
 
   /// The explanation picture of segment `segment_index` at its key frame
   /// (KeyFrame): its whole observed trajectory, the hulls it blocked, both

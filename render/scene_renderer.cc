@@ -657,6 +657,8 @@ Renderer::~Renderer() {
   glDeleteProgram(gl.background_program);
 }
 
+void Renderer::ReleaseContext() { context_->Release(); }
+
 int Renderer::msaa_samples() const { return gl_->samples; }
 
 std::string Renderer::description() const {

@@ -139,6 +139,9 @@ class Renderer {
   int height() const { return options_.height; }
   /// Samples per pixel actually used (1 without multisampling).
   int msaa_samples() const;
+  /// Unbinds the GL context from the calling thread, so that the renderer
+  /// can be handed to another (each Render binds it to its caller).
+  void ReleaseContext();
   /// The EGL platform and GL renderer, for logs.
   std::string description() const;
 
