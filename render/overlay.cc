@@ -316,12 +316,21 @@ struct OverlayPainter::State {
   // The renderer is made on a thread of its own (loading the GL driver and
   // compiling shaders is the dearest step before the first frame) while the
   // painter precomputes and draws the frames that need no GL; Gl() waits.
+  // When no frame over video needs GL, it starts on the first call (a demo
+  // without video).
+  RendererOptions renderer_options;
   std::future<std::unique_ptr<Renderer>> pending_renderer;
   std::unique_ptr<Renderer> renderer;
+  bool renderer_failed = false;
   Renderer& Gl() {
-    if (!renderer) {
-      if (!pending_renderer.valid()) throw RenderError("overlay: the renderer failed before");
-      renderer = pending_renderer.get();  // rethrows the RenderError of a failed start
+    if (renderer) return *renderer;
+    if (renderer_failed) throw RenderError("overlay: GL did not start (the first attempt said why)");
+    try {
+      // get() rethrows the RenderError of a failed start.
+      renderer = pending_renderer.valid() ? pending_renderer.get() : std::make_unique<Renderer>(renderer_options);
+    } catch (...) {
+      renderer_failed = true;
+      throw;
     }
     return *renderer;
   }
@@ -344,6 +353,11 @@ struct OverlayPainter::State {
   std::vector<Onset> onsets;  ///< atoms becoming true, in frame order
   cv::Mat strip;              ///< the timeline without the frame-dependent marks (BGR)
   cv::Mat opaque_strip;       ///< the same with alpha, for the layer
+  cv::Mat strip_over_clear;   ///< the strip as drawn over a clear layer (premultiplied, 80 %)
+  // The region outlines as drawn over a clear layer, while the camera is fixed.
+  OverlaySprite outline_sprite;
+  bool outline_sprite_valid = false;
+  void DrawOutlines(int frame, OverlayLayer& layer);
   int strip_height = 0, strip_x0 = 0, strip_x1 = 0, tick_y0 = 0;
 
   // The cached GL layer: what it shows, its premultiplied colour and alpha,
@@ -510,6 +524,28 @@ void OverlayPainter::State::BuildStrip() {
                   cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
   }
   cv::cvtColor(strip, opaque_strip, cv::COLOR_BGR2BGRA);
+  cv::addWeighted(cv::Mat::zeros(opaque_strip.size(), CV_8UC4), 0.2, opaque_strip, 0.8, 0.0, strip_over_clear);
+}
+
+void OverlayPainter::State::DrawOutlines(int frame, OverlayLayer& layer) {
+  const auto draw = [&](OverlayLayer& on) {
+    const CameraFrame& camera = demo.camera.At(frame);
+    for (const Outline& outline : outlines)
+      DrawWorldPolyline(on, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, canvas,
+                        false);
+  };
+  if (moving_camera) {
+    draw(layer);
+    return;
+  }
+  if (!outline_sprite_valid) {
+    OverlayLayer clear;
+    clear.Reset(width, height);
+    draw(clear);
+    outline_sprite = OverlaySprite::From(clear);
+    outline_sprite_valid = true;
+  }
+  layer.Draw(outline_sprite);
 }
 
 bool OverlayPainter::State::NeedsGlLayer(const std::vector<int>& focus) const {
@@ -739,8 +775,11 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
 void OverlayPainter::State::DrawTimeline(int frame, OverlayLayer& layer) {
   const cv::Rect rect(0, height - strip_height, width, strip_height);
   cv::Mat roi = layer.pixels()(rect);
+  if (layer.IsClear(rect))
+    strip_over_clear.copyTo(roi);
+  else
+    cv::addWeighted(roi, 0.2, opaque_strip, 0.8, 0.0, roi);
   layer.Touch(rect);
-  cv::addWeighted(roi, 0.2, opaque_strip, 0.8, 0.0, roi);
   // Atoms appear on the strip as they become true.
   std::vector<const Onset*> recent;
   for (const Onset& onset : onsets) {
@@ -858,10 +897,7 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
   layer.Reset(width, height);
   if (gl_layer && NeedsGlLayer(focus)) PutGlLayer(frame, focus, layer);
   const CameraFrame& camera = demo.camera.At(frame);
-  if (layers.regions)
-    for (const Outline& outline : outlines)
-      DrawWorldPolyline(layer, camera, outline.points_W, outline.color, 1.0, Thickness(2.0), point_scratch, canvas,
-                        false);
+  if (layers.regions) DrawOutlines(frame, layer);
   if (layers.trajectories) DrawTrajectories(frame, full_segment, layer);
   for (int i : focus) DrawSegmentLines(i, frame, layer);
   if (layers.regions)
@@ -902,12 +938,18 @@ OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) 
   renderer_options.width = s.width;
   renderer_options.height = s.height;
   renderer_options.msaa_samples = options.msaa_samples;
-  s.pending_renderer = std::async(std::launch::async, [renderer_options] {
-    pthread_setname_np(pthread_self(), "motive-gl-start");  // for top and perf
-    auto renderer = std::make_unique<Renderer>(renderer_options);
-    renderer->ReleaseContext();  // the painter's thread binds it
-    return renderer;
-  });
+  s.renderer_options = renderer_options;
+  // Frames over video need GL for the ghosts at s and q and the blocked
+  // hulls only: then it starts now, beside the precomputing.
+  bool gl_over_video = options.layers.poses && !s.demo.segments.empty();
+  for (const SegmentDecision& d : s.demo.decisions) gl_over_video = gl_over_video || (options.layers.hulls && !d.blocked.empty());
+  if (gl_over_video)
+    s.pending_renderer = std::async(std::launch::async, [renderer_options] {
+      pthread_setname_np(pthread_self(), "motive-gl-start");  // for top and perf
+      auto renderer = std::make_unique<Renderer>(renderer_options);
+      renderer->ReleaseContext();  // the painter's thread binds it
+      return renderer;
+    });
   s.scale = s.height / 480.0;
   if (s.demo.timeline.atoms.empty()) s.demo.timeline = EvaluatePredicates(s.demo.domain, s.demo.tracks, s.demo.segments);
   s.Precompute();

@@ -76,6 +76,67 @@ bool OverlayLayer::TransparentOutsideSpans() const {
   return true;
 }
 
+bool OverlayLayer::IsClear(const cv::Rect& rect) const {
+  const cv::Rect r = rect & cv::Rect(0, 0, pixels_.cols, pixels_.rows);
+  for (int y = r.y; y < r.y + r.height; ++y)
+    if (begin_[static_cast<size_t>(y)] < r.x + r.width && end_[static_cast<size_t>(y)] > r.x) return false;
+  return true;
+}
+
+OverlaySprite OverlaySprite::From(const OverlayLayer& layer) {
+  OverlaySprite sprite;
+  sprite.width_ = layer.width();
+  sprite.height_ = layer.height();
+  constexpr int kGap = 4;  // transparent pixels within a run rather than a new run
+  for (int y = 0; y < layer.height(); ++y) {
+    const uint8_t* row = layer.pixels().ptr<uint8_t>(y);
+    const int end = layer.span_end(y);
+    for (int x = layer.span_begin(y); x < end;) {
+      if (row[4 * x + 3] == 0) {
+        ++x;
+        continue;
+      }
+      int last = x, gap = 0;
+      for (int u = x + 1; u < end && gap <= kGap; ++u) {
+        if (row[4 * u + 3] != 0) {
+          last = u;
+          gap = 0;
+        } else {
+          ++gap;
+        }
+      }
+      const int length = last - x + 1;
+      sprite.runs_.push_back({y, x, length, sprite.pixels_.size()});
+      sprite.pixels_.insert(sprite.pixels_.end(), row + 4 * x, row + 4 * (x + length));
+      x = last + 1;
+    }
+  }
+  return sprite;
+}
+
+void OverlayLayer::Draw(const OverlaySprite& sprite) {
+  if (sprite.width_ != pixels_.cols || sprite.height_ != pixels_.rows)
+    throw std::invalid_argument("overlay layer: a " + SizeText(sprite.width_, sprite.height_) +
+                                " sprite over a " + SizeText(pixels_.cols, pixels_.rows) + " layer");
+  for (const OverlaySprite::Run& run : sprite.runs_) {
+    int& b = begin_[static_cast<size_t>(run.y)];
+    int& e = end_[static_cast<size_t>(run.y)];
+    b = std::min(b, run.x);
+    e = std::max(e, run.x + run.length);
+    const uint8_t* s = sprite.pixels_.data() + run.offset;
+    uint8_t* p = pixels_.ptr<uint8_t>(run.y) + 4 * run.x;
+    for (int x = 0; x < run.length; ++x, p += 4, s += 4) {
+      const int a = s[3];
+      if (a == 0) continue;
+      if (a == 255 || p[3] == 0) {
+        std::memcpy(p, s, 4);
+        continue;
+      }
+      for (int ch = 0; ch < 4; ++ch) p[ch] = Clamp255(s[ch] + (p[ch] * (255 - a) + 127) / 255);
+    }
+  }
+}
+
 void OverlayLayer::Shade(cv::Rect rect, double keep) {
   rect &= cv::Rect(0, 0, pixels_.cols, pixels_.rows);
   if (rect.area() <= 0) return;

@@ -33,6 +33,8 @@ struct Yuv420Planes {
   int width = 0, height = 0;
 };
 
+class OverlaySprite;
+
 /// Premultiplied blue, green, red and alpha (CV_8UC4) the size of the picture.
 class OverlayLayer {
  public:
@@ -59,6 +61,8 @@ class OverlayLayer {
   /// True when every pixel outside the spans is transparent: what Touch
   /// must guarantee (for tests).
   bool TransparentOutsideSpans() const;
+  /// True when nothing has been drawn within `rect` (by the spans).
+  bool IsClear(const cv::Rect& rect) const;
 
   /// Darkens what is under `rect` (the picture and the layer so far) to
   /// `keep` of its brightness.
@@ -70,6 +74,8 @@ class OverlayLayer {
   /// BlendCoverage on a layer of its own) over the layer, its top-left
   /// corner at `top_left`.
   void DrawPremultiplied(const cv::Mat& bgra, cv::Point top_left);
+  /// Draws a sprite (made from a layer of this size) over the layer.
+  void Draw(const OverlaySprite& sprite);
 
   /// picture = picture·(1 − alpha) + layer, in place (CV_8UC3 of the layer's size).
   void CompositeOver(cv::Mat& bgr) const;
@@ -80,6 +86,29 @@ class OverlayLayer {
  private:
   cv::Mat pixels_;
   std::vector<int> begin_, end_;
+};
+
+/// A premultiplied picture kept as the runs of its pixels that are not
+/// transparent: drawn over a layer at a cost in proportion to what it
+/// covers, not to its box. For what does not change from frame to frame
+/// (region outlines under a fixed camera).
+class OverlaySprite {
+ public:
+  /// The drawn pixels of `layer`.
+  static OverlaySprite From(const OverlayLayer& layer);
+  bool empty() const { return runs_.empty(); }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  friend class OverlayLayer;
+  struct Run {
+    int y, x, length;
+    size_t offset;  ///< into pixels_, in bytes
+  };
+  std::vector<Run> runs_;
+  std::vector<uint8_t> pixels_;
+  int width_ = 0, height_ = 0;
 };
 
 }  // namespace motive
