@@ -193,15 +193,54 @@ void Mp4Writer::WriteYuv420(const Yuv420Frame& yuv) {
            std::to_string(yuv.y.rows) + ", " + std::to_string(yuv.u.cols) + "x" + std::to_string(yuv.u.rows) +
            " and " + std::to_string(yuv.v.cols) + "x" + std::to_string(yuv.v.rows) + ", not 8-bit 4:2:0 of " +
            std::to_string(width) + "x" + std::to_string(height));
-  int status = av_frame_make_writable(m.frame);
-  if (status < 0) m.Fail("cannot allocate a frame", status);
+  // The encoder reads the planes where they are: each is lent to libav as a
+  // buffer that holds a reference to the cv::Mat, released when libav is
+  // done with it (x264 copies its input while encoding). Rows are 64-byte
+  // aligned as av_frame_get_buffer's are, else the planes are copied.
   const cv::Mat* planes[3] = {&yuv.y, &yuv.u, &yuv.v};
-  for (int p = 0; p < 3; ++p)
-    for (int row = 0; row < planes[p]->rows; ++row)
-      std::memcpy(m.frame->data[p] + static_cast<ptrdiff_t>(row) * m.frame->linesize[p], planes[p]->ptr<uint8_t>(row),
-                  static_cast<size_t>(planes[p]->cols));
-  m.frame->pts = m.next_pts++;
-  m.Encode(m.frame);
+  bool aligned = true;
+  for (const cv::Mat* plane : planes)
+    aligned = aligned && plane->isContinuous() && reinterpret_cast<uintptr_t>(plane->data) % 64 == 0 &&
+              plane->step[0] % 64 == 0;
+  if (!aligned) {
+    int status = av_frame_make_writable(m.frame);
+    if (status < 0) m.Fail("cannot allocate a frame", status);
+    for (int p = 0; p < 3; ++p)
+      for (int row = 0; row < planes[p]->rows; ++row)
+        std::memcpy(m.frame->data[p] + static_cast<ptrdiff_t>(row) * m.frame->linesize[p],
+                    planes[p]->ptr<uint8_t>(row), static_cast<size_t>(planes[p]->cols));
+    m.frame->pts = m.next_pts++;
+    m.Encode(m.frame);
+    return;
+  }
+  AVFrame* lent = av_frame_alloc();
+  if (lent == nullptr) m.Fail("out of memory lending a frame");
+  lent->format = AV_PIX_FMT_YUV420P;
+  lent->width = width;
+  lent->height = height;
+  lent->colorspace = m.encoder->colorspace;
+  lent->color_range = m.encoder->color_range;
+  for (int p = 0; p < 3; ++p) {
+    auto* hold = new cv::Mat(*planes[p]);  // shares the pixels, keeps them alive
+    lent->buf[p] = av_buffer_create(
+        hold->data, hold->step[0] * static_cast<size_t>(hold->rows),
+        [](void* opaque, uint8_t*) { delete static_cast<cv::Mat*>(opaque); }, hold, AV_BUFFER_FLAG_READONLY);
+    if (lent->buf[p] == nullptr) {
+      delete hold;
+      av_frame_free(&lent);
+      m.Fail("out of memory lending a frame");
+    }
+    lent->data[p] = hold->data;
+    lent->linesize[p] = static_cast<int>(hold->step[0]);
+  }
+  lent->pts = m.next_pts++;
+  try {
+    m.Encode(lent);
+  } catch (...) {
+    av_frame_free(&lent);
+    throw;
+  }
+  av_frame_free(&lent);
 }
 
 void Mp4Writer::Finish() {

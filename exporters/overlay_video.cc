@@ -205,6 +205,11 @@ YuvMatrix MatrixOf(const VideoColour& colour) {
   }
 }
 
+// True when nothing but this frame refers to its pixels (an atomic read:
+// the encoder may let go of its reference on another thread).
+bool Unshared(const cv::Mat& m) { return m.u == nullptr || CV_XADD(&m.u->refcount, 0) == 1; }
+bool Unshared(const Yuv420Frame& f) { return Unshared(f.y) && Unshared(f.u) && Unshared(f.v); }
+
 // Three stages on three threads: decoding (when `decode`), drawing (this
 // thread, the GL context's), encoding. The decoder starts first and runs
 // ahead while the painter sweeps hulls and GL starts; bounded queues keep
@@ -236,7 +241,8 @@ void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, F
     try {
       while (auto frame = drawn.Pop()) {
         write(*frame);
-        recycled.TryPush(std::move(*frame));
+        // A frame whose pixels an encoder still holds is not written over.
+        if (Unshared(*frame)) recycled.TryPush(std::move(*frame));
       }
     } catch (...) {
       error.Set(std::current_exception());

@@ -198,7 +198,31 @@ void OverlayLayer::CompositeOver(cv::Mat& bgr) const {
     const int b = begin_[static_cast<size_t>(y)], e = end_[static_cast<size_t>(y)];
     const uint8_t* l = pixels_.ptr<uint8_t>(y);
     uint8_t* p = bgr.ptr<uint8_t>(y);
-    for (int x = b; x < e; ++x) {
+    int x = b;
+#if CV_SIMD128
+    // 16 pixels at a time: out = round(picture (255 - a) / 255) + layer, in 16 bits.
+    for (; x < e && x + 16 <= pixels_.cols; x += 16) {
+      using namespace cv;
+      v_uint8x16 lb, lg, lr, la;
+      v_load_deinterleave(l + 4 * x, lb, lg, lr, la);
+      if (!v_check_any(la != v_setzero_u8())) continue;
+      v_uint8x16 pb, pg, pr;
+      v_load_deinterleave(p + 3 * x, pb, pg, pr);
+      v_uint16x8 keep[2];
+      v_expand(v_setall_u8(255) - la, keep[0], keep[1]);
+      const auto over = [&](const v_uint8x16& picture, const v_uint8x16& layer) {
+        v_uint16x8 q[2], o[2];
+        v_expand(picture, q[0], q[1]);
+        for (int h = 0; h < 2; ++h) {
+          const v_uint16x8 t = v_mul_wrap(q[h], keep[h]) + v_setall_u16(128);
+          o[h] = (t + (t >> 8)) >> 8;
+        }
+        return v_pack(o[0], o[1]) + layer;  // saturating
+      };
+      v_store_interleave(p + 3 * x, over(pb, lb), over(pg, lg), over(pr, lr));
+    }
+#endif
+    for (; x < e; ++x) {
       if (x + 1 < e && BothTransparent(l + 4 * x)) {
         ++x;
         continue;
@@ -234,6 +258,23 @@ struct YuvBlend {
     v_r = 224.0f / 1020 * 0.5f;
     v_g = 224.0f / 1020 * (-kg / (2 * (1 - kr)));
     v_b = 224.0f / 1020 * (-kb / (2 * (1 - kr)));
+#if CV_SIMD128
+    const auto fixed = [](double value) { return static_cast<int>(std::lround(value * 256)); };
+    cy_r = static_cast<ushort>(fixed(219.0 / 255 * kr));
+    cy_g = static_cast<ushort>(fixed(219.0 / 255 * kg));
+    cy_b = static_cast<ushort>(fixed(219.0 / 255 * kb));
+    cy_16 = static_cast<ushort>(fixed(16.0 / 255));
+    // Per unit of a block sum (1020 at most), in 1/65536: 224/1020 of the chroma weights, 128/1020 for alpha.
+    const auto weight = [](double value) { return static_cast<short>(std::lround(value * 65536 / 1020)); };
+    const short u_r16 = weight(224.0 * (-kr / (2 * (1 - kb)))), u_g16 = weight(224.0 * (-kg / (2 * (1 - kb))));
+    const short u_b16 = weight(224.0 * 0.5), v_r16 = weight(224.0 * 0.5);
+    const short v_g16 = weight(224.0 * (-kg / (2 * (1 - kr)))), v_b16 = weight(224.0 * (-kb / (2 * (1 - kr))));
+    const short alpha16 = weight(128.0);
+    cu_rg = cv::v_int16x8(u_r16, u_g16, u_r16, u_g16, u_r16, u_g16, u_r16, u_g16);
+    cu_ba = cv::v_int16x8(u_b16, alpha16, u_b16, alpha16, u_b16, alpha16, u_b16, alpha16);
+    cv_rg = cv::v_int16x8(v_r16, v_g16, v_r16, v_g16, v_r16, v_g16, v_r16, v_g16);
+    cv_ba = cv::v_int16x8(v_b16, alpha16, v_b16, alpha16, v_b16, alpha16, v_b16, alpha16);
+#endif
   }
   float y_r, y_g, y_b, u_r, u_g, u_b, v_r, v_g, v_b;
 
@@ -268,87 +309,74 @@ struct YuvBlend {
   }
 
 #if CV_SIMD128
-  // Columns [x, x + 16) of a row pair, 8 chroma samples.
+  // Columns [x, x + 16) of a row pair, 8 chroma samples, in 16-bit fixed
+  // point (within a level of the scalar arithmetic above).
   void Chunk(const uint8_t* l0, const uint8_t* l1, uint8_t* luma0, uint8_t* luma1, uint8_t* cb, uint8_t* cr,
              int x) const {
     using namespace cv;
     v_uint8x16 b0, g0, r0, a0, b1, g1, r1, a1;
     v_load_deinterleave(l0 + 4 * x, b0, g0, r0, a0);
     v_load_deinterleave(l1 + 4 * x, b1, g1, r1, a1);
-    const v_uint8x16 zero = v_setzero_u8();
-    if (!v_check_any((a0 | a1) != zero)) return;
+    if (!v_check_any((a0 | a1) != v_setzero_u8())) return;
     BlendLuma(luma0 + x, b0, g0, r0, a0);
     BlendLuma(luma1 + x, b1, g1, r1, a1);
     // Sums over 2×2 blocks: the two bytes of each 16-bit lane, both rows.
-    const auto pairs = [](const v_uint8x16& top, const v_uint8x16& bottom) {
+    const auto sums = [](const v_uint8x16& top, const v_uint8x16& bottom) {
       const v_uint16x8 t = v_reinterpret_as_u16(top), u = v_reinterpret_as_u16(bottom);
       const v_uint16x8 low = v_setall_u16(0xff);
-      return (t & low) + (t >> 8) + (u & low) + (u >> 8);
+      return v_reinterpret_as_s16((t & low) + (t >> 8) + (u & low) + (u >> 8));
     };
-    const v_uint16x8 sa = pairs(a0, a1), sb = pairs(b0, b1), sg = pairs(g0, g1), sr = pairs(r0, r1);
-    BlendChroma(cb + x / 2, sa, sb, sg, sr, u_r, u_g, u_b);
-    BlendChroma(cr + x / 2, sa, sb, sg, sr, v_r, v_g, v_b);
+    const v_int16x8 sa = sums(a0, a1), sb = sums(b0, b1), sg = sums(g0, g1), sr = sums(r0, r1);
+    v_int16x8 rg[2], ba[2];
+    v_zip(sr, sg, rg[0], rg[1]);
+    v_zip(sb, sa, ba[0], ba[1]);
+    const v_int16x8 clear = v_setall_s16(1020) - sa;
+    BlendChroma(cb + x / 2, rg, ba, clear, cu_rg, cu_ba);
+    BlendChroma(cr + x / 2, rg, ba, clear, cv_rg, cv_ba);
   }
 
-  static void Floats(const cv::v_uint16x8& v, cv::v_float32x4& low, cv::v_float32x4& high) {
-    cv::v_uint32x4 l, h;
-    cv::v_expand(v, l, h);
-    low = cv::v_cvt_f32(cv::v_reinterpret_as_s32(l));
-    high = cv::v_cvt_f32(cv::v_reinterpret_as_s32(h));
+  // 65536 C = C0 (1020 - A) 65536/1020 + (kr, kg) · (sums of R, G) + (kb, k128) · (sum of B, A),
+  // exact in 32 bits; `rg` and `ba` hold the sums interleaved, samples 0-3 then 4-7.
+  static void BlendChroma(uint8_t* chroma, const cv::v_int16x8 rg[2], const cv::v_int16x8 ba[2],
+                          const cv::v_int16x8& clear, const cv::v_int16x8& k_rg, const cv::v_int16x8& k_ba) {
+    using namespace cv;
+    const v_int16x8 c0 = v_reinterpret_as_s16(v_load_expand(chroma));
+    v_int16x8 c0_pairs[2], clear_pairs[2];
+    v_zip(c0, v_setzero_s16(), c0_pairs[0], c0_pairs[1]);
+    v_zip(clear, v_setzero_s16(), clear_pairs[0], clear_pairs[1]);
+    v_int32x4 value[2];
+    for (int h = 0; h < 2; ++h) {
+      const v_int32x4 kept = v_dotprod(c0_pairs[h], clear_pairs[h]);  // C0 (1020 - A)
+      value[h] = ((kept << 6) + (kept >> 2) + v_dotprod(rg[h], k_rg) + v_dotprod(ba[h], k_ba) +
+                  v_setall_s32(32768)) >> 16;
+    }
+    v_pack_u_store(chroma, v_pack(value[0], value[1]));
   }
 
+  // Y = Y0 - round(Y0 a / 255) + (c · (L, a) + 128) / 256.
   void BlendLuma(uint8_t* luma, const cv::v_uint8x16& b, const cv::v_uint8x16& g, const cv::v_uint8x16& r,
                  const cv::v_uint8x16& a) const {
     using namespace cv;
-    v_uint16x8 y16[2], b16[2], g16[2], r16[2], a16[2];
-    v_expand(v_load(luma), y16[0], y16[1]);
-    v_expand(b, b16[0], b16[1]);
-    v_expand(g, g16[0], g16[1]);
-    v_expand(r, r16[0], r16[1]);
-    v_expand(a, a16[0], a16[1]);
-    v_int16x8 out[2];
+    v_uint16x8 y[2], bw[2], gw[2], rw[2], aw[2];
+    v_expand(v_load(luma), y[0], y[1]);
+    v_expand(b, bw[0], bw[1]);
+    v_expand(g, gw[0], gw[1]);
+    v_expand(r, rw[0], rw[1]);
+    v_expand(a, aw[0], aw[1]);
+    v_uint16x8 out[2];
     for (int h = 0; h < 2; ++h) {
-      v_float32x4 y[2], bf[2], gf[2], rf[2], af[2];
-      Floats(y16[h], y[0], y[1]);
-      Floats(b16[h], bf[0], bf[1]);
-      Floats(g16[h], gf[0], gf[1]);
-      Floats(r16[h], rf[0], rf[1]);
-      Floats(a16[h], af[0], af[1]);
-      v_int32x4 rounded[2];
-      for (int k = 0; k < 2; ++k) {
-        v_float32x4 value = y[k] - y[k] * af[k] * v_setall_f32(1.0f / 255);
-        value = v_muladd(af[k], v_setall_f32(16.0f / 255), value);
-        value = v_muladd(rf[k], v_setall_f32(y_r), value);
-        value = v_muladd(gf[k], v_setall_f32(y_g), value);
-        value = v_muladd(bf[k], v_setall_f32(y_b), value);
-        rounded[k] = v_round(value);
-      }
-      out[h] = v_pack(rounded[0], rounded[1]);
+      const v_uint16x8 t = v_mul_wrap(y[h], aw[h]) + v_setall_u16(128);
+      const v_uint16x8 covered = (t + (t >> 8)) >> 8;
+      const v_uint16x8 colour = (v_mul_wrap(rw[h], v_setall_u16(cy_r)) + v_mul_wrap(gw[h], v_setall_u16(cy_g)) +
+                                 v_mul_wrap(bw[h], v_setall_u16(cy_b)) + v_mul_wrap(aw[h], v_setall_u16(cy_16)) +
+                                 v_setall_u16(128)) >> 8;
+      out[h] = y[h] - covered + colour;
     }
-    v_store(luma, v_pack_u(out[0], out[1]));
+    v_store(luma, v_pack(out[0], out[1]));
   }
 
-  static void BlendChroma(uint8_t* chroma, const cv::v_uint16x8& sa, const cv::v_uint16x8& sb,
-                          const cv::v_uint16x8& sg, const cv::v_uint16x8& sr, float cr_, float cg_, float cb_) {
-    using namespace cv;
-    v_float32x4 c[2], a[2], b[2], g[2], r[2];
-    Floats(v_load_expand(chroma), c[0], c[1]);
-    Floats(sa, a[0], a[1]);
-    Floats(sb, b[0], b[1]);
-    Floats(sg, g[0], g[1]);
-    Floats(sr, r[0], r[1]);
-    v_int32x4 rounded[2];
-    for (int k = 0; k < 2; ++k) {
-      v_float32x4 value = c[k] - c[k] * a[k] * v_setall_f32(1.0f / 1020);
-      value = v_muladd(a[k], v_setall_f32(128.0f / 1020), value);
-      value = v_muladd(r[k], v_setall_f32(cr_), value);
-      value = v_muladd(g[k], v_setall_f32(cg_), value);
-      value = v_muladd(b[k], v_setall_f32(cb_), value);
-      rounded[k] = v_round(value);
-    }
-    const v_int16x8 packed = v_pack(rounded[0], rounded[1]);
-    v_pack_u_store(chroma, packed);
-  }
+  ushort cy_r, cy_g, cy_b, cy_16;
+  cv::v_int16x8 cu_rg, cu_ba, cv_rg, cv_ba;  ///< per 65536/1020, interleaved as the sums are
 #endif
 };
 
