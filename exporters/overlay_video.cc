@@ -380,16 +380,22 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
   const int num_frames = data.tracks.num_frames;
   const auto video = db.ReadVideo(demo.id);
-  std::optional<FrameSource> source = OpenVideo(db, demo);
   OverlayVideoResult result;
   result.path = out_path;
   result.fps = video && video->fps > 0 ? video->fps
                                        : (demo.info.fps > 0 ? demo.info.fps : (data.tracks.fps > 0 ? data.tracks.fps : 30.0));
-  result.video_background = source.has_value();
   result.width = data.camera.width;
   result.height = data.camera.height;
   if (result.width <= 0 || result.height <= 0)
     throw std::runtime_error("demo " + demo.info.id + " has no image size (its camera has no width and height)");
+  // GL starts first, beside opening the video and the encoder.
+  OverlayOptions overlay_options;
+  overlay_options.layers = options.layers;
+  const bool has_video = video && !video->path.empty();
+  if (!has_video || OverlayNeedsGlOverVideo(data, options.layers))
+    overlay_options.renderer = std::make_shared<PendingRenderer>(OverlayRendererOptions(data, overlay_options));
+  std::optional<FrameSource> source = OpenVideo(db, demo);
+  result.video_background = source.has_value();
 
   // Over a 4:2:0 video of the output's size, the overlay is composited on
   // the decoded planes (H.264 of an even size and MPEG-4 are 4:2:0 too).
@@ -415,8 +421,6 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   result.codec = writer->codec();
 
   FirstError error;
-  OverlayOptions overlay_options;
-  overlay_options.layers = options.layers;
   const auto wrote = [&] {
     ++result.frames;
     if (options.on_frame) options.on_frame();

@@ -243,10 +243,11 @@ cv::Scalar Opaque(const cv::Scalar& bgr) { return cv::Scalar(bgr[0], bgr[1], bgr
 // A world polyline through the camera, drawn with OpenCV on the layer
 // (antialiased, alpha-blended within its bounding box, with a dark edge that
 // keeps it visible on any video); split where a point is behind the camera.
-// `canvas` is scratch of the layer's size (no allocation per line).
+// A translucent line is drawn opaque on `translucent` (a clear layer, left
+// clear again) and laid over at its opacity.
 void DrawWorldPolyline(OverlayLayer& layer, const CameraFrame& camera, const std::vector<Eigen::Vector3d>& points_W,
                        const cv::Scalar& bgr, double alpha, int thickness, std::vector<cv::Point>& scratch,
-                       cv::Mat& canvas, bool edged = true) {
+                       OverlayLayer& translucent, bool edged = true) {
   const cv::Scalar edge_color(25, 25, 25, 255);
   const cv::Scalar color = Opaque(bgr);
   cv::Mat& image = layer.pixels();
@@ -283,15 +284,13 @@ void DrawWorldPolyline(OverlayLayer& layer, const CameraFrame& camera, const std
     cv::polylines(image, runs, false, color, thickness, cv::LINE_AA, kSubpixelBits);
     return;
   }
-  cv::Mat roi = image(box);
-  canvas.create(image.size(), image.type());
-  cv::Mat drawn = canvas(box);
-  roi.copyTo(drawn);
-  for (auto& run : runs)
-    for (auto& q : run) q -= cv::Point(box.x << kSubpixelBits, box.y << kSubpixelBits);
-  if (edged) cv::polylines(drawn, runs, false, edge_color, thickness + 2, cv::LINE_AA, kSubpixelBits);
-  cv::polylines(drawn, runs, false, color, thickness, cv::LINE_AA, kSubpixelBits);
-  cv::addWeighted(drawn, alpha, roi, 1.0 - alpha, 0.0, roi);
+  if (translucent.width() != layer.width() || translucent.height() != layer.height())
+    translucent.Reset(layer.width(), layer.height());
+  translucent.Touch(box);
+  if (edged) cv::polylines(translucent.pixels(), runs, false, edge_color, thickness + 2, cv::LINE_AA, kSubpixelBits);
+  cv::polylines(translucent.pixels(), runs, false, color, thickness, cv::LINE_AA, kSubpixelBits);
+  layer.DrawWithOpacity(translucent, alpha);
+  translucent.Clear();
 }
 
 cv::Scalar Darker(const cv::Scalar& color, double factor) {
@@ -319,7 +318,7 @@ struct OverlayPainter::State {
   // When no frame over video needs GL, it starts on the first call (a demo
   // without video).
   RendererOptions renderer_options;
-  std::future<std::unique_ptr<Renderer>> pending_renderer;
+  std::shared_ptr<PendingRenderer> pending_renderer;
   std::unique_ptr<Renderer> renderer;
   bool renderer_failed = false;
   Renderer& Gl() {
@@ -327,7 +326,8 @@ struct OverlayPainter::State {
     if (renderer_failed) throw RenderError("overlay: GL did not start (the first attempt said why)");
     try {
       // get() rethrows the RenderError of a failed start.
-      renderer = pending_renderer.valid() ? pending_renderer.get() : std::make_unique<Renderer>(renderer_options);
+      renderer = pending_renderer ? pending_renderer->Take() : std::make_unique<Renderer>(renderer_options);
+      pending_renderer.reset();
     } catch (...) {
       renderer_failed = true;
       throw;
@@ -372,7 +372,7 @@ struct OverlayPainter::State {
   cv::Mat over_black, over_white;
   OverlayLayer layer;  ///< DrawFrame's and DrawExplanation's
   std::vector<cv::Point> point_scratch;
-  cv::Mat canvas;
+  OverlayLayer canvas;  ///< scratch for translucent lines
   TextCache text;
 
   int Thickness(double at_480) const { return std::max(1, static_cast<int>(std::lround(at_480 * scale))); }
@@ -924,6 +924,36 @@ std::vector<int> OverlayPainter::State::FocusAt(int frame) const {
   return focus;
 }
 
+PendingRenderer::PendingRenderer(const RendererOptions& options)
+    : options_(options), future_(std::async(std::launch::async, [options] {
+        pthread_setname_np(pthread_self(), "motive-gl-start");  // for top and perf
+        auto renderer = std::make_unique<Renderer>(options);
+        renderer->WarmUp();
+        renderer->ReleaseContext();  // the painter's thread binds it
+        return renderer;
+      })) {}
+
+std::unique_ptr<Renderer> PendingRenderer::Take() {
+  if (!future_.valid()) throw RenderError("overlay: the pending renderer was taken already");
+  return future_.get();
+}
+
+bool OverlayNeedsGlOverVideo(const OverlayDemo& demo, const OverlayLayers& layers) {
+  if (layers.poses && !demo.segments.empty()) return true;
+  if (layers.hulls)
+    for (const SegmentDecision& d : demo.decisions)
+      if (!d.blocked.empty()) return true;
+  return false;
+}
+
+RendererOptions OverlayRendererOptions(const OverlayDemo& demo, const OverlayOptions& options) {
+  RendererOptions renderer;
+  renderer.width = options.width > 0 ? options.width : demo.camera.width;
+  renderer.height = options.height > 0 ? options.height : demo.camera.height;
+  renderer.msaa_samples = options.msaa_samples;
+  return renderer;
+}
+
 OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.demo = std::move(demo);
@@ -934,22 +964,14 @@ OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) 
   s.height = options.height > 0 ? options.height : s.demo.camera.height;
   if (s.width <= 0 || s.height <= 0)
     throw std::invalid_argument("overlay: demo " + s.demo.demo_id + " has no image size (camera width and height)");
-  RendererOptions renderer_options;
-  renderer_options.width = s.width;
-  renderer_options.height = s.height;
-  renderer_options.msaa_samples = options.msaa_samples;
-  s.renderer_options = renderer_options;
-  // Frames over video need GL for the ghosts at s and q and the blocked
-  // hulls only: then it starts now, beside the precomputing.
-  bool gl_over_video = options.layers.poses && !s.demo.segments.empty();
-  for (const SegmentDecision& d : s.demo.decisions) gl_over_video = gl_over_video || (options.layers.hulls && !d.blocked.empty());
-  if (gl_over_video)
-    s.pending_renderer = std::async(std::launch::async, [renderer_options] {
-      pthread_setname_np(pthread_self(), "motive-gl-start");  // for top and perf
-      auto renderer = std::make_unique<Renderer>(renderer_options);
-      renderer->ReleaseContext();  // the painter's thread binds it
-      return renderer;
-    });
+  s.renderer_options = OverlayRendererOptions(s.demo, options);
+  const RendererOptions& wanted = s.renderer_options;
+  if (options.renderer && options.renderer->options().width == wanted.width &&
+      options.renderer->options().height == wanted.height &&
+      options.renderer->options().msaa_samples == wanted.msaa_samples)
+    s.pending_renderer = options.renderer;  // started by the caller
+  else if (OverlayNeedsGlOverVideo(s.demo, options.layers))
+    s.pending_renderer = std::make_shared<PendingRenderer>(wanted);  // now, beside the precomputing
   s.scale = s.height / 480.0;
   if (s.demo.timeline.atoms.empty()) s.demo.timeline = EvaluatePredicates(s.demo.domain, s.demo.tracks, s.demo.segments);
   s.Precompute();

@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +70,22 @@ struct OverlayDemo {
   std::string run_text;
 };
 
+/// A Renderer being made on a thread of its own: loading the GL driver and
+/// compiling shaders is the dearest step before an overlay's first frame,
+/// and a caller can start it before reading and opening everything else.
+class PendingRenderer {
+ public:
+  /// Starts the thread (the renderer is warmed up and its context released).
+  explicit PendingRenderer(const RendererOptions& options);
+  /// Waits for the renderer; rethrows its RenderError. Once only.
+  std::unique_ptr<Renderer> Take();
+  const RendererOptions& options() const { return options_; }
+
+ private:
+  RendererOptions options_;
+  std::future<std::unique_ptr<Renderer>> future_;
+};
+
 struct OverlayOptions {
   OverlayLayers layers;
   int width = 0;   ///< image size; 0: the camera's
@@ -77,7 +94,18 @@ struct OverlayOptions {
   /// Trajectory points older than this fade to `trajectory_min_alpha`.
   double trajectory_fade_seconds = 3.0;
   double trajectory_min_alpha = 0.45;
+  /// A renderer the caller started early (PendingRenderer); used when its
+  /// size and samples match, else the painter starts its own.
+  std::shared_ptr<PendingRenderer> renderer;
 };
+
+/// Whether frames drawn over video can need GL: the ghosts at s and q and
+/// the hulls a decision blocked are rendered in 3-D; the rest is drawn on
+/// the CPU. (A demo without video always needs it, for the scene.)
+bool OverlayNeedsGlOverVideo(const OverlayDemo& demo, const OverlayLayers& layers);
+
+/// The renderer options of a painter for `demo` with `options`.
+RendererOptions OverlayRendererOptions(const OverlayDemo& demo, const OverlayOptions& options);
 
 /// Colours shared by the pictures, the timeline and the README legend (BGR).
 cv::Scalar DecisionColor(const std::string& decision);  ///< "task", "motion", "none", "" (no decision)

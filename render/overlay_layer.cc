@@ -22,6 +22,61 @@ inline bool BothTransparent(const uint8_t* p) {
   return (two & 0xff000000ff000000ull) == 0;
 }
 
+// dst = s + dst (255 - s alpha) / 255 over n premultiplied BGRA pixels,
+// with s = src scaled by opacity / 256 (256: as it is).
+void OverRow(uint8_t* dst, const uint8_t* src, int n, int opacity = 256) {
+  int x = 0;
+#if CV_SIMD128
+  const auto scaled = [opacity](const cv::v_uint8x16& v) {
+    if (opacity >= 256) return v;
+    cv::v_uint16x8 low, high;
+    cv::v_expand(v, low, high);
+    const cv::v_uint16x8 k = cv::v_setall_u16(static_cast<ushort>(opacity)), half = cv::v_setall_u16(128);
+    return cv::v_pack((cv::v_mul_wrap(low, k) + half) >> 8, (cv::v_mul_wrap(high, k) + half) >> 8);
+  };
+  for (; x + 16 <= n; x += 16) {
+    using namespace cv;
+    v_uint8x16 sb, sg, sr, sa;
+    v_load_deinterleave(src + 4 * x, sb, sg, sr, sa);
+    if (!v_check_any(sa != v_setzero_u8())) continue;
+    sb = scaled(sb);
+    sg = scaled(sg);
+    sr = scaled(sr);
+    sa = scaled(sa);
+    v_uint8x16 db, dg, dr, da;
+    v_load_deinterleave(dst + 4 * x, db, dg, dr, da);
+    v_uint16x8 keep[2];
+    v_expand(v_setall_u8(255) - sa, keep[0], keep[1]);
+    const auto over = [&](const v_uint8x16& under, const v_uint8x16& top) {
+      v_uint16x8 q[2], o[2];
+      v_expand(under, q[0], q[1]);
+      for (int h = 0; h < 2; ++h) {
+        const v_uint16x8 t = v_mul_wrap(q[h], keep[h]) + v_setall_u16(128);
+        o[h] = (t + (t >> 8)) >> 8;
+      }
+      return v_pack(o[0], o[1]) + top;  // saturating
+    };
+    v_store_interleave(dst + 4 * x, over(db, sb), over(dg, sg), over(dr, sr), over(da, sa));
+  }
+#endif
+  for (; x < n; ++x) {
+    uint8_t scaled_pixel[4];
+    const uint8_t* s = src + 4 * x;
+    if (opacity < 256) {
+      for (int ch = 0; ch < 4; ++ch) scaled_pixel[ch] = static_cast<uint8_t>((s[ch] * opacity + 128) >> 8);
+      s = scaled_pixel;
+    }
+    uint8_t* p = dst + 4 * x;
+    const int a = s[3];
+    if (a == 0) continue;
+    if (a == 255 || p[3] == 0) {
+      std::memcpy(p, s, 4);
+      continue;
+    }
+    for (int ch = 0; ch < 4; ++ch) p[ch] = Clamp255(s[ch] + (p[ch] * (255 - a) + 127) / 255);
+  }
+}
+
 }  // namespace
 
 void OverlayLayer::Reset(int width, int height) {
@@ -124,16 +179,7 @@ void OverlayLayer::Draw(const OverlaySprite& sprite) {
     b = std::min(b, run.x);
     e = std::max(e, run.x + run.length);
     const uint8_t* s = sprite.pixels_.data() + run.offset;
-    uint8_t* p = pixels_.ptr<uint8_t>(run.y) + 4 * run.x;
-    for (int x = 0; x < run.length; ++x, p += 4, s += 4) {
-      const int a = s[3];
-      if (a == 0) continue;
-      if (a == 255 || p[3] == 0) {
-        std::memcpy(p, s, 4);
-        continue;
-      }
-      for (int ch = 0; ch < 4; ++ch) p[ch] = Clamp255(s[ch] + (p[ch] * (255 - a) + 127) / 255);
-    }
+    OverRow(pixels_.ptr<uint8_t>(run.y) + 4 * run.x, s, run.length);
   }
 }
 
@@ -174,18 +220,22 @@ void OverlayLayer::DrawPremultiplied(const cv::Mat& bgra, cv::Point top_left) {
   const cv::Rect target = cv::Rect(top_left, bgra.size()) & cv::Rect(0, 0, pixels_.cols, pixels_.rows);
   if (target.area() <= 0) return;
   Touch(target);
-  for (int y = target.y; y < target.y + target.height; ++y) {
-    const uint8_t* s = bgra.ptr<uint8_t>(y - top_left.y) + 4 * (target.x - top_left.x);
-    uint8_t* p = pixels_.ptr<uint8_t>(y) + 4 * target.x;
-    for (int x = 0; x < target.width; ++x, p += 4, s += 4) {
-      const int a = s[3];
-      if (a == 0) continue;
-      if (a == 255) {
-        std::memcpy(p, s, 4);
-        continue;
-      }
-      for (int ch = 0; ch < 4; ++ch) p[ch] = Clamp255(s[ch] + (p[ch] * (255 - a) + 127) / 255);
-    }
+  for (int y = target.y; y < target.y + target.height; ++y)
+    OverRow(pixels_.ptr<uint8_t>(y) + 4 * target.x, bgra.ptr<uint8_t>(y - top_left.y) + 4 * (target.x - top_left.x),
+            target.width);
+}
+
+void OverlayLayer::DrawWithOpacity(const OverlayLayer& top, double opacity) {
+  if (top.width() != width() || top.height() != height())
+    throw std::invalid_argument("overlay layer: a " + SizeText(top.width(), top.height()) + " layer over a " +
+                                SizeText(width(), height()) + " one");
+  const int k = static_cast<int>(std::lround(std::clamp(opacity, 0.0, 1.0) * 256));
+  if (k == 0) return;
+  for (int y = 0; y < pixels_.rows; ++y) {
+    const int b = top.span_begin(y), e = top.span_end(y);
+    if (b >= e) continue;
+    Touch(cv::Rect(b, y, e - b, 1));
+    OverRow(pixels_.ptr<uint8_t>(y) + 4 * b, top.pixels().ptr<uint8_t>(y) + 4 * b, e - b, k);
   }
 }
 

@@ -76,6 +76,9 @@ class OverlayLayer {
   void DrawPremultiplied(const cv::Mat& bgra, cv::Point top_left);
   /// Draws a sprite (made from a layer of this size) over the layer.
   void Draw(const OverlaySprite& sprite);
+  /// Draws another layer of this size over this one at `opacity` (0-1),
+  /// visiting the other's spans only.
+  void DrawWithOpacity(const OverlayLayer& top, double opacity);
 
   /// picture = picture·(1 − alpha) + layer, in place (CV_8UC3 of the layer's size).
   void CompositeOver(cv::Mat& bgr) const;

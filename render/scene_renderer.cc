@@ -659,6 +659,18 @@ Renderer::~Renderer() {
 
 void Renderer::ReleaseContext() { context_->Release(); }
 
+void Renderer::WarmUp() {
+  CameraFrame camera;
+  camera.K << options_.width, 0, options_.width / 2.0, 0, options_.width, options_.height / 2.0, 0, 0, 1;
+  RenderScene scene;
+  TranslucentMesh mesh;  // a tetrahedron a metre in front of the camera
+  mesh.mesh_W.vertices = {{-0.1, -0.1, 1.0}, {0.1, -0.1, 1.0}, {0.0, 0.1, 1.0}, {0.0, 0.0, 1.2}};
+  mesh.mesh_W.triangles = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  scene.hulls.push_back(mesh);
+  cv::Mat picture;
+  Render(camera, scene, picture);
+}
+
 int Renderer::msaa_samples() const { return gl_->samples; }
 
 std::string Renderer::description() const {

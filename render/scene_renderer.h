@@ -139,6 +139,10 @@ class Renderer {
   int height() const { return options_.height; }
   /// Samples per pixel actually used (1 without multisampling).
   int msaa_samples() const;
+  /// Draws a small translucent mesh and throws the picture away: llvmpipe
+  /// compiles its shader variants on first use, so a renderer started in
+  /// the background pays that there rather than at its first real frame.
+  void WarmUp();
   /// Unbinds the GL context from the calling thread, so that the renderer
   /// can be handed to another (each Render binds it to its caller).
   void ReleaseContext();
