@@ -4,6 +4,9 @@
 // requests fail and leave nothing behind.
 #include "exporters/overlay_video.h"
 
+#include "exporters/mp4_writer.h"
+#include "exporters/video_reader.h"
+
 #include "common/mini_bundle.h"
 
 #include <gmock/gmock.h>
@@ -247,8 +250,72 @@ TEST_P(OverlaySources, OnePictureIsTheSequentiallyDecodedFrame) {
   }
 }
 
+// The video's frames are the pictures of the same frames (render), up to
+// the codec: composited straight onto the decoded Y'CbCr planes from a
+// video, through BGR from an image sequence.
+TEST_P(OverlaySources, ExportedFramesAreTheRenderedPictures) {
+  Project p = MakeProject(kFrames, GetParam());
+  const fs::path out = p.dir / "drawn.mp4";
+  OverlayVideoOptions options;
+  options.crf = 12;  // fine enough to compare the drawing, not the codec
+  const OverlayVideoResult result = ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+  EXPECT_EQ(result.yuv_passthrough, GetParam() == Source::kVideo);
+  cv::VideoCapture capture(out.string(), cv::CAP_FFMPEG);
+  cv::Mat frame;
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_TRUE(capture.read(frame)) << f;
+    if (f != 0 && f != 6 && f != 12 && f != kFrames - 1) continue;
+    const cv::Mat picture = RenderOverlayFrame(*p.db, p.with_video, &p.run, f, OverlayLayers{});
+    ASSERT_EQ(picture.size(), frame.size());
+    // A frame one off would be 10 grey levels off (28 dB); an overlay left
+    // out or misplaced, lower still. (Through BGR the frames lose a little
+    // more to the colour conversion: 33-35 dB, against 35-38 over planes.)
+    EXPECT_GT(cv::PSNR(picture, frame), 32.0) << "frame " << f;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(OverlayVideo, OverlaySources, ::testing::Values(Source::kVideo, Source::kImages),
                          [](const auto& info) { return info.param == Source::kVideo ? "Mp4" : "ImageSequence"; });
+
+// The source's colour tags (here BT.709) go on the output, whose overlay
+// was converted with that matrix; the video's own levels are kept.
+TEST(OverlayVideo, KeepsTheSourcesColourTags) {
+  Project p = MakeProject();
+  const fs::path source = p.dir / "rgb.mp4";
+  {
+    Mp4WriterSettings settings;
+    settings.codec = "avc1";
+    settings.width = kWidth;
+    settings.height = kHeight;
+    settings.fps = kFps;
+    settings.colour = VideoColour{1, 1, 1};
+    Mp4Writer writer(source.string(), settings);
+    for (int f = 0; f < kFrames; ++f) {
+      Yuv420Frame frame;
+      frame.y = cv::Mat(kHeight, kWidth, CV_8UC1, cv::Scalar(16 + GreyOfFrame(f) * 219 / 255));
+      frame.u = cv::Mat(kHeight / 2, kWidth / 2, CV_8UC1, cv::Scalar(128));
+      frame.v = cv::Mat(kHeight / 2, kWidth / 2, CV_8UC1, cv::Scalar(128));
+      writer.WriteYuv420(frame);
+    }
+    writer.Finish();
+  }
+  const fs::path out = p.dir / "tagged.mp4";
+  OverlayVideoOptions options;
+  options.layers = OverlayLayers::Parse("timeline");
+  const OverlayVideoResult result = ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+  EXPECT_TRUE(result.yuv_passthrough);
+  VideoReader reader(out.string());
+  EXPECT_EQ(reader.colour().matrix, 1);
+  EXPECT_EQ(reader.colour().primaries, 1);
+  EXPECT_EQ(reader.colour().transfer, 1);
+  Yuv420Frame frame;
+  for (int f = 0; f < kFrames; ++f) {
+    ASSERT_TRUE(reader.ReadYuv420(frame)) << f;
+    // Above the timeline strip the video is as it was.
+    const cv::Mat top = frame.y(cv::Rect(0, 0, kWidth, kHeight / 2));
+    EXPECT_NEAR(cv::mean(top)[0], 16 + GreyOfFrame(f) * 219 / 255, 2.0) << "frame " << f;
+  }
+}
 
 TEST(OverlayVideo, DemoWithoutVideoGetsTheRenderedScene) {
   Project p = MakeProject();

@@ -223,6 +223,99 @@ TEST(VideoReader, CountsTheFramesOfAContainerWithoutACount) {
   EXPECT_EQ(frames, 27);
 }
 
+// Flat planes whose levels encode the frame.
+Yuv420Frame PlanesOf(int f, int width, int height) {
+  Yuv420Frame frame;
+  frame.y = cv::Mat(height, width, CV_8UC1, cv::Scalar(30 + 8 * f));
+  frame.u = cv::Mat(height / 2, width / 2, CV_8UC1, cv::Scalar(100 + 5 * f));
+  frame.v = cv::Mat(height / 2, width / 2, CV_8UC1, cv::Scalar(170 - 6 * f));
+  return frame;
+}
+
+void ExpectPlanes(const Yuv420Frame& frame, int f, int width, int height) {
+  ASSERT_EQ(frame.y.size(), cv::Size(width, height));
+  ASSERT_EQ(frame.u.size(), cv::Size(width / 2, height / 2));
+  ASSERT_EQ(frame.v.size(), cv::Size(width / 2, height / 2));
+  const Yuv420Frame expected = PlanesOf(f, width, height);
+  EXPECT_NEAR(cv::mean(frame.y)[0], cv::mean(expected.y)[0], 2.0) << "frame " << f;
+  EXPECT_NEAR(cv::mean(frame.u)[0], cv::mean(expected.u)[0], 2.0) << "frame " << f;
+  EXPECT_NEAR(cv::mean(frame.v)[0], cv::mean(expected.v)[0], 2.0) << "frame " << f;
+}
+
+// Planes in, planes out: no colour conversion on either side, and the
+// stream keeps the colour tags it was given (BT.709 here).
+TEST(VideoReader, Yuv420PlanesRoundTripWithTheirColourTags) {
+  const fs::path dir = testing::MakeTempDir("video_yuv");
+  const fs::path out = dir / "planes.mp4";
+  Mp4WriterSettings settings = Settings("avc1", 64, 48, 25.0);
+  settings.colour = VideoColour{1, 1, 1};  // BT.709 matrix, primaries and transfer
+  {
+    Mp4Writer writer(out.string(), settings);
+    // One frame object, refilled after each write, as the overlay export
+    // recycles its frames: what was written stays written.
+    Yuv420Frame frame = PlanesOf(0, 64, 48);
+    for (int f = 0; f < 12; ++f) {
+      const Yuv420Frame next = PlanesOf(f, 64, 48);
+      frame.y.setTo(cv::mean(next.y));
+      frame.u.setTo(cv::mean(next.u));
+      frame.v.setTo(cv::mean(next.v));
+      writer.WriteYuv420(frame);
+    }
+    writer.Finish();
+    EXPECT_EQ(writer.frames(), 12);
+  }
+  VideoReader reader(out.string());
+  EXPECT_TRUE(reader.yuv420());
+  const VideoColour colour = reader.colour();
+  EXPECT_EQ(colour.matrix, 1);
+  EXPECT_EQ(colour.primaries, 1);
+  EXPECT_EQ(colour.transfer, 1);
+  Yuv420Frame frame;
+  for (int f = 0; f < 12; ++f) {
+    ASSERT_TRUE(reader.ReadYuv420(frame)) << f;
+    ExpectPlanes(frame, f, 64, 48);
+  }
+  EXPECT_FALSE(reader.ReadYuv420(frame));
+  if (HaveTool("ffprobe")) {
+    EXPECT_THAT(Output("ffprobe -v error -select_streams v:0 -show_entries stream=color_space,color_range -of csv=p=0 '" +
+                       out.string() + "'"),
+                HasSubstr("tv,bt709"));
+  }
+}
+
+// BGR frames are tagged BT.601 (what they are converted with) unless told.
+TEST(Mp4Writer, TagsBgrFramesAsBt601) {
+  const fs::path dir = testing::MakeTempDir("mp4_writer");
+  WriteFrames(dir / "bgr.mp4", Settings("avc1", 32, 32, 10.0), 3);
+  EXPECT_EQ(VideoReader((dir / "bgr.mp4").string()).colour().matrix, 6);  // AVCOL_SPC_SMPTE170M
+}
+
+// 4:4:4 (what an odd size is written as) is not 4:2:0: planes are refused
+// on both sides, naming the file and the frame.
+TEST(VideoReader, OtherChromaIsNotReadAsYuv420) {
+  const fs::path dir = testing::MakeTempDir("video_yuv");
+  const std::string odd = (dir / "odd.mp4").string();
+  WriteFrames(odd, Settings("avc1", 63, 47, 10.0), 2);
+  VideoReader reader(odd);
+  EXPECT_FALSE(reader.yuv420());
+  Yuv420Frame frame;
+  try {
+    reader.ReadYuv420(frame);
+    ADD_FAILURE() << "a 4:4:4 frame was read as 4:2:0";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), StartsWith(odd + ": frame 0 is 63x47 yuv444p"));
+  }
+  Mp4Writer writer((dir / "odd_out.mp4").string(), Settings("avc1", 63, 47, 10.0));
+  try {
+    writer.WriteYuv420(PlanesOf(0, 62, 46));
+    ADD_FAILURE() << "4:2:0 planes went into a 4:4:4 stream";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), StartsWith((dir / "odd_out.mp4").string() + ": frame 0 has planes 62x46"));
+  }
+  Mp4Writer even((dir / "even.mp4").string(), Settings("avc1", 64, 48, 10.0));
+  EXPECT_THROW(even.WriteYuv420(PlanesOf(0, 32, 48)), std::runtime_error);
+}
+
 TEST(VideoReader, BadFilesFailNamingTheFile) {
   const fs::path dir = testing::MakeTempDir("video_reader");
   const std::string text = (dir / "text.mp4").string();

@@ -300,3 +300,51 @@ TEST(Overlay, ComputesTheBlockedHullWhenNotGiven) {
 
 }  // namespace
 }  // namespace motive
+
+namespace motive {
+namespace {
+
+// DrawLayer is what DrawFrame lays over a video frame: composited over the
+// same frame it gives the same picture, on every frame, and nothing is drawn
+// outside the layer's spans (which is all that compositing visits).
+TEST(Overlay, TheLayerIsWhatDrawFrameLaysOverTheVideo) {
+  OverlayPainter painter(TinyDemo());
+  const cv::Mat background = Background();
+  OverlayLayer layer;
+  for (int f = 0; f < painter.num_frames(); ++f) {
+    painter.DrawLayer(f, layer);
+    ASSERT_TRUE(layer.TransparentOutsideSpans()) << "frame " << f;
+    EXPECT_LT(layer.SpanFraction(), 1.0) << "frame " << f;
+    cv::Mat composited = background.clone();
+    layer.CompositeOver(composited);
+    cv::Mat drawn;
+    painter.DrawFrame(f, &background, drawn);
+    ASSERT_EQ(cv::norm(composited, drawn, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+}
+
+// A renderer started by the caller is used when it fits; one of another
+// size is left alone, and the pictures are the same either way.
+TEST(Overlay, ARendererStartedEarlyDrawsTheSamePictures) {
+  const OverlayDemo demo = TinyDemo();
+  ASSERT_TRUE(OverlayNeedsGlOverVideo(demo, OverlayLayers{}));
+  EXPECT_FALSE(OverlayNeedsGlOverVideo(demo, OverlayLayers::Parse("trajectories,labels,timeline")));
+  OverlayOptions plain;
+  OverlayOptions early;
+  early.renderer = std::make_shared<PendingRenderer>(OverlayRendererOptions(demo, early));
+  OverlayOptions other_size;
+  RendererOptions small = OverlayRendererOptions(demo, other_size);
+  small.width /= 2;
+  other_size.renderer = std::make_shared<PendingRenderer>(small);
+  const cv::Mat background = Background();
+  cv::Mat expected, image;
+  OverlayPainter(demo, plain).DrawFrame(12, &background, expected);
+  OverlayPainter(demo, early).DrawFrame(12, &background, image);
+  EXPECT_EQ(cv::norm(expected, image, cv::NORM_INF), 0.0);
+  OverlayPainter(demo, other_size).DrawFrame(12, &background, image);
+  EXPECT_EQ(cv::norm(expected, image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(image.cols, kWidth);
+}
+
+}  // namespace
+}  // namespace motive
