@@ -299,13 +299,15 @@ cv::Scalar Darker(const cv::Scalar& color, double factor) {
 
 }  // namespace
 
-// Per frame, only cheap work: the 3-D layers that change at most at segment
-// boundaries (translucent hulls and ghosts, which need GL's depth and
-// shading) are rendered once per change as premultiplied colour P and
-// transmittance T (two renders, over black and over white) and composited
-// on the CPU (out = bg·T + P); lines, markers and text are projected
-// through the camera and drawn with OpenCV. On llvmpipe a full GL pass per
-// frame would cost several times the video's decoding and encoding.
+// Per frame, only cheap work, all of it on an OverlayLayer (premultiplied
+// BGRA, composited over the picture at the end, or straight onto a video's
+// decoded Y'CbCr planes by the caller): the 3-D layers that change at most
+// at segment boundaries (translucent hulls and ghosts, which need GL's depth
+// and shading) are rendered once per change over a transparent background
+// and copied in; lines, markers and text are projected through the camera
+// and drawn with OpenCV's antialiasing, region outlines once while the
+// camera stays put. On llvmpipe a full GL pass per frame would cost several
+// times the video's decoding and encoding.
 struct OverlayPainter::State {
   OverlayDemo demo;
   OverlayOptions options;
@@ -369,7 +371,6 @@ struct OverlayPainter::State {
   cv::Rect layer_box;
 
   RenderScene scene;  ///< reused
-  cv::Mat over_black, over_white;
   OverlayLayer layer;  ///< DrawFrame's and DrawExplanation's
   std::vector<cv::Point> point_scratch;
   OverlayLayer canvas;  ///< scratch for translucent lines
@@ -591,27 +592,14 @@ void OverlayPainter::State::PutGlLayer(int frame, const std::vector<int>& focus,
     scene.draw_table = false;
     scene.draw_regions = false;
     AddGlLayer(focus);
-    const CameraFrame& camera = demo.camera.At(frame);
-    scene.clear_color = cv::Scalar(0, 0, 0);
-    Gl().Render(camera, scene, over_black);
-    scene.clear_color = cv::Scalar(255, 255, 255);
-    Gl().Render(camera, scene, over_white);
-    // Rendered over black, the layer gives its premultiplied colour P; over
-    // white, P + T with T the transmittance, grey for GL's alpha blending.
-    gl_layer.create(over_black.size(), CV_8UC4);
-    int x0 = over_black.cols, x1 = -1, y0 = over_black.rows, y1 = -1;
-    for (int y = 0; y < over_black.rows; ++y) {
-      const uchar* black = over_black.ptr<uchar>(y);
-      const uchar* white = over_white.ptr<uchar>(y);
-      uchar* out = gl_layer.ptr<uchar>(y);
-      for (int x = 0; x < over_black.cols; ++x, black += 3, white += 3, out += 4) {
-        const int transmittance = (std::max(0, white[0] - black[0]) + std::max(0, white[1] - black[1]) +
-                                   std::max(0, white[2] - black[2]) + 1) / 3;
-        out[0] = black[0];
-        out[1] = black[1];
-        out[2] = black[2];
-        out[3] = static_cast<uchar>(255 - std::min(255, transmittance));
-        if (out[3] != 0 || black[0] != 0 || black[1] != 0 || black[2] != 0) {
+    // One render over a transparent background gives the premultiplied
+    // colour and the coverage that GL's blending accumulated.
+    Gl().RenderPremultiplied(demo.camera.At(frame), scene, gl_layer);
+    int x0 = gl_layer.cols, x1 = -1, y0 = gl_layer.rows, y1 = -1;
+    for (int y = 0; y < gl_layer.rows; ++y) {
+      const uchar* p = gl_layer.ptr<uchar>(y);
+      for (int x = 0; x < gl_layer.cols; ++x, p += 4) {
+        if ((p[0] | p[1] | p[2] | p[3]) != 0) {
           x0 = std::min(x0, x);
           x1 = std::max(x1, x);
           y0 = std::min(y0, y);

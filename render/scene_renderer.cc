@@ -668,7 +668,7 @@ void Renderer::WarmUp() {
   mesh.mesh_W.triangles = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
   scene.hulls.push_back(mesh);
   cv::Mat picture;
-  Render(camera, scene, picture);
+  RenderPremultiplied(camera, scene, picture);
 }
 
 int Renderer::msaa_samples() const { return gl_->samples; }
@@ -685,6 +685,17 @@ cv::Mat Renderer::Render(const CameraFrame& camera, const RenderScene& scene) {
 }
 
 void Renderer::Render(const CameraFrame& camera, const RenderScene& scene, cv::Mat& image_bgr) {
+  Draw(camera, scene, false);
+  cv::cvtColor(gl_->rgba, image_bgr, cv::COLOR_RGBA2BGR);
+}
+
+void Renderer::RenderPremultiplied(const CameraFrame& camera, const RenderScene& scene, cv::Mat& image_bgra) {
+  Draw(camera, scene, true);
+  cv::cvtColor(gl_->rgba, image_bgra, cv::COLOR_RGBA2BGRA);
+}
+
+// Draws the scene and reads it back into gl_->rgba.
+void Renderer::Draw(const CameraFrame& camera, const RenderScene& scene, bool transparent) {
   if (!scene.objects.empty() && scene.domain == nullptr)
     throw RenderError("RenderScene has objects but no domain to take their meshes from");
   context_->MakeCurrent();
@@ -699,9 +710,12 @@ void Renderer::Render(const CameraFrame& camera, const RenderScene& scene, cv::M
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
-  glClearColor(static_cast<float>(scene.clear_color[2] / 255.0),
-               static_cast<float>(scene.clear_color[1] / 255.0),
-               static_cast<float>(scene.clear_color[0] / 255.0), 1.0f);
+  if (transparent)
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  else
+    glClearColor(static_cast<float>(scene.clear_color[2] / 255.0),
+                 static_cast<float>(scene.clear_color[1] / 255.0),
+                 static_cast<float>(scene.clear_color[0] / 255.0), 1.0f);
   glClearDepthf(1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
@@ -787,7 +801,6 @@ void Renderer::Render(const CameraFrame& camera, const RenderScene& scene, cv::M
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, gl.rgba.data);
   ThrowOnGlError("Renderer::Render");
-  cv::cvtColor(gl.rgba, image_bgr, cv::COLOR_RGBA2BGR);
 }
 
 }  // namespace motive

@@ -133,6 +133,11 @@ class Renderer {
   /// reallocated only when its size differs). Throws RenderError, e.g. for
   /// an object whose obj_id is not in the domain.
   void Render(const CameraFrame& camera, const RenderScene& scene, cv::Mat& image_bgr);
+  /// The scene over a transparent background, as premultiplied BGRA
+  /// (CV_8UC4): what it adds to a picture and how much of it it covers
+  /// (alpha accumulates as GL blends), ready to composite. `clear_color` is
+  /// not used; a `background` is drawn as in Render.
+  void RenderPremultiplied(const CameraFrame& camera, const RenderScene& scene, cv::Mat& image_bgra);
   cv::Mat Render(const CameraFrame& camera, const RenderScene& scene);
 
   int width() const { return options_.width; }
@@ -151,6 +156,7 @@ class Renderer {
 
  private:
   struct Gl;
+  void Draw(const CameraFrame& camera, const RenderScene& scene, bool transparent);
   RendererOptions options_;
   std::unique_ptr<EglContext> context_;
   std::unique_ptr<Gl> gl_;
