@@ -231,6 +231,52 @@ TEST(SceneRendererTest, TranslucentHullBlendsWithWhatIsBehindIt) {
   EXPECT_EQ(image.at<cv::Vec3b>(2, 2), cv::Vec3b(0, 0, 200));
 }
 
+// Over a transparent background the render is the scene's premultiplied
+// colour and coverage: laid over a background colour it is what Render
+// draws over that colour, and an opaque object covers wholly.
+TEST(SceneRendererTest, PremultipliedRenderIsWhatIsLaidOverTheBackground) {
+  Renderer renderer({kWidth, kHeight});
+  const Domain domain = OneBoxDomain(1, kBoxSize);
+  const CameraFrame camera = ObliqueCamera();
+  TranslucentMesh hull;
+  hull.mesh_W = Box(kBoxSize);
+  for (auto& v : hull.mesh_W.vertices) v = BoxPose() * v;
+  hull.color = cv::Scalar(230, 40, 0);
+  hull.alpha = 0.4;
+  RenderScene scene;
+  scene.domain = &domain;
+  scene.draw_table = false;
+  scene.draw_regions = false;
+  scene.clear_color = cv::Scalar(30, 90, 200);
+  scene.hulls.push_back(hull);
+  const cv::Mat over_colour = renderer.Render(camera, scene);
+  cv::Mat layer;
+  renderer.RenderPremultiplied(camera, scene, layer);
+  ASSERT_EQ(layer.type(), CV_8UC4);
+  ASSERT_EQ(layer.size(), over_colour.size());
+  EXPECT_EQ(layer.at<cv::Vec4b>(2, 2), cv::Vec4b(0, 0, 0, 0));
+  const cv::Point2f centre = Project(camera, BoxPose().translation());
+  const cv::Vec4b covered = layer.at<cv::Vec4b>(cvRound(centre.y), cvRound(centre.x));
+  EXPECT_GT(covered[3], 0.4 * 255 - 3) << covered;  // two faces of 0.4 each: 0.64
+  EXPECT_LT(covered[3], 0.7 * 255) << covered;
+  double worst = 0;
+  for (int y = 0; y < layer.rows; ++y)
+    for (int x = 0; x < layer.cols; ++x) {
+      const cv::Vec4b q = layer.at<cv::Vec4b>(y, x);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_LE(q[c], q[3]) << "not premultiplied at " << x << "," << y;
+        const double composited = scene.clear_color[c] * (1 - q[3] / 255.0) + q[c];
+        worst = std::max(worst, std::abs(composited - over_colour.at<cv::Vec3b>(y, x)[c]));
+      }
+    }
+  EXPECT_LE(worst, 2.0);
+
+  scene.hulls.clear();
+  scene.objects.push_back({1, BoxPose(), cv::Scalar(0, 0, 255), 1.0});
+  renderer.RenderPremultiplied(camera, scene, layer);
+  EXPECT_EQ(layer.at<cv::Vec4b>(cvRound(centre.y), cvRound(centre.x))[3], 255);
+}
+
 TEST(SceneRendererTest, TranslucentObjectLetsTheBackgroundThrough) {
   Renderer renderer({kWidth, kHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
