@@ -109,6 +109,13 @@ struct VideoReader::Impl {
     throw std::runtime_error(container.path + ": " + what + ": " + libav::ErrorText(code));
   }
 
+  // The next decoded picture in `frame`; false at the end, and after it.
+  bool Next() {
+    if (ended) return false;
+    ended = !Decode();
+    return !ended;
+  }
+
   // The next decoded picture in `frame`; false at the end.
   bool Decode() {
     while (true) {
@@ -166,11 +173,7 @@ VideoReader::~VideoReader() = default;
 
 bool VideoReader::Read(cv::Mat& bgr) {
   Impl& m = *impl_;
-  if (m.ended) return false;
-  if (!m.Decode()) {
-    m.ended = true;
-    return false;
-  }
+  if (!m.Next()) return false;
   const AVFrame& picture = *m.frame;
   if (m.frames_read == 0 && m.width <= 0) {
     m.width = picture.width;
@@ -231,11 +234,7 @@ VideoColour VideoReader::colour() const {
 
 bool VideoReader::ReadYuv420(Yuv420Frame& yuv) {
   Impl& m = *impl_;
-  if (m.ended) return false;
-  if (!m.Decode()) {
-    m.ended = true;
-    return false;
-  }
+  if (!m.Next()) return false;
   const AVFrame& picture = *m.frame;
   const auto format = static_cast<AVPixelFormat>(picture.format);
   if (format != AV_PIX_FMT_YUV420P || picture.color_range == AVCOL_RANGE_JPEG || picture.width != m.width ||

@@ -22,6 +22,20 @@ inline bool BothTransparent(const uint8_t* p) {
   return (two & 0xff000000ff000000ull) == 0;
 }
 
+#if CV_SIMD128
+// 16 pixels of one channel: round(under (255 - a) / 255) + top, with
+// `keep` = 255 - a widened to 16 bits; saturating.
+inline cv::v_uint8x16 Over16(const cv::v_uint8x16& under, const cv::v_uint16x8 keep[2], const cv::v_uint8x16& top) {
+  cv::v_uint16x8 q[2], o[2];
+  cv::v_expand(under, q[0], q[1]);
+  for (int h = 0; h < 2; ++h) {
+    const cv::v_uint16x8 t = cv::v_mul_wrap(q[h], keep[h]) + cv::v_setall_u16(128);
+    o[h] = (t + (t >> 8)) >> 8;
+  }
+  return cv::v_pack(o[0], o[1]) + top;
+}
+#endif
+
 // dst = s + dst (255 - s alpha) / 255 over n premultiplied BGRA pixels,
 // with s = src scaled by opacity / 256 (256: as it is).
 void OverRow(uint8_t* dst, const uint8_t* src, int n, int opacity = 256) {
@@ -47,16 +61,8 @@ void OverRow(uint8_t* dst, const uint8_t* src, int n, int opacity = 256) {
     v_load_deinterleave(dst + 4 * x, db, dg, dr, da);
     v_uint16x8 keep[2];
     v_expand(v_setall_u8(255) - sa, keep[0], keep[1]);
-    const auto over = [&](const v_uint8x16& under, const v_uint8x16& top) {
-      v_uint16x8 q[2], o[2];
-      v_expand(under, q[0], q[1]);
-      for (int h = 0; h < 2; ++h) {
-        const v_uint16x8 t = v_mul_wrap(q[h], keep[h]) + v_setall_u16(128);
-        o[h] = (t + (t >> 8)) >> 8;
-      }
-      return v_pack(o[0], o[1]) + top;  // saturating
-    };
-    v_store_interleave(dst + 4 * x, over(db, sb), over(dg, sg), over(dr, sr), over(da, sa));
+    v_store_interleave(dst + 4 * x, Over16(db, keep, sb), Over16(dg, keep, sg), Over16(dr, keep, sr),
+                       Over16(da, keep, sa));
   }
 #endif
   for (; x < n; ++x) {
@@ -260,16 +266,7 @@ void OverlayLayer::CompositeOver(cv::Mat& bgr) const {
       v_load_deinterleave(p + 3 * x, pb, pg, pr);
       v_uint16x8 keep[2];
       v_expand(v_setall_u8(255) - la, keep[0], keep[1]);
-      const auto over = [&](const v_uint8x16& picture, const v_uint8x16& layer) {
-        v_uint16x8 q[2], o[2];
-        v_expand(picture, q[0], q[1]);
-        for (int h = 0; h < 2; ++h) {
-          const v_uint16x8 t = v_mul_wrap(q[h], keep[h]) + v_setall_u16(128);
-          o[h] = (t + (t >> 8)) >> 8;
-        }
-        return v_pack(o[0], o[1]) + layer;  // saturating
-      };
-      v_store_interleave(p + 3 * x, over(pb, lb), over(pg, lg), over(pr, lr));
+      v_store_interleave(p + 3 * x, Over16(pb, keep, lb), Over16(pg, keep, lg), Over16(pr, keep, lr));
     }
 #endif
     for (; x < e; ++x) {
