@@ -207,7 +207,7 @@ YuvMatrix MatrixOf(const VideoColour& colour) {
 
 // True when nothing but this frame refers to its pixels (an atomic read:
 // the encoder may let go of its reference on another thread).
-bool Unshared(const cv::Mat& m) { return m.u == nullptr || CV_XADD(&m.u->refcount, 0) == 1; }
+bool Unshared(const cv::Mat& m) { return m.u == nullptr || __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) == 1; }
 bool Unshared(const Yuv420Frame& f) { return Unshared(f.y) && Unshared(f.u) && Unshared(f.v); }
 
 // Three stages on three threads: decoding (when `decode`), drawing (this
