@@ -11,8 +11,9 @@
 # cost, as ffmpeg's is of its), on three demos (`--all`, one process,
 # against three ffmpeg runs), and on a camera-like copy of the first video
 # (the synthetic sample with sensor noise added by ffmpeg's noise filter:
-# real footage costs the encoder far more than the flat-shaded sample). CPU
-# time (user + system) is given beside the wall time.
+# real footage costs the encoder far more than the flat-shaded sample), and
+# on the first demo as PNG pictures (the BOP form) against ffmpeg encoding
+# the same pictures. CPU time (user + system) is given beside the wall time.
 set -euo pipefail
 build="${1:-build}"
 work="${2:-$(mktemp -d)}"
@@ -107,3 +108,31 @@ noisy_s=$(printf '%s\n' "${noisy_runs[@]}" | best)
 ffmpeg_noisy_s=$(printf '%s\n' "${ffmpeg_noisy_runs[@]}" | best)
 printf "noisy:     the same demo, camera-like video: export video %.2f s, ffmpeg %.2f s, ratio %.2f x\n" \
   "$noisy_s" "$ffmpeg_noisy_s" "$(echo "$noisy_s / $ffmpeg_noisy_s" | bc -l)"
+
+# The first demo again as an image sequence (rgb/000000.png ..., the BOP
+# form), against ffmpeg encoding the same pictures.
+sequence="$work/sequence"
+if [ ! -f "$work/sequence.db" ]; then
+  rm -rf "$sequence"
+  mkdir -p "$sequence/demos/000001/rgb"
+  for f in "$work"/kitchen/demos/000001/*; do
+    [ "$(basename "$f")" = rgb.mp4 ] || cp -r "$f" "$sequence/demos/000001/"
+  done
+  for f in "$work"/kitchen/*; do [ "$(basename "$f")" = demos ] || cp -r "$f" "$sequence/"; done
+  # The demo names no video: its frames are the pictures (perl is in every
+  # Debian system).
+  perl -0pi -e 's/,\s*"video"\s*:\s*"[^"]*"//; s/"video"\s*:\s*"[^"]*"\s*,?//' "$sequence/demos/000001/demo.json"
+  ffmpeg -nostdin -v error -i "$video" -start_number 0 "$sequence/demos/000001/rgb/%06d.png"
+  "$motive" import "$sequence" --db "$work/sequence.db" >/dev/null 2>&1
+  "$motive" reason --all --db "$work/sequence.db" --set planner_iterations=300 >/dev/null 2>&1
+fi
+sequence_runs=() ffmpeg_sequence_runs=()
+fps=$(ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 "$video")
+for i in $(seq "$runs"); do
+  sequence_runs+=("$(time_of "$motive" export video 000001 --db "$work/sequence.db" -o "$work/sequence_overlay.mp4" --codec "$codec" --force)")
+  ffmpeg_sequence_runs+=("$(time_of ffmpeg -nostdin -y -v error -framerate "$fps" -i "$sequence/demos/000001/rgb/%06d.png" "${ffmpeg_args[@]}" -pix_fmt yuv420p "$work/transcode.mp4")")
+done
+sequence_s=$(printf '%s\n' "${sequence_runs[@]}" | best)
+ffmpeg_sequence_s=$(printf '%s\n' "${ffmpeg_sequence_runs[@]}" | best)
+printf "pictures:  the same demo as PNG pictures: export video %.2f s, ffmpeg %.2f s, ratio %.2f x\n" \
+  "$sequence_s" "$ffmpeg_sequence_s" "$(echo "$sequence_s / $ffmpeg_sequence_s" | bc -l)"
