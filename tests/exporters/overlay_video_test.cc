@@ -317,6 +317,34 @@ TEST(OverlayVideo, KeepsTheSourcesColourTags) {
   }
 }
 
+// Videos that are not limited-range 4:2:0 (4:4:4, full range) go through
+// BGR: the frames are the same, only not composited on their planes.
+TEST(OverlayVideo, OtherPixelFormatsGoThroughBgr) {
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg is not installed";
+  for (const std::string format : {"yuv444p", "yuvj420p"}) {
+    Project p = MakeProject();
+    const fs::path source = p.dir / "rgb.mp4";
+    const fs::path converted = p.dir / "converted.mp4";
+    ASSERT_EQ(std::system(("ffmpeg -nostdin -v error -y -i '" + source.string() + "' -c:v libx264 -crf 10 -pix_fmt " +
+                           format + " '" + converted.string() + "'")
+                              .c_str()),
+              0);
+    fs::rename(converted, source);
+    const fs::path out = p.dir / "overlay.mp4";
+    OverlayVideoOptions options;
+    options.layers = OverlayLayers::None();
+    const OverlayVideoResult result = ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+    EXPECT_FALSE(result.yuv_passthrough) << format;
+    EXPECT_EQ(result.frames, kFrames) << format;
+    cv::VideoCapture capture(out.string(), cv::CAP_FFMPEG);
+    cv::Mat frame;
+    for (int f = 0; f < kFrames; ++f) {
+      ASSERT_TRUE(capture.read(frame)) << format << " frame " << f;
+      EXPECT_NEAR(cv::mean(frame)[1], GreyOfFrame(f), 4.9) << format << " frame " << f;
+    }
+  }
+}
+
 TEST(OverlayVideo, DemoWithoutVideoGetsTheRenderedScene) {
   Project p = MakeProject();
   const fs::path out = p.dir / "rendered.mp4";
