@@ -173,9 +173,26 @@ void Mp4Writer::Write(const cv::Mat& bgr) {
   // allocates a fresh one rather than overwrite it.
   int status = av_frame_make_writable(m.frame);
   if (status < 0) m.Fail("cannot allocate a frame", status);
-  const uint8_t* source[1] = {bgr.data};
-  const int source_stride[1] = {static_cast<int>(bgr.step[0])};
-  sws_scale(m.convert, source, source_stride, 0, bgr.rows, m.frame->data, m.frame->linesize);
+  if (m.encoder->pix_fmt == AV_PIX_FMT_YUV420P) {
+    // Rounded to the nearest level, chroma from each 2×2 block's mean
+    // (swscale's conversion comes out about a level low).
+    Yuv420Planes planes;
+    planes.y = m.frame->data[0];
+    planes.u = m.frame->data[1];
+    planes.v = m.frame->data[2];
+    planes.y_stride = m.frame->linesize[0];
+    planes.u_stride = m.frame->linesize[1];
+    planes.v_stride = m.frame->linesize[2];
+    planes.width = m.encoder->width;
+    planes.height = m.encoder->height;
+    VideoColour colour;
+    colour.matrix = m.encoder->colorspace;
+    BgrToYuv420(bgr, planes, MatrixOf(colour));
+  } else {
+    const uint8_t* source[1] = {bgr.data};
+    const int source_stride[1] = {static_cast<int>(bgr.step[0])};
+    sws_scale(m.convert, source, source_stride, 0, bgr.rows, m.frame->data, m.frame->linesize);
+  }
   m.frame->pts = m.next_pts++;
   m.Encode(m.frame);
 }

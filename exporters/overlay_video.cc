@@ -192,19 +192,6 @@ class FirstError {
   std::exception_ptr error_;
 };
 
-// The luma weights of a stream's matrix (as libav reads an untagged one:
-// BT.601).
-YuvMatrix MatrixOf(const VideoColour& colour) {
-  switch (colour.matrix) {
-    case 1: return {0.2126, 0.0722};   // AVCOL_SPC_BT709
-    case 4: return {0.30, 0.11};       // AVCOL_SPC_FCC
-    case 7: return {0.212, 0.087};     // AVCOL_SPC_SMPTE240M
-    case 9:                            // AVCOL_SPC_BT2020_NCL
-    case 10: return {0.2627, 0.0593};  // AVCOL_SPC_BT2020_CL
-    default: return {0.299, 0.114};    // BT.601 (BT470BG, SMPTE170M) and untagged
-  }
-}
-
 // True when nothing but this frame refers to its pixels (an atomic read:
 // the encoder may let go of its reference on another thread).
 bool Unshared(const cv::Mat& m) { return m.u == nullptr || __atomic_load_n(&m.u->refcount, __ATOMIC_ACQUIRE) == 1; }

@@ -58,6 +58,17 @@ std::string CodecName(const AVCodecParameters& parameters) {
 
 }  // namespace
 
+YuvMatrix MatrixOf(const VideoColour& colour) {
+  switch (static_cast<AVColorSpace>(colour.matrix)) {
+    case AVCOL_SPC_BT709: return {0.2126, 0.0722};
+    case AVCOL_SPC_FCC: return {0.30, 0.11};
+    case AVCOL_SPC_SMPTE240M: return {0.212, 0.087};
+    case AVCOL_SPC_BT2020_NCL:
+    case AVCOL_SPC_BT2020_CL: return {0.2627, 0.0593};
+    default: return {0.299, 0.114};  // BT.601 (BT470BG, SMPTE170M) and untagged
+  }
+}
+
 VideoInfo ProbeVideo(const std::string& path) {
   Container container(path);
   const AVStream* stream = container.stream();

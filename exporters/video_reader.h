@@ -5,6 +5,8 @@
 // nothing seeks, so nothing drifts.
 #pragma once
 
+#include "render/overlay_layer.h"
+
 #include <opencv2/core.hpp>
 
 #include <memory>
@@ -28,6 +30,10 @@ struct VideoColour {
   int primaries = 2;
   int transfer = 2;
 };
+
+/// The luma weights of a colour description's matrix, as libav reads an
+/// untagged stream: BT.601.
+YuvMatrix MatrixOf(const VideoColour& colour);
 
 /// A decoded 8-bit Y'CbCr 4:2:0 frame in memory of its own: luma
 /// width×height, Cb and Cr (width/2)×(height/2), each CV_8UC1.

@@ -422,12 +422,81 @@ struct YuvBlend {
     v_store(luma, v_pack(out[0], out[1]));
   }
 
+  // Columns [x, x + 16) of a row pair of an opaque BGR picture, converted.
+  void ConvertChunk(const uint8_t* bgr0, const uint8_t* bgr1, uint8_t* luma0, uint8_t* luma1, uint8_t* cb,
+                    uint8_t* cr, int x) const {
+    using namespace cv;
+    v_uint8x16 b0, g0, r0, b1, g1, r1;
+    v_load_deinterleave(bgr0 + 3 * x, b0, g0, r0);
+    v_load_deinterleave(bgr1 + 3 * x, b1, g1, r1);
+    const auto luma = [&](const v_uint8x16& b, const v_uint8x16& g, const v_uint8x16& r) {
+      v_uint16x8 bw[2], gw[2], rw[2], out[2];
+      v_expand(b, bw[0], bw[1]);
+      v_expand(g, gw[0], gw[1]);
+      v_expand(r, rw[0], rw[1]);
+      for (int h = 0; h < 2; ++h)
+        out[h] = (v_mul_wrap(rw[h], v_setall_u16(cy_r)) + v_mul_wrap(gw[h], v_setall_u16(cy_g)) +
+                  v_mul_wrap(bw[h], v_setall_u16(cy_b)) + v_setall_u16(16 * 256 + 128)) >> 8;
+      return v_pack(out[0], out[1]);
+    };
+    v_store(luma0 + x, luma(b0, g0, r0));
+    v_store(luma1 + x, luma(b1, g1, r1));
+    const auto sums = [](const v_uint8x16& top, const v_uint8x16& bottom) {
+      const v_uint16x8 t = v_reinterpret_as_u16(top), u = v_reinterpret_as_u16(bottom);
+      const v_uint16x8 low = v_setall_u16(0xff);
+      return v_reinterpret_as_s16((t & low) + (t >> 8) + (u & low) + (u >> 8));
+    };
+    const v_int16x8 sb = sums(b0, b1), sg = sums(g0, g1), sr = sums(r0, r1), sa = v_setall_s16(1020);
+    v_int16x8 rg[2], ba[2];
+    v_zip(sr, sg, rg[0], rg[1]);
+    v_zip(sb, sa, ba[0], ba[1]);
+    const auto chroma = [&](uint8_t* out, const v_int16x8& k_rg, const v_int16x8& k_ba) {
+      v_int32x4 value[2];
+      for (int h = 0; h < 2; ++h)
+        value[h] = (v_dotprod(rg[h], k_rg) + v_dotprod(ba[h], k_ba) + v_setall_s32(32768)) >> 16;
+      v_pack_u_store(out, v_pack(value[0], value[1]));
+    };
+    chroma(cb + x / 2, cu_rg, cu_ba);
+    chroma(cr + x / 2, cv_rg, cv_ba);
+  }
+
   ushort cy_r, cy_g, cy_b, cy_16;
   cv::v_int16x8 cu_rg, cu_ba, cv_rg, cv_ba;  ///< per 65536/1020, interleaved as the sums are
 #endif
 };
 
 }  // namespace
+
+void BgrToYuv420(const cv::Mat& bgr, const Yuv420Planes& out, const YuvMatrix& matrix) {
+  if (bgr.type() != CV_8UC3 || bgr.cols != out.width || bgr.rows != out.height || out.width % 2 != 0 ||
+      out.height % 2 != 0)
+    throw std::invalid_argument("BgrToYuv420: a " + SizeText(bgr.cols, bgr.rows) + " picture with " +
+                                std::to_string(bgr.channels()) + " channels into " +
+                                SizeText(out.width, out.height) + " 4:2:0 planes");
+  const YuvBlend blend(matrix);
+  for (int cy = 0; cy < out.height / 2; ++cy) {
+    const uint8_t* bgr0 = bgr.ptr<uint8_t>(2 * cy);
+    const uint8_t* bgr1 = bgr.ptr<uint8_t>(2 * cy + 1);
+    uint8_t* luma0 = out.y + static_cast<ptrdiff_t>(2 * cy) * out.y_stride;
+    uint8_t* luma1 = luma0 + out.y_stride;
+    uint8_t* cb = out.u + static_cast<ptrdiff_t>(cy) * out.u_stride;
+    uint8_t* cr = out.v + static_cast<ptrdiff_t>(cy) * out.v_stride;
+    int x = 0;
+#if CV_SIMD128
+    for (; x + 16 <= out.width; x += 16) blend.ConvertChunk(bgr0, bgr1, luma0, luma1, cb, cr, x);
+#endif
+    for (; x < out.width; x += 2) {
+      int sum[3] = {0, 0, 0};
+      for (int k = 0; k < 4; ++k) {
+        const uint8_t* p = (k < 2 ? bgr0 : bgr1) + 3 * (x + k % 2);
+        (k < 2 ? luma0 : luma1)[x + k % 2] = blend.Luma(0, p[0], p[1], p[2], 255);
+        for (int c = 0; c < 3; ++c) sum[c] += p[c];
+      }
+      cb[x / 2] = YuvBlend::Chroma(0, 1020, blend.u_r * sum[2] + blend.u_g * sum[1] + blend.u_b * sum[0]);
+      cr[x / 2] = YuvBlend::Chroma(0, 1020, blend.v_r * sum[2] + blend.v_g * sum[1] + blend.v_b * sum[0]);
+    }
+  }
+}
 
 void OverlayLayer::CompositeOver(const Yuv420Planes& picture, const YuvMatrix& matrix) const {
   if (picture.width != pixels_.cols || picture.height != pixels_.rows || picture.width % 2 != 0 ||

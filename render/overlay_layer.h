@@ -35,6 +35,13 @@ struct Yuv420Planes {
 
 class OverlaySprite;
 
+/// 8-bit BGR (CV_8UC3) into limited-range Y'CbCr 4:2:0 planes of its size
+/// through `matrix`, each chroma sample from the mean of its 2×2 block: the
+/// composite of an opaque layer, rounded to the nearest level (swscale's
+/// conversion truncates, a level low). Throws std::invalid_argument for
+/// other sizes or types.
+void BgrToYuv420(const cv::Mat& bgr, const Yuv420Planes& out, const YuvMatrix& matrix);
+
 /// Premultiplied blue, green, red and alpha (CV_8UC4) the size of the picture.
 class OverlayLayer {
  public:

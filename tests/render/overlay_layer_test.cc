@@ -136,6 +136,47 @@ TEST(OverlayLayer, OpaqueColoursGiveTheirTextbookYCbCr) {
   }
 }
 
+// A BGR picture converted is the composite of it as an opaque layer: the
+// definition within a level, textbook values for the primaries.
+TEST(OverlayLayer, BgrToYuv420FollowsTheDefinition) {
+  for (const YuvMatrix& matrix : {YuvMatrix{}, YuvMatrix{0.2126, 0.0722}}) {
+    std::mt19937 random(11);
+    cv::Mat bgr(6, 70, CV_8UC3);
+    cv::RNG(random()).fill(bgr, cv::RNG::UNIFORM, 0, 256);
+    Planes planes(70, 6, random);
+    BgrToYuv420(bgr, planes.View(), matrix);
+    int worst = 0;
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 70; ++x) {
+        const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+        worst = std::max(worst, static_cast<int>(std::lround(
+                                    std::abs(planes.y.at<uchar>(y, x) - LumaOver(0, p[0], p[1], p[2], 255, matrix)))));
+      }
+    for (int cy = 0; cy < 3; ++cy)
+      for (int cx = 0; cx < 35; ++cx) {
+        double sum[4] = {0, 0, 0, 4 * 255.0};
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 2; ++dx)
+            for (int c = 0; c < 3; ++c) sum[c] += bgr.at<cv::Vec3b>(2 * cy + dy, 2 * cx + dx)[c];
+        double cb = 0, cr = 0;
+        ChromaOver(0, 0, sum, matrix, cb, cr);
+        worst = std::max(worst, static_cast<int>(std::lround(std::abs(planes.u.at<uchar>(cy, cx) - cb))));
+        worst = std::max(worst, static_cast<int>(std::lround(std::abs(planes.v.at<uchar>(cy, cx) - cr))));
+      }
+    EXPECT_LE(worst, 1) << "kr " << matrix.kr;
+  }
+  std::mt19937 random(12);
+  Planes planes(32, 2, random);
+  BgrToYuv420(cv::Mat(2, 32, CV_8UC3, cv::Scalar(0, 0, 255)), planes.View(), YuvMatrix{});
+  EXPECT_NEAR(planes.y.at<uchar>(0, 3), 81, 1);
+  EXPECT_NEAR(planes.u.at<uchar>(0, 3), 90, 1);
+  EXPECT_NEAR(planes.v.at<uchar>(0, 3), 240, 1);
+  BgrToYuv420(cv::Mat(2, 32, CV_8UC3, cv::Scalar(128, 128, 128)), planes.View(), YuvMatrix{});
+  EXPECT_EQ(planes.y.at<uchar>(1, 30), 126);  // 16 + 219/255 * 128 = 125.9
+  EXPECT_EQ(planes.u.at<uchar>(0, 15), 128);
+  EXPECT_THROW(BgrToYuv420(cv::Mat(2, 30, CV_8UC3), planes.View(), YuvMatrix{}), std::invalid_argument);
+}
+
 TEST(OverlayLayer, AClearLayerLeavesThePictureAsItWas) {
   std::mt19937 random(3);
   OverlayLayer layer;
