@@ -488,8 +488,11 @@ void BgrToYuv420(const cv::Mat& bgr, const Yuv420Planes& out, const YuvMatrix& m
     for (; x < out.width; x += 2) {
       int sum[3] = {0, 0, 0};
       for (int k = 0; k < 4; ++k) {
+        // (Not `(k < 2 ? luma0 : luma1)[...] = ...`: GCC 12 with
+        // -fsanitize=undefined drops one of those stores.)
         const uint8_t* p = (k < 2 ? bgr0 : bgr1) + 3 * (x + k % 2);
-        (k < 2 ? luma0 : luma1)[x + k % 2] = blend.Luma(0, p[0], p[1], p[2], 255);
+        uint8_t* row = k < 2 ? luma0 : luma1;
+        row[x + k % 2] = blend.Luma(0, p[0], p[1], p[2], 255);
         for (int c = 0; c < 3; ++c) sum[c] += p[c];
       }
       cb[x / 2] = YuvBlend::Chroma(0, 1020, blend.u_r * sum[2] + blend.u_g * sum[1] + blend.u_b * sum[0]);

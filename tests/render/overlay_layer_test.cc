@@ -149,8 +149,9 @@ TEST(OverlayLayer, BgrToYuv420FollowsTheDefinition) {
     for (int y = 0; y < 6; ++y)
       for (int x = 0; x < 70; ++x) {
         const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-        worst = std::max(worst, static_cast<int>(std::lround(
-                                    std::abs(planes.y.at<uchar>(y, x) - LumaOver(0, p[0], p[1], p[2], 255, matrix)))));
+        const double expected = LumaOver(0, p[0], p[1], p[2], 255, matrix);
+        EXPECT_NEAR(planes.y.at<uchar>(y, x), expected, 1.0) << "luma at " << x << "," << y;
+        worst = std::max(worst, static_cast<int>(std::lround(std::abs(planes.y.at<uchar>(y, x) - expected))));
       }
     for (int cy = 0; cy < 3; ++cy)
       for (int cx = 0; cx < 35; ++cx) {
