@@ -201,8 +201,9 @@ bool Unshared(const Yuv420Frame& f) { return Unshared(f.y) && Unshared(f.u) && U
 // thread, the GL context's), encoding. The decoder starts first and runs
 // ahead while the painter sweeps hulls and GL starts; bounded queues keep
 // memory flat, and written frames go back to the decoder (no page faults
-// from fresh buffers). read(Frame&) -> bool, draw(frame index, Frame&) (the
-// decoded frame, drawn in place; empty without decoding), write(const Frame&).
+// from fresh buffers). read(frame index, Frame&) (throws where the source
+// ends early), draw(frame index, Frame&) (the decoded frame, drawn in place;
+// empty without decoding), write(const Frame&).
 template <typename Frame, typename Read, typename Draw, typename Write>
 void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, FirstError& error) {
   BoundedQueue<Frame> decoded(24), drawn(4), recycled(12);
@@ -212,7 +213,7 @@ void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, F
       if (decode) {
         for (int f = 0; f < num_frames; ++f) {
           Frame frame = recycled.TryPop().value_or(Frame());
-          if (!read(f, frame)) break;
+          read(f, frame);
           if (!decoded.Push(std::move(frame))) break;
         }
       }
@@ -428,20 +429,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
         num_frames, true,
         [&](int f, Yuv420Frame& frame) {
           if (!source->ReadYuv420(frame)) throw EndedEarly(demo, f, num_frames);
-          return true;
         },
         [&](int f, Yuv420Frame& frame) {
           painter().DrawLayer(f, layer);
-          Yuv420Planes planes;
-          planes.y = frame.y.data;
-          planes.u = frame.u.data;
-          planes.v = frame.v.data;
-          planes.y_stride = static_cast<int>(frame.y.step[0]);
-          planes.u_stride = static_cast<int>(frame.u.step[0]);
-          planes.v_stride = static_cast<int>(frame.v.step[0]);
-          planes.width = frame.y.cols;
-          planes.height = frame.y.rows;
-          layer.CompositeOver(planes, matrix);
+          layer.CompositeOver(frame.View(), matrix);
         },
         [&](const Yuv420Frame& frame) {
           writer->WriteYuv420(frame);
@@ -453,7 +444,6 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
         num_frames, source.has_value(),
         [&](int f, cv::Mat& frame) {
           if (!source->Read(frame)) throw EndedEarly(demo, f, num_frames);
-          return true;
         },
         [&](int f, cv::Mat& image) {
           // In place over the decoded frame, which is ours.

@@ -39,6 +39,19 @@ YuvMatrix MatrixOf(const VideoColour& colour);
 /// width×height, Cb and Cr (width/2)×(height/2), each CV_8UC1.
 struct Yuv420Frame {
   cv::Mat y, u, v;
+  /// The planes as the overlay layer composites over them.
+  Yuv420Planes View() {
+    Yuv420Planes planes;
+    planes.y = y.data;
+    planes.u = u.data;
+    planes.v = v.data;
+    planes.y_stride = static_cast<int>(y.step[0]);
+    planes.u_stride = static_cast<int>(u.step[0]);
+    planes.v_stride = static_cast<int>(v.step[0]);
+    planes.width = y.cols;
+    planes.height = y.rows;
+    return planes;
+  }
 };
 
 /// The video's frame count, rate, size and codec, without decoding. Throws
