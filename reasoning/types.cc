@@ -46,6 +46,18 @@ ObjectTrack* DemoTracks::Find(int obj_id) {
   return nullptr;
 }
 
+bool ObjectTrack::present() const {
+  if (!rejected.empty()) return true;
+  for (const auto& s : samples)
+    if (s.known()) return true;
+  return false;
+}
+
+const ObjectTrack* DemoTracks::FindPresent(int obj_id) const {
+  const ObjectTrack* track = Find(obj_id);
+  return track != nullptr && track->present() ? track : nullptr;
+}
+
 const CameraFrame& DemoCamera::At(int frame) const {
   if (frames.empty()) throw std::logic_error("DemoCamera::At: the demo has no camera");
   if (frames.size() == 1) return frames.front();

@@ -27,6 +27,25 @@ struct TriangleMesh {
   Eigen::AlignedBox3d Bounds() const;
 };
 
+/// A continuous symmetry (BOP `symmetries_continuous`): the object looks the
+/// same after any rotation about `axis` through `offset` (model frame).
+struct ContinuousSymmetry {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();      ///< unit vector, model frame
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();     ///< a point of the axis, model frame, metres
+};
+
+/// The symmetries models_info.json declares for an object. A tracker's
+/// rotation of the object is known only up to these: X_WO and X_WO · S look
+/// the same for every S they generate.
+struct ObjectSymmetries {
+  std::vector<ContinuousSymmetry> continuous;
+  /// BOP `symmetries_discrete`: model-frame transforms (translation in
+  /// metres), the identity not listed.
+  std::vector<Eigen::Isometry3d> discrete;
+
+  bool empty() const { return continuous.empty() && discrete.empty(); }
+};
+
 /// One object of the domain, with its model.
 struct ObjectModel {
   std::string name;
@@ -37,6 +56,7 @@ struct ObjectModel {
   TriangleMesh mesh;         ///< Metres, object frame.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< Extent of the mesh bounds, metres.
   double diameter = 0.0;     ///< Largest distance between two vertices, metres.
+  ObjectSymmetries symmetries;  ///< from models_info.json; empty when none declared
 };
 
 /// A simple polygon in the table plane (world x, y), counter-clockwise.
@@ -71,8 +91,10 @@ struct Domain {
 };
 
 /// Whether a pose was seen by the tracker, filled in by interpolation, or
-/// is unknown. Stored as these integers.
-enum class PoseStatus : int { kMissing = 0, kObserved = 1, kInterpolated = 2 };
+/// is unknown. Stored as these integers. kRejected marks an observation that
+/// track filtering judged a gross error: it is kept as data (ObjectTrack's
+/// `rejected`) and never used as a pose.
+enum class PoseStatus : int { kMissing = 0, kObserved = 1, kInterpolated = 2, kRejected = 3 };
 
 struct PoseSample {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -82,10 +104,27 @@ struct PoseSample {
   bool known() const { return status != PoseStatus::kMissing; }
 };
 
+/// An observation that track filtering rejected (FORMATS.md pose status
+/// `rejected`): what the tracker reported, and why it was not believed.
+struct RejectedPose {
+  int frame = 0;
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< as reported
+  double score = 0.0;
+  std::string reason;  ///< e.g. "0.21 m from its neighbours' robust fit"
+};
+
 /// The poses of one object over every frame of a demo (index = frame).
+/// `samples` holds the poses motive uses (observed or interpolated);
+/// `rejected` the observations it does not, in frame order. A rejected
+/// frame's sample is missing, or interpolated over.
 struct ObjectTrack {
   int obj_id = 0;
   std::vector<PoseSample> samples;
+  std::vector<RejectedPose> rejected;
+
+  /// Whether the tracker reported the object at all in the demo (observed
+  /// or rejected): an object never observed is not in the scene (FORMATS.md).
+  bool present() const;
 };
 
 /// All pose tracks of a demo.
@@ -96,6 +135,8 @@ struct DemoTracks {
 
   const ObjectTrack* Find(int obj_id) const;
   ObjectTrack* Find(int obj_id);
+  /// The track of `obj_id` when that object is in the scene, else nullptr.
+  const ObjectTrack* FindPresent(int obj_id) const;
 };
 
 /// The camera of one frame: intrinsics and the world's pose in the camera
@@ -170,6 +211,10 @@ struct SegmentDecision {
   std::vector<std::string> intended;         ///< the task predicates judged intended
   double margin = 0.0;                       ///< posterior log-odds of the decision
   std::string reason;                        ///< one sentence: why (easy case, comparison)
+  /// Whether the tracking noise measured in the demo could flip the decision
+  /// (FORMATS.md `uncertain`), and one sentence saying why or why not.
+  bool uncertain = false;
+  std::string uncertainty;
 };
 
 }  // namespace motive
