@@ -90,6 +90,86 @@ std::vector<std::string> AtomsFromJson(const std::string& text) {
 
 }  // namespace
 
+std::string SymmetriesToJson(const ObjectSymmetries& symmetries) {
+  json out = json::object();
+  if (!symmetries.continuous.empty()) {
+    json list = json::array();
+    for (const auto& c : symmetries.continuous) {
+      const Eigen::Vector3d offset_mm = c.offset * 1e3;
+      list.push_back({{"axis", {c.axis.x(), c.axis.y(), c.axis.z()}},
+                      {"offset", {offset_mm.x(), offset_mm.y(), offset_mm.z()}}});
+    }
+    out["symmetries_continuous"] = std::move(list);
+  }
+  if (!symmetries.discrete.empty()) {
+    json list = json::array();
+    for (const auto& S : symmetries.discrete) {
+      json numbers = json::array();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) numbers.push_back(S.linear()(r, c));
+        numbers.push_back(S.translation()(r) * 1e3);
+      }
+      for (double v : {0.0, 0.0, 0.0, 1.0}) numbers.push_back(v);
+      list.push_back(std::move(numbers));
+    }
+    out["symmetries_discrete"] = std::move(list);
+  }
+  return out.dump();
+}
+
+ObjectSymmetries SymmetriesFromJson(const std::string& text) {
+  ObjectSymmetries symmetries;
+  if (text.empty()) return symmetries;
+  const auto fail = [&](const std::string& what) -> void {
+    throw StoreError("objects.symmetries: " + what + " in " + text.substr(0, 200));
+  };
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& e) {
+    fail(std::string("JSON does not parse (") + e.what() + ")");
+  }
+  if (!root.is_object()) fail("expected a JSON object");
+  auto numbers = [&](const json& value, size_t n, const std::string& what) {
+    if (!value.is_array() || value.size() != n) fail(what + " is not " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (const auto& v : value) {
+      if (!v.is_number()) fail(what + " is not " + std::to_string(n) + " numbers");
+      out.push_back(v.get<double>());
+    }
+    return out;
+  };
+  if (const auto it = root.find("symmetries_continuous"); it != root.end()) {
+    if (!it->is_array()) fail("symmetries_continuous is not an array");
+    for (const auto& entry : *it) {
+      if (!entry.is_object() || !entry.contains("axis")) fail("a continuous symmetry has no axis");
+      const auto axis = numbers(entry.at("axis"), 3, "axis");
+      ContinuousSymmetry c;
+      c.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+      if (!(c.axis.norm() > 0) || !c.axis.allFinite()) fail("axis is zero");
+      c.axis.normalize();
+      if (entry.contains("offset")) {
+        const auto offset = numbers(entry.at("offset"), 3, "offset");
+        c.offset = Eigen::Vector3d(offset[0], offset[1], offset[2]) * 1e-3;
+      }
+      symmetries.continuous.push_back(c);
+    }
+  }
+  if (const auto it = root.find("symmetries_discrete"); it != root.end()) {
+    if (!it->is_array()) fail("symmetries_discrete is not an array");
+    for (const auto& entry : *it) {
+      const auto m = numbers(entry, 16, "a discrete symmetry");
+      Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) S.linear()(r, c) = m[static_cast<size_t>(4 * r + c)];
+        S.translation()(r) = m[static_cast<size_t>(4 * r + 3)] * 1e-3;
+      }
+      symmetries.discrete.push_back(S);
+    }
+  }
+  return symmetries;
+}
+
 std::string UtcNow() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm utc{};
@@ -303,16 +383,19 @@ void Database::WriteDomain(const Domain& domain, const std::string& source_json,
     const auto triangle_bytes = ToBytes(triangles);
     Prepared("object.upsert",
              "INSERT INTO objects(obj_id, name, ingredient, container, mesh_file, size_x, size_y, size_z, "
-             "diameter, mesh_vertices, mesh_triangles) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11) "
+             "diameter, mesh_vertices, mesh_triangles, symmetries) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+             "?10, ?11, ?12) "
              "ON CONFLICT(obj_id) DO UPDATE SET name = excluded.name, ingredient = excluded.ingredient, "
              "container = excluded.container, mesh_file = excluded.mesh_file, size_x = excluded.size_x, "
              "size_y = excluded.size_y, size_z = excluded.size_z, diameter = excluded.diameter, "
-             "mesh_vertices = excluded.mesh_vertices, mesh_triangles = excluded.mesh_triangles")
+             "mesh_vertices = excluded.mesh_vertices, mesh_triangles = excluded.mesh_triangles, "
+             "symmetries = excluded.symmetries")
         .Bind(1, object.obj_id).Bind(2, object.name).Bind(3, object.ingredient ? 1 : 0)
         .Bind(4, object.container ? 1 : 0).Bind(5, object.mesh_file).Bind(6, object.size.x())
         .Bind(7, object.size.y()).Bind(8, object.size.z()).Bind(9, object.diameter)
         .BindBlob(10, vertex_bytes.data(), vertex_bytes.size())
         .BindBlob(11, triangle_bytes.data(), triangle_bytes.size())
+        .Bind(12, SymmetriesToJson(object.symmetries))
         .Run();
   }
 }
@@ -345,7 +428,7 @@ Domain Database::ReadDomain() {
   }
   auto& o = Prepared("objects.read",
                      "SELECT obj_id, name, ingredient, container, mesh_file, size_x, size_y, size_z, diameter, "
-                     "mesh_vertices, mesh_triangles FROM objects ORDER BY obj_id");
+                     "mesh_vertices, mesh_triangles, symmetries FROM objects ORDER BY obj_id");
   while (o.Step()) {
     ObjectModel object;
     object.obj_id = static_cast<int>(o.ColumnInt(0));
@@ -361,6 +444,7 @@ Domain Database::ReadDomain() {
     const auto triangles = FromBytes<int32_t>(o.ColumnBlob(10));
     for (size_t i = 0; i + 2 < triangles.size(); i += 3)
       object.mesh.triangles.emplace_back(triangles[i], triangles[i + 1], triangles[i + 2]);
+    object.symmetries = SymmetriesFromJson(o.ColumnText(11));
     domain.objects.push_back(std::move(object));
   }
   return domain;
@@ -370,7 +454,8 @@ Domain Database::ReadDomain() {
 
 namespace {
 constexpr const char* kDemoColumns =
-    "id, name, task, fps, num_frames, goal, blocking_object, video, width, height, source_sha256, pose_source";
+    "id, name, task, fps, num_frames, goal, blocking_object, video, width, height, source_sha256, pose_source, "
+    "track_filter";
 
 DemoRecord ReadDemoRow(const Statement& s) {
   DemoRecord demo;
@@ -387,6 +472,7 @@ DemoRecord ReadDemoRow(const Statement& s) {
   demo.height = static_cast<int>(s.ColumnInt(9));
   demo.source_sha256 = s.ColumnText(10);
   demo.pose_source = s.ColumnText(11);
+  demo.track_filter_json = s.ColumnText(12);
   return demo;
 }
 }  // namespace
@@ -415,8 +501,8 @@ std::optional<DemoRecord> Database::ReadDemoById(int64_t id) {
 int64_t Database::WriteDemo(const DemoRecord& demo) {
   auto& s = Prepared("demos.insert",
                      "INSERT INTO demos(name, task, fps, num_frames, goal, blocking_object, video, width, height, "
-                     "source_sha256, pose_source, imported_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-                     "?11, ?12)");
+                     "source_sha256, pose_source, imported_at, track_filter) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+                     "?9, ?10, ?11, ?12, ?13)");
   s.Bind(1, demo.info.id).Bind(2, demo.info.task).Bind(3, demo.info.fps).Bind(4, demo.info.num_frames);
   if (demo.info.has_goal) {
     std::vector<std::string> goal = demo.info.goal;
@@ -426,7 +512,8 @@ int64_t Database::WriteDemo(const DemoRecord& demo) {
     s.BindNull(5);
   }
   s.Bind(6, demo.info.blocking_object).Bind(7, demo.info.video).Bind(8, demo.width).Bind(9, demo.height)
-      .Bind(10, demo.source_sha256).Bind(11, demo.pose_source).Bind(12, UtcNow());
+      .Bind(10, demo.source_sha256).Bind(11, demo.pose_source).Bind(12, UtcNow())
+      .Bind(13, demo.track_filter_json.empty() ? std::string("{}") : demo.track_filter_json);
   s.Run();
   return sqlite3_last_insert_rowid(db_);
 }
@@ -513,6 +600,21 @@ void Database::WriteTracks(int64_t demo_id, const DemoTracks& tracks) {
       s.Run();
     }
   }
+  Prepared("rejected.delete", "DELETE FROM rejected_poses WHERE demo_id = ?1").Bind(1, demo_id).Run();
+  auto& r = Prepared("rejected.insert",
+                     "INSERT INTO rejected_poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+  for (const auto& track : tracks.tracks) {
+    for (const auto& rejected : track.rejected) {
+      const Eigen::Quaterniond q(rejected.X_WO.linear());
+      const Eigen::Vector3d& t = rejected.X_WO.translation();
+      r.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, rejected.frame)
+          .Bind(4, t.x()).Bind(5, t.y()).Bind(6, t.z())
+          .Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z())
+          .Bind(11, rejected.score).Bind(12, rejected.reason);
+      r.Run();
+    }
+  }
 }
 
 DemoTracks Database::ReadTracks(int64_t demo_id) {
@@ -545,22 +647,59 @@ DemoTracks Database::ReadTracks(int64_t demo_id) {
     sample.score = s.ColumnDouble(9);
     sample.status = static_cast<PoseStatus>(s.ColumnInt(10));
   }
+  auto& r = Prepared("rejected.read",
+                     "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason FROM rejected_poses "
+                     "WHERE demo_id = ?1 ORDER BY obj_id, frame");
+  r.Bind(1, demo_id);
+  while (r.Step()) {
+    const auto it = index.find(static_cast<int>(r.ColumnInt(0)));
+    const int64_t frame = r.ColumnInt(1);
+    if (it == index.end() || frame < 0 || frame >= tracks.num_frames) continue;
+    RejectedPose rejected;
+    rejected.frame = static_cast<int>(frame);
+    Eigen::Quaterniond q(r.ColumnDouble(5), r.ColumnDouble(6), r.ColumnDouble(7), r.ColumnDouble(8));
+    rejected.X_WO.linear() = q.normalized().toRotationMatrix();
+    rejected.X_WO.translation() = Eigen::Vector3d(r.ColumnDouble(2), r.ColumnDouble(3), r.ColumnDouble(4));
+    rejected.score = r.ColumnDouble(9);
+    rejected.reason = r.ColumnText(10);
+    tracks.tracks[it->second].rejected.push_back(std::move(rejected));
+  }
   return tracks;
 }
 
 PoseCounts Database::CountPoses(int64_t demo_id) {
   PoseCounts counts;
+  // An object is in the demo's scene when the tracker reported it at least
+  // once (observed or rejected); the others are absent, not missing.
   auto& s = Prepared("poses.count",
-                     "SELECT (SELECT num_frames FROM demos WHERE id = ?1) * (SELECT COUNT(*) FROM objects), "
-                     "SUM(status = 1), SUM(status = 2) FROM poses WHERE demo_id = ?1");
+                     "SELECT (SELECT num_frames FROM demos WHERE id = ?1), "
+                     "(SELECT COUNT(*) FROM (SELECT obj_id FROM poses WHERE demo_id = ?1 AND status = 1 "
+                     "UNION SELECT obj_id FROM rejected_poses WHERE demo_id = ?1)), "
+                     "(SELECT COUNT(*) FROM poses WHERE demo_id = ?1 AND status = 1), "
+                     "(SELECT COUNT(*) FROM poses WHERE demo_id = ?1 AND status = 2), "
+                     "(SELECT COUNT(*) FROM rejected_poses WHERE demo_id = ?1)");
   s.Bind(1, demo_id);
   if (s.Step()) {
-    counts.expected = s.ColumnInt(0);
-    counts.observed = s.ColumnInt(1);
-    counts.interpolated = s.ColumnInt(2);
+    counts.objects_present = s.ColumnInt(1);
+    counts.expected = s.ColumnInt(0) * counts.objects_present;
+    counts.observed = s.ColumnInt(2);
+    counts.interpolated = s.ColumnInt(3);
+    counts.rejected = s.ColumnInt(4);
   }
   return counts;
 }
+
+std::vector<int> Database::ReadPresentObjects(int64_t demo_id) {
+  auto& s = Prepared("poses.present",
+                     "SELECT obj_id FROM poses WHERE demo_id = ?1 AND status = 1 "
+                     "UNION SELECT obj_id FROM rejected_poses WHERE demo_id = ?1 ORDER BY obj_id");
+  s.Bind(1, demo_id);
+  std::vector<int> ids;
+  while (s.Step()) ids.push_back(static_cast<int>(s.ColumnInt(0)));
+  return ids;
+}
+
+int64_t Database::NumRejectedPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM rejected_poses"); }
 
 int64_t Database::NumPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM poses"); }
 
@@ -756,14 +895,18 @@ void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_rev
                          {"unblocks", ids_of(decision.unblocks)},
                          {"hypotheses", hypotheses},
                          {"intended", decision.intended},
-                         {"reason", decision.reason}};
+                         {"reason", decision.reason},
+                         {"uncertain", decision.uncertain},
+                         {"uncertainty", decision.uncertainty}};
   const auto path_bytes = ToBytes(paths);
   Prepared("decisions.upsert",
            "INSERT OR REPLACE INTO decisions(run_id, segment_id, segment_revision, decision, margin, "
-           "observed_cost, evidence, paths, stale, computed_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, 0, ?9)")
+           "observed_cost, evidence, paths, stale, computed_at, uncertain) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+           "0, ?9, ?10)")
       .Bind(1, run_id).Bind(2, segment_id).Bind(3, segment_revision).Bind(4, decision.decision)
       .Bind(5, decision.margin).Bind(6, decision.observed_cost).Bind(7, evidence.dump())
-      .BindBlob(8, path_bytes.data(), path_bytes.size()).Bind(9, UtcNow()).Run();
+      .BindBlob(8, path_bytes.data(), path_bytes.size()).Bind(9, UtcNow()).Bind(10, decision.uncertain ? 1 : 0)
+      .Run();
 }
 
 std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo_id) {
@@ -780,7 +923,8 @@ std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo
   };
   auto& s = Prepared("decisions.read",
                      "SELECT dec.segment_id, dec.segment_revision, dec.decision, dec.margin, dec.observed_cost, "
-                     "dec.evidence, dec.paths, dec.stale FROM decisions dec JOIN segments s ON s.id = dec.segment_id "
+                     "dec.evidence, dec.paths, dec.stale, dec.uncertain FROM decisions dec JOIN segments s ON "
+                     "s.id = dec.segment_id "
                      "WHERE dec.run_id = ?1 AND s.demo_id = ?2 ORDER BY s.start_frame, s.obj_id, s.id");
   s.Bind(1, run_id).Bind(2, demo_id);
   std::vector<StoredDecision> out;
@@ -801,6 +945,10 @@ std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo
     d.unblocks = indices_of(evidence.at("unblocks"));
     d.intended = evidence.at("intended").get<std::vector<std::string>>();
     d.reason = evidence.value("reason", "");
+    // Decisions computed before schema version 3 have no uncertainty (NULL): not uncertain.
+    d.uncertain = !s.ColumnIsNull(8) && s.ColumnInt(8) != 0;
+    const auto uncertainty = evidence.find("uncertainty");
+    d.uncertainty = uncertainty != evidence.end() && uncertainty->is_string() ? uncertainty->get<std::string>() : "";
     const auto paths = FromBytes<double>(s.ColumnBlob(6));
     size_t cursor = 0;
     auto take = [&](size_t points) {
@@ -857,13 +1005,13 @@ void Database::MarkStale(int64_t demo_id, const std::vector<int64_t>& segment_id
 std::string Database::ReadDemoFingerprint(int64_t demo_id, int64_t run_id) {
   auto& d = Prepared("fingerprint.demo",
                      "SELECT name, task, fps, num_frames, COALESCE(goal, 'null'), blocking_object, source_sha256, "
-                     "pose_source, imported_at FROM demos WHERE id = ?1");
+                     "pose_source, imported_at, track_filter FROM demos WHERE id = ?1");
   d.Bind(1, demo_id);
   if (!d.Step()) return std::string();
   // JSON keeps the fields apart whatever text they hold.
   json fingerprint = json::array();
   json row = json::array();
-  for (int column = 0; column < 9; ++column)
+  for (int column = 0; column < 10; ++column)
     row.push_back(column == 2 ? json(d.ColumnDouble(column)) : json(d.ColumnText(column)));
   fingerprint.push_back(row);
   d.Reset();

@@ -19,7 +19,7 @@
 namespace motive {
 
 /// The schema version this program writes (PRAGMA user_version).
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 /// PRAGMA application_id of a motive project file ("MOTV").
 constexpr int32_t kApplicationId = 0x4D4F5456;
 
@@ -30,6 +30,10 @@ struct DemoRecord {
   int height = 0;
   std::string source_sha256;  ///< hash of the demo's input files, to detect changes
   std::string pose_source;    ///< "gt" or "csv"
+  /// The track filter's parameters the demo was imported with, as a JSON
+  /// object name → value (TrackFilterParams::ToParamSet); "{}" for a demo
+  /// imported before schema version 3, unfiltered.
+  std::string track_filter_json = "{}";
 };
 
 struct VideoRecord {
@@ -43,9 +47,16 @@ struct VideoRecord {
 };
 
 struct PoseCounts {
-  int64_t expected = 0;      ///< frames × objects
-  int64_t observed = 0;      ///< reported by the tracker
+  /// frames × the objects in the demo's scene: those with at least one
+  /// observed or rejected pose. An object never observed in the demo is
+  /// absent (FORMATS.md), not missing.
+  int64_t expected = 0;
+  int64_t observed = 0;      ///< reported by the tracker and kept
   int64_t interpolated = 0;  ///< filled in over short gaps
+  int64_t rejected = 0;      ///< reported, and rejected by the track filter as gross errors
+  int64_t objects_present = 0;
+  /// The share of the present objects' (object, frame) pairs without an
+  /// observed pose (rejected ones count as missing).
   double MissingFraction() const {
     return expected > 0 ? 1.0 - static_cast<double>(observed) / static_cast<double>(expected) : 0.0;
   }
@@ -169,7 +180,11 @@ class Database {
   void WriteTracks(int64_t demo_id, const DemoTracks& tracks);
   DemoTracks ReadTracks(int64_t demo_id);
   PoseCounts CountPoses(int64_t demo_id);
+  /// The obj_ids with an observed or a rejected pose in the demo, sorted:
+  /// the objects of its scene. The domain's other objects are absent.
+  std::vector<int> ReadPresentObjects(int64_t demo_id);
   int64_t NumPoses();
+  int64_t NumRejectedPoses();
 
   // Segments, sorted by (start_frame, obj_id, id); a segment's index is its
   // position in that order.
@@ -248,5 +263,14 @@ class Database {
 
 /// The current time as ISO 8601 UTC ("2026-12-12T20:51:14Z").
 std::string UtcNow();
+
+/// Object symmetries as JSON text in BOP units, as models_info.json writes
+/// them: {"symmetries_continuous": [{"axis": [x, y, z], "offset": [mm]}],
+/// "symmetries_discrete": [[16 numbers, row-major 4×4, translation mm]]};
+/// a key is left out when it has no entries ("{}" without symmetries).
+std::string SymmetriesToJson(const ObjectSymmetries& symmetries);
+/// The inverse of SymmetriesToJson (metres inside). Throws StoreError when
+/// the text is not of that shape.
+ObjectSymmetries SymmetriesFromJson(const std::string& text);
 
 }  // namespace motive

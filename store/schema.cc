@@ -207,8 +207,81 @@ DROP TABLE edits;
 ALTER TABLE edits_v2 RENAME TO edits;
 )SQL";
 
+const char* const kMigrateV2ToV3 = R"SQL(
+-- Version 3: real tracker output (issue 14).
+-- Object symmetries as models_info.json declares them, in BOP units (mm):
+-- {"symmetries_continuous": [{"axis": [x,y,z], "offset": [x,y,z]}],
+--  "symmetries_discrete": [[16 numbers, row-major 4x4, mm]]}; '{}' for none.
+ALTER TABLE objects ADD COLUMN symmetries TEXT NOT NULL DEFAULT '{}';
+
+-- The track filter's parameters (JSON name -> value) the demo was imported
+-- with; '{}' for demos imported before version 3 (no filter).
+ALTER TABLE demos ADD COLUMN track_filter TEXT NOT NULL DEFAULT '{}';
+
+-- 1 when the measured tracking noise could flip the decision, else 0; NULL
+-- for decisions computed before version 3 (read as 0).
+ALTER TABLE decisions ADD COLUMN uncertain INTEGER;
+
+-- Observations the track filter rejected as gross errors: kept as data,
+-- never used as poses. The frame's pose in `poses` stays missing or is
+-- interpolated over.
+CREATE TABLE rejected_poses (
+  demo_id INTEGER NOT NULL REFERENCES demos(id) ON DELETE CASCADE,
+  obj_id  INTEGER NOT NULL REFERENCES objects(obj_id),
+  frame   INTEGER NOT NULL,
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,             -- metres, world, as reported
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  score  REAL NOT NULL,
+  reason TEXT NOT NULL,
+  PRIMARY KEY (demo_id, obj_id, frame)
+) WITHOUT ROWID;
+
+DROP VIEW pose_view;
+CREATE VIEW pose_view AS
+SELECT d.name AS demo, o.name AS object, p.frame, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz,
+       p.score, CASE p.status WHEN 1 THEN 'observed' ELSE 'interpolated' END AS status, NULL AS reason
+FROM poses p JOIN demos d ON d.id = p.demo_id JOIN objects o ON o.obj_id = p.obj_id
+UNION ALL
+SELECT d.name AS demo, o.name AS object, r.frame, r.x, r.y, r.z, r.qw, r.qx, r.qy, r.qz,
+       r.score, 'rejected' AS status, r.reason AS reason
+FROM rejected_poses r JOIN demos d ON d.id = r.demo_id JOIN objects o ON o.obj_id = r.obj_id;
+
+-- expected_poses counts only the objects in the demo's scene: those with an
+-- observed or a rejected pose (FORMATS.md: absent objects are not missing).
+DROP VIEW demo_view;
+CREATE VIEW demo_view AS
+SELECT d.name AS demo, d.task, d.fps, d.num_frames, d.blocking_object, d.goal AS true_goal,
+       (SELECT COUNT(*) FROM segments s WHERE s.demo_id = d.id) AS segments,
+       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 1) AS observed_poses,
+       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 2) AS interpolated_poses,
+       (SELECT COUNT(*) FROM rejected_poses r WHERE r.demo_id = d.id) AS rejected_poses,
+       d.num_frames * (SELECT COUNT(*) FROM
+          (SELECT obj_id FROM poses p WHERE p.demo_id = d.id AND p.status = 1
+           UNION SELECT obj_id FROM rejected_poses r WHERE r.demo_id = d.id)) AS expected_poses,
+       (SELECT g.atoms FROM goals g WHERE g.demo_id = d.id ORDER BY g.run_id DESC LIMIT 1) AS latest_goal
+FROM demos d;
+
+DROP VIEW segment_view;
+CREATE VIEW segment_view AS
+SELECT d.name AS demo, d.task AS task, s.id AS segment_id,
+       (SELECT COUNT(*) FROM segments s2 WHERE s2.demo_id = s.demo_id AND
+          (s2.start_frame < s.start_frame OR (s2.start_frame = s.start_frame AND
+           (s2.obj_id < s.obj_id OR (s2.obj_id = s.obj_id AND s2.id < s.id))))) AS segment_index,
+       o.name AS object, s.start_frame, s.end_frame, s.origin, s.revision,
+       dec.run_id AS run_id, dec.decision AS decision, dec.margin AS margin,
+       dec.observed_cost AS observed_cost, dec.stale AS stale,
+       l.judgement AS label, l.note AS label_note,
+       dec.uncertain AS uncertain
+FROM segments s
+JOIN demos d ON d.id = s.demo_id
+JOIN objects o ON o.obj_id = s.obj_id
+LEFT JOIN decisions dec ON dec.segment_id = s.id AND dec.run_id =
+       (SELECT MAX(run_id) FROM decisions WHERE segment_id = s.id)
+LEFT JOIN labels l ON l.segment_id = s.id;
+)SQL";
+
 const std::vector<const char*>& Migrations() {
-  static const std::vector<const char*> steps = {kMigrateV1ToV2};
+  static const std::vector<const char*> steps = {kMigrateV1ToV2, kMigrateV2ToV3};
   return steps;
 }
 

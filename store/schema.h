@@ -14,6 +14,10 @@ extern const char* const kCreateV1;
 /// Upgrades version 1 to 2 (edit ids never reused: AUTOINCREMENT).
 extern const char* const kMigrateV1ToV2;
 
+/// Upgrades version 2 to 3: object symmetries, rejected poses, the demos'
+/// track filter parameters, decisions' uncertainty, and the views over them.
+extern const char* const kMigrateV2ToV3;
+
 /// The upgrade steps in order: element k takes version k + 1 to k + 2.
 const std::vector<const char*>& Migrations();
 

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <filesystem>
 
 namespace motive {
@@ -192,9 +195,15 @@ TEST(Database, TracksRoundTripKeepsStatusAndMissingFrames) {
   ASSERT_NE(bowl, nullptr);
   for (const auto& s : bowl->samples) EXPECT_FALSE(s.known());
   const PoseCounts counts = db->CountPoses(demo_id);
-  EXPECT_EQ(counts.expected, 10);
+  // The bowl has no pose at all: it is not in the scene, so not missing.
+  EXPECT_EQ(counts.expected, 5);
+  EXPECT_EQ(counts.objects_present, 1);
   EXPECT_EQ(counts.observed, 3);
   EXPECT_EQ(counts.interpolated, 1);
+  EXPECT_EQ(counts.rejected, 0);
+  EXPECT_NEAR(counts.MissingFraction(), 0.4, 1e-12);
+  EXPECT_FALSE(bowl->present());
+  EXPECT_TRUE(box->rejected.empty());
 }
 
 TEST(Database, SegmentsAreOrderedAndEditedOnesSurviveAutomaticReplacement) {
@@ -320,6 +329,252 @@ TEST(Database, EditIdsAreNeverReusedAfterTheRedoBranchIsDropped) {
   ASSERT_EQ(edits.size(), 2u);
   EXPECT_EQ(edits[0].id, first);
   EXPECT_EQ(edits[1].id, third);
+}
+
+/// One column of one row, as text ("NULL" for NULL), read with SQLite itself.
+std::string QueryText(Database& db, const std::string& sql) {
+  sqlite3_stmt* statement = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db.handle(), sql.c_str(), -1, &statement, nullptr), SQLITE_OK) << sql;
+  std::string out = "<no row>";
+  if (sqlite3_step(statement) == SQLITE_ROW)
+    out = sqlite3_column_type(statement, 0) == SQLITE_NULL
+              ? "NULL"
+              : reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
+  sqlite3_finalize(statement);
+  return out;
+}
+
+TEST(Database, SymmetriesRoundTripInMetresAndAreStoredInBopMillimetres) {
+  const auto dir = MakeTempDir("db");
+  auto db = Database::Open((dir / "p.db").string());
+  Domain domain = SmallDomain();
+  ContinuousSymmetry spin;
+  spin.axis = Eigen::Vector3d(0, 0, 1);
+  spin.offset = Eigen::Vector3d(0.001, -0.002, 0.05);
+  domain.objects[1].symmetries.continuous.push_back(spin);  // the bowl
+  Eigen::Isometry3d half_turn = Eigen::Isometry3d::Identity();
+  half_turn.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  half_turn.translation() = Eigen::Vector3d(0.0, 0.0, 0.105);
+  domain.objects[0].symmetries.discrete.push_back(half_turn);  // the box
+  {
+    Transaction tx(*db);
+    db->WriteDomain(domain, "{}", "sha");
+    tx.Commit();
+  }
+  const Domain read = db->ReadDomain();
+  ASSERT_EQ(read.objects.size(), 2u);
+  const ObjectSymmetries& box = read.objects[0].symmetries;
+  const ObjectSymmetries& bowl = read.objects[1].symmetries;
+  EXPECT_TRUE(box.continuous.empty());
+  ASSERT_EQ(box.discrete.size(), 1u);
+  EXPECT_TRUE(box.discrete[0].matrix().isApprox(half_turn.matrix(), 1e-12)) << box.discrete[0].matrix();
+  ASSERT_EQ(bowl.continuous.size(), 1u);
+  EXPECT_TRUE(bowl.discrete.empty());
+  EXPECT_TRUE(bowl.continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_TRUE(bowl.continuous[0].offset.isApprox(spin.offset, 1e-12)) << bowl.continuous[0].offset.transpose();
+
+  // The column holds models_info.json's form: millimetres.
+  const auto bowl_json = nlohmann::json::parse(QueryText(*db, "SELECT symmetries FROM objects WHERE obj_id = 13"));
+  EXPECT_FALSE(bowl_json.contains("symmetries_discrete"));
+  EXPECT_NEAR(bowl_json["symmetries_continuous"][0]["offset"][2].get<double>(), 50.0, 1e-9);
+  const auto box_json = nlohmann::json::parse(QueryText(*db, "SELECT symmetries FROM objects WHERE obj_id = 2"));
+  ASSERT_EQ(box_json["symmetries_discrete"][0].size(), 16u);
+  EXPECT_NEAR(box_json["symmetries_discrete"][0][11].get<double>(), 105.0, 1e-9);
+  EXPECT_NEAR(box_json["symmetries_discrete"][0][0].get<double>(), -1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(box_json["symmetries_discrete"][0][15].get<double>(), 1.0);
+
+  // None declared: '{}'.
+  Domain plain = SmallDomain();
+  {
+    Transaction tx(*db);
+    db->WriteDomain(plain, "{}", "sha2");
+    tx.Commit();
+  }
+  EXPECT_EQ(QueryText(*db, "SELECT symmetries FROM objects WHERE obj_id = 13"), "{}");
+  EXPECT_TRUE(db->ReadDomain().objects[1].symmetries.empty());
+}
+
+TEST(Database, SymmetriesJsonOfAnotherShapeIsAStoreError) {
+  EXPECT_TRUE(SymmetriesFromJson("{}").empty());
+  EXPECT_TRUE(SymmetriesFromJson("").empty());
+  for (const char* bad : {"[", "[]", "{\"symmetries_continuous\": 3}", "{\"symmetries_continuous\": [{}]}",
+                          "{\"symmetries_continuous\": [{\"axis\": [0, 0]}]}",
+                          "{\"symmetries_continuous\": [{\"axis\": [0, 0, 0]}]}",
+                          "{\"symmetries_discrete\": [[1, 2, 3]]}", "{\"symmetries_discrete\": {}}"})
+    EXPECT_THROW(SymmetriesFromJson(bad), StoreError) << bad;
+}
+
+DemoTracks TracksWithRejections(int frames) {
+  DemoTracks tracks;
+  tracks.num_frames = frames;
+  tracks.fps = 30;
+  ObjectTrack box;
+  box.obj_id = 2;
+  box.samples.resize(static_cast<size_t>(frames));
+  for (int f = 0; f < frames; ++f) {
+    auto& s = box.samples[static_cast<size_t>(f)];
+    s.status = PoseStatus::kObserved;
+    s.score = 1.0;
+    s.X_WO = Eigen::Translation3d(0.5, 0.2, 0.0) * Eigen::Isometry3d::Identity();
+  }
+  // Frames 4 and 5 were gross errors: 4 is interpolated over, 5 left missing.
+  box.samples[4].status = PoseStatus::kInterpolated;
+  box.samples[5].status = PoseStatus::kMissing;
+  for (int f : {5, 4}) {  // out of order on purpose: ReadTracks sorts
+    RejectedPose r;
+    r.frame = f;
+    r.X_WO = Eigen::Translation3d(0.5, 0.2 + 0.1 * f, 0.3) * Eigen::AngleAxisd(0.2 * f, Eigen::Vector3d::UnitX());
+    r.score = 0.25 * f;
+    r.reason = "jump " + std::to_string(f);
+    box.rejected.push_back(r);
+  }
+  tracks.tracks.push_back(box);
+  // The bowl: only one observation, and it was rejected. Still in the scene.
+  ObjectTrack bowl;
+  bowl.obj_id = 13;
+  bowl.samples.resize(static_cast<size_t>(frames));
+  RejectedPose under;
+  under.frame = 2;
+  under.X_WO = Eigen::Translation3d(0.5, 0.5, -0.4) * Eigen::Isometry3d::Identity();
+  under.reason = "under the table";
+  bowl.rejected.push_back(under);
+  tracks.tracks.push_back(bowl);
+  return tracks;
+}
+
+TEST(Database, RejectedPosesRoundTripBesideTheSamplesAndCount) {
+  const auto dir = MakeTempDir("db");
+  auto db = Database::Open((dir / "p.db").string());
+  Transaction tx(*db);
+  db->WriteDomain(SmallDomain(), "{}", "sha");
+  const int64_t demo_id = db->WriteDemo(SmallDemo("000001", 10));
+  const DemoTracks written = TracksWithRejections(10);
+  db->WriteTracks(demo_id, written);
+  tx.Commit();
+
+  const DemoTracks read = db->ReadTracks(demo_id);
+  const ObjectTrack* box = read.Find(2);
+  ASSERT_NE(box, nullptr);
+  ASSERT_EQ(box->rejected.size(), 2u);
+  EXPECT_EQ(box->rejected[0].frame, 4);  // frame order
+  EXPECT_EQ(box->rejected[1].frame, 5);
+  EXPECT_EQ(box->rejected[1].reason, "jump 5");
+  EXPECT_DOUBLE_EQ(box->rejected[1].score, 1.25);
+  EXPECT_TRUE(box->rejected[1].X_WO.isApprox(written.tracks[0].rejected[0].X_WO, 1e-12));
+  EXPECT_EQ(box->samples[4].status, PoseStatus::kInterpolated);
+  EXPECT_EQ(box->samples[5].status, PoseStatus::kMissing);
+  const ObjectTrack* bowl = read.Find(13);
+  ASSERT_NE(bowl, nullptr);
+  ASSERT_EQ(bowl->rejected.size(), 1u);
+  EXPECT_TRUE(bowl->present());
+  EXPECT_NE(read.FindPresent(13), nullptr);
+
+  const PoseCounts counts = db->CountPoses(demo_id);
+  EXPECT_EQ(counts.objects_present, 2);
+  EXPECT_EQ(counts.expected, 20);
+  EXPECT_EQ(counts.observed, 8);
+  EXPECT_EQ(counts.interpolated, 1);
+  EXPECT_EQ(counts.rejected, 3);
+  EXPECT_EQ(db->ReadPresentObjects(demo_id), (std::vector<int>{2, 13}));
+  EXPECT_EQ(db->NumRejectedPoses(), 3);
+
+  // The views: pose_view has them as 'rejected' with the reason.
+  EXPECT_EQ(QueryText(*db, "SELECT COUNT(*) FROM pose_view WHERE status = 'rejected'"), "3");
+  EXPECT_EQ(QueryText(*db, "SELECT reason FROM pose_view WHERE status = 'rejected' AND object = 'bowl'"),
+            "under the table");
+  EXPECT_EQ(QueryText(*db, "SELECT COUNT(*) FROM pose_view WHERE status = 'observed' AND reason IS NULL"), "8");
+  EXPECT_EQ(QueryText(*db, "SELECT COUNT(*) FROM pose_view WHERE status = 'interpolated'"), "1");
+  EXPECT_EQ(QueryText(*db, "SELECT rejected_poses FROM demo_view"), "3");
+  EXPECT_EQ(QueryText(*db, "SELECT expected_poses FROM demo_view"), "20");
+
+  // Writing the tracks again replaces the rejected ones too; deleting the demo removes them.
+  {
+    Transaction again(*db);
+    DemoTracks fewer = written;
+    fewer.tracks[1].rejected.clear();
+    db->WriteTracks(demo_id, fewer);
+    again.Commit();
+  }
+  EXPECT_EQ(db->NumRejectedPoses(), 2);
+  EXPECT_EQ(db->CountPoses(demo_id).expected, 10);  // the bowl is absent now
+  EXPECT_EQ(db->ReadPresentObjects(demo_id), (std::vector<int>{2}));
+  {
+    Transaction gone(*db);
+    db->DeleteDemo(demo_id);
+    gone.Commit();
+  }
+  EXPECT_EQ(db->NumRejectedPoses(), 0);
+  EXPECT_TRUE(db->CheckIntegrity().empty());
+}
+
+TEST(Database, ADemoKeepsTheTrackFilterParametersItWasImportedWith) {
+  const auto dir = MakeTempDir("db");
+  auto db = Database::Open((dir / "p.db").string());
+  Transaction tx(*db);
+  DemoRecord demo = SmallDemo("000001");
+  demo.track_filter_json = R"({"filter_enabled":1.0,"filter_max_speed":2.5})";
+  db->WriteDemo(demo);
+  db->WriteDemo(SmallDemo("000002"));
+  tx.Commit();
+  EXPECT_EQ(db->ReadDemo("000001")->track_filter_json, demo.track_filter_json);
+  EXPECT_EQ(db->ReadDemo("000002")->track_filter_json, "{}");
+  // The fingerprint (what `reason` checks before it writes) sees it.
+  const int64_t id = db->ReadDemo("000001")->id;
+  const std::string before = db->ReadDemoFingerprint(id, 0);
+  sqlite3_exec(db->handle(), "UPDATE demos SET track_filter = '{}' WHERE name = '000001'", nullptr, nullptr, nullptr);
+  EXPECT_NE(db->ReadDemoFingerprint(id, 0), before);
+}
+
+TEST(Database, DecisionUncertaintyRoundTripsAndOldRowsReadAsCertain) {
+  const auto dir = MakeTempDir("db");
+  auto db = Database::Open((dir / "p.db").string());
+  Transaction tx(*db);
+  db->WriteDomain(SmallDomain(), "{}", "sha");
+  const int64_t demo_id = db->WriteDemo(SmallDemo("000001", 100));
+  db->ReplaceAutomaticSegments(demo_id, {{0, 2, 10, 20}, {0, 13, 30, 40}});
+  std::vector<int64_t> ids;
+  for (const auto& s : db->ReadSegments(demo_id)) ids.push_back(s.id);
+  RunRecord run;
+  run.method = "ours";
+  run.program_version = "test";
+  const int64_t run_id = db->WriteRun(run);
+  SegmentDecision d;
+  d.decision = "task";
+  d.margin = 0.1;
+  d.uncertain = true;
+  d.uncertainty = "2 of 20 resamplings of the measured noise (4.1 mm) flip it to motion.";
+  db->WriteDecision(run_id, ids[0], 1, d, ids);
+  d.segment_index = 1;
+  d.uncertain = false;
+  d.uncertainty = "No resampling of the measured noise flips it.";
+  db->WriteDecision(run_id, ids[1], 1, d, ids);
+  tx.Commit();
+
+  auto stored = db->ReadDecisions(run_id, demo_id);
+  ASSERT_EQ(stored.size(), 2u);
+  EXPECT_TRUE(stored[0].decision.uncertain);
+  EXPECT_EQ(stored[0].decision.uncertainty, "2 of 20 resamplings of the measured noise (4.1 mm) flip it to motion.");
+  EXPECT_FALSE(stored[1].decision.uncertain);
+  EXPECT_EQ(stored[1].decision.uncertainty, "No resampling of the measured noise flips it.");
+  EXPECT_EQ(QueryText(*db, "SELECT uncertain FROM decisions WHERE segment_id = " + std::to_string(ids[0])), "1");
+  const auto evidence = nlohmann::json::parse(
+      QueryText(*db, "SELECT evidence FROM decisions WHERE segment_id = " + std::to_string(ids[0])));
+  EXPECT_EQ(evidence.at("uncertain"), true);
+  EXPECT_EQ(evidence.at("uncertainty").get<std::string>(),
+            "2 of 20 resamplings of the measured noise (4.1 mm) flip it to motion.");
+  EXPECT_EQ(QueryText(*db, "SELECT uncertain FROM segment_view WHERE segment_id = " + std::to_string(ids[0])), "1");
+
+  // A row as version 2 wrote it: no column value, no keys in the evidence.
+  ASSERT_EQ(sqlite3_exec(db->handle(),
+                         ("UPDATE decisions SET uncertain = NULL, evidence = '{\"task_predicates\": [], \"blocked\": [], "
+                          "\"unblocks\": [], \"intended\": [], \"reason\": \"old\", \"hypotheses\": []}' "
+                          "WHERE segment_id = " + std::to_string(ids[0])).c_str(),
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  stored = db->ReadDecisions(run_id, demo_id);
+  EXPECT_FALSE(stored[0].decision.uncertain);
+  EXPECT_EQ(stored[0].decision.uncertainty, "");
+  EXPECT_EQ(stored[0].decision.reason, "old");
 }
 
 TEST(Database, DuplicateDemoNameIsAStoreError) {
