@@ -445,6 +445,85 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
   return poses;
 }
 
+namespace {
+
+ObjectSymmetries ParseSymmetries(const json& entry, const std::string& file, const std::string& context) {
+  ObjectSymmetries symmetries;
+  if (const auto it = entry.find("symmetries_continuous"); it != entry.end()) {
+    if (!it->is_array())
+      Fail(file, context + ": symmetries_continuous must be an array of {\"axis\", \"offset\"}, found " +
+                     TypeName(*it));
+    for (size_t i = 0; i < it->size(); ++i) {
+      const json& item = (*it)[i];
+      const std::string key = "symmetries_continuous[" + std::to_string(i) + "]";
+      if (!item.is_object()) Fail(file, context + ": " + key + " must be an object {\"axis\", \"offset\"}, found " + TypeName(item));
+      const auto axis = Numbers(Require(item, "axis", file, context + ": " + key), 3, file, context, key + ".axis");
+      ContinuousSymmetry symmetry;
+      symmetry.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
+      if (!(symmetry.axis.norm() > 1e-9)) Fail(file, context + ": " + key + ".axis is zero");
+      symmetry.axis.normalize();
+      if (const auto offset = item.find("offset"); offset != item.end()) {
+        const auto mm = Numbers(*offset, 3, file, context, key + ".offset");
+        symmetry.offset = Eigen::Vector3d(mm[0], mm[1], mm[2]) * 1e-3;
+      }
+      symmetries.continuous.push_back(symmetry);
+    }
+  }
+  if (const auto it = entry.find("symmetries_discrete"); it != entry.end()) {
+    if (!it->is_array())
+      Fail(file, context + ": symmetries_discrete must be an array of 4×4 transforms (16 numbers each), found " +
+                     TypeName(*it));
+    for (size_t i = 0; i < it->size(); ++i) {
+      const std::string key = "symmetries_discrete[" + std::to_string(i) + "]";
+      const auto m = Numbers((*it)[i], 16, file, context, key);
+      for (int c = 0; c < 4; ++c) {
+        const double expected = c == 3 ? 1.0 : 0.0;
+        if (std::abs(m[static_cast<size_t>(12 + c)] - expected) > 1e-6) {
+          std::ostringstream row;
+          row << m[12] << " " << m[13] << " " << m[14] << " " << m[15];
+          Fail(file, context + ": " + key + ": the last row is " + row.str() + ", expected 0 0 0 1");
+        }
+      }
+      const std::vector<double> r = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]};
+      const Eigen::Matrix3d R = Rotation(r, file, context, key + " (its 3×3 part)");
+      const Eigen::Vector3d t_mm(m[3], m[7], m[11]);
+      // The identity is no symmetry worth keeping (some files list it).
+      if ((R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t_mm.norm() < 1e-6) continue;
+      symmetries.discrete.push_back(Pose(R, {t_mm.x(), t_mm.y(), t_mm.z()}));
+    }
+  }
+  return symmetries;
+}
+
+}  // namespace
+
+std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::string& file, const Domain& domain) {
+  const json info = ParseJson(text, file);
+  if (!info.is_object()) Fail(file, "expected an object of obj_id → model info, found " + std::string(TypeName(info)));
+  std::map<int, ModelInfo> models;
+  for (const auto& [key, entry] : info.items()) {
+    char* end = nullptr;
+    errno = 0;
+    const long id = std::strtol(key.c_str(), &end, 10);
+    if (key.empty() || *end != '\0') Fail(file, "key \"" + key + "\" is not an obj_id");
+    // Checked before narrowing: "4294967298" must not become obj_id 2.
+    if (errno != 0 || id < 1 || id > std::numeric_limits<int>::max()) continue;
+    const int obj_id = static_cast<int>(id);
+    if (domain.FindObjectById(obj_id) == nullptr) continue;  // models of other datasets
+    const std::string context = "obj_id " + key;
+    if (!entry.is_object()) Fail(file, context + ": expected an object of model info, found " + TypeName(entry));
+    ModelInfo model;
+    if (const auto it = entry.find("diameter"); it != entry.end()) {
+      const double d = Number(*it, file, context + ": diameter");
+      if (d <= 0) Fail(file, context + ": diameter must be positive");
+      model.diameter = d * 1e-3;
+    }
+    model.symmetries = ParseSymmetries(entry, file, context);
+    models[obj_id] = std::move(model);
+  }
+  return models;
+}
+
 DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* scores, const DemoCamera& camera,
                          const Domain& domain, double fps) {
   DemoTracks tracks;
@@ -484,25 +563,13 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
   Sha256 hash;
   hash.Update(bundle.source_json);
 
-  std::map<int, double> diameters;
+  std::map<int, ModelInfo> models;
   const fs::path info_path = root / "models" / "models_info.json";
   if (fs::exists(info_path)) {
     const std::string file = "models/models_info.json";
     const std::string text = ReadText(InBundle(root, file), file);
     hash.Update(text);
-    const json info = ParseJson(text, file);
-    if (!info.is_object()) Fail(file, "expected an object of obj_id → model info");
-    for (const auto& [key, entry] : info.items()) {
-      char* end = nullptr;
-      const long id = std::strtol(key.c_str(), &end, 10);
-      if (key.empty() || *end != '\0') Fail(file, "key \"" + key + "\" is not an obj_id");
-      if (bundle.domain.FindObjectById(static_cast<int>(id)) == nullptr) continue;  // models of other datasets
-      if (entry.contains("diameter")) {
-        const double d = Number(entry["diameter"], file, "obj_id " + key + ": diameter");
-        if (d <= 0) Fail(file, "obj_id " + key + ": diameter must be positive");
-        diameters[static_cast<int>(id)] = d * 1e-3;
-      }
-    }
+    models = ParseModelsInfo(text, file, bundle.domain);
   }
 
   for (auto& object : bundle.domain.objects) {
@@ -538,9 +605,10 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
     hash.Update(Sha256OfFile(mesh_path.string()));
     const Eigen::AlignedBox3d bounds = object.mesh.Bounds();
     object.size = bounds.sizes();
-    const auto it = diameters.find(object.obj_id);
-    if (it != diameters.end()) {
-      object.diameter = it->second;
+    const auto it = models.find(object.obj_id);
+    if (it != models.end()) object.symmetries = it->second.symmetries;
+    if (it != models.end() && it->second.diameter) {
+      object.diameter = *it->second.diameter;
     } else {
       double diameter = 0;
       const auto& v = object.mesh.vertices;

@@ -48,6 +48,20 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
 CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames,
                                const Domain& domain, long scene_id, FrameScores* scores);
 
+/// What models/models_info.json says of one object of the domain.
+struct ModelInfo {
+  std::optional<double> diameter;  ///< metres
+  /// BOP `symmetries_continuous` (axis normalized, offset in metres) and
+  /// `symmetries_discrete` (4×4 row-major, mm in the file; the identity dropped).
+  ObjectSymmetries symmetries;
+};
+
+/// models/models_info.json: obj_id (as text) → {diameter, symmetries_continuous,
+/// symmetries_discrete, ...}. Entries of obj_ids the domain does not have are
+/// skipped (models of other datasets); the others are checked, e.g.
+///   models/models_info.json: obj_id 13: symmetries_continuous[0].axis is zero
+std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::string& file, const Domain& domain);
+
 /// World-frame tracks (all domain objects, one sample per frame) from
 /// camera-frame poses and the camera.
 DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* scores,

@@ -70,7 +70,9 @@ json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment
           {"decision", decision.decision},
           {"intended", decision.intended},
           {"margin", Number(decision.margin)},
-          {"reason", decision.reason}};
+          {"reason", decision.reason},
+          {"uncertain", decision.uncertain},
+          {"uncertainty", decision.uncertainty}};
 }
 
 json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRecord>& demos) {
@@ -111,14 +113,14 @@ std::string DecisionsCsv(const json& decisions) {
   std::ostringstream csv;
   csv << "run,method,demo,task,goal,index,start_frame,end_frame,object,task_predicates,blocked,unblocks,"
          "observed_cost,task_atom,task_cost_from_start,task_cost_from_end,task_log_likelihood,"
-         "motion_cost_from_start,motion_cost_from_end,motion_log_likelihood,decision,intended,margin\n";
+         "motion_cost_from_start,motion_cost_from_end,motion_log_likelihood,decision,intended,margin,uncertain\n";
   const std::string run = std::to_string(decisions["run"]["id"].get<int64_t>());
   const std::string method = decisions["run"]["method"].get<std::string>();
   for (const auto& demo : decisions["demos"]) {
     const std::string prefix = run + "," + CsvField(method) + "," + CsvField(demo["demo"].get<std::string>()) + "," +
                                CsvField(demo["task"].get<std::string>()) + "," + CsvField(Join(demo["goal"], ";"));
     if (demo["segments"].empty()) {
-      csv << prefix << std::string(18, ',') << "\n";
+      csv << prefix << std::string(19, ',') << "\n";
       continue;
     }
     for (const auto& s : demo["segments"]) {
@@ -137,7 +139,7 @@ std::string DecisionsCsv(const json& decisions) {
           << field(task, "log_likelihood") << "," << field(motion, "cost_from_start") << ","
           << field(motion, "cost_from_end") << "," << field(motion, "log_likelihood") << ","
           << s["decision"].get<std::string>() << "," << CsvField(Join(s["intended"], ";")) << ","
-          << CsvNumber(s["margin"]) << "\n";
+          << CsvNumber(s["margin"]) << "," << (s.value("uncertain", false) ? "true" : "false") << "\n";
     }
   }
   return csv.str();

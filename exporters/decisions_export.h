@@ -13,7 +13,9 @@
 namespace motive {
 
 /// One segment of the export: index, frames, object, task predicates,
-/// unblocks, observed cost, hypotheses, decision, intended, margin.
+/// unblocks, observed cost, hypotheses, decision, intended, margin, reason,
+/// uncertain (whether the demo's measured tracking noise could flip the
+/// decision) and uncertainty (the sentence saying why or why not).
 nlohmann::json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment, const Domain& domain);
 
 /// The whole export for `run` over `demos` (all demos with a goal or a
