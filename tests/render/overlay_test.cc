@@ -62,8 +62,8 @@ OverlayDemo TinyDemo() {
   domain.regions = {{"workspace", {{0.05, 0.05}, {0.55, 0.05}, {0.55, 0.55}, {0.05, 0.55}}},
                     {"storage", {{0.70, 0.05}, {0.95, 0.05}, {0.95, 0.55}, {0.70, 0.55}}}};
   domain.region_predicates = {{"in_workspace", {"workspace"}}, {"in_storage", {"storage"}}};
-  ObjectModel bowl{"bowl", 1, false, true, "", Box({0.08, 0.08, 0.05}), {}, 0.0};
-  ObjectModel box{"box", 2, false, false, "", Box({0.06, 0.10, 0.12}), {}, 0.0};
+  ObjectModel bowl{"bowl", 1, false, true, "", Box({0.08, 0.08, 0.05}), {}, 0.0, {}};
+  ObjectModel box{"box", 2, false, false, "", Box({0.06, 0.10, 0.12}), {}, 0.0, {}};
   domain.objects = {bowl, box};
 
   const Eigen::Vector3d eye(0.5, -0.35, 0.6), target(0.5, 0.3, 0.0);
@@ -83,7 +83,7 @@ OverlayDemo TinyDemo() {
   const int frames = 40;
   demo.tracks.num_frames = frames;
   demo.tracks.fps = 10.0;
-  ObjectTrack bowl_track{1, {}}, box_track{2, {}};
+  ObjectTrack bowl_track{1, {}, {}}, box_track{2, {}, {}};
   for (int f = 0; f < frames; ++f) {
     const double t = std::clamp((f - 5) / 15.0, 0.0, 1.0);
     bowl_track.samples.push_back({At(0.45 - 0.25 * t, 0.30 + 0.15 * t), 1.0, PoseStatus::kObserved});

@@ -1,0 +1,400 @@
+#include "reasoning/track_filter.h"
+
+#include "reasoning/symmetry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace motive {
+
+ParamSet TrackFilterParams::ToParamSet() const {
+  ParamSet p;
+  p.Declare("filter_enabled", enabled ? 1 : 0, 0, 1,
+            "1: reject gross outliers before interpolation (symmetries always apply)", true);
+  p.Declare("filter_fit_half_window", fit_half_window, 2, 60,
+            "observed frames each side of the robust local fit that judges an observation", true);
+  p.Declare("filter_outlier_sigmas", outlier_sigmas, 1.0, 1000.0,
+            "residual, in measured noise sigmas, beyond which an observation is a gross error");
+  p.Declare("filter_outlier_min_distance", outlier_min_distance, 0.0, 10.0,
+            "m: a position residual below this is never a gross error");
+  p.Declare("filter_outlier_min_rotation", outlier_min_rotation, 0.0, M_PI,
+            "rad: a rotation residual below this is never a gross error");
+  p.Declare("filter_max_speed", max_speed, 0.01, 1000.0,
+            "m/s: an observation that needs a faster move to and from its neighbours is a gross error");
+  p.Declare("filter_below_table", below_table, 0.0, 100.0,
+            "m: an object whose lowest point is this far under the table is a gross error");
+  p.Declare("filter_off_table", off_table, 0.0, 1000.0,
+            "m: an object this far outside the table's edges is a gross error");
+  p.Declare("filter_max_height", max_height, 0.01, 1000.0,
+            "m: an object this far above the table is a gross error");
+  return p;
+}
+
+TrackFilterParams TrackFilterParams::FromParamSet(const ParamSet& p) {
+  TrackFilterParams f;
+  f.enabled = p.Get("filter_enabled") != 0.0;
+  f.fit_half_window = static_cast<int>(p.Get("filter_fit_half_window"));
+  f.outlier_sigmas = p.Get("filter_outlier_sigmas");
+  f.outlier_min_distance = p.Get("filter_outlier_min_distance");
+  f.outlier_min_rotation = p.Get("filter_outlier_min_rotation");
+  f.max_speed = p.Get("filter_max_speed");
+  f.below_table = p.Get("filter_below_table");
+  f.off_table = p.Get("filter_off_table");
+  f.max_height = p.Get("filter_max_height");
+  return f;
+}
+
+void TrackFilterParams::Set(std::string_view name, double value) {
+  ParamSet p = ToParamSet();
+  p.Set(name, value);
+  *this = FromParamSet(p);
+}
+
+namespace {
+
+constexpr double kMadToSigma = 1.4826;
+// Median of the norm of a k-dimensional standard normal vector: a rotation
+// residual has 3 degrees of freedom, 2 for an object with a continuous
+// symmetry (the twist is unknown).
+constexpr double kChi3Median = 1.5382;
+constexpr double kChi2Median = 1.1774;
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
+  double m = values[mid];
+  if (values.size() % 2 == 0) {
+    const double lower = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
+    m = 0.5 * (m + lower);
+  }
+  return m;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(values.size() - 1, below + 1);
+  const double t = position - static_cast<double>(below);
+  return (1.0 - t) * values[below] + t * values[above];
+}
+
+bool IsObserved(const PoseSample& s) { return s.status == PoseStatus::kObserved; }
+
+Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d m;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<double> values;
+    values.reserve(points.size());
+    for (const auto& p : points) values.push_back(p(axis));
+    m(axis) = Median(std::move(values));
+  }
+  return m;
+}
+
+// The rotation among `rotations` with the least summed angle to the others
+// (modulo the symmetries): a robust centre that is one of the observations.
+size_t MedoidRotation(const ObjectSymmetries& symmetries, const std::vector<Eigen::Matrix3d>& rotations) {
+  size_t best = 0;
+  double best_sum = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < rotations.size(); ++i) {
+    double sum = 0.0;
+    for (size_t j = 0; j < rotations.size() && sum < best_sum; ++j)
+      if (i != j) sum += SymmetricRotationAngle(symmetries, rotations[i], rotations[j]);
+    if (sum < best_sum) {
+      best_sum = sum;
+      best = i;
+    }
+  }
+  return best;
+}
+
+double RotationMedianFactor(const ObjectSymmetries& symmetries) {
+  return symmetries.continuous.empty() ? kChi3Median : kChi2Median;
+}
+
+// Theil-Sen line through (t_j, p_j) evaluated at t = 0, per axis: robust to
+// up to about 29 % of the points being gross errors.
+Eigen::Vector3d TheilSenAtZero(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
+                               Eigen::Vector3d* slope_out) {
+  Eigen::Vector3d value, slope;
+  std::vector<double> slopes, intercepts;
+  for (int axis = 0; axis < 3; ++axis) {
+    slopes.clear();
+    for (size_t j = 0; j < t.size(); ++j)
+      for (size_t k = j + 1; k < t.size(); ++k)
+        if (t[k] != t[j]) slopes.push_back((p[k](axis) - p[j](axis)) / (t[k] - t[j]));
+    slope(axis) = Median(slopes);
+    intercepts.clear();
+    for (size_t j = 0; j < t.size(); ++j) intercepts.push_back(p[j](axis) - slope(axis) * t[j]);
+    value(axis) = Median(intercepts);
+  }
+  if (slope_out) *slope_out = slope;
+  return value;
+}
+
+double LowestPointZ(const Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& X_WO) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int corner = 0; corner < 8; ++corner)
+    lowest = std::min(lowest, (X_WO * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner))).z());
+  return lowest;
+}
+
+std::string Metres(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3f m", value);
+  return buffer;
+}
+
+std::string Degrees(double radians) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.0f°", radians * 180.0 / M_PI);
+  return buffer;
+}
+
+}  // namespace
+
+TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const ObjectSymmetries& symmetries) {
+  if (!(fps > 0.0)) throw std::invalid_argument("EstimateTrackNoise: fps must be positive");
+  const int n = static_cast<int>(track.samples.size());
+  TrackNoise noise;
+  noise.at_rest.assign(static_cast<size_t>(n), false);
+  // Windows of about a second, a third of a window apart.
+  const int width = std::max(9, static_cast<int>(std::lround(fps)));
+  const int stride = std::max(1, width / 3);
+  const int min_count = std::max(5, width / 2);
+  struct Window {
+    int first = 0, last = 0;
+    double spread = 0.0;  // robust per-axis sigma about the window's median
+  };
+  std::vector<Window> windows;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> residuals;
+  for (int first = 0; first < n; first += stride) {
+    const int last = std::min(n - 1, first + width - 1);
+    points.clear();
+    for (int f = first; f <= last; ++f)
+      if (IsObserved(track.samples[static_cast<size_t>(f)]))
+        points.push_back(track.samples[static_cast<size_t>(f)].X_WO.translation());
+    if (static_cast<int>(points.size()) >= min_count) {
+      const Eigen::Vector3d centre = MedianPosition(points);
+      residuals.clear();
+      for (const auto& p : points)
+        for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(p(axis) - centre(axis)));
+      windows.push_back({first, last, kMadToSigma * Median(residuals)});
+    }
+    if (last == n - 1) break;
+  }
+  if (windows.empty()) return noise;
+
+  // Rest windows: no wider than twice the quietest fifth of the windows (a
+  // moving object's window spreads over centimetres; a resting one's over
+  // its noise). The floor keeps exact poses (zero spread) measurable.
+  std::vector<double> spreads;
+  for (const auto& w : windows) spreads.push_back(w.spread);
+  const double reference = std::max(Quantile(spreads, 0.2), 1e-4);
+  const double limit = 2.0 * reference;
+  std::vector<double> position_residuals, rotation_residuals;
+  std::vector<Eigen::Matrix3d> rotations;
+  for (const auto& w : windows) {
+    if (w.spread > limit) continue;
+    points.clear();
+    rotations.clear();
+    for (int f = w.first; f <= w.last; ++f) {
+      const PoseSample& s = track.samples[static_cast<size_t>(f)];
+      if (!IsObserved(s)) continue;
+      points.push_back(s.X_WO.translation());
+      rotations.push_back(s.X_WO.linear());
+      noise.at_rest[static_cast<size_t>(f)] = true;
+    }
+    const Eigen::Vector3d centre = MedianPosition(points);
+    for (const auto& p : points)
+      for (int axis = 0; axis < 3; ++axis) position_residuals.push_back(std::abs(p(axis) - centre(axis)));
+    const Eigen::Matrix3d R_centre = rotations[MedoidRotation(symmetries, rotations)];
+    for (const auto& R : rotations) rotation_residuals.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
+  }
+  for (bool rest : noise.at_rest) noise.rest_frames += rest ? 1 : 0;
+  if (noise.rest_frames < min_count) return noise;
+  noise.position_sigma = kMadToSigma * Median(position_residuals);
+  // The medoid is one of the samples (residual 0): drop one zero per window
+  // by taking the median of the rest, which the count makes negligible.
+  noise.rotation_sigma = Median(rotation_residuals) / RotationMedianFactor(symmetries);
+  noise.measured = true;
+  return noise;
+}
+
+std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& tracks,
+                                             const TrackFilterParams& params) {
+  if (params.fit_half_window < 2) throw std::invalid_argument("FilterTracks: fit_half_window must be at least 2");
+  std::vector<TrackFilterSummary> summaries;
+  for (ObjectTrack& track : tracks.tracks) {
+    TrackFilterSummary summary;
+    summary.obj_id = track.obj_id;
+    const ObjectModel* model = domain.FindObjectById(track.obj_id);
+    const ObjectSymmetries symmetries = model ? model->symmetries : ObjectSymmetries{};
+    const std::vector<PoseSample> reported = track.samples;
+    summary.canonicalized = CanonicalizeTrack(symmetries, track);
+    if (!params.enabled || !(tracks.fps > 0.0)) {
+      if (tracks.fps > 0.0) summary.noise = EstimateTrackNoise(track, tracks.fps, symmetries);
+      summaries.push_back(std::move(summary));
+      continue;
+    }
+    const int n = static_cast<int>(track.samples.size());
+    const TrackNoise first_noise = EstimateTrackNoise(track, tracks.fps, symmetries);
+    const double sigma_p = std::max(first_noise.position_sigma, 5e-4);
+    const double sigma_r = std::max(first_noise.rotation_sigma, 0.2 * M_PI / 180.0);
+    std::vector<std::string> reasons(static_cast<size_t>(n));
+    const auto usable = [&](int f) {
+      return IsObserved(track.samples[static_cast<size_t>(f)]) && reasons[static_cast<size_t>(f)].empty();
+    };
+
+    // Physically impossible poses.
+    const bool has_mesh = model && !model->mesh.empty();
+    const Eigen::AlignedBox3d bounds = has_mesh ? model->mesh.Bounds() : Eigen::AlignedBox3d();
+    for (int f = 0; f < n; ++f) {
+      if (!usable(f)) continue;
+      const Eigen::Isometry3d& X = track.samples[static_cast<size_t>(f)].X_WO;
+      const Eigen::Vector3d p = X.translation();
+      const double below = has_mesh ? -LowestPointZ(bounds, X) : -p.z();
+      const double off_x = std::max(domain.table_min.x() - p.x(), p.x() - domain.table_max.x());
+      const double off_y = std::max(domain.table_min.y() - p.y(), p.y() - domain.table_max.y());
+      const bool has_table = (domain.table_max - domain.table_min).minCoeff() > 0.0;
+      if (below > params.below_table + 4.0 * sigma_p) {
+        reasons[static_cast<size_t>(f)] = "its lowest point " + Metres(below) + " under the table";
+      } else if (has_table && std::max(off_x, off_y) > params.off_table) {
+        reasons[static_cast<size_t>(f)] = Metres(std::max(off_x, off_y)) + " outside the table's edges";
+      } else if (p.z() > params.max_height) {
+        reasons[static_cast<size_t>(f)] = Metres(p.z()) + " above the table";
+      }
+    }
+
+    // Consistency with the neighbouring observations: a robust line through
+    // up to fit_half_window observations each side (within 3× as many
+    // frames), and the medoid of their rotations. Two passes, each judging
+    // every frame against what the previous passes kept.
+    const int h = params.fit_half_window;
+    const double rotation_factor = RotationMedianFactor(symmetries);
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<std::string> found(static_cast<size_t>(n));
+      std::vector<double> t;
+      std::vector<Eigen::Vector3d> p;
+      std::vector<Eigen::Matrix3d> R;
+      for (int f = 0; f < n; ++f) {
+        if (!usable(f)) continue;
+        t.clear();
+        p.clear();
+        R.clear();
+        int taken = 0;
+        for (int g = f - 1; g >= std::max(0, f - 3 * h) && taken < h; --g)
+          if (usable(g)) {
+            t.push_back(g - f);
+            p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+            R.push_back(track.samples[static_cast<size_t>(g)].X_WO.linear());
+            ++taken;
+          }
+        taken = 0;
+        for (int g = f + 1; g <= std::min(n - 1, f + 3 * h) && taken < h; ++g)
+          if (usable(g)) {
+            t.push_back(g - f);
+            p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+            R.push_back(track.samples[static_cast<size_t>(g)].X_WO.linear());
+            ++taken;
+          }
+        if (t.size() < 4) continue;
+        Eigen::Vector3d slope;
+        const Eigen::Vector3d predicted = TheilSenAtZero(t, p, &slope);
+        std::vector<double> neighbour_residuals;
+        for (size_t j = 0; j < t.size(); ++j) neighbour_residuals.push_back((p[j] - predicted - slope * t[j]).norm());
+        const double local_sigma = Median(neighbour_residuals) / kChi3Median;
+        const double residual = (track.samples[static_cast<size_t>(f)].X_WO.translation() - predicted).norm();
+        const double threshold =
+            std::max(params.outlier_min_distance, params.outlier_sigmas * std::max(sigma_p, local_sigma));
+        if (residual > threshold) {
+          found[static_cast<size_t>(f)] = Metres(residual) + " from the robust fit of its neighbours (allowed " +
+                                          Metres(threshold) + ")";
+          continue;
+        }
+        const Eigen::Matrix3d& R_centre = R[MedoidRotation(symmetries, R)];
+        std::vector<double> neighbour_angles;
+        for (const auto& Rj : R) neighbour_angles.push_back(SymmetricRotationAngle(symmetries, R_centre, Rj));
+        const double local_rotation_sigma = Median(neighbour_angles) / rotation_factor;
+        const double angle =
+            SymmetricRotationAngle(symmetries, R_centre, track.samples[static_cast<size_t>(f)].X_WO.linear());
+        const double rotation_threshold = std::max(params.outlier_min_rotation,
+                                                   params.outlier_sigmas * std::max(sigma_r, local_rotation_sigma));
+        if (angle > rotation_threshold) {
+          found[static_cast<size_t>(f)] = "turned " + Degrees(angle) + " from its neighbours (allowed " +
+                                          Degrees(rotation_threshold) + ")";
+        }
+      }
+      bool any = false;
+      for (int f = 0; f < n; ++f)
+        if (!found[static_cast<size_t>(f)].empty()) {
+          reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+          any = true;
+        }
+      if (!any) break;
+    }
+
+    // Plausible speed: an observation that needs a faster move than a hand
+    // makes both to reach it and to leave it is a spike (catches what the
+    // fit cannot judge: sparse observations, track ends).
+    {
+      std::vector<std::string> found(static_cast<size_t>(n));
+      int previous = -1;
+      for (int f = 0; f < n; ++f) {
+        if (!usable(f)) continue;
+        int next = -1;
+        for (int g = f + 1; g < n; ++g)
+          if (usable(g)) {
+            next = g;
+            break;
+          }
+        const Eigen::Vector3d p_f = track.samples[static_cast<size_t>(f)].X_WO.translation();
+        const auto too_fast = [&](int g) {
+          const double dt = std::abs(g - f) / tracks.fps;
+          const double distance = (track.samples[static_cast<size_t>(g)].X_WO.translation() - p_f).norm();
+          return distance > params.max_speed * dt + params.outlier_sigmas * sigma_p * std::sqrt(2.0);
+        };
+        // Only between two neighbours: at a track end the fit judges.
+        if (previous >= 0 && next >= 0 && too_fast(previous) && too_fast(next)) {
+          const double dt = (f - previous) / tracks.fps;
+          const double speed = (track.samples[static_cast<size_t>(previous)].X_WO.translation() - p_f).norm() / dt;
+          char buffer[96];
+          std::snprintf(buffer, sizeof buffer, "a move of %.1f m/s to and from its neighbours (allowed %.1f)", speed,
+                        params.max_speed);
+          found[static_cast<size_t>(f)] = buffer;
+        } else {
+          previous = f;
+        }
+      }
+      for (int f = 0; f < n; ++f)
+        if (!found[static_cast<size_t>(f)].empty()) reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+    }
+
+    for (int f = 0; f < n; ++f) {
+      const size_t i = static_cast<size_t>(f);
+      if (reasons[i].empty()) continue;
+      RejectedPose rejected;
+      rejected.frame = f;
+      rejected.X_WO = reported[i].X_WO;
+      rejected.score = reported[i].score;
+      rejected.reason = reasons[i];
+      track.rejected.push_back(std::move(rejected));
+      track.samples[i] = PoseSample{};
+      ++summary.rejected;
+    }
+    std::sort(track.rejected.begin(), track.rejected.end(),
+              [](const RejectedPose& a, const RejectedPose& b) { return a.frame < b.frame; });
+    summary.noise = EstimateTrackNoise(track, tracks.fps, symmetries);
+    summaries.push_back(std::move(summary));
+  }
+  return summaries;
+}
+
+}  // namespace motive
