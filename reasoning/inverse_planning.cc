@@ -1,6 +1,8 @@
 #include "reasoning/inverse_planning.h"
 
 #include "reasoning/atoms.h"
+#include "reasoning/polygon2.h"
+#include "reasoning/rest_poses.h"
 #include "reasoning/tracks.h"
 
 #include <algorithm>
@@ -71,12 +73,21 @@ DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
                          const MotionGeometry& geometry) {
   DemoEvidence evidence;
   evidence.domain = &domain;
-  evidence.tracks = &tracks;
+  for (const ObjectModel& model : domain.objects) {
+    const ObjectTrack* track = tracks.FindPresent(model.obj_id);
+    evidence.noise.push_back(track != nullptr && tracks.fps > 0.0
+                                 ? EstimateTrackNoise(*track, tracks.fps, model.symmetries)
+                                 : TrackNoise{});
+    evidence.noise.back().at_rest.clear();  // not needed past here
+  }
+  evidence.input_tracks = &tracks;
+  evidence.rest_tracks = std::make_shared<const DemoTracks>(RestRobustTracks(domain, tracks, segments));
+  evidence.tracks = evidence.rest_tracks.get();
   evidence.segments = &segments;
-  evidence.timeline = EvaluatePredicates(domain, tracks, segments);
+  evidence.timeline = EvaluatePredicates(domain, *evidence.tracks, segments);
   evidence.task_predicates = AllTaskPredicates(domain, segments, evidence.timeline);
   evidence.swept_hulls =
-      SegmentSweptHulls(domain, tracks, segments, geometry, params.smoothing_half_window);
+      SegmentSweptHulls(domain, *evidence.tracks, segments, geometry, params.smoothing_half_window);
   return evidence;
 }
 
@@ -183,9 +194,160 @@ void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, 
   h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, observed_cost, h.cost_from_end);
 }
 
+namespace {
+
+SegmentDecision DecideSegmentByEq2(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                                   uint64_t run_seed, std::string_view demo_id, const MotionGeometry& geometry,
+                                   const CostOracle& plan);
+
+// Observed frames of the rest that ends just before `frame` (direction −1)
+// or begins just after it (+1): a run of frames outside the object's segments.
+int RestObservations(const DemoTracks& tracks, const std::vector<Segment>& segments, int obj_id, int frame,
+                     int direction) {
+  const ObjectTrack* track = tracks.Find(obj_id);
+  if (!track) return 0;
+  const int n = static_cast<int>(track->samples.size());
+  const auto moving = [&](int f) {
+    for (const Segment& s : segments)
+      if (s.obj_id == obj_id && s.start_frame <= f && f <= s.end_frame) return true;
+    return false;
+  };
+  int count = 0;
+  for (int f = frame + direction; f >= 0 && f < n && !moving(f); f += direction)
+    count += track->samples[static_cast<size_t>(f)].status == PoseStatus::kObserved ? 1 : 0;
+  return count;
+}
+
+std::string Millimetres(double metres) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(metres < 0.01 ? 1 : 0) << 1000.0 * metres << " mm";
+  return out.str();
+}
+
+}  // namespace
+
+void AssessUncertainty(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                       const MotionGeometry& geometry, SegmentDecision& decision) {
+  const Domain& domain = *evidence.domain;
+  const DemoTracks& tracks = *evidence.tracks;
+  const DemoTracks& input = evidence.input_tracks ? *evidence.input_tracks : tracks;
+  const std::vector<Segment>& segments = *evidence.segments;
+  const Segment& segment = segments[static_cast<size_t>(index)];
+  decision.uncertain = false;
+  const auto noise_of = [&](int obj_id) -> const TrackNoise* {
+    for (size_t k = 0; k < domain.objects.size() && k < evidence.noise.size(); ++k)
+      if (domain.objects[k].obj_id == obj_id) return &evidence.noise[k];
+    return nullptr;
+  };
+  const TrackNoise* noise = noise_of(segment.obj_id);
+  const ObjectModel* model = domain.FindObjectById(segment.obj_id);
+  if (!noise || !noise->measured || !model) {
+    decision.uncertainty =
+        "The tracking noise of this object could not be measured (too little rest), so its effect is not known.";
+    return;
+  }
+  const double sigma = noise->position_sigma;
+  const auto rest_error = [&](int frame, int direction) {
+    const int n = std::clamp(RestObservations(input, segments, segment.obj_id, frame, direction), 1, 30);
+    return 2.0 * sigma * std::sqrt(2.0) / std::sqrt(static_cast<double>(n));
+  };
+  const double delta_s = rest_error(segment.start_frame, -1);
+  const double delta_q = rest_error(segment.end_frame, +1);
+  const int smoothing = 2 * std::max(params.smoothing_half_window, 0) + 1;
+  const auto hull_error = [&](int obj_id) {
+    const TrackNoise* other = noise_of(obj_id);
+    const double other_sigma = other && other->measured ? other->position_sigma : sigma;
+    return 2.0 * other_sigma * std::sqrt(2.0) / std::sqrt(static_cast<double>(smoothing));
+  };
+  std::string heading = "The measured tracking noise (σ " + Millimetres(sigma) + ", so s within ±" +
+                        Millimetres(delta_s) + " and q within ±" + Millimetres(delta_q) + ")";
+  std::vector<std::string> flips;
+
+  Eigen::Isometry3d X_s, X_q;
+  try {
+    X_s = SegmentStartPose(tracks, segment);
+    X_q = SegmentEndPose(tracks, segment);
+  } catch (const std::invalid_argument&) {
+    decision.uncertainty = "The object has no known pose, so the noise's effect is not known.";
+    return;
+  }
+  // Region edges within the noise of s or q.
+  for (const RegionPredicate& predicate : domain.region_predicates) {
+    for (const std::string& region_name : predicate.regions) {
+      const Region* region = domain.FindRegion(region_name);
+      if (!region || region->polygon.size() < 3) continue;
+      const double at_s = planar::DistanceToBoundary(region->polygon, X_s.translation().head<2>());
+      const double at_q = planar::DistanceToBoundary(region->polygon, X_q.translation().head<2>());
+      if (at_q < delta_q)
+        flips.push_back("q lies " + Millimetres(at_q) + " from the edge of " + region_name);
+      else if (at_s < delta_s)
+        flips.push_back("s lies " + Millimetres(at_s) + " from the edge of " + region_name);
+    }
+  }
+  // Blocking tests within the noise: shift the object in x and y.
+  if (!model->mesh.empty()) {
+    for (size_t j = static_cast<size_t>(index) + 1; j < segments.size() && j < evidence.swept_hulls.size(); ++j) {
+      if (segments[j].obj_id == segment.obj_id || evidence.swept_hulls[j].empty()) continue;
+      const double dh = hull_error(segments[j].obj_id);
+      bool flips_here = false;
+      for (const auto& [X, delta] : {std::pair{X_s, delta_s + dh}, std::pair{X_q, delta_q + dh}}) {
+        const bool base = geometry.intersects(model->mesh, X, evidence.swept_hulls[j]);
+        for (const Eigen::Vector2d& shift : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1),
+                                            Eigen::Vector2d(0, -1)}) {
+          Eigen::Isometry3d X_shifted = X;
+          X_shifted.translation().head<2>() += delta * shift;
+          if (geometry.intersects(model->mesh, X_shifted, evidence.swept_hulls[j]) != base) {
+            flips_here = true;
+            break;
+          }
+        }
+        if (flips_here) break;
+      }
+      if (flips_here) {
+        const ObjectModel* other = domain.FindObjectById(segments[j].obj_id);
+        flips.push_back("whether it blocks the " + (other ? other->name : std::string("other object")) +
+                        "'s move over frames " + std::to_string(segments[j].start_frame) + "–" +
+                        std::to_string(segments[j].end_frame) + " changes within the noise");
+      }
+    }
+  }
+  // Eq. 2's comparison.
+  std::string margin_text;
+  if (std::isfinite(decision.margin)) {
+    double dh = 0.0;
+    for (int j : decision.blocked) dh = std::max(dh, hull_error(segments[static_cast<size_t>(j)].obj_id));
+    const double bound = params.beta * 2.0 * (delta_s + delta_q + dh);
+    if (decision.margin < bound)
+      flips.push_back("the margin " + Number(decision.margin) + " is below the " + Number(bound) +
+                      " by which the noise can move Eq. 2's comparison");
+    else
+      margin_text = "; the margin " + Number(decision.margin) + " exceeds the " + Number(bound) +
+                    " by which it can move Eq. 2's comparison";
+  }
+  if (flips.empty()) {
+    decision.uncertainty =
+        heading + " cannot flip it: no region edge or blocking test lies within the noise" + margin_text + ".";
+    return;
+  }
+  decision.uncertain = true;
+  std::string text;
+  for (size_t k = 0; k < flips.size(); ++k) text += (k == 0 ? "" : "; ") + flips[k];
+  decision.uncertainty = heading + " could flip it: " + text + ".";
+}
+
 SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
                               uint64_t run_seed, std::string_view demo_id,
                               const MotionGeometry& geometry, const CostOracle& plan) {
+  SegmentDecision decision = DecideSegmentByEq2(evidence, index, params, run_seed, demo_id, geometry, plan);
+  AssessUncertainty(evidence, index, params, geometry, decision);
+  return decision;
+}
+
+namespace {
+
+SegmentDecision DecideSegmentByEq2(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                                   uint64_t run_seed, std::string_view demo_id, const MotionGeometry& geometry,
+                                   const CostOracle& plan) {
   if (!evidence.domain || !evidence.tracks || !evidence.segments)
     throw std::invalid_argument("DecideSegment: evidence not prepared");
   const Domain& domain = *evidence.domain;
@@ -315,5 +477,7 @@ SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const Rea
   decision.reason = comparison + latched_note;
   return decision;
 }
+
+}  // namespace
 
 }  // namespace motive

@@ -7,10 +7,12 @@
 #include "reasoning/params.h"
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
+#include "reasoning/track_filter.h"
 #include "reasoning/types.h"
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,14 +46,25 @@ struct ReasoningParams {
 /// pointers to the inputs, which must outlive it.
 struct DemoEvidence {
   const Domain* domain = nullptr;
+  /// The tracks every decision reads: the input's with robust rest poses
+  /// (RestRobustTracks), owned by `rest_tracks` (shared so that the evidence
+  /// can be copied and moved without `tracks` dangling).
   const DemoTracks* tracks = nullptr;
+  std::shared_ptr<const DemoTracks> rest_tracks;
+  /// The tracking noise of each object, measured on the input tracks
+  /// (EstimateTrackNoise), in the order of domain->objects.
+  std::vector<TrackNoise> noise;
+  /// The tracks as given (before the rest poses), for counting what each
+  /// rest pose rests on.
+  const DemoTracks* input_tracks = nullptr;
   const std::vector<Segment>* segments = nullptr;
   PredicateTimeline timeline;
   std::vector<std::vector<std::string>> task_predicates;  ///< per segment
   std::vector<ConvexHull3> swept_hulls;                   ///< per segment
 };
 
-/// Evaluates predicates, task predicates and swept hulls of every segment.
+/// Measures each object's noise, replaces its rests by robust poses, and
+/// evaluates predicates, task predicates and swept hulls of every segment.
 DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
                          const std::vector<Segment>& segments, const ReasoningParams& params,
                          const MotionGeometry& geometry);
@@ -87,12 +100,25 @@ void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, 
                     uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
                     const CostOracle& plan);
 
+/// Whether the tracking noise measured in the demo could flip `decision`
+/// (FORMATS.md `uncertain`), by propagating it: s and q are robust rest
+/// poses, off by about 2σ·√2/√n in the plane (σ the object's noise, n the
+/// observed frames of the rest, at most 30); a swept hull by 2σ·√2/√N (N the
+/// smoothing window). Each C* is 1-Lipschitz in its start and in its goal's
+/// boundary, so Eq. 2's comparison moves by at most β·2·(δs + δq + δhull):
+/// a smaller margin could flip. So could a region edge within δ of s or q,
+/// or a blocking test of s or q that changes when the object is shifted by
+/// δ (+ δhull) in x or y. Fills `uncertain` and `uncertainty`.
+void AssessUncertainty(const DemoEvidence& evidence, int index, const ReasoningParams& params,
+                       const MotionGeometry& geometry, SegmentDecision& decision);
+
 /// The decision for segment `index`. Easy cases need no planning: no
 /// unblocked segment → "task" (or "none" without task predicates); no task
 /// predicate but unblocks → "motion". Otherwise each region task predicate
 /// and the motion predicate are planned and compared; in(X,C) and cooked(X)
 /// have no spatial goal and are intended whenever achieved. `margin` is the
-/// winner's score minus the loser's (+infinity in an easy case).
+/// winner's score minus the loser's (+infinity in an easy case). The
+/// decision's uncertainty is assessed (AssessUncertainty).
 SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
                               uint64_t run_seed, std::string_view demo_id,
                               const MotionGeometry& geometry, const CostOracle& plan);

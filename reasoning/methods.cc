@@ -70,11 +70,11 @@ std::unique_ptr<DemoCase> PrepareCase(const Domain& domain, DemoInfo info, DemoT
   for (int i = 0; i < static_cast<int>(demo->segments.size()); ++i) {
     const Segment& segment = demo->segments[static_cast<size_t>(i)];
     demo->blocking.push_back(
-        FindBlocking(domain, demo->tracks, demo->segments, demo->evidence.swept_hulls, i, geometry));
+        FindBlocking(domain, *demo->evidence.tracks, demo->segments, demo->evidence.swept_hulls, i, geometry));
     std::string start, end;
     try {
-      start = RegionAt(domain, SegmentStartPose(demo->tracks, segment).translation());
-      end = RegionAt(domain, SegmentEndPose(demo->tracks, segment).translation());
+      start = RegionAt(domain, SegmentStartPose(*demo->evidence.tracks, segment).translation());
+      end = RegionAt(domain, SegmentEndPose(*demo->evidence.tracks, segment).translation());
     } catch (const std::invalid_argument&) {
       // No known pose of the object: its regions are unknown, like "none".
     }
@@ -111,15 +111,15 @@ void PlanCosts(DemoCase& demo, const ReasoningParams& params, uint64_t run_seed,
       for (const std::string& atom : d.task_predicates) {
         if (!IsRegionAtom(domain, atom)) continue;
         if (!query_built) {
-          query = SegmentPlanningQuery(domain, demo.tracks, segment, params);
+          query = SegmentPlanningQuery(domain, *demo.evidence.tracks, segment, params);
           query_built = true;
         }
         Hypothesis h;
         h.kind = HypothesisKind::kTask;
         h.atom = atom;
         h.log_prior = params.LogPriorTask();
-        PlanHypothesis(h, query, TaskGoalRegion(domain, atom), SegmentStartPose(demo.tracks, segment),
-                       SegmentEndPose(demo.tracks, segment), d.observed_cost, params, run_seed, demo.info.id, i, k,
+        PlanHypothesis(h, query, TaskGoalRegion(domain, atom), SegmentStartPose(*demo.evidence.tracks, segment),
+                       SegmentEndPose(*demo.evidence.tracks, segment), d.observed_cost, params, run_seed, demo.info.id, i, k,
                        plan);
         demo.planner_queries += 2;
         task.push_back(std::move(h));

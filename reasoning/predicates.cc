@@ -1,6 +1,8 @@
 #include "reasoning/predicates.h"
 
 #include "reasoning/atoms.h"
+#include "reasoning/rest_poses.h"
+#include "reasoning/symmetry.h"
 #include "reasoning/tracks.h"
 
 #include <algorithm>
@@ -41,11 +43,12 @@ double ContainerRadius(const ObjectModel& container) {
 }  // namespace
 
 bool IsPouringPose(const ObjectModel& container, const Eigen::Isometry3d& X_WC,
-                   const Eigen::Isometry3d& X_WX) {
+                   const Eigen::Isometry3d& X_WX, const ObjectSymmetries& ingredient_symmetries) {
   const Eigen::Vector3d offset = X_WX.translation() - X_WC.translation();
   const bool over = offset.head<2>().norm() < ContainerRadius(container) && offset.z() > 0.0;
-  // Tilted more than 90° from upright: X's z axis points below the horizon.
-  const bool tilted = X_WX.linear().col(2).z() < 0.0;
+  // Tilted more than 90° from upright: X's upright axis (its symmetry axis
+  // where it has one, else its z axis) points below the horizon.
+  const bool tilted = UprightDirection(ingredient_symmetries, X_WX).z() < 0.0;
   return over && tilted;
 }
 
@@ -67,8 +70,11 @@ std::vector<std::vector<bool>> MovingMasks(const std::vector<Segment>& segments,
 
 }  // namespace
 
-PredicateTimeline EvaluatePredicates(const Domain& domain, const DemoTracks& tracks,
+PredicateTimeline EvaluatePredicates(const Domain& domain, const DemoTracks& input_tracks,
                                      const std::vector<Segment>& segments) {
+  // Atoms of resting objects are read off one robust pose per rest, not off
+  // single noisy frames.
+  const DemoTracks tracks = RestRobustTracks(domain, input_tracks, segments);
   const int n = tracks.num_frames;
   if (n < 0) throw std::invalid_argument("EvaluatePredicates: negative frame count");
   PredicateTimeline timeline;
@@ -104,6 +110,7 @@ PredicateTimeline EvaluatePredicates(const Domain& domain, const DemoTracks& tra
 
   std::vector<std::string> latched;
   std::map<std::pair<size_t, size_t>, int> cooking_frames;  // (ingredient, container) → frames
+  std::map<std::pair<size_t, size_t>, int> pouring_run;     // consecutive known pouring frames
   for (int frame = 0; frame < n; ++frame) {
     std::vector<std::string> state;
     for (size_t o = 0; o < models.size(); ++o) {
@@ -133,10 +140,17 @@ PredicateTimeline EvaluatePredicates(const Domain& domain, const DemoTracks& tra
         const auto& sample_c = object_tracks[c]->samples;
         const size_t f = static_cast<size_t>(frame);
         if (!SetContains(latched, in_atom) && f < sample_x.size() && f < sample_c.size() &&
-            sample_x[f].known() && sample_c[f].known() &&
-            IsPouringPose(*models[c], sample_c[f].X_WO, sample_x[f].X_WO)) {
-          latched = SetUnion(latched, {in_atom});
-          timeline.onsets.push_back({in_atom, frame, models[c]->obj_id, models[x]->obj_id});
+            sample_x[f].known() && sample_c[f].known()) {
+          // A pour holds for a few frames; one frame of a tracker's error does not pour.
+          int& run = pouring_run[{x, c}];
+          run = IsPouringPose(*models[c], sample_c[f].X_WO, sample_x[f].X_WO, models[x]->symmetries) ? run + 1 : 0;
+          if (run >= kMinPouringFrames) {
+            const int onset = frame - run + 1;
+            latched = SetUnion(latched, {in_atom});
+            for (int g = onset; g < frame; ++g)
+              timeline.atoms[static_cast<size_t>(g)] = SetUnion(timeline.atoms[static_cast<size_t>(g)], {in_atom});
+            timeline.onsets.push_back({in_atom, onset, models[c]->obj_id, models[x]->obj_id});
+          }
         }
         if (!on_stove || !SetContains(latched, in_atom)) continue;
         const std::string cooked_atom = MakeAtom(kCookedPredicate, models[x]->name);

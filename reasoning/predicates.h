@@ -35,13 +35,19 @@ bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& point);
 
 /// Whether `X_WO` puts X over container C at `X_WC` in the pouring sense:
 /// horizontal distance of the origins below C's radius (half its larger
-/// x-y size), X's origin above C's, and X's z axis tilted more than 90° from
-/// world z.
+/// x-y size), X's origin above C's, and X's upright axis (UprightAxis: its
+/// symmetry axis where it has a continuous symmetry, else its z axis) tilted
+/// more than 90° from world z.
 bool IsPouringPose(const ObjectModel& container, const Eigen::Isometry3d& X_WC,
-                   const Eigen::Isometry3d& X_WX);
+                   const Eigen::Isometry3d& X_WX, const ObjectSymmetries& ingredient_symmetries = {});
 
-/// Evaluates every atom on every frame. R(X) holds when X is outside all of
+/// in(X,C) needs this many consecutive known frames in a pouring pose.
+inline constexpr int kMinPouringFrames = 3;
+
+/// Evaluates every atom on every frame, on the tracks with robust rest poses
+/// (RestRobustTracks). R(X) holds when X is outside all of
 /// its segments and its origin's x-y lies in one of R's polygons; in(X,C)
+/// (from the first of kMinPouringFrames consecutive pouring frames)
 /// and cooked(X) are latched; cooked(X) needs C to rest in an `on_stove`
 /// region, with in(X,C), for cook_seconds (never, if the domain has no
 /// on_stove predicate).

@@ -1,9 +1,11 @@
 #include "reasoning/segmentation.h"
 
+#include "reasoning/symmetry.h"
 #include "reasoning/tracks.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace motive {
@@ -31,6 +33,16 @@ ParamSet SegmentationParams::ToParamSet() const {
             "1: an object rests only when lying on the table", true);
   p.Declare("seg_support_tolerance", support_tolerance, 0.0, 1.0,
             "m above the table that still counts as lying on it");
+  p.Declare("seg_adapt_to_noise", adapt_to_noise ? 1 : 0, 0, 1,
+            "1: raise every threshold to what the track's noise, measured at rest, produces there", true);
+  p.Declare("seg_noise_margin", noise_margin, 1.0, 100.0,
+            "leave thresholds at least this times the 99th percentile of their signal at rest");
+  p.Declare("seg_noise_speed_target", noise_speed_target, 1e-4, 10.0,
+            "m/s: smoothing widens until white noise moves the speed less than this");
+  p.Declare("seg_max_smoothing_half_window", max_smoothing_half_window, 0, 120,
+            "the widest smoothing half window noise may ask for", true);
+  p.Declare("seg_min_displacement", min_displacement, 0.0, 10.0,
+            "m: a segment moves its object at least this far from its start, or turns it past the rotation threshold");
   return p;
 }
 
@@ -48,6 +60,11 @@ SegmentationParams SegmentationParams::FromParamSet(const ParamSet& p) {
   s.min_segment_frames = static_cast<int>(p.Get("seg_min_segment_frames"));
   s.require_support = p.Get("seg_require_support") != 0.0;
   s.support_tolerance = p.Get("seg_support_tolerance");
+  s.adapt_to_noise = p.Get("seg_adapt_to_noise") != 0.0;
+  s.noise_margin = p.Get("seg_noise_margin");
+  s.noise_speed_target = p.Get("seg_noise_speed_target");
+  s.max_smoothing_half_window = static_cast<int>(p.Get("seg_max_smoothing_half_window"));
+  s.min_displacement = p.Get("seg_min_displacement");
   return s;
 }
 
@@ -58,10 +75,6 @@ void SegmentationParams::Set(std::string_view name, double value) {
 }
 
 namespace {
-
-double RotationAngle(const Eigen::Matrix3d& R_A, const Eigen::Matrix3d& R_B) {
-  return Eigen::AngleAxisd(R_A.transpose() * R_B).angle();
-}
 
 // Lowest world z of the mesh's bounding box at X_WO: conservative (never
 // higher than the mesh itself), and eight points instead of every vertex.
@@ -74,28 +87,38 @@ double LowestPointZ(const Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& 
   return lowest;
 }
 
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const size_t below = static_cast<size_t>(std::floor(position));
+  const size_t above = std::min(values.size() - 1, below + 1);
+  const double t = position - static_cast<double>(below);
+  return (1.0 - t) * values[below] + t * values[above];
+}
+
 // Per-frame motion signals of one track.
 struct MotionSignals {
   SmoothedTrack smoothed;
   std::vector<bool> known;
   std::vector<double> speed;          // m/s, smoothed
-  std::vector<double> angular_speed;  // rad/s
+  std::vector<double> angular_speed;  // rad/s, modulo the symmetries
   std::vector<bool> supported;
 };
 
-MotionSignals ComputeSignals(const ObjectTrack& track, double fps, const TriangleMesh* mesh,
-                             const SegmentationParams& params) {
+MotionSignals ComputeSignals(const ObjectTrack& track, double fps, const TriangleMesh* mesh, bool require_support,
+                             int half_window, double support_tolerance, const ObjectSymmetries& symmetries) {
   const int n = static_cast<int>(track.samples.size());
   MotionSignals signals;
-  signals.smoothed = SmoothTrack(track, fps, params.smoothing_half_window);
+  signals.smoothed = SmoothTrack(track, fps, half_window);
   const SmoothedTrack& smoothed = signals.smoothed;
   signals.known.assign(static_cast<size_t>(n), false);
   signals.speed.assign(static_cast<size_t>(n), 0.0);
   signals.angular_speed.assign(static_cast<size_t>(n), 0.0);
   signals.supported.assign(static_cast<size_t>(n), true);
-  const bool check_support = params.require_support && mesh && !mesh->empty();
+  const bool check_support = require_support && mesh && !mesh->empty();
   const Eigen::AlignedBox3d bounds = check_support ? mesh->Bounds() : Eigen::AlignedBox3d();
-  const int h = std::max(1, params.smoothing_half_window);
+  const int h = std::max(1, half_window);
   for (int frame = 0; frame < n; ++frame) {
     const PoseSample& sample = track.samples[static_cast<size_t>(frame)];
     if (!sample.known()) continue;
@@ -111,31 +134,120 @@ MotionSignals ComputeSignals(const ObjectTrack& track, double fps, const Triangl
       if (track.samples[static_cast<size_t>(tau)].known()) { after = tau; break; }
     if (after > before) {
       signals.angular_speed[f] =
-          RotationAngle(track.samples[static_cast<size_t>(before)].X_WO.rotation(),
-                        track.samples[static_cast<size_t>(after)].X_WO.rotation()) *
+          SymmetricRotationAngle(symmetries, track.samples[static_cast<size_t>(before)].X_WO.rotation(),
+                                 track.samples[static_cast<size_t>(after)].X_WO.rotation()) *
           fps / (after - before);
     }
-    if (check_support)
-      signals.supported[f] = LowestPointZ(bounds, sample.X_WO) <= params.support_tolerance;
+    if (check_support) {
+      // On the smoothed position: one noisy frame does not lift an object.
+      Eigen::Isometry3d X = sample.X_WO;
+      if (smoothed.known[f]) X.translation() = smoothed.position[f];
+      signals.supported[f] = LowestPointZ(bounds, X) <= support_tolerance;
+    }
   }
   return signals;
 }
 
+EffectiveThresholds Unadapted(const SegmentationParams& params) {
+  EffectiveThresholds t;
+  t.smoothing_half_window = params.smoothing_half_window;
+  t.speed_enter = params.speed_enter;
+  t.speed_leave = params.speed_leave;
+  t.angular_speed_enter = params.angular_speed_enter;
+  t.angular_speed_leave = params.angular_speed_leave;
+  t.displacement_enter = params.displacement_enter;
+  t.rotation_enter = params.rotation_enter;
+  t.support_tolerance = params.support_tolerance;
+  t.min_displacement = params.min_displacement;
+  return t;
+}
+
 }  // namespace
 
+EffectiveThresholds SegmentationThresholds(const ObjectTrack& track, double fps, const TriangleMesh* mesh,
+                                           const SegmentationParams& params, const ObjectSymmetries& symmetries) {
+  EffectiveThresholds t = Unadapted(params);
+  if (!params.adapt_to_noise || !(fps > 0.0)) return t;
+  t.noise = EstimateTrackNoise(track, fps, symmetries);
+  if (!t.noise.measured) return t;
+  const double sigma = t.noise.position_sigma;
+  // Widen the smoothing until white noise of this sigma moves the fitted
+  // speed (per axis) less than the target: sigma·sqrt(12 / (N (N² − 1)))·fps.
+  int h = params.smoothing_half_window;
+  const auto speed_noise = [&](int half) {
+    const double N = 2.0 * half + 1.0;
+    return sigma * std::sqrt(12.0 / (N * (N * N - 1.0))) * fps;
+  };
+  while (h < params.max_smoothing_half_window && h > 0 && speed_noise(h) > params.noise_speed_target) ++h;
+  t.smoothing_half_window = h;
+
+  // What the noise does to each signal while the object rests.
+  const double size = mesh && !mesh->empty() ? 0.5 * mesh->Bounds().sizes().norm() : 0.0;
+  const double N = 2.0 * std::max(h, 1) + 1.0;
+  t.support_tolerance =
+      params.support_tolerance + 3.0 * sigma / std::sqrt(N) + 3.0 * t.noise.rotation_sigma * size;
+  const MotionSignals signals =
+      ComputeSignals(track, fps, mesh, false, h, t.support_tolerance, symmetries);
+  const int n = static_cast<int>(track.samples.size());
+  const int lag = std::max(params.rest_frames, static_cast<int>(std::lround(0.5 * fps)));
+  std::vector<double> speeds, angular_speeds, displacements, rotations;
+  for (int f = 0; f < n; ++f) {
+    const size_t i = static_cast<size_t>(f);
+    if (!t.noise.at_rest[i] || !signals.known[i]) continue;
+    if (signals.smoothed.velocity_known[i]) speeds.push_back(signals.speed[i]);
+    angular_speeds.push_back(signals.angular_speed[i]);
+    const int g = f + lag;
+    if (g >= n) continue;
+    bool rest_between = true;
+    for (int k = f; k <= g && rest_between; ++k) rest_between = t.noise.at_rest[static_cast<size_t>(k)];
+    if (!rest_between || !signals.known[static_cast<size_t>(g)]) continue;
+    if (signals.smoothed.known[i] && signals.smoothed.known[static_cast<size_t>(g)])
+      displacements.push_back((signals.smoothed.position[i] - signals.smoothed.position[static_cast<size_t>(g)]).norm());
+    rotations.push_back(SymmetricRotationAngle(symmetries, track.samples[i].X_WO.linear(),
+                                               track.samples[static_cast<size_t>(g)].X_WO.linear()));
+  }
+  constexpr size_t kMinSamples = 20;
+  const double m = params.noise_margin;
+  if (speeds.size() >= kMinSamples) {
+    const double ratio = params.speed_leave > 0.0 ? params.speed_enter / params.speed_leave : 2.0;
+    t.speed_leave = std::max(params.speed_leave, m * Quantile(speeds, 0.99));
+    t.speed_enter = std::max(params.speed_enter, ratio * t.speed_leave);
+  }
+  if (angular_speeds.size() >= kMinSamples) {
+    const double ratio =
+        params.angular_speed_leave > 0.0 ? params.angular_speed_enter / params.angular_speed_leave : 2.0;
+    t.angular_speed_leave = std::max(params.angular_speed_leave, m * Quantile(angular_speeds, 0.99));
+    t.angular_speed_enter = std::max(params.angular_speed_enter, ratio * t.angular_speed_leave);
+  }
+  if (displacements.size() >= kMinSamples) {
+    const double q = Quantile(displacements, 0.99);
+    t.displacement_enter = std::max(params.displacement_enter, 1.5 * m * q);
+    t.min_displacement = std::max(params.min_displacement, m * q);
+  }
+  if (rotations.size() >= kMinSamples)
+    t.rotation_enter = std::max(params.rotation_enter, 1.5 * m * Quantile(rotations, 0.99));
+  return t;
+}
+
 std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const TriangleMesh* mesh,
-                                  const SegmentationParams& params) {
+                                  const SegmentationParams& params, const ObjectSymmetries& symmetries) {
   if (!(params.speed_leave <= params.speed_enter) ||
       !(params.angular_speed_leave <= params.angular_speed_enter)) {
     throw std::invalid_argument("SegmentTrack: leave thresholds must not exceed enter thresholds");
   }
+  if (!(fps > 0.0)) throw std::invalid_argument("SmoothTrack: fps must be positive");
   const int n = static_cast<int>(track.samples.size());
-  const MotionSignals signals = ComputeSignals(track, fps, mesh, params);
+  const EffectiveThresholds th = SegmentationThresholds(track, fps, mesh, params, symmetries);
+  const MotionSignals signals = ComputeSignals(track, fps, mesh, params.require_support, th.smoothing_half_window,
+                                               th.support_tolerance, symmetries);
   const SmoothedTrack& smoothed = signals.smoothed;
+  const auto rotation_between = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+    return SymmetricRotationAngle(symmetries, a, b);
+  };
   const auto is_still = [&](int frame) {
     const size_t f = static_cast<size_t>(frame);
-    return signals.speed[f] < params.speed_leave &&
-           signals.angular_speed[f] < params.angular_speed_leave && signals.supported[f];
+    return signals.speed[f] < th.speed_leave && signals.angular_speed[f] < th.angular_speed_leave &&
+           signals.supported[f];
   };
 
   std::vector<Segment> raw;
@@ -164,11 +276,10 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
         if (is_still(frame)) set_rest(frame);
         continue;
       }
-      const bool starts = signals.speed[f] > params.speed_enter ||
-                          signals.angular_speed[f] > params.angular_speed_enter ||
-                          (smoothed.position[f] - rest_position).norm() > params.displacement_enter ||
-                          RotationAngle(rest_rotation, track.samples[f].X_WO.rotation()) >
-                              params.rotation_enter;
+      const bool starts = signals.speed[f] > th.speed_enter ||
+                          signals.angular_speed[f] > th.angular_speed_enter ||
+                          (smoothed.position[f] - rest_position).norm() > th.displacement_enter ||
+                          rotation_between(rest_rotation, track.samples[f].X_WO.rotation()) > th.rotation_enter;
       if (!starts) continue;
       // The enter test fires late; the motion began at the last still frame
       // before it (the rest pose s), found by walking back over the rise.
@@ -216,9 +327,28 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
       merged.push_back(s);
     }
   }
+  // A manipulation moves its object: a segment whose smoothed position never
+  // leaves its start by the minimum displacement, and whose rotation never
+  // turns past the rotation threshold, is noise.
+  const auto moved_enough = [&](const Segment& s) {
+    const PoseSample* first = nullptr;
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+    for (int f = s.start_frame; f <= s.end_frame; ++f) {
+      const size_t i = static_cast<size_t>(f);
+      if (!signals.known[i] || !smoothed.known[i]) continue;
+      if (first == nullptr) {
+        first = &track.samples[i];
+        p0 = smoothed.position[i];
+        continue;
+      }
+      if ((smoothed.position[i] - p0).norm() >= th.min_displacement) return true;
+      if (rotation_between(first->X_WO.linear(), track.samples[i].X_WO.linear()) >= th.rotation_enter) return true;
+    }
+    return false;
+  };
   std::vector<Segment> kept;
   for (const Segment& s : merged)
-    if (s.end_frame - s.start_frame + 1 >= params.min_segment_frames) kept.push_back(s);
+    if (s.end_frame - s.start_frame + 1 >= params.min_segment_frames && moved_enough(s)) kept.push_back(s);
   return kept;
 }
 
@@ -229,8 +359,8 @@ std::vector<Segment> SegmentAll(const Domain* domain, const DemoTracks& tracks,
   std::vector<Segment> segments;
   for (const ObjectTrack& track : tracks.tracks) {
     const ObjectModel* model = domain ? domain->FindObjectById(track.obj_id) : nullptr;
-    const std::vector<Segment> own =
-        SegmentTrack(track, tracks.fps, model ? &model->mesh : nullptr, params);
+    const std::vector<Segment> own = SegmentTrack(track, tracks.fps, model ? &model->mesh : nullptr, params,
+                                                  model ? model->symmetries : ObjectSymmetries{});
     segments.insert(segments.end(), own.begin(), own.end());
   }
   std::sort(segments.begin(), segments.end(), [](const Segment& a, const Segment& b) {
