@@ -189,17 +189,36 @@ EffectiveThresholds SegmentationThresholds(const ObjectTrack& track, double fps,
   const MotionSignals signals =
       ComputeSignals(track, fps, mesh, false, h, t.support_tolerance, symmetries);
   const int n = static_cast<int>(track.samples.size());
+  // Frames whose signals see only rest: the rest windows shrunk by the
+  // smoothing's reach, so that no motion leaks into the noise's statistics.
+  std::vector<bool> quiet(static_cast<size_t>(n), false);
+  {
+    const int reach = std::max(h, 1) + 1;
+    int last_moving = -1000000;
+    std::vector<int> since(static_cast<size_t>(n)), until(static_cast<size_t>(n));
+    for (int f = 0; f < n; ++f) {
+      if (!t.noise.at_rest[static_cast<size_t>(f)]) last_moving = f;
+      since[static_cast<size_t>(f)] = f - last_moving;
+    }
+    int next_moving = 1000000;
+    for (int f = n - 1; f >= 0; --f) {
+      if (!t.noise.at_rest[static_cast<size_t>(f)]) next_moving = f;
+      until[static_cast<size_t>(f)] = next_moving - f;
+    }
+    for (int f = 0; f < n; ++f)
+      quiet[static_cast<size_t>(f)] = since[static_cast<size_t>(f)] > reach && until[static_cast<size_t>(f)] > reach;
+  }
   const int lag = std::max(params.rest_frames, static_cast<int>(std::lround(0.5 * fps)));
   std::vector<double> speeds, angular_speeds, displacements, rotations;
   for (int f = 0; f < n; ++f) {
     const size_t i = static_cast<size_t>(f);
-    if (!t.noise.at_rest[i] || !signals.known[i]) continue;
+    if (!quiet[i] || !signals.known[i]) continue;
     if (signals.smoothed.velocity_known[i]) speeds.push_back(signals.speed[i]);
     angular_speeds.push_back(signals.angular_speed[i]);
     const int g = f + lag;
     if (g >= n) continue;
     bool rest_between = true;
-    for (int k = f; k <= g && rest_between; ++k) rest_between = t.noise.at_rest[static_cast<size_t>(k)];
+    for (int k = f; k <= g && rest_between; ++k) rest_between = quiet[static_cast<size_t>(k)];
     if (!rest_between || !signals.known[static_cast<size_t>(g)]) continue;
     if (signals.smoothed.known[i] && signals.smoothed.known[static_cast<size_t>(g)])
       displacements.push_back((signals.smoothed.position[i] - signals.smoothed.position[static_cast<size_t>(g)]).norm());
@@ -208,24 +227,28 @@ EffectiveThresholds SegmentationThresholds(const ObjectTrack& track, double fps,
   }
   constexpr size_t kMinSamples = 20;
   const double m = params.noise_margin;
+  // The 99th percentile, read as 1.2 × the 95th (their ratio for the norm of
+  // a normal vector) so that a stray frame of motion or an outlier the
+  // filter kept does not set it.
+  const auto high = [](const std::vector<double>& values) { return 1.2 * Quantile(values, 0.95); };
   if (speeds.size() >= kMinSamples) {
     const double ratio = params.speed_leave > 0.0 ? params.speed_enter / params.speed_leave : 2.0;
-    t.speed_leave = std::max(params.speed_leave, m * Quantile(speeds, 0.99));
+    t.speed_leave = std::max(params.speed_leave, m * high(speeds));
     t.speed_enter = std::max(params.speed_enter, ratio * t.speed_leave);
   }
   if (angular_speeds.size() >= kMinSamples) {
     const double ratio =
         params.angular_speed_leave > 0.0 ? params.angular_speed_enter / params.angular_speed_leave : 2.0;
-    t.angular_speed_leave = std::max(params.angular_speed_leave, m * Quantile(angular_speeds, 0.99));
+    t.angular_speed_leave = std::max(params.angular_speed_leave, m * high(angular_speeds));
     t.angular_speed_enter = std::max(params.angular_speed_enter, ratio * t.angular_speed_leave);
   }
   if (displacements.size() >= kMinSamples) {
-    const double q = Quantile(displacements, 0.99);
+    const double q = high(displacements);
     t.displacement_enter = std::max(params.displacement_enter, 1.5 * m * q);
     t.min_displacement = std::max(params.min_displacement, m * q);
   }
   if (rotations.size() >= kMinSamples)
-    t.rotation_enter = std::max(params.rotation_enter, 1.5 * m * Quantile(rotations, 0.99));
+    t.rotation_enter = std::max(params.rotation_enter, 1.5 * m * high(rotations));
   return t;
 }
 

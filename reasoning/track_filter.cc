@@ -171,10 +171,11 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
   struct Window {
     int first = 0, last = 0;
     double spread = 0.0;  // robust per-axis sigma about the window's median
+    double reach = 0.0;   // 95th percentile of the distances from the median
   };
   std::vector<Window> windows;
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> residuals;
+  std::vector<double> residuals, distances;
   for (int first = 0; first < n; first += stride) {
     const int last = std::min(n - 1, first + width - 1);
     points.clear();
@@ -184,25 +185,31 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     if (static_cast<int>(points.size()) >= min_count) {
       const Eigen::Vector3d centre = MedianPosition(points);
       residuals.clear();
-      for (const auto& p : points)
+      distances.clear();
+      for (const auto& p : points) {
         for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(p(axis) - centre(axis)));
-      windows.push_back({first, last, kMadToSigma * Median(residuals)});
+        distances.push_back((p - centre).norm());
+      }
+      windows.push_back({first, last, kMadToSigma * Median(residuals), Quantile(distances, 0.95)});
     }
     if (last == n - 1) break;
   }
   if (windows.empty()) return noise;
 
-  // Rest windows: no wider than twice the quietest fifth of the windows (a
-  // moving object's window spreads over centimetres; a resting one's over
-  // its noise). The floor keeps exact poses (zero spread) measurable.
+  // Rest windows: the quietest fifth of the windows sets the noise level;
+  // a window rests when nearly all of it (95 %) lies within what that noise
+  // spreads over (the 95th percentile of a 3-D normal's norm is 2.8 σ; 4.5 σ
+  // leaves room for the spread of the level itself). A window with part of
+  // a motion in it reaches far beyond, however robust its median. The floor
+  // keeps exact poses (zero spread) measurable.
   std::vector<double> spreads;
   for (const auto& w : windows) spreads.push_back(w.spread);
   const double reference = std::max(Quantile(spreads, 0.2), 1e-4);
-  const double limit = 2.0 * reference;
+  const double limit = 4.5 * reference;
   std::vector<double> position_residuals, rotation_residuals;
   std::vector<Eigen::Matrix3d> rotations;
   for (const auto& w : windows) {
-    if (w.spread > limit) continue;
+    if (w.reach > limit) continue;
     points.clear();
     rotations.clear();
     for (int f = w.first; f <= w.last; ++f) {
