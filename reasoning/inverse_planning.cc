@@ -3,6 +3,7 @@
 #include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
 #include "reasoning/rest_poses.h"
+#include "reasoning/visibility.h"
 #include "reasoning/tracks.h"
 
 #include <algorithm>
@@ -43,6 +44,8 @@ ParamSet ReasoningParams::ToParamSet() const {
             "frames each side when smoothing positions for C(ξ) and swept hulls", true);
   p.Declare("swept_hull_max_poses", swept_hull_max_poses, 2, 10000,
             "poses of a trajectory used for its swept hull", true);
+  p.Declare("planner_exact", exact_costs ? 1 : 0, 0, 1,
+            "1: planar queries take the exact planar optimum (visibility graph) instead of RRT*", true);
   return p;
 }
 
@@ -59,6 +62,7 @@ ReasoningParams ReasoningParams::FromParamSet(const ParamSet& p) {
   r.max_lift = p.Get("max_lift");
   r.smoothing_half_window = static_cast<int>(p.Get("smoothing_half_window"));
   r.swept_hull_max_poses = static_cast<int>(p.Get("swept_hull_max_poses"));
+  r.exact_costs = p.Has("planner_exact") && p.Get("planner_exact") != 0.0;
   return r;
 }
 
@@ -180,12 +184,24 @@ void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, 
                     const CostOracle& plan) {
   query.goal = goal;
   PlannerOptions options = params.planner;
+  const auto solve = [&](const PlanningQuery& q, const PlannerOptions& o) -> PlanResult {
+    if (!params.exact_costs || !q.planar) return plan(q, o);
+    const ExactPlanarPath exact = ExactShortestPath(q);
+    PlanResult result;
+    result.status = !exact.reachable ? PlanStatus::kNoSolution
+                    : exact.length == 0.0 ? PlanStatus::kAlreadySatisfied
+                                          : PlanStatus::kExactSolution;
+    result.cost = exact.length;
+    for (const Eigen::Vector2d& p : exact.path)
+      result.path.emplace_back(p.x(), p.y(), q.X_WO_start.translation().z());
+    return result;
+  };
   query.X_WO_start = X_WO_start;
   options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, false);
-  const PlanResult from_start = plan(query, options);
+  const PlanResult from_start = solve(query, options);
   query.X_WO_start = X_WO_end;
   options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, true);
-  const PlanResult from_end = plan(query, options);
+  const PlanResult from_end = solve(query, options);
   h.cost_from_start = from_start.cost;
   h.cost_from_end = from_end.cost;
   h.path_from_start = from_start.path;

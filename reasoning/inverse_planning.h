@@ -31,6 +31,10 @@ struct ReasoningParams {
   double max_lift = 0.30;      ///< 3-D planning: highest z above the start, metres
   int smoothing_half_window = 7;  ///< frames each side when smoothing C(ξ) and swept hulls
   int swept_hull_max_poses = 64;
+  /// Planar queries answered by the exact planar optimum (visibility.h)
+  /// instead of RRT*: the reference C* of the method, for measuring what the
+  /// planner's estimates cost.
+  bool exact_costs = false;
 
   /// log P(task) and log P(motion) from task_log_odds.
   double LogPriorTask() const;
