@@ -54,6 +54,26 @@ void AddSamplesCommands(std::vector<CommandSpec>& table) {
                          ->check(CLI::Range(0.0, 100.0))->capture_default_str();
                      k->add_option("--dropout", o->kitchen.dropout, "poses.csv fraction of missing poses")
                          ->check(CLI::Range(0.0, 0.9))->capture_default_str();
+                     // The trackers' failure modes: ranges are checked by GenerateKitchen, whose
+                     // error (exit 1) names the option.
+                     k->add_option("--outliers", o->kitchen.outliers,
+                                   "poses.csv fraction of rows with a gross error (5-30 cm, a quarter also "
+                                   "30-180 deg), in bursts of 1-3 frames; in [0, 0.2]")
+                         ->capture_default_str();
+                     k->add_flag("--symmetric-spin", o->kitchen.symmetric_spin,
+                                 "poses.csv: objects with a continuous symmetry turned about its axis by a random "
+                                 "angle at every frame");
+                     k->add_option("--carried-dropout-factor", o->kitchen.carried_dropout_factor,
+                                   "poses.csv dropouts K times as frequent while an object is carried as at rest, "
+                                   "--dropout on average; in [1, 20]")
+                         ->capture_default_str();
+                     k->add_option("--noise-correlation", o->kitchen.noise_correlation,
+                                   "poses.csv noise correlation from frame to frame (AR(1) coefficient); in [0, 0.99]")
+                         ->capture_default_str();
+                     k->add_option_function<double>(
+                         "--rotation-noise-deg",
+                         [o](const double& degrees) { o->kitchen.rotation_noise_deg = degrees; },
+                         "poses.csv rotation noise (deg, per axis; default 0.2 per mm of --noise-mm); in [0, 30]");
                      k->add_flag("--no-video", o->kitchen.no_video, "skip rendering rgb.mp4");
                      k->add_option("--width", o->kitchen.width, "video width")->check(CLI::Range(32, 4096))->capture_default_str();
                      k->add_option("--height", o->kitchen.height, "video height")->check(CLI::Range(32, 4096))->capture_default_str();

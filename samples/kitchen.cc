@@ -550,6 +550,7 @@ Domain KitchenDomain() {
     model.ingredient = o.ingredient;
     model.container = o.container;
     model.mesh = MakeKitchenObjectMesh(o.name);
+    model.symmetries = KitchenObjectSymmetries(o.name);
     char file[64];
     std::snprintf(file, sizeof file, "models/obj_%06d.ply", o.obj_id);
     model.mesh_file = file;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,29 @@ struct KitchenOptions {
   int max_demos = 0;          ///< write only the first N demos (0: all 24 × demos_per_task)
   double noise_mm = 3.0;      ///< poses.csv: Gaussian position noise per axis, mm
   double dropout = 0.02;      ///< poses.csv: fraction of rows missing, in short bursts
+  // The failure modes of real pose trackers in poses.csv. At their defaults
+  // the files are byte-identical to those written before they existed: each
+  // draws from a random stream of its own, and only when it is on.
+  /// Fraction of rows, in [0, 0.2], with a gross error: a translation of 5-30 cm
+  /// in a random direction, held (slightly varied) for a burst of 1-3 frames
+  /// of one object, in a quarter of the bursts also a rotation of 30-180°;
+  /// those rows score lower on average (the scores' ranges overlap).
+  double outliers = 0.0;
+  /// Objects with a continuous symmetry are reported turned about their
+  /// axis by an angle drawn uniformly at every frame (X_CO · S, the pose an
+  /// estimator legitimately returns for a symmetric object).
+  bool symmetric_spin = false;
+  /// In [1, 20]: dropout bursts start K times as often in the rows of an
+  /// object being carried (its true pose differs from the previous frame's)
+  /// as at rest, the rates chosen so that `dropout` is still the fraction
+  /// missing on average.
+  double carried_dropout_factor = 1.0;
+  /// In [0, 0.99]: the position and rotation noise of one object follows
+  /// e_t = r·e_{t−1} + sqrt(1 − r²)·w_t over frames, so its standard
+  /// deviation stays that of white noise (0: white, as before).
+  double noise_correlation = 0.0;
+  /// Rotation noise per axis, degrees, in [0, 30]; unset: 0.2° per mm of noise_mm.
+  std::optional<double> rotation_noise_deg;
   bool no_video = false;      ///< skip rendering rgb.mp4
   int width = 640;            ///< image size (even); cam_K scales with the width
   int height = 480;
@@ -74,6 +98,12 @@ struct KitchenDemo {
 /// nearest place clear of the volume the later motions sweep. The second
 /// pair of a task is mirrored left-right, so each task uses both stoves.
 KitchenDemo DemonstrateKitchenDemo(const Domain& domain, int demo_number, int demos_per_task, uint64_t seed);
+
+/// The model-frame transform S that turns an object by `theta` about the
+/// axis of `symmetry` through its offset o (rotation Rot(axis, θ),
+/// translation o − Rot·o): X_CO · S is the pose a tracker may report for
+/// X_CO, what `symmetric_spin` writes.
+Eigen::Isometry3d SymmetricTurn(const ContinuousSymmetry& symmetry, double theta);
 
 /// The static camera of the kitchen for an image of width × height.
 CameraFrame KitchenCamera(int width, int height);

@@ -113,6 +113,28 @@ std::string ModelsInfoJson(const Domain& domain) {
                                         {"size_x", Rounded(1000.0 * bounds.sizes().x(), 3)},
                                         {"size_y", Rounded(1000.0 * bounds.sizes().y(), 3)},
                                         {"size_z", Rounded(1000.0 * bounds.sizes().z(), 3)}};
+    // BOP's form: a unit axis and a point of it, model frame, mm.
+    if (!object.symmetries.continuous.empty()) {
+      nlohmann::ordered_json continuous = nlohmann::ordered_json::array();
+      for (const auto& symmetry : object.symmetries.continuous) {
+        const Eigen::Vector3d axis = symmetry.axis.normalized();
+        continuous.push_back({{"axis", {Rounded(axis.x(), 6), Rounded(axis.y(), 6), Rounded(axis.z(), 6)}},
+                              {"offset",
+                               {Rounded(1000.0 * symmetry.offset.x(), 3), Rounded(1000.0 * symmetry.offset.y(), 3),
+                                Rounded(1000.0 * symmetry.offset.z(), 3)}}});
+      }
+      j[std::to_string(object.obj_id)]["symmetries_continuous"] = continuous;
+    }
+    if (!object.symmetries.discrete.empty()) {
+      nlohmann::ordered_json discrete = nlohmann::ordered_json::array();
+      for (const auto& S : object.symmetries.discrete) {
+        nlohmann::ordered_json matrix = nlohmann::ordered_json::array();
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) matrix.push_back(Rounded((r < 3 && c == 3 ? 1000.0 : 1.0) * S.matrix()(r, c), 6));
+        discrete.push_back(matrix);
+      }
+      j[std::to_string(object.obj_id)]["symmetries_discrete"] = discrete;
+    }
   }
   return j.dump(2) + "\n";
 }
@@ -161,42 +183,194 @@ std::string SceneGtJson(const Domain& domain, const CameraFrame& camera, const K
   return text + "}\n";
 }
 
+// The random stream `stream` of demo `demo_number`'s tracker output.
+std::mt19937_64 TrackerStream(const KitchenOptions& options, uint64_t stream, int demo_number) {
+  return std::mt19937_64(Mix(options.seed ^ Mix(stream + static_cast<uint64_t>(demo_number))));
+}
+
+// The first stream is the white noise, the scores and the dropouts, as it
+// was before the other failure modes; those draw from streams of their own.
+constexpr uint64_t kNoiseStream = 0x7261636bull;
+constexpr uint64_t kOutlierStream = 0x6f75746cull;
+constexpr uint64_t kSpinStream = 0x7370696eull;
+
+// The fraction of rows missing when bursts of mean length `mean_burst`
+// start at `rate` per row (the relation the dropout rate is chosen by).
+double BurstMissingFraction(double rate, double mean_burst) {
+  return rate * mean_burst / (1.0 + rate * mean_burst);
+}
+
+// The dropout burst rate at rest when bursts start `factor` times as often
+// in the `carried` fraction of the rows, so that `dropout` of all rows are
+// missing on average.
+double RestingBurstRate(double dropout, double factor, double carried, double mean_burst) {
+  const auto missing = [&](double rate) {
+    return carried * BurstMissingFraction(std::min(1.0, factor * rate), mean_burst) +
+           (1.0 - carried) * BurstMissingFraction(rate, mean_burst);
+  };
+  double low = 0.0, high = 1.0;
+  if (dropout <= 0.0) return 0.0;
+  if (missing(high) <= dropout) return high;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (low + high);
+    (missing(mid) < dropout ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+// Gross errors of one object's rows, in bursts of 1-3 frames that never
+// touch (a clean row follows each), so that `fraction` of the rows are
+// outliers: with mean length L and one clean row after each burst, bursts
+// starting at rate f / (L (1 - f)) per free row leave f of the rows in one.
+class OutlierBursts {
+ public:
+  OutlierBursts(double fraction, std::mt19937_64& rng) : rng_(rng) {
+    const double mean_length = 2.0;
+    rate_ = fraction / (mean_length * (1.0 - fraction));
+  }
+
+  // Advances by one row: whether it is an outlier, and its error
+  // (translation in mm, rotation in the camera frame) and score.
+  bool Next(Eigen::Vector3d& offset_mm, Eigen::Matrix3d& R_error, double& score) {
+    // Every number is drawn in every row so that one choice does not shift the others.
+    const double start = unit_(rng_);
+    const int length = std::uniform_int_distribution<int>(1, 3)(rng_);
+    Eigen::Vector3d direction(normal_(rng_), normal_(rng_), normal_(rng_));
+    const double magnitude_mm = std::uniform_real_distribution<double>(50.0, 300.0)(rng_);
+    const bool rotated = unit_(rng_) < 0.25;
+    Eigen::Vector3d axis(normal_(rng_), normal_(rng_), normal_(rng_));
+    const double angle = std::uniform_real_distribution<double>(30.0, 180.0)(rng_) * kPi / 180.0;
+    const Eigen::Vector3d jitter(normal_(rng_), normal_(rng_), normal_(rng_));
+    const double score_draw = unit_(rng_);
+    if (frames_left_ == 0) {
+      if (clean_row_due_) {
+        clean_row_due_ = false;  // so that bursts never touch
+      } else if (start < rate_) {
+        frames_left_ = length;
+        if (direction.norm() < 1e-12) direction = Eigen::Vector3d::UnitX();
+        if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitZ();
+        magnitude_mm_ = magnitude_mm;
+        direction_ = direction.normalized();
+        R_error_ = rotated ? Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix()
+                           : Eigen::Matrix3d::Identity();
+      }
+    }
+    if (frames_left_ == 0) return false;
+    if (--frames_left_ == 0) clean_row_due_ = true;
+    // The same error, its direction varied by a few degrees from frame to frame.
+    offset_mm = magnitude_mm_ * (direction_ + 0.03 * jitter).normalized();
+    R_error = R_error_;
+    score = 0.3 + 0.55 * (1.0 - score_draw);  // in (0.3, 0.85]: lower, but overlapping (0.55, 1]
+    return true;
+  }
+
+ private:
+  std::mt19937_64& rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  double rate_ = 0.0;
+  int frames_left_ = 0;
+  bool clean_row_due_ = false;
+  double magnitude_mm_ = 0.0;
+  Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
+  Eigen::Matrix3d R_error_ = Eigen::Matrix3d::Identity();
+};
+
 // A tracker's view of the true poses: Gaussian noise on position and
 // orientation, scores, and short bursts in which an object is lost (its
 // rows are absent). Bursts last 3-12 frames and start at the rate that
-// leaves `dropout` of the rows missing on average.
+// leaves `dropout` of the rows missing on average. The options of real
+// trackers' failure modes add: noise correlated over frames, gross-error
+// bursts, symmetric objects turned about their axis, dropouts more frequent
+// while an object is carried (see KitchenOptions).
 std::string PosesCsv(const Domain& domain, const CameraFrame& camera, const KitchenDemo& demo, int demo_number,
                      const KitchenOptions& options) {
-  std::mt19937_64 rng(Mix(options.seed ^ Mix(0x7261636bull + static_cast<uint64_t>(demo_number))));
+  std::mt19937_64 rng = TrackerStream(options, kNoiseStream, demo_number);
   std::normal_distribution<double> position_noise(0.0, options.noise_mm);
-  const double rotation_sigma = options.noise_mm * 0.2 * kPi / 180.0;  // 0.6° at 3 mm
+  const double rotation_sigma = options.rotation_noise_deg ? *options.rotation_noise_deg * kPi / 180.0
+                                                           : options.noise_mm * 0.2 * kPi / 180.0;  // 0.6° at 3 mm
   std::normal_distribution<double> rotation_noise(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_int_distribution<int> burst_length(3, 12);
   const double mean_burst = 7.5;
-  const double burst_rate = options.dropout / (mean_burst * (1.0 - options.dropout));
-  std::vector<int> lost_for(domain.objects.size(), 0);
+  const size_t num_objects = domain.objects.size();
+
+  // Dropouts: one rate, or one at rest and `factor` times it while carried.
+  const auto carried = [&](size_t f, size_t i) {
+    return f > 0 && demo.X_WO[f][i].matrix() != demo.X_WO[f - 1][i].matrix();
+  };
+  double burst_rate = options.dropout / (mean_burst * (1.0 - options.dropout));
+  double carried_burst_rate = burst_rate;
+  if (options.carried_dropout_factor != 1.0) {
+    size_t carried_rows = 0;
+    for (size_t f = 0; f < demo.X_WO.size(); ++f)
+      for (size_t i = 0; i < num_objects; ++i) carried_rows += carried(f, i) ? 1 : 0;
+    const size_t all_rows = demo.X_WO.size() * num_objects;
+    const double carried_fraction =
+        all_rows == 0 ? 0.0 : static_cast<double>(carried_rows) / static_cast<double>(all_rows);
+    burst_rate = RestingBurstRate(options.dropout, options.carried_dropout_factor, carried_fraction, mean_burst);
+    carried_burst_rate = std::min(1.0, options.carried_dropout_factor * burst_rate);
+  }
+  std::vector<int> lost_for(num_objects, 0);
+
+  // Correlated noise: the AR(1) state of each object's position (mm) and rotation (rad) errors.
+  const double r = options.noise_correlation;
+  const double innovation = std::sqrt(1.0 - r * r);
+  std::vector<Eigen::Vector3d> position_error(num_objects, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> rotation_error(num_objects, Eigen::Vector3d::Zero());
+
+  std::mt19937_64 outlier_rng = TrackerStream(options, kOutlierStream, demo_number);
+  std::vector<OutlierBursts> outliers;
+  outliers.reserve(num_objects);
+  if (options.outliers > 0.0)
+    for (size_t i = 0; i < num_objects; ++i) outliers.emplace_back(options.outliers, outlier_rng);
+  std::mt19937_64 spin_rng = TrackerStream(options, kSpinStream, demo_number);
+  std::uniform_real_distribution<double> spin_unit(0.0, 1.0);
 
   std::string text = "scene_id,im_id,obj_id,score,R,t,time\n";
   double R[9], t[3];
   for (size_t f = 0; f < demo.X_WO.size(); ++f) {
-    for (size_t i = 0; i < domain.objects.size(); ++i) {
+    for (size_t i = 0; i < num_objects; ++i) {
       // Draw every random number in every row so that one choice does not
       // shift the others.
-      const bool starts_burst = unit(rng) < burst_rate;
+      const bool starts_burst = unit(rng) < (carried_burst_rate != burst_rate && carried(f, i) ? carried_burst_rate
+                                                                                               : burst_rate);
       const int length = burst_length(rng);
       Eigen::Vector3d axis(rotation_noise(rng), rotation_noise(rng), rotation_noise(rng));
-      const Eigen::Vector3d offset_mm(position_noise(rng), position_noise(rng), position_noise(rng));
-      const double score = 0.55 + 0.45 * (1.0 - unit(rng));  // in (0.55, 1]
+      Eigen::Vector3d offset_mm(position_noise(rng), position_noise(rng), position_noise(rng));
+      double score = 0.55 + 0.45 * (1.0 - unit(rng));  // in (0.55, 1]
+      Eigen::Vector3d rotation = rotation_sigma * axis;
+      if (r > 0.0) {
+        if (f > 0) {
+          offset_mm = r * position_error[i] + innovation * offset_mm;
+          rotation = r * rotation_error[i] + innovation * rotation;
+        }
+        position_error[i] = offset_mm;
+        rotation_error[i] = rotation;
+      }
+      Eigen::Vector3d outlier_offset_mm = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d R_outlier = Eigen::Matrix3d::Identity();
+      double outlier_score = 0.0;
+      const bool outlier = !outliers.empty() && outliers[i].Next(outlier_offset_mm, R_outlier, outlier_score);
+      const double spin_draw = options.symmetric_spin ? spin_unit(spin_rng) : 0.0;
       if (lost_for[i] == 0 && starts_burst) lost_for[i] = length;
       if (lost_for[i] > 0) {
         --lost_for[i];
         continue;
       }
       Eigen::Isometry3d X_CO = camera.X_CW * demo.X_WO[f][i];
-      const Eigen::Vector3d rotation = rotation_sigma * axis;
+      const ObjectSymmetries& symmetries = domain.objects[i].symmetries;
+      if (options.symmetric_spin && !symmetries.continuous.empty()) {
+        // X_CO · S for S the turn by θ in (−π, π] about the axis through its offset.
+        X_CO = X_CO * SymmetricTurn(symmetries.continuous.front(), kPi - 2.0 * kPi * spin_draw);
+      }
       if (rotation.norm() > 0.0)
         X_CO.linear() = X_CO.linear() * Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+      if (outlier) {
+        X_CO.linear() = R_outlier * X_CO.linear();
+        offset_mm += outlier_offset_mm;
+        score = outlier_score;
+      }
       RotationTranslationMm(X_CO, R, t);
       for (int k = 0; k < 3; ++k) t[k] += offset_mm(k);
       text += std::to_string(demo_number) + "," + std::to_string(f) + "," + std::to_string(domain.objects[i].obj_id) +
@@ -214,12 +388,30 @@ void Validate(const KitchenOptions& options) {
     throw std::invalid_argument("kitchen: noise_mm must lie in [0, 100]");
   if (!(options.dropout >= 0.0 && options.dropout <= 0.5))
     throw std::invalid_argument("kitchen: dropout must lie in [0, 0.5]");
+  // The options of the trackers' failure modes name their command-line
+  // option and the value given, which is all a user needs to correct it.
+  const auto check_range = [](double value, double low, double high, const char* option) {
+    if (!(value >= low && value <= high))
+      throw std::invalid_argument(std::string("kitchen: ") + option + " must lie in [" + Number(low, 6) + ", " +
+                                  Number(high, 6) + "] (got " + Number(value, 6) + ")");
+  };
+  check_range(options.outliers, 0.0, 0.2, "--outliers");
+  check_range(options.carried_dropout_factor, 1.0, 20.0, "--carried-dropout-factor");
+  check_range(options.noise_correlation, 0.0, 0.99, "--noise-correlation");
+  if (options.rotation_noise_deg) check_range(*options.rotation_noise_deg, 0.0, 30.0, "--rotation-noise-deg");
   if (options.width < 16 || options.height < 16 || options.width % 2 || options.height % 2 ||
       options.width > 4096 || options.height > 4096)
     throw std::invalid_argument("kitchen: width and height must be even numbers in [16, 4096]");
 }
 
 }  // namespace
+
+Eigen::Isometry3d SymmetricTurn(const ContinuousSymmetry& symmetry, double theta) {
+  Eigen::Isometry3d S = Eigen::Isometry3d::Identity();
+  S.linear() = Eigen::AngleAxisd(theta, symmetry.axis.normalized()).toRotationMatrix();
+  S.translation() = symmetry.offset - S.linear() * symmetry.offset;
+  return S;
+}
 
 KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgressCallback& progress) {
   Validate(options);

@@ -129,4 +129,13 @@ TriangleMesh MakeKitchenObjectMesh(const std::string& object_name) {
   throw std::invalid_argument("MakeKitchenObjectMesh: no mesh for object '" + object_name + "'");
 }
 
+ObjectSymmetries KitchenObjectSymmetries(const std::string& object_name) {
+  MakeKitchenObjectMesh(object_name);  // the same names, the same error
+  ObjectSymmetries symmetries;
+  // Circle() rings centred on the z axis, as MakeCylinderMesh and MakeFrustumMesh build them.
+  if (object_name == "tomato_soup_can" || object_name == "bowl")
+    symmetries.continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+  return symmetries;
+}
+
 }  // namespace motive

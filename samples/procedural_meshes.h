@@ -33,4 +33,12 @@ TriangleMesh MakeBottleMesh(double size_x, double size_y, double height, double 
 /// the YCB objects' sizes. Throws std::invalid_argument for another name.
 TriangleMesh MakeKitchenObjectMesh(const std::string& object_name);
 
+/// The symmetries of a mockup-kitchen object's mesh, as models_info.json
+/// declares them (BOP): the round ones (tomato_soup_can, a cylinder; bowl, a
+/// frustum) look the same after any turn about their z axis through the
+/// origin; the boxes, the bottle and the rounded box get none (the printed
+/// objects they stand for are not symmetric). Throws std::invalid_argument
+/// for another name.
+ObjectSymmetries KitchenObjectSymmetries(const std::string& object_name);
+
 }  // namespace motive
