@@ -550,8 +550,18 @@ TEST(TrackerFailureModes, EveryFailureModeTogetherIsDeterministicAndTouchesOnlyP
     else
       EXPECT_TRUE(ReadFile(entry.path()) == ReadFile(plain.path() / relative));
   }
-  // The bundle still reads back as tracker output.
+  // The bundle still reads back as tracker output, with the declared symmetries.
   const DomainBundle bundle = ReadDomainBundle(a.path());
+  for (const auto& object : bundle.domain.objects) {
+    SCOPED_TRACE(object.name);
+    const bool round = object.name == "tomato_soup_can" || object.name == "bowl";
+    ASSERT_EQ(object.symmetries.continuous.size(), round ? 1u : 0u);
+    if (round) {
+      EXPECT_TRUE(object.symmetries.continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+      EXPECT_LT(object.symmetries.continuous[0].offset.norm(), 1e-12);
+    }
+    EXPECT_TRUE(object.symmetries.discrete.empty());
+  }
   const DemoBundle demo = ReadDemoBundle(a.path(), "000001", bundle.domain, PoseSource::kTrackerCsv);
   EXPECT_EQ(demo.tracks.tracks.size(), 6u);
 }
