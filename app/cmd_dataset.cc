@@ -3,13 +3,18 @@
 #include "app/progress.h"
 #include "app/table.h"
 #include "exporters/bundle_reader.h"
+#include "reasoning/symmetry.h"
+#include "reasoning/track_filter.h"
 #include "reasoning/tracks.h"
 #include "store/database.h"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <set>
@@ -27,26 +32,108 @@ struct ImportOptions {
   std::string poses = "gt";
   bool replace = false;
   int max_gap = kDefaultMaxInterpolationGap;
+  std::vector<std::string> set;  ///< filter_NAME=VALUE
   bool json_output = false;
 };
+
+/// The track filter's parameters from --set filter_NAME=VALUE assignments.
+/// An unknown name or a malformed assignment is a usage error (exit 2), a
+/// value out of range a failure (exit 1); both name the assignment.
+ParamSet FilterParamsFrom(const std::vector<std::string>& assignments) {
+  ParamSet params = TrackFilterParams().ToParamSet();
+  std::string names;
+  for (const auto& spec : params.List()) names += (names.empty() ? "" : ", ") + spec.name;
+  for (const auto& assignment : assignments) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw CLI::ValidationError("--set " + assignment, "expected NAME=VALUE (import takes " + names + ")");
+    const std::string name = assignment.substr(0, eq);
+    if (!params.Has(name))
+      throw CLI::ValidationError("--set " + assignment,
+                                 "unknown track filter parameter \"" + name + "\" (import takes " + names + ")");
+    try {
+      params.SetFromString(name, assignment.substr(eq + 1));
+    } catch (const std::exception& e) {
+      throw CommandError("--set " + assignment + ": " + e.what());
+    }
+  }
+  return params;
+}
+
+json ParamsJson(const ParamSet& params) {
+  json out = json::object();
+  for (const auto& spec : params.List()) out[spec.name] = spec.value;
+  return out;
+}
+
+/// How the filter parameters a demo was imported with differ from `now`;
+/// empty when they are the same. A parameter the stored set lacks (one added
+/// since) counts as its default.
+std::string FilterDifference(const std::string& stored_json, const ParamSet& now) {
+  json stored;
+  try {
+    stored = json::parse(stored_json);
+  } catch (const json::exception&) {
+    stored = json::object();
+  }
+  if (!stored.is_object() || stored.empty()) return "it was imported without track filtering (before schema version 3)";
+  const ParamSet defaults = TrackFilterParams().ToParamSet();
+  std::string differences;
+  auto add = [&](const std::string& text) { differences += (differences.empty() ? "" : ", ") + text; };
+  auto text_of = [](double value) {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+  };
+  for (const auto& spec : now.List()) {
+    const auto it = stored.find(spec.name);
+    const double before = it != stored.end() && it->is_number() ? it->get<double>() : defaults.Get(spec.name);
+    if (before != spec.value) add(spec.name + " " + text_of(before) + " then, " + text_of(spec.value) + " now");
+  }
+  for (const auto& [name, value] : stored.items())
+    if (!now.Has(name)) add(name + " " + value.dump() + " then, unknown now");
+  return differences.empty() ? std::string() : "its track filter parameters differ (" + differences + ")";
+}
+
+bool SameSymmetries(const ObjectSymmetries& a, const ObjectSymmetries& b) {
+  if (a.continuous.size() != b.continuous.size() || a.discrete.size() != b.discrete.size()) return false;
+  for (size_t i = 0; i < a.continuous.size(); ++i)
+    if (!a.continuous[i].axis.isApprox(b.continuous[i].axis, 1e-9) ||
+        (a.continuous[i].offset - b.continuous[i].offset).norm() > 1e-9)
+      return false;
+  for (size_t i = 0; i < a.discrete.size(); ++i)
+    if ((a.discrete[i].matrix() - b.discrete[i].matrix()).cwiseAbs().maxCoeff() > 1e-9) return false;
+  return true;
+}
 
 int RunImport(const ImportOptions& options, CommandEnv& env) {
   const fs::path root(options.dataset);
   const std::string root_name = options.dataset.empty() || options.dataset.back() == '/' ? options.dataset
                                                                                          : options.dataset + "/";
   const PoseSource source = options.poses == "csv" ? PoseSource::kTrackerCsv : PoseSource::kGroundTruth;
+  const ParamSet filter_set = FilterParamsFrom(options.set);
+  const TrackFilterParams filter_params = TrackFilterParams::FromParamSet(filter_set);
+  const std::string filter_json = ParamsJson(filter_set).dump();
 
   // Read and check everything first: a bad file fails before the project
   // file is touched.
   DomainBundle domain_bundle;
   std::vector<DemoBundle> demos;
+  std::vector<int> rejected_of;  // per demo: observations the filter rejected
   try {
     domain_bundle = ReadDomainBundle(root);
     const auto ids = ListDemos(root);
     ProgressBar bar("reading", static_cast<int64_t>(ids.size()), env.progress);
     for (const auto& id : ids) {
       demos.push_back(ReadDemoBundle(root, id, domain_bundle.domain, source));
-      InterpolateShortGaps(demos.back().tracks, options.max_gap);
+      DemoBundle& demo = demos.back();
+      // Gross errors out first, so that interpolation covers their frames.
+      int rejected = 0;
+      for (const auto& summary : FilterTracks(domain_bundle.domain, demo.tracks, filter_params))
+        rejected += summary.rejected;
+      rejected_of.push_back(rejected);
+      demo.record.track_filter_json = filter_json;
+      InterpolateShortGaps(demo.tracks, options.max_gap);
       bar.Advance();
     }
   } catch (const BundleError& e) {
@@ -59,15 +146,29 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   if (db->HasDomain() && db->ReadDomainSha256() != domain_bundle.sha256 && !options.replace)
     throw CommandError(root_name + "domain.json: the domain or its models differ from the ones in " + options.db +
                        " (use --replace to import them anyway)");
-  if (!db->HasDomain() || db->ReadDomainSha256() != domain_bundle.sha256)
+  if (!db->HasDomain() || db->ReadDomainSha256() != domain_bundle.sha256) {
     db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
+  } else {
+    // The same files, imported before this program read their symmetries
+    // (a project made with schema version 2): fill them in.
+    const Domain stored = db->ReadDomain();
+    bool same = stored.objects.size() == domain_bundle.domain.objects.size();
+    for (size_t i = 0; same && i < stored.objects.size(); ++i) {
+      const ObjectModel* object = domain_bundle.domain.FindObjectById(stored.objects[i].obj_id);
+      same = object != nullptr && SameSymmetries(object->symmetries, stored.objects[i].symmetries);
+    }
+    if (!same) db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
+  }
 
   int added = 0, unchanged = 0, replaced = 0;
-  int64_t poses = 0, interpolated = 0;
+  int64_t poses = 0, interpolated = 0, rejected = 0;
   ProgressBar bar("importing", static_cast<int64_t>(demos.size()), env.progress);
-  for (auto& demo : demos) {
+  for (size_t k = 0; k < demos.size(); ++k) {
+    auto& demo = demos[k];
     const auto existing = db->ReadDemo(demo.record.info.id);
-    if (existing && existing->source_sha256 == demo.record.source_sha256) {
+    const bool same_files = existing && existing->source_sha256 == demo.record.source_sha256;
+    const std::string filter_change = existing ? FilterDifference(existing->track_filter_json, filter_set) : "";
+    if (same_files && filter_change.empty()) {
       ++unchanged;
       bar.Advance();
       continue;
@@ -75,7 +176,9 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
     if (existing) {
       if (!options.replace)
         throw CommandError(root_name + "demos/" + demo.record.info.id + ": demo " + demo.record.info.id +
-                           " is already imported and its files changed (use --replace to re-import it)");
+                           " is already imported and " +
+                           (same_files ? filter_change : std::string("its files changed")) +
+                           " (use --replace to re-import it)");
       db->DeleteDemo(existing->id);
       ++replaced;
     } else {
@@ -90,41 +193,77 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
         poses += sample.known() ? 1 : 0;
         interpolated += sample.status == PoseStatus::kInterpolated ? 1 : 0;
       }
+    rejected += rejected_of[k];
     bar.Advance();
   }
   tx.Commit();
   bar.Finish();
 
   if (options.json_output) {
-    *env.out << json{{"added", added}, {"replaced", replaced}, {"unchanged", unchanged},
-                     {"poses", poses}, {"interpolated", interpolated}, {"db", options.db}}
+    *env.out << json{{"added", added},
+                     {"replaced", replaced},
+                     {"unchanged", unchanged},
+                     {"poses", poses},
+                     {"interpolated", interpolated},
+                     {"rejected", rejected},
+                     {"track_filter", json::parse(filter_json)},
+                     {"db", options.db}}
                     .dump(2)
              << "\n";
   } else {
     *env.out << "imported " << root_name << " into " << options.db << ": " << added << " demos added, " << replaced
              << " replaced, " << unchanged << " unchanged; " << poses << " poses written (" << interpolated
-             << " interpolated)\n";
+             << " interpolated); " << rejected << " observation" << (rejected == 1 ? "" : "s")
+             << " rejected as gross errors\n";
   }
   return 0;
 }
 
 struct InfoOptions {
   std::string db;
+  bool noise = false;  ///< measure the tracking noise from the stored tracks (reads every pose)
   bool json_output = false;
+};
+
+double MedianOf(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const size_t mid = values.size() / 2;
+  return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+std::string Fixed(double value, int digits) {
+  if (!std::isfinite(value)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << value;
+  return s.str();
+}
+
+/// What info says of one object over every demo.
+struct ObjectSummary {
+  int demos_present = 0;
+  std::vector<double> position_sigma;  ///< m, one per demo whose noise was measured
+  std::vector<double> rotation_sigma;  ///< rad
 };
 
 int RunInfo(const InfoOptions& options, CommandEnv& env) {
   auto db = Database::Open(options.db, Database::Mode::kReadOnly);
+  // One snapshot: every count below comes from the same commit.
+  ReadSnapshot snapshot(*db);
   const auto demos = db->ReadAllDemos();
   std::vector<std::string> objects;
   std::string domain_name;
+  Domain domain;
   if (db->HasDomain()) {
-    const Domain domain = db->ReadDomain();
+    domain = db->ReadDomain();
     domain_name = domain.name;
     for (const auto& o : domain.objects) objects.push_back(o.name);
   }
+  std::map<int, ObjectSummary> summaries;
   std::set<std::string> tasks;
-  int64_t frames = 0, expected = 0, observed = 0, interpolated = 0;
+  int64_t frames = 0, expected = 0, observed = 0, interpolated = 0, rejected = 0;
   json per_demo = json::array();
   for (const auto& demo : demos) {
     if (!demo.info.task.empty()) tasks.insert(demo.info.task);
@@ -133,14 +272,55 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
     expected += counts.expected;
     observed += counts.observed;
     interpolated += counts.interpolated;
+    rejected += counts.rejected;
+    const std::vector<int> present = db->ReadPresentObjects(demo.id);
+    json absent = json::array();
+    for (const auto& object : domain.objects) {
+      if (!std::binary_search(present.begin(), present.end(), object.obj_id)) {
+        absent.push_back(object.name);
+        continue;
+      }
+      ++summaries[object.obj_id].demos_present;
+    }
+    if (options.noise) {
+      // The tracking noise, measured at rest from the stored (filtered) tracks.
+      const DemoTracks tracks = db->ReadTracks(demo.id);
+      for (const auto& object : domain.objects) {
+        const ObjectTrack* track = tracks.FindPresent(object.obj_id);
+        if (track == nullptr) continue;
+        const TrackNoise noise = EstimateTrackNoise(*track, tracks.fps, object.symmetries);
+        if (!noise.measured) continue;
+        summaries[object.obj_id].position_sigma.push_back(noise.position_sigma);
+        summaries[object.obj_id].rotation_sigma.push_back(noise.rotation_sigma);
+      }
+    }
     per_demo.push_back({{"demo", demo.info.id},
                         {"task", demo.info.task},
                         {"frames", demo.info.num_frames},
                         {"missing_pose_fraction", counts.MissingFraction()},
                         {"interpolated_pose_fraction",
-                         counts.expected ? static_cast<double>(counts.interpolated) / counts.expected : 0.0}});
+                         counts.expected ? static_cast<double>(counts.interpolated) / counts.expected : 0.0},
+                        {"rejected_poses", counts.rejected},
+                        {"absent", absent}});
   }
+  snapshot.End();
   const double missing = expected ? 1.0 - static_cast<double>(observed) / static_cast<double>(expected) : 0.0;
+  json object_list = json::array();
+  for (const auto& object : domain.objects) {
+    const ObjectSummary& summary = summaries[object.obj_id];
+    const double position_mm = 1e3 * MedianOf(summary.position_sigma);
+    const double rotation_deg = MedianOf(summary.rotation_sigma) * 180.0 / M_PI;
+    json entry = {{"name", object.name},
+                  {"obj_id", object.obj_id},
+                  {"symmetries", json::parse(SymmetriesToJson(object.symmetries))},
+                  {"symmetries_text", DescribeSymmetries(object.symmetries)},
+                  {"demos_present", summary.demos_present}};
+    if (options.noise)
+      entry["noise"] = {{"position_sigma_mm", NumberOrNull(position_mm)},
+                        {"rotation_sigma_deg", NumberOrNull(rotation_deg)},
+                        {"demos_measured", summary.position_sigma.size()}};
+    object_list.push_back(std::move(entry));
+  }
   const auto runs = db->ReadRuns();
   if (options.json_output) {
     json run_list = json::array();
@@ -153,7 +333,9 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
                      {"tasks", tasks.size()},
                      {"frames", frames},
                      {"objects", objects},
+                     {"object_list", object_list},
                      {"poses", observed + interpolated},
+                     {"rejected_poses", rejected},
                      {"missing_pose_fraction", missing},
                      {"interpolated_pose_fraction", expected ? static_cast<double>(interpolated) / expected : 0.0},
                      {"runs", runs.size()},
@@ -172,20 +354,43 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
   out << "demos    " << demos.size() << " (" << tasks.size() << " tasks, " << frames << " frames)\n";
   out << std::fixed << std::setprecision(2);
   out << "poses    " << observed + interpolated << " stored; missing " << 100.0 * missing << "% of "
-      << expected << " (object, frame) pairs, " << (expected ? 100.0 * interpolated / expected : 0.0)
-      << "% interpolated\n";
+      << expected << " (object, frame) pairs of the objects in each scene, "
+      << (expected ? 100.0 * interpolated / expected : 0.0) << "% interpolated; " << rejected
+      << " observation" << (rejected == 1 ? "" : "s") << " rejected as gross errors\n";
   out << "runs     " << runs.size() << "\n";
   for (const auto& run : runs)
     out << "  run " << run.id << ": " << run.method << ", seed " << run.seed << ", " << run.status << ", "
         << run.started_at << "\n";
+  if (!domain.objects.empty()) {
+    std::vector<std::string> header = {"object", "obj_id", "symmetries", "in demos"};
+    if (options.noise) header.insert(header.end(), {"noise σ mm", "noise σ °"});
+    Table table(header);
+    for (const auto& o : object_list) {
+      const std::string text = o["symmetries_text"].get<std::string>();
+      std::vector<std::string> row = {o["name"].get<std::string>(), std::to_string(o["obj_id"].get<int>()),
+                                      text.empty() ? "-" : text, std::to_string(o["demos_present"].get<int>())};
+      if (options.noise) {
+        const json& noise = o["noise"];
+        row.push_back(noise["position_sigma_mm"].is_number() ? Fixed(noise["position_sigma_mm"].get<double>(), 1) : "-");
+        row.push_back(noise["rotation_sigma_deg"].is_number() ? Fixed(noise["rotation_sigma_deg"].get<double>(), 2) : "-");
+      }
+      table.AddRow(row);
+    }
+    out << "\n";
+    table.Print(out);
+    if (options.noise)
+      out << "(noise σ: per axis, the median over the demos of the spread of the observed poses while the object "
+             "rests; rotation modulo its symmetries)\n";
+  }
   if (!demos.empty()) {
-    Table table({"demo", "task", "frames", "missing %", "interpolated %"});
+    Table table({"demo", "task", "frames", "missing %", "interpolated %", "rejected", "absent"});
     for (const auto& d : per_demo) {
-      std::ostringstream m, i;
-      m << std::fixed << std::setprecision(2) << 100.0 * d["missing_pose_fraction"].get<double>();
-      i << std::fixed << std::setprecision(2) << 100.0 * d["interpolated_pose_fraction"].get<double>();
+      std::string absent;
+      for (const auto& name : d["absent"]) absent += (absent.empty() ? "" : ", ") + name.get<std::string>();
       table.AddRow({d["demo"].get<std::string>(), d["task"].get<std::string>(),
-                    std::to_string(d["frames"].get<int>()), m.str(), i.str()});
+                    std::to_string(d["frames"].get<int>()), Fixed(100.0 * d["missing_pose_fraction"].get<double>(), 2),
+                    Fixed(100.0 * d["interpolated_pose_fraction"].get<double>(), 2),
+                    std::to_string(d["rejected_poses"].get<int64_t>()), absent.empty() ? "-" : absent});
     }
     out << "\n";
     table.Print(out);
@@ -204,19 +409,20 @@ int RunLs(LsOptions& options, CommandEnv& env) {
   auto db = Database::Open(options.db, Database::Mode::kReadOnly);
   if (options.what == "demos") {
     json rows = json::array();
-    Table table({"demo", "task", "frames", "fps", "segments", "missing %", "goal"});
+    Table table({"demo", "task", "frames", "fps", "segments", "missing %", "rejected", "goal"});
     for (const auto& demo : db->ReadAllDemos()) {
       const PoseCounts counts = db->CountPoses(demo.id);
       const size_t segments = db->ReadSegments(demo.id).size();
       rows.push_back({{"demo", demo.info.id}, {"task", demo.info.task}, {"frames", demo.info.num_frames},
                       {"fps", demo.info.fps}, {"segments", segments},
                       {"missing_pose_fraction", counts.MissingFraction()},
+                      {"rejected_poses", counts.rejected},
                       {"goal", demo.info.has_goal ? json(demo.info.goal) : json(nullptr)}});
       std::ostringstream fps, missing;
       fps << demo.info.fps;
       missing << std::fixed << std::setprecision(2) << 100.0 * counts.MissingFraction();
       table.AddRow({demo.info.id, demo.info.task, std::to_string(demo.info.num_frames), fps.str(),
-                    std::to_string(segments), missing.str(), demo.info.has_goal ? std::to_string(demo.info.goal.size()) + " atoms" : "-"});
+                    std::to_string(segments), missing.str(), std::to_string(counts.rejected), demo.info.has_goal ? std::to_string(demo.info.goal.size()) + " atoms" : "-"});
     }
     if (options.json_output) *env.out << rows.dump(2) << "\n";
     else table.Print(*env.out);
@@ -275,13 +481,28 @@ void AddDatasetCommands(std::vector<CommandSpec>& table) {
                      sub.add_option("--max-gap", options->max_gap, "interpolate missing poses over gaps up to this many frames")
                          ->check(CLI::Range(0, 1000))
                          ->capture_default_str();
+                     std::string filter_help =
+                         "track filter parameter NAME=VALUE, repeatable (filter_enabled=0 keeps every observation):";
+                     const ParamSet filter_defaults = TrackFilterParams().ToParamSet();
+                     for (const auto& spec : filter_defaults.List()) {
+                       std::ostringstream line;
+                       line << "\n  " << spec.name << " (default " << spec.value << ", " << spec.min << ".." << spec.max
+                            << "): " << spec.help;
+                       filter_help += line.str();
+                     }
+                     sub.add_option("--set", options->set, filter_help);
                      sub.add_flag("--json", options->json_output, "print the summary as JSON");
                      return [options, &env] { return RunImport(*options, env); };
                    }});
-  table.push_back({"info", "summarize the project: demos, tasks, frames, objects, missing poses, runs",
+  table.push_back({"info",
+                   "summarize the project: demos, tasks, frames, objects with their symmetries and tracking noise, "
+                   "missing and rejected poses, runs",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      auto options = std::make_shared<InfoOptions>();
                      AddDbOption(sub, options->db, env);
+                     sub.add_flag("--noise", options->noise,
+                                  "also measure each object's tracking noise at rest from the stored tracks (median "
+                                  "over demos; reads every pose)");
                      sub.add_flag("--json", options->json_output, "print as JSON");
                      return [options, &env] { return RunInfo(*options, env); };
                    }});

@@ -312,6 +312,10 @@ struct SegmentRow {
   std::string decision = "-";  ///< "-" when the run has no decision for it
   double margin = std::numeric_limits<double>::quiet_NaN();
   bool stale = false;          ///< marked stale, for an older revision, or missing
+  /// 1 when the demo's measured tracking noise could flip the decision, 0
+  /// when not (and for decisions made before motive measured it); NaN
+  /// without a decision.
+  double uncertain = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> task_predicates;
   std::string label = "-";
   std::string note;
@@ -344,6 +348,7 @@ std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>
         row.margin = d->second.decision.margin;
         row.stale = d->second.stale || d->second.segment_revision != s.revision;
         row.task_predicates = d->second.decision.task_predicates;
+        row.uncertain = d->second.decision.uncertain ? 1.0 : 0.0;
       } else {
         row.stale = true;
       }
@@ -368,7 +373,7 @@ struct Term {
 };
 
 const std::vector<std::string>& NumericKeys() {
-  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale"};
+  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale", "uncertain"};
   return keys;
 }
 const std::vector<std::string>& TextKeys() {
@@ -414,8 +419,9 @@ Term ParseTerm(const std::string& text) {
     if (term.op == Op::kContains)
       throw CommandError("find: " + term.key + " is a number; compare it with = != < > <= >=, not ~");
     std::string value = term.text;
-    if (term.key == "stale" && (value == "yes" || value == "true")) value = "1";
-    if (term.key == "stale" && (value == "no" || value == "false")) value = "0";
+    const bool flag = term.key == "stale" || term.key == "uncertain";
+    if (flag && (value == "yes" || value == "true")) value = "1";
+    if (flag && (value == "no" || value == "false")) value = "0";
     if (value == "inf" || value == "∞") {
       term.number = std::numeric_limits<double>::infinity();
     } else {
@@ -454,6 +460,7 @@ bool Matches(const SegmentRow& row, const Term& t) {
   if (t.key == "end") return Compare(row.end, t);
   if (t.key == "length") return Compare(row.end - row.start + 1, t);
   if (t.key == "stale") return Compare(row.stale ? 1.0 : 0.0, t);
+  if (t.key == "uncertain") return Compare(row.uncertain, t);
   // Absent decisions and labels read as "-" (find label=- lists unlabelled segments).
   const std::string wanted = t.text.empty() ? "-" : t.text;
   if (t.key == "task") {
@@ -482,12 +489,15 @@ json RowJson(const SegmentRow& r) {
           {"origin", r.origin},     {"decision", r.decision == "-" ? json(nullptr) : json(r.decision)},
           {"margin", NumberOrNull(r.margin)},
           {"stale", r.stale},       {"task_predicates", r.task_predicates},
+          {"uncertain", std::isnan(r.uncertain) ? json(nullptr) : json(r.uncertain != 0.0)},
           {"label", r.label == "-" ? json(nullptr) : json(r.label)}, {"note", r.note}};
 }
 
 std::vector<std::string> RowCells(const SegmentRow& r) {
   return {r.demo,     std::to_string(r.index), r.object, std::to_string(r.start) + "–" + std::to_string(r.end),
-          r.decision, Fixed(r.margin),         r.label,  r.stale ? "stale" : ""};
+          r.decision, Fixed(r.margin),         r.label,
+          std::string(r.stale ? "stale" : "") + (r.stale && r.uncertain == 1.0 ? ", " : "") +
+              (r.uncertain == 1.0 ? "uncertain" : "")};
 }
 
 const std::vector<std::string> kRowHeader = {"demo", "#", "object", "frames", "decision", "margin", "label", ""};
@@ -652,7 +662,9 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
                      sub.add_flag("--json", o->json_output, "print what was done as JSON");
                      return [o, &env] { return RunUndoRedo(*o, env, false); };
                    }});
-  table.push_back({"find", "list segments matching KEY=VALUE terms (e.g. decision=motion margin<0.1 object=cracker_box)",
+  table.push_back({"find",
+                   "list segments matching KEY=VALUE terms (e.g. decision=motion margin<0.1 object=cracker_box; "
+                   "uncertain=1: decisions the measured tracking noise could flip)",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      auto o = std::make_shared<FindOptions>();
                      AddDbOption(sub, o->db, env);

@@ -184,6 +184,11 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     out << " — the segment achieved nothing the goal could contain";
   out << " (margin " << Fixed(d.margin) << ").\n";
   if (!d.reason.empty()) out << "Why: " << d.reason << "\n";
+  // The measured tracking noise: could it flip the decision?
+  if (!d.uncertainty.empty())
+    out << (d.uncertain ? "Uncertain: " : "Certain: ") << d.uncertainty << "\n";
+  else
+    out << "Uncertainty: not estimated for this decision" << (d.uncertain ? " (marked uncertain)" : "") << ".\n";
   out << "Run " << run.id << " (" << run.method << ", seed " << run.seed << ")"
       << (stale ? "; STALE: the segments changed since, run `motive reason` to recompute" : "") << ".\n";
 }

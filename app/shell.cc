@@ -44,7 +44,7 @@ const std::vector<std::string>& Judgements() {
 
 const std::vector<std::string>& FindKeys() {
   static const std::vector<std::string> keys = {"demo", "object", "decision", "margin", "label", "origin",
-                                                "start", "end",   "length",   "stale",  "task"};
+                                                "start", "end",   "length",   "stale",  "task", "uncertain"};
   return keys;
 }
 

@@ -272,6 +272,36 @@ std::vector<BadInputCase> BadInputCases() {
       {"mesh_does_not_load",
        [](const fs::path& b) { WriteFile(b / "models/obj_000004.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n"); },
        {"models/obj_000004.ply", "mesh does not load"}},
+      {"symmetry_axis_zero",
+       [](const fs::path& b) {
+         EditJson(b / "models/models_info.json",
+                  [](auto& j) { j["13"]["symmetries_continuous"] = {{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}}; });
+       },
+       {"models/models_info.json: obj_id 13: symmetries_continuous[0].axis is zero"}},
+      {"symmetry_axis_not_three_numbers",
+       [](const fs::path& b) {
+         EditJson(b / "models/models_info.json", [](auto& j) { j["4"]["symmetries_continuous"] = {{{"axis", {0, 1}}}}; });
+       },
+       {"models/models_info.json", "obj_id 4: symmetries_continuous[0].axis has 2 numbers, expected 3"}},
+      {"symmetry_discrete_not_a_rotation",
+       [](const fs::path& b) {
+         EditJson(b / "models/models_info.json", [](auto& j) {
+           j["2"]["symmetries_discrete"] = {{1, 0, 0, 0, 0, 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}};
+         });
+       },
+       {"models/models_info.json", "obj_id 2: symmetries_discrete[0] (its 3×3 part) is not a rotation"}},
+      {"symmetry_discrete_bad_last_row",
+       [](const fs::path& b) {
+         EditJson(b / "models/models_info.json", [](auto& j) {
+           j["2"]["symmetries_discrete"] = {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1}};
+         });
+       },
+       {"models/models_info.json", "obj_id 2: symmetries_discrete[0]: the last row is 0 0 1 1, expected 0 0 0 1"}},
+      {"symmetries_not_an_array",
+       [](const fs::path& b) {
+         EditJson(b / "models/models_info.json", [](auto& j) { j["13"]["symmetries_discrete"] = "none"; });
+       },
+       {"models/models_info.json", "obj_id 13: symmetries_discrete must be an array"}},
       {"region_not_simple",
        [](const fs::path& b) {
          EditJson(b / "domain.json", [](auto& j) {

@@ -8,7 +8,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MOTIVE_FUZZ needs clang (configure with CXX=clang++-14; see scripts/fuzz.sh)")
 endif()
 
-set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv shell_tokenizer)
+set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
 foreach(name ${MOTIVE_FUZZ_TARGETS})
   add_executable(fuzz_${name} ${name}_fuzz.cc)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -52,6 +52,8 @@ const std::map<std::string, std::function<void(const std::string&)>>& Readers() 
          const auto poses = ParsePosesCsv(TextOf(in), "poses.csv", FramesOf(in), MiniDomain(), 1, &scores);
          (void)ToWorldTracks(poses, &scores, MiniCamera(), MiniDomain(), 30.0);
        }},
+      {"models_info",
+       [](const std::string& in) { (void)ParseModelsInfo(in, "models/models_info.json", MiniDomain()); }},
       {"shell_tokenizer", [](const std::string& in) { (void)SplitCommandLine(in); }},
   };
   return readers;
@@ -78,7 +80,7 @@ TEST(FuzzCorpus, EverySeedAndEveryFormerCrashIsReadOrRefusedCleanly) {
       }
     }
   }
-  EXPECT_GE(inputs, 6);  // at least one seed per target
+  EXPECT_GE(inputs, 7);  // at least one seed per target
 }
 
 TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
@@ -90,6 +92,7 @@ TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
   EXPECT_NO_THROW(Readers().at("scene_camera")(testing::ReadFile(root / "scene_camera" / "static.bin")));
   EXPECT_NO_THROW(Readers().at("scene_gt")(testing::ReadFile(root / "scene_gt" / "four_frames.bin")));
   EXPECT_NO_THROW(Readers().at("poses_csv")(testing::ReadFile(root / "poses_csv" / "four_frames.bin")));
+  EXPECT_NO_THROW(Readers().at("models_info")(testing::ReadFile(root / "models_info" / "symmetric.json")));
 }
 
 }  // namespace
