@@ -167,21 +167,32 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
   // Windows of about a second, a third of a window apart.
   const int width = std::max(9, static_cast<int>(std::lround(fps)));
   const int stride = std::max(1, width / 3);
-  const int min_count = std::max(5, width / 2);
+  // Half the observations a window would hold at the track's own density
+  // (an estimator run on every Nth frame observes a fraction of them).
+  int observed = 0;
+  for (const PoseSample& s : track.samples) observed += IsObserved(s) ? 1 : 0;
+  const double density = n > 0 ? static_cast<double>(observed) / n : 0.0;
+  const int min_count = std::max(5, static_cast<int>(std::lround(0.5 * width * density)));
   struct Window {
     int first = 0, last = 0;
-    double spread = 0.0;  // robust per-axis sigma about the window's median
-    double reach = 0.0;   // 95th percentile of the distances from the median
+    double spread = 0.0;           // robust per-axis sigma about the window's median
+    double reach = 0.0;            // 95th percentile of the distances from the median
+    double rotation_spread = 0.0;  // median angle from the medoid rotation
+    double rotation_reach = 0.0;   // 95th percentile of those angles
   };
   std::vector<Window> windows;
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> residuals, distances;
+  std::vector<Eigen::Matrix3d> rotations;
+  std::vector<double> residuals, distances, angles;
   for (int first = 0; first < n; first += stride) {
     const int last = std::min(n - 1, first + width - 1);
     points.clear();
+    rotations.clear();
     for (int f = first; f <= last; ++f)
-      if (IsObserved(track.samples[static_cast<size_t>(f)]))
+      if (IsObserved(track.samples[static_cast<size_t>(f)])) {
         points.push_back(track.samples[static_cast<size_t>(f)].X_WO.translation());
+        rotations.push_back(track.samples[static_cast<size_t>(f)].X_WO.linear());
+      }
     if (static_cast<int>(points.size()) >= min_count) {
       const Eigen::Vector3d centre = MedianPosition(points);
       residuals.clear();
@@ -190,7 +201,11 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
         for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(p(axis) - centre(axis)));
         distances.push_back((p - centre).norm());
       }
-      windows.push_back({first, last, kMadToSigma * Median(residuals), Quantile(distances, 0.95)});
+      const Eigen::Matrix3d R_centre = rotations[MedoidRotation(symmetries, rotations)];
+      angles.clear();
+      for (const auto& R : rotations) angles.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
+      windows.push_back({first, last, kMadToSigma * Median(residuals), Quantile(distances, 0.95), Median(angles),
+                         Quantile(angles, 0.95)});
     }
     if (last == n - 1) break;
   }
@@ -199,17 +214,22 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
   // Rest windows: the quietest fifth of the windows sets the noise level;
   // a window rests when nearly all of it (95 %) lies within what that noise
   // spreads over (the 95th percentile of a 3-D normal's norm is 2.8 σ; 4.5 σ
-  // leaves room for the spread of the level itself). A window with part of
-  // a motion in it reaches far beyond, however robust its median. The floor
-  // keeps exact poses (zero spread) measurable.
-  std::vector<double> spreads;
-  for (const auto& w : windows) spreads.push_back(w.spread);
-  const double reference = std::max(Quantile(spreads, 0.2), 1e-4);
-  const double limit = 4.5 * reference;
-  std::vector<double> position_residuals, rotation_residuals;
-  std::vector<Eigen::Matrix3d> rotations;
+  // leaves room for the spread of the level itself), in position and in
+  // rotation. A window with part of a motion in it reaches far beyond,
+  // however robust its median. The floors keep exact poses (zero spread)
+  // measurable.
+  std::vector<double> spreads, rotation_spreads;
   for (const auto& w : windows) {
-    if (w.reach > limit) continue;
+    spreads.push_back(w.spread);
+    rotation_spreads.push_back(w.rotation_spread);
+  }
+  const double limit = 4.5 * std::max(Quantile(spreads, 0.2), 1e-4);
+  // A median angle is about 1.5 σ (1.2 σ for a symmetric object); its 95th
+  // percentile about 2.8 σ: the same 4.5 σ is 3 median angles.
+  const double rotation_limit = 3.0 * std::max(Quantile(rotation_spreads, 0.2), 1e-3);
+  std::vector<double> position_residuals, rotation_residuals;
+  for (const auto& w : windows) {
+    if (w.reach > limit || w.rotation_reach > rotation_limit) continue;
     points.clear();
     rotations.clear();
     for (int f = w.first; f <= w.last; ++f) {
