@@ -147,7 +147,7 @@ void AddOverlayCommands(std::vector<CommandSpec>& table) {
                      sub.add_option("-o,--output", o->output, "the picture (.png)")->required();
                      sub.add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
                      sub.add_option("--layers", o->layers,
-                                    "comma-separated: regions,trajectories,hulls,paths,poses,labels,timeline (or all, none)")
+                                    "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
                          ->capture_default_str();
                      sub.add_flag("--force", o->force, "overwrite an existing picture");
                      return [o, &env] { return RunRender(*o, env); };
@@ -165,7 +165,7 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
   v->add_option("--out-dir", o->out_dir, "with --all: the folder");
   v->add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
   v->add_option("--layers", o->layers,
-                "comma-separated: regions,trajectories,hulls,paths,poses,labels,timeline (or all, none)")
+                "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
       ->capture_default_str();
   v->add_option("--codec", o->codec, "avc1 (H.264), mp4v (MPEG-4), or auto: avc1 where available")
       ->check(CLI::IsMember({"auto", "avc1", "mp4v"}))

@@ -19,8 +19,8 @@
 namespace motive {
 
 const std::vector<std::string>& OverlayLayers::Names() {
-  static const std::vector<std::string> names = {"regions", "trajectories", "hulls", "paths",
-                                                 "poses",   "labels",       "timeline"};
+  static const std::vector<std::string> names = {"regions", "trajectories", "hulls",  "paths",
+                                                 "poses",   "rejected",     "labels", "timeline"};
   return names;
 }
 
@@ -32,6 +32,7 @@ bool* LayerFlag(OverlayLayers& layers, const std::string& name) {
   if (name == "hulls") return &layers.hulls;
   if (name == "paths") return &layers.paths;
   if (name == "poses") return &layers.poses;
+  if (name == "rejected") return &layers.rejected;
   if (name == "labels") return &layers.labels;
   if (name == "timeline") return &layers.timeline;
   return nullptr;
@@ -93,6 +94,10 @@ cv::Scalar DecisionColor(const std::string& decision) {
 cv::Scalar HypothesisColor(HypothesisKind kind) {
   return kind == HypothesisKind::kTask ? cv::Scalar(60, 230, 60) : cv::Scalar(255, 60, 230);
 }
+
+// Brighter and purer than the palette's red (an object's colour): the ×
+// shape and the dashed line say the rest.
+cv::Scalar RejectedColor() { return cv::Scalar(30, 30, 255); }
 
 namespace {
 
@@ -297,6 +302,98 @@ cv::Scalar Darker(const cv::Scalar& color, double factor) {
   return cv::Scalar(color[0] * factor, color[1] * factor, color[2] * factor);
 }
 
+// The pixel of a world point in front of the camera, near enough to the
+// picture to draw at (as DrawWorldPolyline's points).
+std::optional<Eigen::Vector2d> DrawablePixel(const CameraFrame& camera, const Eigen::Vector3d& p_W) {
+  const auto uv = ProjectToPixel(camera, p_W);
+  if (!uv || std::abs(uv->x()) > 1e5 || std::abs(uv->y()) > 1e5) return std::nullopt;
+  return uv;
+}
+
+cv::Point Subpixel(const Eigen::Vector2d& uv) {
+  constexpr double kScale = 1 << kSubpixelBits;
+  return cv::Point(static_cast<int>(std::lround(uv.x() * kScale)), static_cast<int>(std::lround(uv.y() * kScale)));
+}
+
+// Strokes in pixels (runs of points in 1/16 pixel) drawn as
+// DrawWorldPolyline draws its lines: antialiased, over a dark edge, a
+// translucent one opaque on `translucent` (left clear) and laid over.
+void DrawStrokes(OverlayLayer& layer, const std::vector<std::vector<cv::Point>>& strokes, const cv::Scalar& bgr,
+                 double alpha, int thickness, OverlayLayer& translucent) {
+  cv::Rect box;
+  for (const auto& run : strokes)
+    for (const auto& q : run) {
+      const cv::Rect pixel(q.x >> kSubpixelBits, q.y >> kSubpixelBits, 1, 1);
+      box = box.area() == 0 ? pixel : (box | pixel);
+    }
+  const int margin = thickness + 2;
+  box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+        cv::Rect(0, 0, layer.width(), layer.height());
+  if (strokes.empty() || box.area() <= 0) return;
+  layer.Touch(box);
+  OverlayLayer* target = &layer;
+  if (alpha < 0.99) {
+    if (translucent.width() != layer.width() || translucent.height() != layer.height())
+      translucent.Reset(layer.width(), layer.height());
+    translucent.Touch(box);
+    target = &translucent;
+  }
+  cv::polylines(target->pixels(), strokes, false, cv::Scalar(25, 25, 25, 255), thickness + 2, cv::LINE_AA,
+                kSubpixelBits);
+  cv::polylines(target->pixels(), strokes, false, Opaque(bgr), thickness, cv::LINE_AA, kSubpixelBits);
+  if (target != &layer) {
+    layer.DrawWithOpacity(translucent, alpha);
+    translucent.Clear();
+  }
+}
+
+// An × of half-width `half` pixels centred on `uv`.
+std::vector<std::vector<cv::Point>> CrossStrokes(const Eigen::Vector2d& uv, double half) {
+  return {{Subpixel(uv + Eigen::Vector2d(-half, -half)), Subpixel(uv + Eigen::Vector2d(half, half))},
+          {Subpixel(uv + Eigen::Vector2d(-half, half)), Subpixel(uv + Eigen::Vector2d(half, -half))}};
+}
+
+// The dashes of the segment a-b within the picture (`size`, widened by
+// `margin`), from a: `dash` pixels drawn, `gap` left out.
+std::vector<std::vector<cv::Point>> DashStrokes(Eigen::Vector2d a, Eigen::Vector2d b, cv::Size size, double margin,
+                                                double dash, double gap) {
+  // Liang-Barsky: clip a-b to the widened picture.
+  const Eigen::Vector2d d = b - a;
+  double t0 = 0.0, t1 = 1.0;
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x() + margin, size.width - 1 + margin - a.x(), a.y() + margin, size.height - 1 + margin - a.y()};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0) {
+      if (q[k] < 0.0) return {};
+      continue;
+    }
+    const double t = q[k] / p[k];
+    if (p[k] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return {};
+  }
+  const double length = d.norm();
+  std::vector<std::vector<cv::Point>> strokes;
+  if (length <= 0.0) return strokes;
+  const Eigen::Vector2d step = d / length;
+  const double period = dash + gap;
+  // Dashes keep their places along a-b however it is clipped.
+  for (double s = std::floor(t0 * length / period) * period; s < t1 * length; s += period) {
+    const double begin = std::max(s, t0 * length), end = std::min(s + dash, t1 * length);
+    if (end > begin) strokes.push_back({Subpixel(a + begin * step), Subpixel(a + end * step)});
+  }
+  return strokes;
+}
+
+// A reason as the track filter wrote it, without its threshold: "0.21 m
+// from the robust fit of its neighbours (allowed 0.05 m)" loses "(allowed ...)".
+std::string ShortReason(const std::string& reason) {
+  const size_t open = reason.find(" (");
+  return open == std::string::npos || open == 0 ? reason : reason.substr(0, open);
+}
+
 }  // namespace
 
 // Per frame, only cheap work, all of it on an OverlayLayer (premultiplied
@@ -353,6 +450,14 @@ struct OverlayPainter::State {
     std::string atom;
   };
   std::vector<Onset> onsets;  ///< atoms becoming true, in frame order
+  struct RejectedMark {
+    int obj_id = 0;
+    int frame = 0;
+    Eigen::Vector3d p_W;                    ///< the origin where the tracker put the object
+    std::optional<Eigen::Vector3d> used_W;  ///< the origin of the pose used at that frame, when known
+    std::string text;                       ///< "bowl rejected: <reason>"
+  };
+  std::vector<RejectedMark> rejected_marks;  ///< every track's, in frame order
   cv::Mat strip;              ///< the timeline without the frame-dependent marks (BGR)
   cv::Mat opaque_strip;       ///< the same with alpha, for the layer
   cv::Mat strip_over_clear;   ///< the strip as drawn over a clear layer (premultiplied, 80 %)
@@ -401,6 +506,7 @@ struct OverlayPainter::State {
   void PutGlLayer(int frame, const std::vector<int>& focus, OverlayLayer& layer);
   void DrawTrajectories(int frame, int full_segment, OverlayLayer& layer);
   void DrawSegmentLines(int segment_index, int frame, OverlayLayer& layer);
+  void DrawRejected(int frame, int full_segment, OverlayLayer& layer);
   void Background(int frame, const std::vector<int>& focus, const cv::Mat* background, cv::Mat& image);
   void DrawOverlay(int frame, const std::vector<int>& focus, int full_segment, bool gl_layer, OverlayLayer& layer);
   void DrawLabels(int frame, const std::vector<int>& focus, OverlayLayer& layer);
@@ -455,6 +561,23 @@ void OverlayPainter::State::Precompute() {
 
   for (const ObjectTrack& track : demo.tracks.tracks)
     trajectories.emplace_back(track.obj_id, SimplifiedTrajectory(track));
+
+  for (const ObjectTrack& track : demo.tracks.tracks)
+    for (const RejectedPose& rejected : track.rejected) {
+      if (rejected.frame < 0 || rejected.frame >= num_frames) continue;
+      RejectedMark mark;
+      mark.obj_id = track.obj_id;
+      mark.frame = rejected.frame;
+      mark.p_W = rejected.X_WO.translation();
+      if (rejected.frame < static_cast<int>(track.samples.size()) &&
+          track.samples[static_cast<size_t>(rejected.frame)].known())
+        mark.used_W = track.samples[static_cast<size_t>(rejected.frame)].X_WO.translation();
+      mark.text = ObjectName(track.obj_id) + " rejected" +
+                  (rejected.reason.empty() ? std::string() : ": " + ShortReason(rejected.reason));
+      rejected_marks.push_back(std::move(mark));
+    }
+  std::stable_sort(rejected_marks.begin(), rejected_marks.end(),
+                   [](const RejectedMark& a, const RejectedMark& b) { return a.frame < b.frame; });
 
   for (const Region& region : demo.domain.regions) {
     if (region.polygon.size() < 2) continue;
@@ -524,6 +647,13 @@ void OverlayPainter::State::BuildStrip() {
       cv::putText(strip, index, cv::Point((x0 + x1 - size.width) / 2, y1 - (y1 - y0 - edge - size.height) / 2),
                   cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
   }
+  // Rejected observations: short red ticks at the bottom, under the atoms' taller white ones.
+  if (options.layers.rejected)
+    for (const RejectedMark& mark : rejected_marks) {
+      const int x = StripX(mark.frame);
+      cv::line(strip, cv::Point(x, (tick_y0 + strip_height) / 2), cv::Point(x, strip_height - 2), RejectedColor(),
+               Thickness(1.5));
+    }
   cv::cvtColor(strip, opaque_strip, cv::COLOR_BGR2BGRA);
   cv::addWeighted(cv::Mat::zeros(opaque_strip.size(), CV_8UC4), 0.2, opaque_strip, 0.8, 0.0, strip_over_clear);
 }
@@ -695,6 +825,77 @@ void OverlayPainter::State::DrawSegmentLines(int i, int frame, OverlayLayer& lay
                  kSubpixelBits);
       cv::circle(layer.pixels(), centre, Thickness(4.0) * 16, Opaque(color), cv::FILLED, cv::LINE_AA, kSubpixelBits);
     }
+  }
+}
+
+// The observations the track filter rejected: at this frame a red × where
+// the tracker put the object, a dashed line to the pose used instead and the
+// reason; fainter and smaller those of the frames before within the
+// trajectories' fade (and, explaining a segment, those of its object within it).
+void OverlayPainter::State::DrawRejected(int frame, int full_segment, OverlayLayer& layer) {
+  if (rejected_marks.empty()) return;
+  const double fps = demo.tracks.fps > 0 ? demo.tracks.fps : 30.0;
+  const double fade_frames = std::max(1.0, options.trajectory_fade_seconds * fps);
+  const CameraFrame& camera = demo.camera.At(frame);
+  const Segment* full = full_segment >= 0 ? &demo.segments[static_cast<size_t>(full_segment)] : nullptr;
+  const int last_frame = full != nullptr ? std::max(frame, full->end_frame) : frame;
+  const cv::Scalar color = RejectedColor();
+  const double half = std::max(4.0, 6.0 * scale);  // of the ×, pixels
+  std::vector<const RejectedMark*> current;
+  // The faint ones first, under this frame's.
+  for (const RejectedMark& mark : rejected_marks) {
+    if (mark.frame > last_frame) break;
+    if (mark.frame == frame) {
+      current.push_back(&mark);
+      continue;
+    }
+    double alpha = 0.0;
+    if (full != nullptr && full->obj_id == mark.obj_id && full->start_frame <= mark.frame && mark.frame <= full->end_frame)
+      alpha = 0.5;
+    else if (mark.frame < frame && frame - mark.frame < fade_frames)
+      alpha = 0.2 + 0.35 * (1.0 - (frame - mark.frame) / fade_frames);
+    if (alpha <= 0.0) continue;
+    if (const auto uv = DrawablePixel(camera, mark.p_W))
+      DrawStrokes(layer, CrossStrokes(*uv, 0.7 * half), color, alpha, Thickness(1.5), canvas);
+  }
+  const double font = FontScale(0.38);
+  std::vector<cv::Rect> labels;
+  for (const RejectedMark* mark : current) {
+    const auto uv = DrawablePixel(camera, mark->p_W);
+    const auto used = mark->used_W ? DrawablePixel(camera, *mark->used_W) : std::nullopt;
+    if (uv && used) {
+      DrawStrokes(layer,
+                  DashStrokes(*uv, *used, cv::Size(width, height), 4.0, std::max(4.0, 6.0 * scale),
+                              std::max(3.0, 4.0 * scale)),
+                  color, 1.0, Thickness(1.0), canvas);
+      // Where the track is instead, in the object's colour.
+      const int radius = Thickness(2.5);
+      const cv::Point centre = Subpixel(*used);
+      const cv::Point pixel(centre.x >> kSubpixelBits, centre.y >> kSubpixelBits);
+      layer.Touch(cv::Rect(pixel.x - radius - 3, pixel.y - radius - 3, 2 * radius + 7, 2 * radius + 7));
+      cv::circle(layer.pixels(), centre, (radius + 1) << kSubpixelBits, cv::Scalar(25, 25, 25, 255), cv::FILLED,
+                 cv::LINE_AA, kSubpixelBits);
+      cv::circle(layer.pixels(), centre, radius << kSubpixelBits, Opaque(ObjectColor(mark->obj_id)), cv::FILLED,
+                 cv::LINE_AA, kSubpixelBits);
+    }
+    if (!uv) continue;
+    DrawStrokes(layer, CrossStrokes(*uv, half), color, 1.0, std::max(2, Thickness(2.5)), canvas);
+    // The reason under the ×, kept in the picture and clear of the others.
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(mark->text, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
+    const int x = std::clamp(static_cast<int>(std::lround(uv->x())) - size.width / 2, 1,
+                             std::max(1, width - size.width - 1));
+    const int y = std::clamp(static_cast<int>(std::lround(uv->y() + half + 4 * scale)) + size.height,
+                             size.height + 1, height - baseline - 1);
+    cv::Rect box(x, y - size.height, size.width, size.height + baseline);
+    for (int tries = 0; tries < 8; ++tries) {
+      const bool overlaps =
+          std::any_of(labels.begin(), labels.end(), [&](const cv::Rect& other) { return (other & box).area() > 0; });
+      if (!overlaps) break;
+      box.y += size.height + baseline + 2;
+    }
+    labels.push_back(box);
+    text.Draw(layer, mark->text, cv::Point(box.x, box.y + size.height), font, cv::Scalar(130, 130, 255), true);
   }
 }
 
@@ -888,6 +1089,7 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
   if (layers.regions) DrawOutlines(frame, layer);
   if (layers.trajectories) DrawTrajectories(frame, full_segment, layer);
   for (int i : focus) DrawSegmentLines(i, frame, layer);
+  if (layers.rejected) DrawRejected(frame, full_segment, layer);
   if (layers.regions)
     for (const Outline& outline : outlines) {
       const auto uv = ProjectToPixel(camera, outline.centroid_W);

@@ -34,6 +34,11 @@ struct OverlayLayers {
   bool hulls = true;         ///< swept hulls of the later motions a moving segment blocked
   bool paths = true;         ///< RRT* paths of the task and motion hypotheses, from s and from q
   bool poses = true;         ///< ghosts and markers at the moving segment's s and q
+  /// Observations the track filter rejected (ObjectTrack::rejected): a red ×
+  /// at the reported position, joined by a dashed line to the pose used at
+  /// that frame and named with the reason; fainter for recent frames; red
+  /// ticks on the timeline strip at every rejected frame.
+  bool rejected = true;
   bool labels = true;        ///< object names, the segment's decision, a header line
   bool timeline = true;      ///< the strip along the bottom: segments by decision, frame, atoms
 
@@ -91,7 +96,8 @@ struct OverlayOptions {
   int width = 0;   ///< image size; 0: the camera's
   int height = 0;
   int msaa_samples = 4;
-  /// Trajectory points older than this fade to `trajectory_min_alpha`.
+  /// Trajectory points older than this fade to `trajectory_min_alpha`;
+  /// rejected observations of the frames before are drawn faintly within it.
   double trajectory_fade_seconds = 3.0;
   double trajectory_min_alpha = 0.45;
   /// A renderer the caller started early (PendingRenderer); used when its
@@ -110,6 +116,7 @@ RendererOptions OverlayRendererOptions(const OverlayDemo& demo, const OverlayOpt
 /// Colours shared by the pictures, the timeline and the README legend (BGR).
 cv::Scalar DecisionColor(const std::string& decision);  ///< "task", "motion", "none", "" (no decision)
 cv::Scalar HypothesisColor(HypothesisKind kind);
+cv::Scalar RejectedColor();  ///< the × of a rejected observation and its timeline ticks
 
 class OverlayPainter {
  public:

@@ -132,6 +132,24 @@ OverlayDemo TinyDemo() {
   return demo;
 }
 
+// Where the tracker put the bowl at frame 12, rejected by the track filter
+// (the demo's sample there is interpolated over, at its true place).
+constexpr int kRejectedFrame = 12;
+const Eigen::Vector3d kRejectedAt(0.62, 0.50, 0.0);
+
+OverlayDemo TinyDemoWithARejection() {
+  OverlayDemo demo = TinyDemo();
+  ObjectTrack& bowl = demo.tracks.tracks[0];
+  bowl.samples[kRejectedFrame].status = PoseStatus::kInterpolated;
+  RejectedPose rejected;
+  rejected.frame = kRejectedFrame;
+  rejected.X_WO = At(kRejectedAt.x(), kRejectedAt.y());
+  rejected.score = 0.4;
+  rejected.reason = "0.27 m from the robust fit of its neighbours (allowed 0.05 m)";
+  bowl.rejected = {rejected};
+  return demo;
+}
+
 // A video frame stand-in: a smooth gradient, nothing like the overlay colours.
 cv::Mat Background() {
   cv::Mat image(kHeight, kWidth, CV_8UC3);
@@ -217,13 +235,14 @@ TEST(Overlay, NoLayersLeavesTheVideoFrameAsItIs) {
   EXPECT_LT(DifferingFraction(image, background, 2), 0.001);
 }
 
-// Each layer alone draws something over the video during the bowl's segment.
+// Each layer alone draws something over the video during the bowl's segment
+// (the bowl's observation at frame 12 rejected, for the rejected layer).
 TEST(Overlay, EveryLayerDrawsSomething) {
   const cv::Mat background = Background();
   for (const std::string& layer : OverlayLayers::Names()) {
     OverlayOptions options;
     options.layers = OverlayLayers::Parse(layer);
-    OverlayPainter painter(TinyDemo(), options);
+    OverlayPainter painter(TinyDemoWithARejection(), options);
     cv::Mat image;
     painter.DrawFrame(12, &background, image);
     EXPECT_GT(DifferingFraction(image, background, 10), 0.001) << layer;
@@ -254,7 +273,10 @@ TEST(Overlay, PathsAreDrawnWhereTheMotionHypothesisGoes) {
 }
 
 TEST(Overlay, LayersParse) {
-  EXPECT_EQ(OverlayLayers::Parse("all").ToString(), "regions,trajectories,hulls,paths,poses,labels,timeline");
+  EXPECT_EQ(OverlayLayers::Parse("all").ToString(), "regions,trajectories,hulls,paths,poses,rejected,labels,timeline");
+  EXPECT_EQ(OverlayLayers{}.ToString(), OverlayLayers::Parse("all").ToString());
+  EXPECT_FALSE(OverlayLayers::Parse("regions").rejected);
+  EXPECT_TRUE(OverlayLayers::Parse("rejected").rejected);
   EXPECT_EQ(OverlayLayers::Parse("none").ToString(), "none");
   EXPECT_EQ(OverlayLayers::Parse(" paths , timeline").ToString(), "paths,timeline");
   try {
@@ -344,6 +366,154 @@ TEST(Overlay, ARendererStartedEarlyDrawsTheSamePictures) {
   OverlayPainter(demo, other_size).DrawFrame(12, &background, image);
   EXPECT_EQ(cv::norm(expected, image, cv::NORM_INF), 0.0);
   EXPECT_EQ(image.cols, kWidth);
+}
+
+}  // namespace
+}  // namespace motive
+
+namespace motive {
+namespace {
+
+// Pixels within `radius` of `uv` close to `color` (BGR), in `image`.
+int PixelsNear(const cv::Mat& image, const Eigen::Vector2d& uv, int radius, const cv::Scalar& color, double within) {
+  int found = 0;
+  for (int dv = -radius; dv <= radius; ++dv)
+    for (int du = -radius; du <= radius; ++du) {
+      const int u = cvRound(uv.x()) + du, v = cvRound(uv.y()) + dv;
+      if (u < 0 || v < 0 || u >= image.cols || v >= image.rows) continue;
+      if (cv::norm(cv::Vec3d(image.at<cv::Vec3b>(v, u)) - cv::Vec3d(color[0], color[1], color[2])) < within) ++found;
+    }
+  return found;
+}
+
+Eigen::Vector2d Pixel(const OverlayPainter& painter, int frame, const Eigen::Vector3d& p_W) {
+  const auto uv = ProjectToPixel(painter.demo().camera.At(frame), p_W);
+  EXPECT_TRUE(uv);
+  return uv.value_or(Eigen::Vector2d(-100, -100));
+}
+
+// The rejected observation is drawn as a red × where the tracker put the
+// bowl, in its frame only (with a dashed line to where the track is
+// instead), and the timeline gets a red tick at its frame.
+TEST(OverlayRejected, AMarkerAtTheRejectedPositionInItsFrame) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("rejected");
+  // Nothing faint after the frame: only the frame itself shows a marker.
+  options.trajectory_fade_seconds = 0.0;
+  OverlayPainter painter(TinyDemoWithARejection(), options);
+  const cv::Mat background = Background();
+  const cv::Scalar red = RejectedColor();
+  const Eigen::Vector2d at = Pixel(painter, kRejectedFrame, kRejectedAt);
+  cv::Mat image;
+  painter.DrawFrame(kRejectedFrame, &background, image);
+  if (std::getenv("MOTIVE_DUMP")) {
+    cv::imwrite("/tmp/ov/t/rejected_only.png", image);
+    OverlayPainter all(TinyDemoWithARejection());
+    cv::Mat full;
+    all.DrawFrame(kRejectedFrame, &background, full);
+    cv::imwrite("/tmp/ov/t/all.png", full);
+    all.DrawFrame(kRejectedFrame + 3, &background, full);
+    cv::imwrite("/tmp/ov/t/all_after.png", full);
+    all.DrawFrame(kRejectedFrame, nullptr, full);
+    cv::imwrite("/tmp/ov/t/all_scene.png", full);
+  }
+  EXPECT_GE(PixelsNear(image, at, 2, red, 40.0), 4) << "no red at the rejected position (" << at.transpose() << ")";
+  EXPECT_EQ(PixelsNear(background, at, 6, red, 80.0), 0);
+  // The dashed line runs towards the bowl's used (interpolated) pose,
+  // which gets a dot in the bowl's colour.
+  const Eigen::Vector3d used_W = painter.demo().tracks.tracks[0].samples[kRejectedFrame].X_WO.translation();
+  const Eigen::Vector2d used = Pixel(painter, kRejectedFrame, used_W);
+  EXPECT_GE(PixelsNear(image, used, 1, ObjectColor(1), 40.0), 1);
+  int red_between = 0;
+  for (double t = 0.25; t <= 0.75; t += 0.05) red_between += PixelsNear(image, at + t * (used - at), 1, red, 60.0);
+  EXPECT_GE(red_between, 3) << "no dashed line from the rejected position to the used one";
+  // Elsewhere and at other frames the layer draws nothing.
+  for (int f : {0, kRejectedFrame - 1, kRejectedFrame + 1, 30}) {
+    cv::Mat other;
+    painter.DrawFrame(f, &background, other);
+    EXPECT_EQ(cv::norm(other, background, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+}
+
+// Within the trajectories' fade the frames after show it faintly: some red
+// at the position, fainter than in its own frame; after the fade, nothing.
+TEST(OverlayRejected, FaintInTheFramesAfter) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("rejected");
+  options.trajectory_fade_seconds = 2.0;  // 20 frames at 10 fps
+  OverlayPainter painter(TinyDemoWithARejection(), options);
+  const cv::Mat background = Background();
+  const Eigen::Vector2d at = Pixel(painter, kRejectedFrame, kRejectedAt);
+  const cv::Rect around(cvRound(at.x()) - 8, cvRound(at.y()) - 8, 17, 17);
+  cv::Mat own, soon, late;
+  painter.DrawFrame(kRejectedFrame, &background, own);
+  painter.DrawFrame(kRejectedFrame + 3, &background, soon);
+  painter.DrawFrame(kRejectedFrame + 20, &background, late);
+  const double own_change = cv::norm(own(around), background(around), cv::NORM_L1);
+  const double soon_change = cv::norm(soon(around), background(around), cv::NORM_L1);
+  EXPECT_GT(soon_change, 0.0);
+  EXPECT_LT(soon_change, 0.6 * own_change);
+  EXPECT_EQ(cv::norm(late, background, cv::NORM_INF), 0.0);
+}
+
+// Turned off, the picture is that of the track without its rejection, on
+// every frame; on, it differs only at the frames that show the rejection.
+TEST(OverlayRejected, TheLayerTurnsOff) {
+  OverlayDemo without = TinyDemoWithARejection();
+  without.tracks.tracks[0].rejected.clear();
+  OverlayOptions off;
+  off.layers = OverlayLayers::Parse("regions,trajectories,hulls,paths,poses,labels,timeline");
+  ASSERT_FALSE(off.layers.rejected);
+  OverlayPainter with_off(TinyDemoWithARejection(), off);
+  OverlayPainter plain(without, off);
+  OverlayPainter with_on(TinyDemoWithARejection());
+  OverlayPainter plain_on(without);
+  const cv::Mat background = Background();
+  for (int f : {0, kRejectedFrame - 1, kRejectedFrame, kRejectedFrame + 5, 30}) {
+    cv::Mat a, b;
+    with_off.DrawFrame(f, &background, a);
+    plain.DrawFrame(f, &background, b);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+  cv::Mat a, b;
+  with_on.DrawFrame(kRejectedFrame, &background, a);
+  plain_on.DrawFrame(kRejectedFrame, &background, b);
+  EXPECT_GT(DifferingFraction(a, b, 10), 0.001);
+  // Before the rejection only the timeline's tick tells the two apart.
+  with_on.DrawFrame(kRejectedFrame - 1, &background, a);
+  plain_on.DrawFrame(kRejectedFrame - 1, &background, b);
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  cv::Mat any;
+  cv::cvtColor(diff, any, cv::COLOR_BGR2GRAY);
+  std::vector<cv::Point> changed;
+  cv::findNonZero(any > 10, changed);
+  ASSERT_FALSE(changed.empty()) << "no tick on the timeline";
+  const cv::Rect bounds = cv::boundingRect(changed);
+  EXPECT_GE(bounds.y, kHeight * 3 / 4) << "something but the timeline changed before the rejection";
+  EXPECT_LE(bounds.width, 3);
+  // The explanation of the bowl's segment shows it (within the segment).
+  with_on.DrawExplanation(0, &background, a);
+  plain_on.DrawExplanation(0, &background, b);
+  const Eigen::Vector2d at = Pixel(with_on, 5, kRejectedAt);
+  const cv::Rect around(cvRound(at.x()) - 6, cvRound(at.y()) - 6, 13, 13);
+  EXPECT_GT(cv::norm(a(around), b(around), cv::NORM_INF), 20.0);
+}
+
+// The layer drawn over the picture is what DrawFrame lays over it there too.
+TEST(OverlayRejected, TheLayerIsWhatDrawFrameLaysOverTheVideo) {
+  OverlayPainter painter(TinyDemoWithARejection());
+  const cv::Mat background = Background();
+  OverlayLayer layer;
+  for (int f = kRejectedFrame - 1; f <= kRejectedFrame + 4; ++f) {
+    painter.DrawLayer(f, layer);
+    ASSERT_TRUE(layer.TransparentOutsideSpans()) << "frame " << f;
+    cv::Mat composited = background.clone();
+    layer.CompositeOver(composited);
+    cv::Mat drawn;
+    painter.DrawFrame(f, &background, drawn);
+    ASSERT_EQ(cv::norm(composited, drawn, cv::NORM_INF), 0.0) << "frame " << f;
+  }
 }
 
 }  // namespace
