@@ -180,7 +180,19 @@ void MethodConfig::Apply(const std::vector<std::string>& assignments) {
 std::string MethodConfig::ParamsJson() const {
   json params_json = json::object();
   for (const auto& spec : params.List()) params_json[spec.name] = spec.value;
+  if (!track_filter_json.empty()) params_json["track_filter"] = json::parse(track_filter_json, nullptr, false);
   return params_json.dump();
+}
+
+std::string DemosTrackFilterJson(const std::vector<DemoRecord>& demos) {
+  std::set<std::string> distinct;
+  for (const auto& d : demos) distinct.insert(d.track_filter_json.empty() ? "{}" : d.track_filter_json);
+  if (distinct.empty()) return "{}";
+  if (distinct.size() == 1) return *distinct.begin();
+  json per_demo = json::object();
+  for (const auto& d : demos)
+    per_demo[d.info.id] = json::parse(d.track_filter_json.empty() ? "{}" : d.track_filter_json, nullptr, false);
+  return json{{"per_demo", per_demo}}.dump();
 }
 
 ReasoningParams MethodConfig::Reasoning() const { return ReasoningParams::FromParamSet(params); }
@@ -434,8 +446,10 @@ void ReadJob(Database& db, DemoJob& job, const RunRecord& run) {
 
 }  // namespace
 
-ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
-                       bool progress, const BeforeWriteHook& before_write) {
+ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& given_config,
+                       int jobs, bool progress, const BeforeWriteHook& before_write) {
+  MethodConfig config = given_config;
+  config.track_filter_json = DemosTrackFilterJson(demos);
   if (config.method != "ours") {
     if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
     return RunGoalMethod(db, demos, config, jobs, progress, before_write);

@@ -29,6 +29,10 @@ struct MethodConfig {
   /// Methods that learn or tune train on the demos of these tasks (all demos
   /// with a ground-truth goal when empty).
   std::vector<std::string> train_tasks;
+  /// The track filter parameters (`filter_*`, JSON) the run's demos were
+  /// imported with: part of what the run was computed from, so stored with
+  /// its parameters (`track_filter`). Empty: not recorded. RunMethod fills it.
+  std::string track_filter_json;
 
   /// The defaults of `method`.
   static MethodConfig Defaults(const std::string& method);
@@ -79,7 +83,12 @@ std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& 
                                                     const std::vector<DemoRecord>& demos, const MethodConfig& config,
                                                     bool plan, int jobs, bool progress);
 
-/// Runs `config` over `demos`: reuses the complete run with the same method,
+/// The track filter parameters of `demos` as one JSON object: the filter's
+/// parameters when every demo was filtered alike, else {"per_demo": {id: ...}}.
+std::string DemosTrackFilterJson(const std::vector<DemoRecord>& demos);
+
+/// Runs `config` over `demos` (recording their track filter parameters with
+/// the run's): reuses the complete run with the same method,
 /// parameters and seed when there is one (recomputing only decisions whose
 /// segment changed, that are stale, or missing), else starts a new run.
 /// Reads in a ReadSnapshot, computes with no lock held, and writes in one

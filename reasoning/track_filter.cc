@@ -368,6 +368,37 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
       if (!any) break;
     }
 
+    // Consistency with a rest: where most of the second on either side of an
+    // observation rests (its robust spread is the noise's), the median of that
+    // second is where the object is, and an observation far from it is a
+    // gross error however many frames the error lasts (up to nearly half of
+    // them: the median's breakdown), which a local line cannot tell.
+    {
+      const int reach = std::max(h, static_cast<int>(std::lround(0.5 * tracks.fps)));
+      std::vector<std::string> found(static_cast<size_t>(n));
+      std::vector<Eigen::Vector3d> p;
+      std::vector<double> residuals;
+      for (int f = 0; f < n; ++f) {
+        if (!usable(f)) continue;
+        p.clear();
+        for (int g = std::max(0, f - reach); g <= std::min(n - 1, f + reach); ++g)
+          if (usable(g)) p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+        if (static_cast<int>(p.size()) < reach) continue;
+        const Eigen::Vector3d centre = MedianPosition(p);
+        residuals.clear();
+        for (const auto& q : p)
+          for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(q(axis) - centre(axis)));
+        if (kMadToSigma * Median(residuals) > 2.0 * sigma_p) continue;  // not a rest
+        const double residual = (track.samples[static_cast<size_t>(f)].X_WO.translation() - centre).norm();
+        const double threshold = std::max(params.outlier_min_distance, params.outlier_sigmas * sigma_p);
+        if (residual > threshold)
+          found[static_cast<size_t>(f)] =
+              Metres(residual) + " from where it rests over the frames around (allowed " + Metres(threshold) + ")";
+      }
+      for (int f = 0; f < n; ++f)
+        if (!found[static_cast<size_t>(f)].empty()) reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+    }
+
     // Plausible speed: an observation that needs a faster move than a hand
     // makes both to reach it and to leave it is a spike (catches what the
     // fit cannot judge: sparse observations, track ends).

@@ -3,9 +3,10 @@
 // for symmetric objects, rotations known only up to the symmetries.
 //   1. Symmetric rotations are brought to their canonical member (symmetry.h).
 //   2. Gross outliers are rejected: observations that are physically
-//      impossible (under the table, far off it), or inconsistent with a
-//      robust fit of their neighbouring frames beyond what the track's own
-//      measured noise explains. Rejected observations move to the track's
+//      impossible (under the table, far off it), inconsistent with a robust
+//      fit of their neighbouring frames, or far from where the object rests
+//      over the second around them, beyond what the track's own measured
+//      noise explains, or that need an implausible speed to reach. Rejected observations move to the track's
 //      `rejected` list (kept as data, never used as poses).
 //   3. The noise of each track is measured from its rest periods: the spread
 //      of positions and rotations while the object lies still.

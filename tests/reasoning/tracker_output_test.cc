@@ -99,6 +99,8 @@ TEST(TrackFilterTest, AnOutlierBurstIsRejectedAndKeptAsData) {
   const std::vector<int> burst = {30, 31, 32, 110};  // at rest, and mid-carry
   for (int f : burst) box.samples[static_cast<size_t>(f)].X_WO.translation() += jump;
   box.samples[200].X_WO.translation().z() = -0.2;  // under the table
+  // A tracker locked onto the wrong thing for a third of a second, at rest.
+  for (int f = 170; f < 180; ++f) box.samples[static_cast<size_t>(f)].X_WO.translation() += Eigen::Vector3d(-0.1, -0.1, 0);
   const Eigen::Isometry3d reported = box.samples[31].X_WO;
   DemoTracks tracks = test::Tracks(240, {box});
   const auto summaries = FilterTracks(domain, tracks, TrackFilterParams());
@@ -110,12 +112,12 @@ TEST(TrackFilterTest, AnOutlierBurstIsRejectedAndKeptAsData) {
     EXPECT_FALSE(r.reason.empty());
     EXPECT_FALSE(filtered.samples[static_cast<size_t>(r.frame)].known());
   }
-  EXPECT_EQ(rejected, (std::vector<int>{30, 31, 32, 110, 200}));
-  EXPECT_EQ(summaries[0].rejected, 5);
+  EXPECT_EQ(rejected, (std::vector<int>{30, 31, 32, 110, 170, 171, 172, 173, 174, 175, 176, 177, 178, 179, 200}));
+  EXPECT_EQ(summaries[0].rejected, 15);
   EXPECT_TRUE(filtered.rejected[1].X_WO.isApprox(reported));
   EXPECT_NE(filtered.rejected.back().reason.find("under the table"), std::string::npos);
   // The gaps are then interpolated over like dropouts.
-  EXPECT_EQ(InterpolateShortGaps(tracks), 5);
+  EXPECT_EQ(InterpolateShortGaps(tracks), 15);
   EXPECT_NEAR((tracks.tracks[0].samples[31].X_WO.translation() - PoseAt(0.40, 0.40).translation()).norm(), 0.0, 0.01);
 }
 
