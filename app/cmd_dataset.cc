@@ -76,7 +76,8 @@ std::string FilterDifference(const std::string& stored_json, const ParamSet& now
   } catch (const json::exception&) {
     stored = json::object();
   }
-  if (!stored.is_object() || stored.empty()) return "it was imported without track filtering (before schema version 3)";
+  if (!stored.is_object() || stored.empty())
+    return "it was imported without track filtering (by a motive of schema version 2)";
   const ParamSet defaults = TrackFilterParams().ToParamSet();
   std::string differences;
   auto add = [&](const std::string& text) { differences += (differences.empty() ? "" : ", ") + text; };
@@ -92,7 +93,7 @@ std::string FilterDifference(const std::string& stored_json, const ParamSet& now
   }
   for (const auto& [name, value] : stored.items())
     if (!now.Has(name)) add(name + " " + value.dump() + " then, unknown now");
-  return differences.empty() ? std::string() : "its track filter parameters differ (" + differences + ")";
+  return differences.empty() ? std::string() : "its track filter parameters differ: " + differences;
 }
 
 bool SameSymmetries(const ObjectSymmetries& a, const ObjectSymmetries& b) {
