@@ -579,7 +579,7 @@ std::vector<int64_t> DependentSegments(Database& db, const Domain& domain, int64
       const DemoEvidence evidence = PrepareDemo(domain, *tracks, segments, params, geometry);
       for (size_t i = 0; i < segments.size(); ++i) {
         const BlockingRelation blocking =
-            FindBlocking(domain, *tracks, segments, evidence.swept_hulls, static_cast<int>(i), geometry);
+            FindBlocking(domain, *evidence.tracks, segments, evidence.swept_hulls, static_cast<int>(i), geometry);
         fresh.by_segment[segments[i].id] = {evidence.task_predicates[i], SortedIds(blocking.blocked, segments),
                                             SortedIds(blocking.unblocks, segments)};
       }
