@@ -80,6 +80,14 @@ TEST_F(OverlayCli, RenderWritesAPictureOfTheVideoSize) {
   const CommandResult plain = Run({"render", "000001", "--frame", "40", "--layers", "none", "-o", (dir_ / "plain.png").string()});
   ASSERT_EQ(plain.code, 0) << plain.err;
   EXPECT_GT(cv::norm(image, cv::imread((dir_ / "plain.png").string()), cv::NORM_L1), 0.0);
+  // The rejected observations are a layer of their own, named like the others.
+  const CommandResult rejected =
+      Run({"render", "000001", "--frame", "40", "--layers", "rejected,timeline", "-o", (dir_ / "rejected.png").string()});
+  ASSERT_EQ(rejected.code, 0) << rejected.err;
+  const CommandResult unknown =
+      Run({"render", "000001", "--frame", "40", "--layers", "rejects", "-o", (dir_ / "unknown.png").string()});
+  EXPECT_NE(unknown.code, 0);
+  EXPECT_THAT(unknown.err, HasSubstr("poses, rejected, labels"));
 }
 
 TEST_F(OverlayCli, ExplainPngDrawsTheSegment) {

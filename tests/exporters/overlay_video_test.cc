@@ -411,6 +411,65 @@ TEST(OverlayVideo, AShortVideoFailsAndLeavesNoPartialFile) {
   EXPECT_EQ(FilesIn(p.dir), before);
 }
 
+// Red, by a margin no lossy encoding of a grey frame reaches.
+bool IsRed(const cv::Vec3b& bgr) { return bgr[2] > 150 && bgr[2] > bgr[1] + 80 && bgr[2] > bgr[0] + 80; }
+
+int RedPixelsNear(const cv::Mat& image, const Eigen::Vector2d& uv, int radius) {
+  int red = 0;
+  for (int v = std::max(0, cvRound(uv.y()) - radius); v <= std::min(image.rows - 1, cvRound(uv.y()) + radius); ++v)
+    for (int u = std::max(0, cvRound(uv.x()) - radius); u <= std::min(image.cols - 1, cvRound(uv.x()) + radius); ++u)
+      red += IsRed(image.at<cv::Vec3b>(v, u)) ? 1 : 0;
+  return red;
+}
+
+// An observation the track filter rejected, stored with the poses, is drawn
+// (the rejected layer) in the picture and the video of its frame, where the
+// tracker put it, and not in the other frames.
+TEST(OverlayVideo, StoredRejectionsAreDrawnInTheirFrame) {
+  Project p = MakeProject();
+  constexpr int kRejectedFrame = 10;
+  DemoTracks tracks = p.db->ReadTracks(p.with_video.id);
+  ObjectTrack& bowl = tracks.tracks.at(0);
+  ASSERT_EQ(bowl.obj_id, 1);
+  bowl.samples[kRejectedFrame].status = PoseStatus::kInterpolated;
+  RejectedPose rejected;
+  rejected.frame = kRejectedFrame;
+  rejected.X_WO = At(0.5, 0.5);
+  rejected.score = 0.3;
+  rejected.reason = "0.20 m from the robust fit of its neighbours (allowed 0.04 m)";
+  bowl.rejected = {rejected};
+  p.db->WriteTracks(p.with_video.id, tracks);
+  ASSERT_EQ(p.db->ReadTracks(p.with_video.id).tracks.at(0).rejected.size(), 1u);
+
+  const auto uv = ProjectToPixel(p.db->ReadCamera(p.with_video.id).At(kRejectedFrame), Eigen::Vector3d(0.5, 0.5, 0.0));
+  ASSERT_TRUE(uv);
+  const OverlayLayers only = OverlayLayers::Parse("rejected");
+  const cv::Mat drawn = RenderOverlayFrame(*p.db, p.with_video, &p.run, kRejectedFrame, only);
+  EXPECT_GE(RedPixelsNear(drawn, *uv, 2), 3);
+  EXPECT_EQ(RedPixelsNear(RenderOverlayFrame(*p.db, p.with_video, &p.run, kRejectedFrame, OverlayLayers::None()), *uv, 6), 0);
+  const cv::Mat before = RenderOverlayFrame(*p.db, p.with_video, &p.run, kRejectedFrame - 1, only);
+  EXPECT_EQ(cv::norm(before, RenderOverlayFrame(*p.db, p.with_video, &p.run, kRejectedFrame - 1, OverlayLayers::None()),
+                     cv::NORM_INF),
+            0.0);
+
+  OverlayVideoOptions options;
+  options.layers = only;
+  const fs::path out = p.dir / "rejected.mp4";
+  ExportOverlayVideo(*p.db, p.with_video, &p.run, out.string(), options);
+  cv::VideoCapture capture(out.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(capture.isOpened());
+  cv::Mat frame;
+  int frames = 0;
+  for (int f = 0; f < kFrames && capture.read(frame); ++f, ++frames) {
+    if (f == kRejectedFrame) {
+      EXPECT_GE(RedPixelsNear(frame, *uv, 2), 2) << "frame " << f;
+    } else if (f < kRejectedFrame) {
+      EXPECT_EQ(RedPixelsNear(frame, *uv, 8), 0) << "frame " << f;
+    }
+  }
+  EXPECT_EQ(frames, kFrames);
+}
+
 TEST(OverlayPng, RefusesToOverwriteWithoutForce) {
   const fs::path dir = testing::MakeTempDir("overlay_png");
   const fs::path png = dir / "frame.png";

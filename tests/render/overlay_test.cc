@@ -406,17 +406,6 @@ TEST(OverlayRejected, AMarkerAtTheRejectedPositionInItsFrame) {
   const Eigen::Vector2d at = Pixel(painter, kRejectedFrame, kRejectedAt);
   cv::Mat image;
   painter.DrawFrame(kRejectedFrame, &background, image);
-  if (std::getenv("MOTIVE_DUMP")) {
-    cv::imwrite("/tmp/ov/t/rejected_only.png", image);
-    OverlayPainter all(TinyDemoWithARejection());
-    cv::Mat full;
-    all.DrawFrame(kRejectedFrame, &background, full);
-    cv::imwrite("/tmp/ov/t/all.png", full);
-    all.DrawFrame(kRejectedFrame + 3, &background, full);
-    cv::imwrite("/tmp/ov/t/all_after.png", full);
-    all.DrawFrame(kRejectedFrame, nullptr, full);
-    cv::imwrite("/tmp/ov/t/all_scene.png", full);
-  }
   EXPECT_GE(PixelsNear(image, at, 2, red, 40.0), 4) << "no red at the rejected position (" << at.transpose() << ")";
   EXPECT_EQ(PixelsNear(background, at, 6, red, 80.0), 0);
   // The dashed line runs towards the bowl's used (interpolated) pose,
