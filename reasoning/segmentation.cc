@@ -267,10 +267,18 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
   const auto rotation_between = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
     return SymmetricRotationAngle(symmetries, a, b);
   };
+  // Where the noise estimate found a rest (a second of poses within the
+  // noise of their median), the object is still whatever its speed signal
+  // says: the fitted speed is noisiest where its window is one-sided, at the
+  // ends of a track and of dropouts.
+  const auto in_rest_window = [&](int frame) {
+    return !th.noise.at_rest.empty() && th.noise.at_rest[static_cast<size_t>(frame)];
+  };
   const auto is_still = [&](int frame) {
     const size_t f = static_cast<size_t>(frame);
-    return signals.speed[f] < th.speed_leave && signals.angular_speed[f] < th.angular_speed_leave &&
-           signals.supported[f];
+    return signals.supported[f] && ((signals.speed[f] < th.speed_leave &&
+                                     signals.angular_speed[f] < th.angular_speed_leave) ||
+                                    in_rest_window(frame));
   };
 
   std::vector<Segment> raw;

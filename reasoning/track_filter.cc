@@ -368,35 +368,57 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
       if (!any) break;
     }
 
-    // Consistency with a rest: where most of the second on either side of an
-    // observation rests (its robust spread is the noise's), the median of that
-    // second is where the object is, and an observation far from it is a
-    // gross error however many frames the error lasts (up to nearly half of
-    // them: the median's breakdown), which a local line cannot tell.
-    {
+    // Consistency with a rest: where the object rests over the half second
+    // before an observation and over the half second after it, at one place
+    // (each side's robust spread is the noise's and their medians agree),
+    // that place is where the object is, and an observation far from it is
+    // a gross error however many frames the error lasts (up to nearly half of
+    // each side: the median's breakdown), which a local line cannot tell. A
+    // motion that starts or ends next to the observation leaves one side
+    // moving or the sides apart, and is not judged here.
+    // Passes until nothing more is found (a long error's middle goes first,
+    // its ends once the middle no longer outvotes the rest), at most 4.
+    for (int pass = 0; pass < 4; ++pass) {
       const int reach = std::max(h, static_cast<int>(std::lround(0.5 * tracks.fps)));
       std::vector<std::string> found(static_cast<size_t>(n));
-      std::vector<Eigen::Vector3d> p;
+      std::vector<Eigen::Vector3d> before, after, both;
       std::vector<double> residuals;
+      const auto robust_spread = [&](const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& centre) {
+        residuals.clear();
+        for (const auto& q : points)
+          for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(q(axis) - centre(axis)));
+        return kMadToSigma * Median(residuals);
+      };
       for (int f = 0; f < n; ++f) {
         if (!usable(f)) continue;
-        p.clear();
-        for (int g = std::max(0, f - reach); g <= std::min(n - 1, f + reach); ++g)
-          if (usable(g)) p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
-        if (static_cast<int>(p.size()) < reach) continue;
-        const Eigen::Vector3d centre = MedianPosition(p);
-        residuals.clear();
-        for (const auto& q : p)
-          for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(q(axis) - centre(axis)));
-        if (kMadToSigma * Median(residuals) > 2.0 * sigma_p) continue;  // not a rest
+        before.clear();
+        after.clear();
+        for (int g = std::max(0, f - reach); g < f; ++g)
+          if (usable(g)) before.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+        for (int g = f + 1; g <= std::min(n - 1, f + reach); ++g)
+          if (usable(g)) after.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+        if (2 * static_cast<int>(before.size()) < reach || 2 * static_cast<int>(after.size()) < reach) continue;
+        const Eigen::Vector3d centre_before = MedianPosition(before), centre_after = MedianPosition(after);
+        if (robust_spread(before, centre_before) > 2.0 * sigma_p || robust_spread(after, centre_after) > 2.0 * sigma_p)
+          continue;  // a side moves
+        if ((centre_before - centre_after).norm() > std::max(0.5 * params.outlier_min_distance, 3.0 * sigma_p))
+          continue;  // the object moved from one place to another
+        both = before;
+        both.insert(both.end(), after.begin(), after.end());
+        const Eigen::Vector3d centre = MedianPosition(both);
         const double residual = (track.samples[static_cast<size_t>(f)].X_WO.translation() - centre).norm();
         const double threshold = std::max(params.outlier_min_distance, params.outlier_sigmas * sigma_p);
         if (residual > threshold)
           found[static_cast<size_t>(f)] =
-              Metres(residual) + " from where it rests over the frames around (allowed " + Metres(threshold) + ")";
+              Metres(residual) + " from where it rests before and after (allowed " + Metres(threshold) + ")";
       }
+      bool any = false;
       for (int f = 0; f < n; ++f)
-        if (!found[static_cast<size_t>(f)].empty()) reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+        if (!found[static_cast<size_t>(f)].empty()) {
+          reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+          any = true;
+        }
+      if (!any) break;
     }
 
     // Plausible speed: an observation that needs a faster move than a hand

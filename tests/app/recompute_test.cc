@@ -191,10 +191,18 @@ TEST_F(RecomputeTest, DeletingABlockedSegmentMakesItsBlockerStale) {
   auto db = Database::Open(db_, Database::Mode::kReadOnly);
   const auto decisions = db->ReadDecisions(1, db->ReadDemo("000002")->id);
   ASSERT_EQ(decisions.size(), 3u);
-  for (const auto& d : decisions) EXPECT_EQ(d.stale, d.segment_id == segments[0].id) << d.segment_id;
+  // The blocker is stale; so is any segment whose evidence read the deleted
+  // one: without its segment the can rests throughout, one robust pose, so
+  // it poured nothing and the bowl's segment cooked nothing.
+  int stale = 0;
+  for (const auto& d : decisions) {
+    // The bowl's move onto the stove, which cooked what the can poured.
+    EXPECT_EQ(d.stale, d.segment_id == segments[0].id || d.segment_id == segments[2].id) << d.segment_id;
+    stale += d.stale ? 1 : 0;
+  }
   db.reset();
   const json report = Reason();
-  EXPECT_EQ(report["segments_recomputed"], 1);
+  EXPECT_EQ(report["segments_recomputed"], stale);
   // Nothing is left for the cracker box to clear the way for.
   auto reread = Database::Open(db_, Database::Mode::kReadOnly);
   const auto now = reread->ReadDecisions(1, reread->ReadDemo("000002")->id);
