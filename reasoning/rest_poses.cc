@@ -1,5 +1,6 @@
 #include "reasoning/rest_poses.h"
 
+#include "reasoning/robust_stats.h"
 #include "reasoning/symmetry.h"
 
 #include <algorithm>
@@ -8,15 +9,6 @@
 
 namespace motive {
 namespace {
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
-  double m = values[mid];
-  if (values.size() % 2 == 0) m = 0.5 * (m + *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid)));
-  return m;
-}
 
 // The mean of unit quaternions in one hemisphere, normalised.
 Eigen::Quaterniond MeanQuaternion(const std::vector<Eigen::Quaterniond>& qs, const Eigen::Quaterniond& hemisphere) {
@@ -57,7 +49,7 @@ bool RobustRestPose(const ObjectTrack& track, int first, int last, const ObjectS
     values.clear();
     for (const PoseSample* s : used)
       for (int axis = 0; axis < 3; ++axis) values.push_back(std::abs((s->X_WO * anchor)(axis) - centre(axis)));
-    *spread = 1.4826 * Median(values);
+    *spread = kMadToSigma * Median(values);
   }
 
   // Rotation: start from the sample nearest the median position (a real

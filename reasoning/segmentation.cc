@@ -1,5 +1,6 @@
 #include "reasoning/segmentation.h"
 
+#include "reasoning/robust_stats.h"
 #include "reasoning/symmetry.h"
 #include "reasoning/tracks.h"
 
@@ -75,27 +76,6 @@ void SegmentationParams::Set(std::string_view name, double value) {
 }
 
 namespace {
-
-// Lowest world z of the mesh's bounding box at X_WO: conservative (never
-// higher than the mesh itself), and eight points instead of every vertex.
-double LowestPointZ(const Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& X_WO) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int corner = 0; corner < 8; ++corner) {
-    const auto c = static_cast<Eigen::AlignedBox3d::CornerType>(corner);
-    lowest = std::min(lowest, (X_WO * bounds.corner(c)).z());
-  }
-  return lowest;
-}
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const size_t below = static_cast<size_t>(std::floor(position));
-  const size_t above = std::min(values.size() - 1, below + 1);
-  const double t = position - static_cast<double>(below);
-  return (1.0 - t) * values[below] + t * values[above];
-}
 
 // Per-frame motion signals of one track.
 struct MotionSignals {

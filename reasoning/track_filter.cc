@@ -1,5 +1,6 @@
 #include "reasoning/track_filter.h"
 
+#include "reasoning/robust_stats.h"
 #include "reasoning/symmetry.h"
 
 #include <algorithm>
@@ -55,47 +56,13 @@ void TrackFilterParams::Set(std::string_view name, double value) {
 
 namespace {
 
-constexpr double kMadToSigma = 1.4826;
 // Median of the norm of a k-dimensional standard normal vector: a rotation
 // residual has 3 degrees of freedom, 2 for an object with a continuous
 // symmetry (the twist is unknown).
 constexpr double kChi3Median = 1.5382;
 constexpr double kChi2Median = 1.1774;
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
-  double m = values[mid];
-  if (values.size() % 2 == 0) {
-    const double lower = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
-    m = 0.5 * (m + lower);
-  }
-  return m;
-}
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const size_t below = static_cast<size_t>(std::floor(position));
-  const size_t above = std::min(values.size() - 1, below + 1);
-  const double t = position - static_cast<double>(below);
-  return (1.0 - t) * values[below] + t * values[above];
-}
-
 bool IsObserved(const PoseSample& s) { return s.status == PoseStatus::kObserved; }
-
-Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d m;
-  for (int axis = 0; axis < 3; ++axis) {
-    std::vector<double> values;
-    values.reserve(points.size());
-    for (const auto& p : points) values.push_back(p(axis));
-    m(axis) = Median(std::move(values));
-  }
-  return m;
-}
 
 // The rotation among `rotations` with the least summed angle to the others
 // (modulo the symmetries): a robust centre that is one of the observations.
@@ -136,13 +103,6 @@ Eigen::Vector3d TheilSenAtZero(const std::vector<double>& t, const std::vector<E
   }
   if (slope_out) *slope_out = slope;
   return value;
-}
-
-double LowestPointZ(const Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& X_WO) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int corner = 0; corner < 8; ++corner)
-    lowest = std::min(lowest, (X_WO * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner))).z());
-  return lowest;
 }
 
 std::string Metres(double value) {
@@ -276,6 +236,16 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
     const double sigma_p = std::max(first_noise.position_sigma, 5e-4);
     const double sigma_r = std::max(first_noise.rotation_sigma, 0.2 * M_PI / 180.0);
     std::vector<std::string> reasons(static_cast<size_t>(n));
+    // Takes what a test found into `reasons`; whether it found anything.
+    const auto adopt = [&](const std::vector<std::string>& found) {
+      bool any = false;
+      for (size_t i = 0; i < found.size(); ++i)
+        if (!found[i].empty()) {
+          reasons[i] = found[i];
+          any = true;
+        }
+      return any;
+    };
     const auto usable = [&](int f) {
       return IsObserved(track.samples[static_cast<size_t>(f)]) && reasons[static_cast<size_t>(f)].empty();
     };
@@ -359,13 +329,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
                                           Degrees(rotation_threshold) + ")";
         }
       }
-      bool any = false;
-      for (int f = 0; f < n; ++f)
-        if (!found[static_cast<size_t>(f)].empty()) {
-          reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
-          any = true;
-        }
-      if (!any) break;
+      if (!adopt(found)) break;
     }
 
     // Consistency with a rest: where the object rests over the half second
@@ -412,13 +376,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
           found[static_cast<size_t>(f)] =
               Metres(residual) + " from where it rests before and after (allowed " + Metres(threshold) + ")";
       }
-      bool any = false;
-      for (int f = 0; f < n; ++f)
-        if (!found[static_cast<size_t>(f)].empty()) {
-          reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
-          any = true;
-        }
-      if (!any) break;
+      if (!adopt(found)) break;
     }
 
     // Plausible speed: an observation that needs a faster move than a hand
@@ -453,8 +411,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
           previous = f;
         }
       }
-      for (int f = 0; f < n; ++f)
-        if (!found[static_cast<size_t>(f)].empty()) reasons[static_cast<size_t>(f)] = found[static_cast<size_t>(f)];
+      adopt(found);
     }
 
     for (int f = 0; f < n; ++f) {

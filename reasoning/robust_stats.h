@@ -1,0 +1,25 @@
+// Robust statistics shared by track filtering, noise estimation,
+// segmentation and rest poses: medians, quantiles, MAD scale.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+namespace motive {
+
+/// MAD × this is the standard deviation of a normal distribution.
+inline constexpr double kMadToSigma = 1.4826;
+
+/// The median (the mean of the two middle values for an even count); 0 for none.
+double Median(std::vector<double> values);
+/// The q-quantile, linearly interpolated between order statistics; 0 for none.
+double Quantile(std::vector<double> values, double q);
+/// The per-axis median of `points`.
+Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points);
+/// The lowest world z of the box `bounds` (model frame) at X_WO: never
+/// higher than the mesh itself, and eight points instead of every vertex.
+double LowestPointZ(const Eigen::AlignedBox3d& bounds, const Eigen::Isometry3d& X_WO);
+
+}  // namespace motive
