@@ -64,21 +64,35 @@ constexpr double kChi2Median = 1.1774;
 
 bool IsObserved(const PoseSample& s) { return s.status == PoseStatus::kObserved; }
 
-// The rotation among `rotations` with the least summed angle to the others
-// (modulo the symmetries): a robust centre that is one of the observations.
-size_t MedoidRotation(const ObjectSymmetries& symmetries, const std::vector<Eigen::Matrix3d>& rotations) {
-  size_t best = 0;
-  double best_sum = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < rotations.size(); ++i) {
-    double sum = 0.0;
-    for (size_t j = 0; j < rotations.size() && sum < best_sum; ++j)
-      if (i != j) sum += SymmetricRotationAngle(symmetries, rotations[i], rotations[j]);
-    if (sum < best_sum) {
-      best_sum = sum;
-      best = i;
-    }
+// A robust centre of `rotations` (modulo the symmetries) in time linear in
+// their number: the normalised per-component median of their quaternions
+// (signs aligned to the first), then the mean of the quaternions within
+// three median angles of it. Tracks are canonicalized first, so members of
+// one symmetry class do not average apart.
+Eigen::Matrix3d RobustMeanRotation(const ObjectSymmetries& symmetries, const std::vector<Eigen::Matrix3d>& rotations) {
+  std::vector<Eigen::Vector4d> q;
+  q.reserve(rotations.size());
+  for (const auto& R : rotations) {
+    Eigen::Vector4d c = Eigen::Quaterniond(R).normalized().coeffs();
+    if (!q.empty() && c.dot(q.front()) < 0) c = -c;
+    q.push_back(c);
   }
-  return best;
+  Eigen::Vector4d median;
+  std::vector<double> values(q.size());
+  for (int k = 0; k < 4; ++k) {
+    for (size_t i = 0; i < q.size(); ++i) values[i] = q[i](k);
+    median(k) = Median(values);
+  }
+  if (median.norm() < 1e-9) return rotations.front();
+  const Eigen::Matrix3d R_median = Eigen::Quaterniond(median.normalized()).toRotationMatrix();
+  std::vector<double> angles(rotations.size());
+  for (size_t i = 0; i < rotations.size(); ++i) angles[i] = SymmetricRotationAngle(symmetries, R_median, rotations[i]);
+  const double keep = 3.0 * Median(angles) + 1e-9;
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (size_t i = 0; i < q.size(); ++i)
+    if (angles[i] <= keep) sum += q[i];
+  if (sum.norm() < 1e-9) return R_median;
+  return Eigen::Quaterniond(sum.normalized()).toRotationMatrix();
 }
 
 double RotationMedianFactor(const ObjectSymmetries& symmetries) {
@@ -137,7 +151,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     int first = 0, last = 0;
     double spread = 0.0;           // robust per-axis sigma about the window's median
     double reach = 0.0;            // 95th percentile of the distances from the median
-    double rotation_spread = 0.0;  // median angle from the medoid rotation
+    double rotation_spread = 0.0;  // median angle from the robust mean rotation
     double rotation_reach = 0.0;   // 95th percentile of those angles
   };
   std::vector<Window> windows;
@@ -161,7 +175,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
         for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(p(axis) - centre(axis)));
         distances.push_back((p - centre).norm());
       }
-      const Eigen::Matrix3d R_centre = rotations[MedoidRotation(symmetries, rotations)];
+      const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations);
       angles.clear();
       for (const auto& R : rotations) angles.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
       windows.push_back({first, last, kMadToSigma * Median(residuals), Quantile(distances, 0.95), Median(angles),
@@ -202,14 +216,12 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     const Eigen::Vector3d centre = MedianPosition(points);
     for (const auto& p : points)
       for (int axis = 0; axis < 3; ++axis) position_residuals.push_back(std::abs(p(axis) - centre(axis)));
-    const Eigen::Matrix3d R_centre = rotations[MedoidRotation(symmetries, rotations)];
+    const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations);
     for (const auto& R : rotations) rotation_residuals.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
   }
   for (bool rest : noise.at_rest) noise.rest_frames += rest ? 1 : 0;
   if (noise.rest_frames < min_count) return noise;
   noise.position_sigma = kMadToSigma * Median(position_residuals);
-  // The medoid is one of the samples (residual 0): drop one zero per window
-  // by taking the median of the rest, which the count makes negligible.
   noise.rotation_sigma = Median(rotation_residuals) / RotationMedianFactor(symmetries);
   noise.measured = true;
   return noise;
@@ -272,7 +284,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
 
     // Consistency with the neighbouring observations: a robust line through
     // up to fit_half_window observations each side (within 3× as many
-    // frames), and the medoid of their rotations. Two passes, each judging
+    // frames), and the robust mean of their rotations. Two passes, each judging
     // every frame against what the previous passes kept.
     const int h = params.fit_half_window;
     const double rotation_factor = RotationMedianFactor(symmetries);
@@ -316,7 +328,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
                                           Metres(threshold) + ")";
           continue;
         }
-        const Eigen::Matrix3d& R_centre = R[MedoidRotation(symmetries, R)];
+        const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, R);
         std::vector<double> neighbour_angles;
         for (const auto& Rj : R) neighbour_angles.push_back(SymmetricRotationAngle(symmetries, R_centre, Rj));
         const double local_rotation_sigma = Median(neighbour_angles) / rotation_factor;
