@@ -254,6 +254,14 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
   const auto in_rest_window = [&](int frame) {
     return !th.noise.at_rest.empty() && th.noise.at_rest[static_cast<size_t>(frame)];
   };
+  // The median of the observed positions within the smoothing window.
+  const auto LocalMedian = [&](int frame) {
+    std::vector<Eigen::Vector3d> around;
+    for (int g = std::max(0, frame - th.smoothing_half_window); g <= std::min(n - 1, frame + th.smoothing_half_window); ++g)
+      if (track.samples[static_cast<size_t>(g)].status == PoseStatus::kObserved)
+        around.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+    return around.empty() ? smoothed.position[static_cast<size_t>(frame)] : MedianPosition(around);
+  };
   const auto is_still = [&](int frame) {
     const size_t f = static_cast<size_t>(frame);
     return signals.supported[f] && ((signals.speed[f] < th.speed_leave &&
@@ -287,10 +295,15 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
         if (is_still(frame)) set_rest(frame);
         continue;
       }
-      const bool starts = signals.speed[f] > th.speed_enter ||
-                          signals.angular_speed[f] > th.angular_speed_enter ||
-                          (smoothed.position[f] - rest_position).norm() > th.displacement_enter ||
-                          rotation_between(rest_rotation, track.samples[f].X_WO.rotation()) > th.rotation_enter;
+      // Inside a rest window only a rest elsewhere starts a motion (an object
+      // that reappears moved after a dropout), judged on the median of the
+      // observations around, not on the speed fit, which is noisiest there.
+      const bool starts =
+          in_rest_window(frame)
+              ? (LocalMedian(frame) - rest_position).norm() > th.displacement_enter
+              : signals.speed[f] > th.speed_enter || signals.angular_speed[f] > th.angular_speed_enter ||
+                    (smoothed.position[f] - rest_position).norm() > th.displacement_enter ||
+                    rotation_between(rest_rotation, track.samples[f].X_WO.rotation()) > th.rotation_enter;
       if (!starts) continue;
       // The enter test fires late; the motion began at the last still frame
       // before it (the rest pose s), found by walking back over the rise.
@@ -338,9 +351,11 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
       merged.push_back(s);
     }
   }
-  // A manipulation moves its object: a segment whose smoothed position never
-  // leaves its start by the minimum displacement, and whose rotation never
-  // turns past the rotation threshold, is noise.
+  // A manipulation moves its object: a segment whose position (the median
+  // of the observations around each frame: robust to a stray outlier and to
+  // the one-sided fit at a track's end) never leaves its start by the
+  // minimum displacement, and whose rotation never turns past the rotation
+  // threshold, is noise.
   const auto moved_enough = [&](const Segment& s) {
     const PoseSample* first = nullptr;
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
@@ -349,10 +364,10 @@ std::vector<Segment> SegmentTrack(const ObjectTrack& track, double fps, const Tr
       if (!signals.known[i] || !smoothed.known[i]) continue;
       if (first == nullptr) {
         first = &track.samples[i];
-        p0 = smoothed.position[i];
+        p0 = LocalMedian(f);
         continue;
       }
-      if ((smoothed.position[i] - p0).norm() >= th.min_displacement) return true;
+      if ((LocalMedian(f) - p0).norm() >= th.min_displacement) return true;
       if (rotation_between(first->X_WO.linear(), track.samples[i].X_WO.linear()) >= th.rotation_enter) return true;
     }
     return false;
