@@ -202,16 +202,20 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
   // percentile about 2.8 σ: the same 4.5 σ is 3 median angles.
   const double rotation_limit = 3.0 * std::max(Quantile(rotation_spreads, 0.2), 1e-3);
   std::vector<double> position_residuals, rotation_residuals;
+  std::vector<bool> observed_at_rest(static_cast<size_t>(n), false);
   for (const auto& w : windows) {
     if (w.reach > limit || w.rotation_reach > rotation_limit) continue;
     points.clear();
     rotations.clear();
     for (int f = w.first; f <= w.last; ++f) {
+      // Every frame of a rest window rests, observed or not (an estimator
+      // run on every Nth frame leaves the others to interpolation).
+      noise.at_rest[static_cast<size_t>(f)] = true;
       const PoseSample& s = track.samples[static_cast<size_t>(f)];
       if (!IsObserved(s)) continue;
       points.push_back(s.X_WO.translation());
       rotations.push_back(s.X_WO.linear());
-      noise.at_rest[static_cast<size_t>(f)] = true;
+      observed_at_rest[static_cast<size_t>(f)] = true;
     }
     const Eigen::Vector3d centre = MedianPosition(points);
     for (const auto& p : points)
@@ -219,7 +223,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations);
     for (const auto& R : rotations) rotation_residuals.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
   }
-  for (bool rest : noise.at_rest) noise.rest_frames += rest ? 1 : 0;
+  for (bool rest : observed_at_rest) noise.rest_frames += rest ? 1 : 0;
   if (noise.rest_frames < min_count) return noise;
   noise.position_sigma = kMadToSigma * Median(position_residuals);
   noise.rotation_sigma = Median(rotation_residuals) / RotationMedianFactor(symmetries);

@@ -45,7 +45,7 @@ struct TrackNoise {
   double rotation_sigma = 0.0;  ///< rad, per axis, modulo the symmetries
   int rest_frames = 0;          ///< observed frames the estimate rests on
   bool measured = false;        ///< enough rest to measure; else the values are 0
-  std::vector<bool> at_rest;    ///< per frame: inside a window judged at rest
+  std::vector<bool> at_rest;    ///< per frame, observed or not: inside a window judged at rest
 };
 
 /// Measures `track`'s noise from its rest periods: windows of about a
