@@ -4,6 +4,7 @@
 #include "app/table.h"
 #include "exporters/bundle_reader.h"
 #include "reasoning/symmetry.h"
+#include "reasoning/text_format.h"
 #include "reasoning/track_filter.h"
 #include "reasoning/tracks.h"
 #include "store/database.h"
@@ -235,12 +236,7 @@ double MedianOf(std::vector<double> values) {
 
 json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
-std::string Fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "-";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
+std::string Fixed(double value, int digits) { return FormatFixed(value, digits, {"-", "-", "-"}); }
 
 /// What info says of one object over every demo.
 struct ObjectSummary {

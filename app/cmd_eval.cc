@@ -97,7 +97,9 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
     throw CommandError("eval: " + o.db + " has " + std::to_string(tasks.size()) +
                        " task(s) with usable demos; the splits need at least two");
 
-  const bool plan = std::any_of(methods.begin(), methods.end(), [](const std::string& m) { return MethodNeedsPlanning(m); });
+  const ReasoningParams reasoning = config.Reasoning();
+  const bool plan = std::any_of(methods.begin(), methods.end(),
+                                [&](const std::string& m) { return MakeGoalMethod(m, reasoning)->NeedsPlanning(); });
   const bool progress = env.progress;
   const auto cases = PrepareCases(*db, domain, demos, config, plan, jobs, progress);
   const double prepare_seconds = Seconds(started);
@@ -113,7 +115,6 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
   options.seed = o.seed;
   options.methods = methods;
   options.jobs = jobs;
-  const ReasoningParams reasoning = config.Reasoning();
   const auto evaluate_started = std::chrono::steady_clock::now();
   const EvaluationResult result =
       Evaluate(case_list, options, [&](const std::string& name) { return MakeGoalMethod(name, reasoning); });

@@ -4,6 +4,7 @@
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
 #include "reasoning/atoms.h"
+#include "reasoning/text_format.h"
 
 #include <nlohmann/json.hpp>
 
@@ -18,22 +19,12 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fixed(double value, int digits = 3) {
-  if (!std::isfinite(value)) return value > 0 ? "∞" : (value < 0 ? "−∞" : "n/a");
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
+std::string Fixed(double value, int digits = 3) { return FormatFixed(value, digits, {"n/a", "∞", "−∞"}); }
 
 std::string List(const std::vector<std::string>& items) {
   std::string out;
   for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
   return out.empty() ? "none" : out;
-}
-
-std::string ObjectName(const Domain& domain, int obj_id) {
-  const ObjectModel* o = domain.FindObjectById(obj_id);
-  return o ? o->name : "object " + std::to_string(obj_id);
 }
 
 // ------------------------------------------------------------------ segment
@@ -140,7 +131,7 @@ struct ExplainOptions {
 void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector<Segment>& segments,
                     const SegmentDecision& d, const Domain& domain, const RunRecord& run, bool stale) {
   const Segment& s = segments.at(static_cast<size_t>(d.segment_index));
-  const std::string object = ObjectName(domain, s.obj_id);
+  const std::string object = domain.ObjectName(s.obj_id);
   const double fps = demo.info.fps > 0 ? demo.info.fps : 30.0;
   out << "Demo " << demo.info.id << ", segment " << d.segment_index << ": " << object << " moved over frames "
       << s.start_frame << "–" << s.end_frame << " (" << Fixed((s.end_frame - s.start_frame + 1) / fps, 1) << " s, "
@@ -152,7 +143,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     for (int j : d.blocked) {
       const Segment& later = segments.at(static_cast<size_t>(j));
       const bool cleared = std::find(d.unblocks.begin(), d.unblocks.end(), j) != d.unblocks.end();
-      out << "At its start it stood in the way of segment " << j << " (" << ObjectName(domain, later.obj_id)
+      out << "At its start it stood in the way of segment " << j << " (" << domain.ObjectName(later.obj_id)
           << ", frames " << later.start_frame << "–" << later.end_frame << "): the convex hull of that motion "
           << "intersects it; at its end it " << (cleared ? "no longer does" : "still does") << ".\n";
     }

@@ -1,10 +1,8 @@
 #include "app/editing.h"
 
 #include "app/cli.h"
-#include "app/pipeline.h"
-#include "reasoning/inverse_planning.h"
-#include "reasoning/motion_predicate.h"
-#include "reasoning/tracks.h"
+#include "reasoning/segment_edits.h"
+#include "store/demo_snapshot.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,12 +20,6 @@ namespace {
 
 using nlohmann::json;
 
-// Below both, the object is taken to be standing still: tracker noise on the
-// smoothed positions stays well under a centimetre.
-constexpr double kStillDisplacementMetres = 0.01;
-constexpr double kStillRotationDegrees = 5.0;
-constexpr double kPi = 3.14159265358979323846;
-
 /// A segment as an edit sees it: where it is and how a person judged it.
 struct SegmentState {
   Segment segment;
@@ -40,28 +32,45 @@ std::string CommandName(const std::string& kind) {
   return name;
 }
 
-std::string ObjectName(const Domain& domain, int obj_id) {
-  const ObjectModel* o = domain.FindObjectById(obj_id);
-  return o ? o->name : "object " + std::to_string(obj_id);
-}
-
 std::string Frames(int start, int end) { return std::to_string(start) + "–" + std::to_string(end); }
 
 bool SameGeometry(const Segment& a, const Segment& b) {
   return a.obj_id == b.obj_id && a.start_frame == b.start_frame && a.end_frame == b.end_frame;
 }
 
+/// What an edit reads of its demo, in the edit's transaction: the demo's
+/// snapshot (domain, segments, labels; for an edit of segments also the
+/// poses and every run's decisions, to tell which of them it makes stale).
 struct DemoContext {
   DemoRecord demo;
   Domain domain;
   std::vector<Segment> segments;
+  std::map<int64_t, LabelRecord> labels;  ///< by segment id
+  std::optional<DemoTracks> tracks;       ///< edits of segments
+  std::vector<RunDecisions> runs;         ///< edits of segments
+
+  static DemoContext From(DemoSnapshot snapshot) {
+    return {std::move(snapshot.demo), std::move(*snapshot.domain), std::move(snapshot.segments),
+            std::move(snapshot.labels), std::move(snapshot.tracks), std::move(snapshot.runs)};
+  }
 };
 
-DemoContext LoadDemo(Database& db, const std::string& demo, const std::string& command) {
+/// The snapshot options of an edit: `geometry` for one that moves, adds or
+/// deletes segments (not a label).
+DemoSnapshotOptions EditSnapshotOptions(bool geometry) {
+  DemoSnapshotOptions options;
+  options.domain = true;
+  options.labels = true;
+  options.tracks = geometry;
+  options.every_run = geometry;
+  return options;
+}
+
+DemoContext LoadDemo(Database& db, const std::string& demo, const std::string& command, bool geometry = true) {
   if (demo.empty()) throw CommandError(command + ": name a demo (or `open` one in the shell)");
-  auto record = db.ReadDemo(demo);
-  if (!record) throw CommandError(command + ": no demo \"" + demo + "\" in " + db.path());
-  return {*record, db.ReadDomain(), db.ReadSegments(record->id)};
+  auto snapshot = DemoSnapshot::Read(db, demo, EditSnapshotOptions(geometry));
+  if (!snapshot) throw CommandError(command + ": no demo \"" + demo + "\" in " + db.path());
+  return DemoContext::From(std::move(*snapshot));
 }
 
 const Segment& SegmentAt(const DemoContext& c, int index, const std::string& command) {
@@ -73,12 +82,6 @@ const Segment& SegmentAt(const DemoContext& c, int index, const std::string& com
     throw CommandError(command + ": demo " + c.demo.info.id + " has " + std::to_string(n) + " segments (0.." +
                        std::to_string(n - 1) + "), not " + std::to_string(index));
   return c.segments[static_cast<size_t>(index)];
-}
-
-int IndexIn(const std::vector<Segment>& segments, int64_t id) {
-  for (size_t i = 0; i < segments.size(); ++i)
-    if (segments[i].id == id) return static_cast<int>(i);
-  return -1;
 }
 
 /// Refuses a segment that leaves the demo, runs backwards, names no object,
@@ -100,44 +103,9 @@ void CheckSegment(const DemoContext& c, const Segment& s, const std::set<int64_t
     if (o.obj_id != s.obj_id || replaced.count(o.id) || (s.id != 0 && o.id == s.id)) continue;
     if (o.start_frame <= s.end_frame && s.start_frame <= o.end_frame)
       throw CommandError(command + ": frames " + Frames(s.start_frame, s.end_frame) + " of " +
-                         ObjectName(c.domain, s.obj_id) + " overlap segment " + std::to_string(i) + " (frames " +
+                         c.domain.ObjectName(s.obj_id) + " overlap segment " + std::to_string(i) + " (frames " +
                          Frames(o.start_frame, o.end_frame) + ") of the same object");
   }
-}
-
-/// A warning when the object stands still over the segment's frames: a
-/// boundary that was probably put on the wrong object or the wrong range.
-std::optional<std::string> StillWarning(const Domain& domain, const DemoTracks& tracks, const Segment& s) {
-  const std::string name = ObjectName(domain, s.obj_id);
-  const ObjectTrack* track = tracks.Find(s.obj_id);
-  const std::string range = "frames " + Frames(s.start_frame, s.end_frame);
-  if (!track) return name + " has no poses in this demo";
-  const SmoothedTrack smoothed = SmoothTrack(*track, tracks.fps > 0 ? tracks.fps : 30.0,
-                                             ReasoningParams().smoothing_half_window);
-  const int last = std::min(s.end_frame, static_cast<int>(track->samples.size()) - 1);
-  std::optional<Eigen::Vector3d> first_position;
-  std::optional<Eigen::Matrix3d> first_rotation;
-  double displacement = 0.0, rotation_degrees = 0.0;
-  for (int f = std::max(0, s.start_frame); f <= last; ++f) {
-    if (f < smoothed.size() && smoothed.known[static_cast<size_t>(f)]) {
-      const Eigen::Vector3d& p = smoothed.position[static_cast<size_t>(f)];
-      if (!first_position) first_position = p;
-      displacement = std::max(displacement, (p - *first_position).norm());
-    }
-    const PoseSample& sample = track->samples[static_cast<size_t>(f)];
-    if (sample.known()) {
-      const Eigen::Matrix3d R = sample.X_WO.rotation();
-      if (!first_rotation) first_rotation = R;
-      const double angle = Eigen::AngleAxisd(first_rotation->transpose() * R).angle();
-      rotation_degrees = std::max(rotation_degrees, angle * 180.0 / kPi);
-    }
-  }
-  if (!first_position && !first_rotation) return name + " has no known pose over " + range;
-  if (displacement >= kStillDisplacementMetres || rotation_degrees >= kStillRotationDegrees) return std::nullopt;
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(1) << name << " does not move over " << range << " (at most "
-       << displacement * 100.0 << " cm and " << rotation_degrees << "°)";
-  return text.str();
 }
 
 // ------------------------------------------------------------- state JSON
@@ -145,7 +113,7 @@ std::optional<std::string> StillWarning(const Domain& domain, const DemoTracks& 
 json StateJson(const SegmentState& state, const Domain& domain) {
   const Segment& s = state.segment;
   json j = {{"id", s.id},
-            {"object", ObjectName(domain, s.obj_id)},
+            {"object", domain.ObjectName(s.obj_id)},
             {"obj_id", s.obj_id},
             {"start_frame", s.start_frame},
             {"end_frame", s.end_frame},
@@ -189,7 +157,10 @@ std::vector<SegmentState> StatesFromJson(const std::string& text, const std::str
   return states;
 }
 
-SegmentState CurrentState(Database& db, const Segment& s) { return {s, db.ReadLabel(s.id)}; }
+SegmentState CurrentState(const DemoContext& c, const Segment& s) {
+  const auto label = c.labels.find(s.id);
+  return {s, label != c.labels.end() ? std::optional<LabelRecord>(label->second) : std::nullopt};
+}
 
 /// Makes the store hold `to` where it held `from`: deletes what `to` lacks,
 /// moves what changed (bumping its revision), inserts the rest (with their
@@ -237,37 +208,68 @@ std::vector<int64_t> GeometryChanged(const std::vector<SegmentState>& from, cons
   return {changed.begin(), changed.end()};
 }
 
-/// Applies a change from `from` to `to`, marks the decisions it invalidates
-/// stale and collects warnings. Runs inside the caller's transaction.
-EditOutcome ApplyChange(Database& db, const DemoContext& c, const std::vector<SegmentState>& from,
-                        std::vector<SegmentState>& to) {
+/// The decisions of every run the context read, as the staleness test
+/// takes them: with segment ids for indices and the run's parameters.
+std::vector<PriorRun> PriorRuns(const DemoContext& c) {
+  std::vector<PriorRun> runs;
+  for (const RunDecisions& run : c.runs) {
+    PriorRun prior;
+    prior.params = RunReasoningParams(run.run);
+    for (const StoredDecision& stored : run.decisions)
+      prior.decisions.push_back({stored.segment_id, stored.decision.task_predicates,
+                                 SortedSegmentIds(stored.decision.blocked, c.segments),
+                                 SortedSegmentIds(stored.decision.unblocks, c.segments)});
+    runs.push_back(std::move(prior));
+  }
+  return runs;
+}
+
+/// What an edit did to the demo's segments.
+struct Applied {
   EditOutcome outcome;
+  std::vector<Segment> segments;  ///< the demo's segments after the change
+};
+
+/// Applies a change from `from` to `to` (written in the caller's
+/// transaction), then marks stale the decisions it invalidates and collects
+/// warnings, computed from the context read before the change and the
+/// segments as written.
+Applied ApplyChange(Database& db, const DemoContext& c, const std::vector<SegmentState>& from,
+                    std::vector<SegmentState>& to) {
+  Applied applied;
+  EditOutcome& outcome = applied.outcome;
   outcome.demo = c.demo.info.id;
   // A label changes no decision; new segments (id 0 until inserted) count as changed.
-  std::vector<int64_t> changed = GeometryChanged(from, to);
-  const bool geometry = !changed.empty();
-  std::vector<DecisionSnapshot> snapshot;
-  if (geometry) snapshot = SnapshotDecisions(db, c.demo.id);
+  const bool geometry = !GeometryChanged(from, to).empty();
   ApplyStates(db, c.demo.id, from, to);
-  if (!geometry) return outcome;
-  changed = GeometryChanged(from, to);
-  outcome.stale_segments = DependentSegments(db, c.domain, c.demo.id, snapshot, changed);
+  if (!geometry) {
+    applied.segments = c.segments;
+    return applied;
+  }
+  if (!c.tracks) throw std::logic_error("an edit of segments was read without the demo's poses");
+  const std::vector<int64_t> changed = GeometryChanged(from, to);
+  applied.segments = db.ReadSegments(c.demo.id);
+  outcome.stale_segments = StaleSegments(c.domain, *c.tracks, applied.segments, PriorRuns(c), changed);
   db.MarkStale(c.demo.id, outcome.stale_segments);
-  const DemoTracks tracks = db.ReadTracks(c.demo.id);
-  std::set<int64_t> changed_set(changed.begin(), changed.end());
+  const std::set<int64_t> changed_set(changed.begin(), changed.end());
   for (const auto& s : to)
     if (changed_set.count(s.segment.id))
-      if (auto warning = StillWarning(c.domain, tracks, s.segment)) outcome.warnings.push_back(*warning);
-  return outcome;
+      if (auto warning = StillObjectWarning(c.domain, *c.tracks, s.segment)) outcome.warnings.push_back(*warning);
+  return applied;
 }
+
+/// The one-line summary of an edit, from the states it wrote and the
+/// demo's segments after it (for the indices segments have now).
+using Summarize = std::function<std::string(const std::vector<SegmentState>& after, const std::vector<Segment>& now)>;
 
 /// A new edit: applies it, drops the redo branch and records it.
 EditOutcome CommitEdit(Database& db, const DemoContext& c, const std::string& kind,
                        const std::vector<SegmentState>& before, std::vector<SegmentState> after,
-                       const std::function<std::string(const std::vector<SegmentState>&)>& summarize) {
-  EditOutcome outcome = ApplyChange(db, c, before, after);
+                       const Summarize& summarize) {
+  Applied applied = ApplyChange(db, c, before, after);
+  EditOutcome& outcome = applied.outcome;
   outcome.kind = kind;
-  outcome.summary = summarize(after);
+  outcome.summary = summarize(after, applied.segments);
   outcome.focus_segment_id = after.empty() ? 0 : after.front().segment.id;
   db.DeleteUndoneEdits();
   EditRecord edit;
@@ -283,7 +285,7 @@ EditOutcome CommitEdit(Database& db, const DemoContext& c, const std::string& ki
 }
 
 std::string Describe(const DemoContext& c, int index, const Segment& s) {
-  return "demo " + c.demo.info.id + " segment " + std::to_string(index) + " (" + ObjectName(c.domain, s.obj_id) +
+  return "demo " + c.demo.info.id + " segment " + std::to_string(index) + " (" + c.domain.ObjectName(s.obj_id) +
          ")";
 }
 
@@ -300,13 +302,13 @@ EditOutcome ChangeFrames(Database& db, const std::string& demo, int index, const
     throw CommandError(command + ": " + Describe(c, index, old) + " already spans frames " +
                        Frames(old.start_frame, old.end_frame));
   CheckSegment(c, moved, {old.id}, command);
-  const SegmentState before = CurrentState(db, old);
+  const SegmentState before = CurrentState(c, old);
   SegmentState after = before;
   after.segment = moved;
-  EditOutcome outcome = CommitEdit(db, c, kind, {before}, {after}, [&](const std::vector<SegmentState>& a) {
-    const int now = SegmentIndexOf(db, c.demo.id, a.front().segment.id);
+  EditOutcome outcome = CommitEdit(db, c, kind, {before}, {after}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
+    const int index_now = IndexOfSegment(now, a.front().segment.id);
     return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " → " +
-           Frames(moved.start_frame, moved.end_frame) + (now != index ? " (now segment " + std::to_string(now) + ")" : "");
+           Frames(moved.start_frame, moved.end_frame) + (index_now != index ? " (now segment " + std::to_string(index_now) + ")" : "");
   });
   tx.Commit();
   return outcome;
@@ -314,11 +316,13 @@ EditOutcome ChangeFrames(Database& db, const std::string& demo, int index, const
 
 EditOutcome Restore(Database& db, const EditRecord& edit, bool undo) {
   const std::string command = undo ? "undo" : "redo";
-  const auto demo = db.ReadDemoById(edit.demo_id);
-  if (!demo) throw CommandError(command + ": the demo of edit " + std::to_string(edit.id) + " is gone");
-  const DemoContext c{*demo, db.ReadDomain(), db.ReadSegments(demo->id)};
   const auto before = StatesFromJson(edit.before_json, command);
   const auto after = StatesFromJson(edit.after_json, command);
+  auto snapshot =
+      DemoSnapshot::ReadById(db, edit.demo_id, EditSnapshotOptions(!GeometryChanged(before, after).empty()));
+  if (!snapshot) throw CommandError(command + ": the demo of edit " + std::to_string(edit.id) + " is gone");
+  const DemoContext c = DemoContext::From(std::move(*snapshot));
+  const DemoRecord* demo = &c.demo;
   const std::vector<SegmentState>& from = undo ? after : before;
   std::vector<SegmentState> to = undo ? before : after;
   const std::string which = "edit " + std::to_string(edit.id) + " (" + edit.kind + ")";
@@ -338,38 +342,13 @@ EditOutcome Restore(Database& db, const EditRecord& edit, bool undo) {
                          " is taken by another segment now; cannot " + command + " it");
   }
   for (const auto& s : to) CheckSegment(c, s.segment, from_ids, command);
-  EditOutcome outcome = ApplyChange(db, c, from, to);
+  EditOutcome outcome = ApplyChange(db, c, from, to).outcome;
   outcome.kind = edit.kind;
   outcome.edit_id = edit.id;
   outcome.summary = (undo ? "undid " : "redid ") + which + ": " + EditSummary(edit);
   outcome.focus_segment_id = to.empty() ? 0 : to.front().segment.id;
   db.SetEditUndone(edit.id, undo);
   return outcome;
-}
-
-struct FreshEvidence {
-  bool ok = false;
-  std::map<int64_t, std::tuple<std::vector<std::string>, std::vector<int64_t>, std::vector<int64_t>>> by_segment;
-};
-
-std::vector<int64_t> SortedIds(const std::vector<int>& indices, const std::vector<Segment>& segments) {
-  std::vector<int64_t> ids;
-  for (int i : indices)
-    if (i >= 0 && i < static_cast<int>(segments.size())) ids.push_back(segments[static_cast<size_t>(i)].id);
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
-ReasoningParams RunReasoningParams(const RunRecord& run) {
-  MethodConfig config = MethodConfig::Defaults("ours");
-  try {
-    const json params = json::parse(run.params_json);
-    for (auto it = params.begin(); it != params.end(); ++it)
-      if (it.value().is_number() && config.params.Has(it.key())) config.params.Set(it.key(), it.value().get<double>());
-  } catch (const std::exception&) {
-    // A run of another method may carry other parameters; the defaults stand.
-  }
-  return config.Reasoning();
 }
 
 }  // namespace
@@ -402,7 +381,7 @@ EditOutcome SplitSegment(Database& db, const std::string& demo, int index, int a
     throw CommandError(command + ": --at " + std::to_string(at_frame) + " must lie in " +
                        Frames(old.start_frame + 1, old.end_frame) + " to split " + Describe(c, index, old) +
                        " (frames " + Frames(old.start_frame, old.end_frame) + ")");
-  const SegmentState before = CurrentState(db, old);
+  const SegmentState before = CurrentState(c, old);
   SegmentState first = before, second;
   first.segment.end_frame = at_frame - 1;
   first.segment.origin = SegmentOrigin::kEdited;
@@ -411,11 +390,11 @@ EditOutcome SplitSegment(Database& db, const std::string& demo, int index, int a
   second.segment.revision = 1;
   second.segment.start_frame = at_frame;
   second.segment.origin = SegmentOrigin::kEdited;
-  EditOutcome outcome = CommitEdit(db, c, "segment.split", {before}, {first, second}, [&](const std::vector<SegmentState>& a) {
+  EditOutcome outcome = CommitEdit(db, c, "segment.split", {before}, {first, second}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
     return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " split at " +
-           std::to_string(at_frame) + " into segments " + std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) +
+           std::to_string(at_frame) + " into segments " + std::to_string(IndexOfSegment(now, a[0].segment.id)) +
            " (" + Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ") and " +
-           std::to_string(SegmentIndexOf(db, c.demo.id, a[1].segment.id)) + " (" +
+           std::to_string(IndexOfSegment(now, a[1].segment.id)) + " (" +
            Frames(a[1].segment.start_frame, a[1].segment.end_frame) + ")";
   });
   tx.Commit();
@@ -434,15 +413,15 @@ EditOutcome MergeSegment(Database& db, const std::string& demo, int index) {
   if (next < 0)
     throw CommandError(command + ": " + Describe(c, index, first) + " is the last segment of its object; nothing to merge it with");
   const Segment& second = c.segments[static_cast<size_t>(next)];
-  const std::vector<SegmentState> before = {CurrentState(db, first), CurrentState(db, second)};
+  const std::vector<SegmentState> before = {CurrentState(c, first), CurrentState(c, second)};
   SegmentState merged = before[0];
   merged.segment.end_frame = std::max(first.end_frame, second.end_frame);
   merged.segment.origin = SegmentOrigin::kEdited;
   CheckSegment(c, merged.segment, {first.id, second.id}, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.merge", before, {merged}, [&](const std::vector<SegmentState>& a) {
+  EditOutcome outcome = CommitEdit(db, c, "segment.merge", before, {merged}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
     return "demo " + c.demo.info.id + " segments " + std::to_string(index) + " and " + std::to_string(next) + " (" +
-           ObjectName(c.domain, first.obj_id) + ") merged into segment " +
-           std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) + " (frames " +
+           c.domain.ObjectName(first.obj_id) + ") merged into segment " +
+           std::to_string(IndexOfSegment(now, a[0].segment.id)) + " (frames " +
            Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ")";
   });
   tx.Commit();
@@ -454,7 +433,7 @@ EditOutcome DeleteSegmentEdit(Database& db, const std::string& demo, int index) 
   Transaction tx(db);
   const DemoContext c = LoadDemo(db, demo, command);
   const Segment& old = SegmentAt(c, index, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.delete", {CurrentState(db, old)}, {}, [&](const std::vector<SegmentState>&) {
+  EditOutcome outcome = CommitEdit(db, c, "segment.delete", {CurrentState(c, old)}, {}, [&](const std::vector<SegmentState>&, const std::vector<Segment>&) {
     return Describe(c, index, old) + ", frames " + Frames(old.start_frame, old.end_frame) + ", deleted";
   });
   tx.Commit();
@@ -479,8 +458,8 @@ EditOutcome AddSegment(Database& db, const std::string& demo, const std::string&
   added.segment.origin = SegmentOrigin::kEdited;
   added.segment.revision = 1;
   CheckSegment(c, added.segment, {}, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.add", {}, {added}, [&](const std::vector<SegmentState>& a) {
-    return "demo " + c.demo.info.id + ": added segment " + std::to_string(SegmentIndexOf(db, c.demo.id, a[0].segment.id)) +
+  EditOutcome outcome = CommitEdit(db, c, "segment.add", {}, {added}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
+    return "demo " + c.demo.info.id + ": added segment " + std::to_string(IndexOfSegment(now, a[0].segment.id)) +
            " (" + object + ", frames " + Frames(start_frame, end_frame) + ")";
   });
   tx.Commit();
@@ -493,12 +472,12 @@ EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const
   if (judgement != "intended" && judgement != "unintended" && judgement != "unsure")
     throw CommandError(command + ": the judgement is intended, unintended or unsure, not \"" + judgement + "\"");
   Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
+  const DemoContext c = LoadDemo(db, demo, command, /*geometry=*/false);
   const Segment& s = SegmentAt(c, index, command);
-  const SegmentState before = CurrentState(db, s);
+  const SegmentState before = CurrentState(c, s);
   SegmentState after = before;
   after.label = LabelRecord{s.id, judgement, note, UtcNow()};
-  EditOutcome outcome = CommitEdit(db, c, "label", {before}, {after}, [&](const std::vector<SegmentState>&) {
+  EditOutcome outcome = CommitEdit(db, c, "label", {before}, {after}, [&](const std::vector<SegmentState>&, const std::vector<Segment>&) {
     return Describe(c, index, s) + " labelled " + judgement +
            (before.label ? " (was " + before.label->judgement + ")" : "") + (note.empty() ? "" : ": " + note);
   });
@@ -542,85 +521,7 @@ std::string EditSummary(const EditRecord& edit) {
 }
 
 int SegmentIndexOf(Database& db, int64_t demo_id, int64_t segment_id) {
-  return IndexIn(db.ReadSegments(demo_id), segment_id);
-}
-
-// ------------------------------------------------------ stale decisions
-
-std::vector<DecisionSnapshot> SnapshotDecisions(Database& db, int64_t demo_id) {
-  std::vector<DecisionSnapshot> snapshot;
-  const auto segments = db.ReadSegments(demo_id);
-  for (const auto& run : db.ReadRuns()) {
-    auto decisions = db.ReadDecisions(run.id, demo_id);
-    if (!decisions.empty()) snapshot.push_back({run, std::move(decisions), segments});
-  }
-  return snapshot;
-}
-
-std::vector<int64_t> DependentSegments(Database& db, const Domain& domain, int64_t demo_id,
-                                       const std::vector<DecisionSnapshot>& before,
-                                       const std::vector<int64_t>& changed) {
-  const std::set<int64_t> changed_set(changed.begin(), changed.end());
-  const auto segments = db.ReadSegments(demo_id);
-  std::set<int64_t> present;
-  for (const auto& s : segments) present.insert(s.id);
-  std::optional<DemoTracks> tracks;
-  // The evidence depends on the run's parameters only through the hulls.
-  std::map<std::pair<int, int>, FreshEvidence> fresh_by_params;
-  auto fresh_for = [&](const RunRecord& run) -> const FreshEvidence& {
-    const ReasoningParams params = RunReasoningParams(run);
-    const auto key = std::make_pair(params.smoothing_half_window, params.swept_hull_max_poses);
-    auto it = fresh_by_params.find(key);
-    if (it != fresh_by_params.end()) return it->second;
-    FreshEvidence fresh;
-    try {
-      if (!tracks) tracks = db.ReadTracks(demo_id);
-      const MotionGeometry geometry = MotionGeometry::Default(params.swept_hull_max_poses);
-      const DemoEvidence evidence = PrepareDemo(domain, *tracks, segments, params, geometry);
-      for (size_t i = 0; i < segments.size(); ++i) {
-        const BlockingRelation blocking =
-            FindBlocking(domain, *evidence.tracks, segments, evidence.swept_hulls, static_cast<int>(i), geometry);
-        fresh.by_segment[segments[i].id] = {evidence.task_predicates[i], SortedIds(blocking.blocked, segments),
-                                            SortedIds(blocking.unblocks, segments)};
-      }
-      fresh.ok = true;
-    } catch (const std::exception&) {
-      // Whatever cannot be recomputed cheaply is recomputed by the next reason.
-      fresh.ok = false;
-    }
-    return fresh_by_params.emplace(key, std::move(fresh)).first->second;
-  };
-
-  std::set<int64_t> stale;
-  for (const auto& snap : before) {
-    for (const auto& stored : snap.decisions) {
-      const int64_t id = stored.segment_id;
-      if (!present.count(id)) continue;  // deleted: its decisions went with it
-      if (changed_set.count(id)) {
-        stale.insert(id);
-        continue;
-      }
-      const std::vector<int64_t> blocked = SortedIds(stored.decision.blocked, snap.segments);
-      const std::vector<int64_t> unblocks = SortedIds(stored.decision.unblocks, snap.segments);
-      if (std::any_of(blocked.begin(), blocked.end(), [&](int64_t b) { return changed_set.count(b) > 0; })) {
-        stale.insert(id);
-        continue;
-      }
-      const FreshEvidence& fresh = fresh_for(snap.run);
-      const auto it = fresh.by_segment.find(id);
-      if (!fresh.ok || it == fresh.by_segment.end()) {
-        stale.insert(id);
-        continue;
-      }
-      std::vector<std::string> predicates = stored.decision.task_predicates;
-      std::sort(predicates.begin(), predicates.end());
-      std::vector<std::string> fresh_predicates = std::get<0>(it->second);
-      std::sort(fresh_predicates.begin(), fresh_predicates.end());
-      if (predicates != fresh_predicates || blocked != std::get<1>(it->second) || unblocks != std::get<2>(it->second))
-        stale.insert(id);
-    }
-  }
-  return {stale.begin(), stale.end()};
+  return IndexOfSegment(db.ReadSegments(demo_id), segment_id);
 }
 
 }  // namespace motive

@@ -3,7 +3,9 @@
 // invalidation of exactly the decisions an edit can change.
 //
 // Every function here opens and commits its own transaction: an edit, its
-// history entry and the stale marks land together or not at all. Refusals
+// history entry and the stale marks land together or not at all. Each reads
+// its demo once (a DemoSnapshot), writes the new segments, and computes what
+// they make stale with the pure functions of reasoning/segment_edits.h. Refusals
 // are CommandError with a one-line message that names the command.
 #pragma once
 
@@ -54,25 +56,8 @@ EditOutcome RedoEdit(Database& db);
 /// The summary line stored with an edit ("" for edits written elsewhere).
 std::string EditSummary(const EditRecord& edit);
 
-/// The position of segment `segment_id` among the demo's current segments; −1 when gone.
+/// The position of segment `segment_id` among the demo's current segments
+/// as stored now; −1 when gone (IndexOfSegment on a snapshot's segments).
 int SegmentIndexOf(Database& db, int64_t demo_id, int64_t segment_id);
-
-/// Segments whose stored decisions no longer hold after the segments with
-/// ids `changed` changed (moved, resized, added or deleted): the changed ones,
-/// those whose stored blocked set refers to a changed one (its swept hull is
-/// the goal of their motion hypothesis), and those whose task predicates or
-/// blocked/unblocked sets differ when recomputed on the demo's current
-/// segments (cheap: predicates, hulls and hull tests, no planning).
-/// `before` are the decisions of every run as read before the change, with
-/// `before_segments` the segments they were read against.
-struct DecisionSnapshot {
-  RunRecord run;
-  std::vector<StoredDecision> decisions;
-  std::vector<Segment> segments;  ///< the demo's segments the indices refer to
-};
-std::vector<DecisionSnapshot> SnapshotDecisions(Database& db, int64_t demo_id);
-std::vector<int64_t> DependentSegments(Database& db, const Domain& domain, int64_t demo_id,
-                                       const std::vector<DecisionSnapshot>& before,
-                                       const std::vector<int64_t>& changed);
 
 }  // namespace motive

@@ -3,18 +3,17 @@
 #include "app/cli.h"
 #include "app/rnn_module.h"
 #include "motive/version.h"
-#include "reasoning/atoms.h"
+#include "reasoning/parallel.h"
 #include "reasoning/reason_demo.h"
+#include "store/demo_snapshot.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <functional>
 #include <map>
 #include <set>
-#include <mutex>
-#include <thread>
+#include <optional>
 
 namespace motive {
 namespace {
@@ -29,62 +28,18 @@ bool Overlaps(const Segment& a, const Segment& b) {
 /// because other commands keep changing what it read.
 constexpr int kMaxReasonAttempts = 4;
 
-/// One demo's inputs as one read snapshot showed them.
-struct DemoInput {
-  DemoRecord demo;
-  std::string fingerprint;  ///< Database::ReadDemoFingerprint at the read
-  DemoTracks tracks;        ///< read when a computation needs them
-  /// The stored segments; for a demo that had none, the automatic ones
-  /// computed here (ids 0 until StoreComputedSegments).
-  std::vector<Segment> segments;
-  bool segment_here = false;
-  bool has_tracks = false;
-};
-
-/// Reads a demo by name in the caller's snapshot: its record, fingerprint
-/// (with `run_id`'s decisions when > 0), segments, and its poses when asked
-/// or when it has no segments (they are computed from the poses).
-DemoInput ReadDemoInput(Database& db, const std::string& name, int64_t run_id, bool with_tracks,
-                        const std::string& command) {
-  DemoInput input;
-  auto record = db.ReadDemo(name);
-  if (!record)
-    throw CommandError(command + ": demo " + name + " is no longer in " + db.path() +
-                       " (another command removed it); nothing was written");
-  input.demo = *record;
-  input.fingerprint = db.ReadDemoFingerprint(input.demo.id, run_id);
-  input.segments = db.ReadSegments(input.demo.id);
-  input.segment_here = input.segments.empty();
-  if (with_tracks || input.segment_here) {
-    input.tracks = db.ReadTracks(input.demo.id);
-    input.has_tracks = true;
-  }
-  return input;
-}
-
-/// Stores the automatic segments computed for a demo that had none (inside
-/// the caller's write transaction) and gives `input.segments` the stored ids
-/// and revisions. Returns how many were stored.
-int StoreComputedSegments(Database& db, DemoInput& input) {
-  db.ReplaceAutomaticSegments(input.demo.id, input.segments);
-  const std::vector<Segment> stored = db.ReadSegments(input.demo.id);
-  // SegmentDemo sorts as the store does, so indices do not move.
-  bool same = stored.size() == input.segments.size();
-  for (size_t i = 0; same && i < stored.size(); ++i)
-    same = stored[i].obj_id == input.segments[i].obj_id && stored[i].start_frame == input.segments[i].start_frame &&
-           stored[i].end_frame == input.segments[i].end_frame;
-  if (!same) throw std::logic_error("demo " + input.demo.info.id + ": stored segments are not in computed order");
-  input.segments = stored;
-  input.segment_here = false;
-  return static_cast<int>(stored.size());
-}
-
-/// Everything one demo's reasoning (ours) needs, and its results.
+/// One demo's inputs as one read snapshot showed them, and what a run
+/// computes of it.
 struct DemoJob {
-  DemoInput input;
+  DemoSnapshot input;  ///< record, segments, fingerprint; poses when a computation needs them
+  /// No stored segments: `input.segments` are the automatic ones computed
+  /// here (ids 0 until StoreComputedSegments).
+  bool segment_here = false;
+  bool selected = true;              ///< false: read only to train on
   std::vector<StoredDecision> kept;  ///< by segment index; segment_id 0 when missing
   std::vector<int> to_compute;       ///< segment indices
   bool goal_needed = false;
+  bool read = false;  ///< `input` is as the current snapshot shows it
   bool done = false;  ///< computed from `input`
   // Results.
   std::vector<SegmentDecision> computed;
@@ -93,60 +48,92 @@ struct DemoJob {
   std::string error;
 };
 
-int CountQueries(const SegmentDecision& d) {
-  int n = 0;
-  for (const auto& h : d.hypotheses) {
-    n += (h.planner_status.find("not planned") == std::string::npos && !h.planner_status.empty()) ? 1 : 0;
+/// Reads a demo by name into `job` in the caller's snapshot: its record,
+/// fingerprint (with `run_id`'s decisions when > 0), segments, and which of
+/// the run's decisions are missing, stale or for an older revision (all of
+/// them for a new run, `run_id` 0); its poses when the goal must be
+/// computed (they are also what segments a demo that has none).
+void ReadJob(Database& db, DemoJob& job, int64_t run_id, const std::string& command) {
+  const std::string name = job.input.demo.info.id;
+  DemoSnapshotOptions options;
+  options.fingerprint = true;
+  options.run_id = run_id;
+  auto snapshot = DemoSnapshot::Read(db, name, options);
+  if (!snapshot)
+    throw CommandError(command + ": demo " + name + " is no longer in " + db.path() +
+                       " (another command removed it); nothing was written");
+  job.input = std::move(*snapshot);
+  job.segment_here = job.input.segments.empty();
+  const std::vector<Segment>& segments = job.input.segments;
+  job.kept.assign(segments.size(), StoredDecision());
+  for (auto& s : job.input.decisions) job.kept[static_cast<size_t>(s.decision.segment_index)] = std::move(s);
+  job.input.decisions.clear();
+  job.to_compute.clear();
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const StoredDecision& k = job.kept[i];
+    const bool valid = k.segment_id == segments[i].id && k.segment_revision == segments[i].revision && !k.stale;
+    if (!valid) job.to_compute.push_back(static_cast<int>(i));
   }
-  return n;
+  job.goal_needed = !job.to_compute.empty() || !job.input.goal || job.input.goal->stale;
+  if (job.goal_needed || job.segment_here) job.input.tracks = db.ReadTracks(job.input.demo.id);
+  job.computed.clear();
+  job.goal.clear();
+  job.planner_queries = 0;
+  job.error.clear();
+  job.read = true;
+  job.done = false;
 }
 
-/// Runs body(i) for i in [0, n) on `jobs` threads; the first exception is
-/// rethrown on the calling thread.
-void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& body) {
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (size_t i = next++; i < n; i = next++) {
-      try {
-        body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(n)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+/// Segments a demo that has none, as if segmented first: its new segments
+/// have no decisions yet.
+void SegmentHere(const Domain& domain, DemoJob& job, const SegmentationParams& segmentation) {
+  job.input.segments = SegmentDemo(domain, *job.input.tracks, segmentation);
+  job.kept.assign(job.input.segments.size(), StoredDecision());
+  job.to_compute.clear();
+  for (size_t s = 0; s < job.input.segments.size(); ++s) job.to_compute.push_back(static_cast<int>(s));
+  job.goal_needed = job.goal_needed || !job.to_compute.empty();
 }
 
+/// Stores the automatic segments computed for a demo that had none (inside
+/// the caller's write transaction) and gives the job's segments the stored
+/// ids and revisions. Returns how many were stored.
+int StoreComputedSegments(Database& db, DemoJob& job) {
+  db.ReplaceAutomaticSegments(job.input.demo.id, job.input.segments);
+  const std::vector<Segment> stored = db.ReadSegments(job.input.demo.id);
+  // SegmentDemo sorts as the store does, so indices do not move.
+  bool same = stored.size() == job.input.segments.size();
+  for (size_t i = 0; same && i < stored.size(); ++i)
+    same = stored[i].obj_id == job.input.segments[i].obj_id &&
+           stored[i].start_frame == job.input.segments[i].start_frame &&
+           stored[i].end_frame == job.input.segments[i].end_frame;
+  if (!same) throw std::logic_error("demo " + job.input.demo.info.id + ": stored segments are not in computed order");
+  job.input.segments = stored;
+  job.segment_here = false;
+  return static_cast<int>(stored.size());
+}
 
-/// Prepares the cases of `inputs` (DemoCase) in parallel: for a demo with no
-/// segments the automatic ones (kept in its input, to be stored with the
+/// Prepares the cases of `work` (DemoCase) in parallel: for a demo with no
+/// segments the automatic ones (kept in its job, to be stored with the
 /// results), and with `plan` every planner cost ours and ours-no-motion need.
 /// The poses move into the cases.
-std::vector<std::unique_ptr<DemoCase>> BuildCases(const Domain& domain, std::vector<DemoInput>& inputs,
+std::vector<std::unique_ptr<DemoCase>> BuildCases(const Domain& domain, std::vector<DemoJob*>& work,
                                                   const MethodConfig& config, bool plan, int jobs, bool progress) {
   const ReasoningParams reasoning = config.Reasoning();
   const SegmentationParams segmentation = config.Segmentation();
-  std::vector<std::unique_ptr<DemoCase>> cases(inputs.size());
-  ProgressBar bar(plan ? "preparing and planning" : "preparing", static_cast<int64_t>(inputs.size()), progress);
-  ParallelFor(inputs.size(), jobs, [&](size_t i) {
+  std::vector<std::unique_ptr<DemoCase>> cases(work.size());
+  ProgressBar bar(plan ? "preparing and planning" : "preparing", static_cast<int64_t>(work.size()), progress);
+  ParallelFor(work.size(), jobs, [&](size_t i) {
     const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
-    DemoInput& input = inputs[i];
+    DemoJob& job = *work[i];
     try {
-      if (input.segment_here) input.segments = SegmentDemo(domain, input.tracks, segmentation);
-      auto demo = PrepareCase(domain, input.demo.info, std::move(input.tracks), input.segments, reasoning, geometry);
-      input.has_tracks = false;
+      if (job.segment_here) SegmentHere(domain, job, segmentation);
+      auto demo = PrepareCase(domain, job.input.demo.info, std::move(*job.input.tracks), job.input.segments,
+                              reasoning, geometry);
+      job.input.tracks.reset();
       if (plan) PlanCosts(*demo, reasoning, config.seed, geometry, PlanOptimalPath);
       cases[i] = std::move(demo);
     } catch (const std::exception& e) {
-      throw CommandError("demo " + input.demo.info.id + ": " + e.what());
+      throw CommandError("demo " + job.input.demo.info.id + ": " + e.what());
     }
     bar.Advance();
   });
@@ -254,13 +241,18 @@ std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const Reason
 std::vector<std::unique_ptr<DemoCase>> PrepareCases(Database& db, const Domain& domain,
                                                     const std::vector<DemoRecord>& demos, const MethodConfig& config,
                                                     bool plan, int jobs, bool progress) {
-  std::vector<DemoInput> inputs;
+  std::vector<DemoJob> work(demos.size());
+  std::vector<DemoJob*> pending;
   {
     ReadSnapshot snapshot(db);
-    for (const auto& demo : demos) inputs.push_back(ReadDemoInput(db, demo.info.id, 0, true, "prepare"));
+    for (size_t i = 0; i < demos.size(); ++i) {
+      work[i].input.demo = demos[i];
+      ReadJob(db, work[i], 0, "prepare");
+      pending.push_back(&work[i]);
+    }
     snapshot.End();
   }
-  return BuildCases(domain, inputs, config, plan, jobs, progress);
+  return BuildCases(domain, pending, config, plan, jobs, progress);
 }
 
 namespace {
@@ -283,165 +275,96 @@ std::string InputsChangedError(const std::vector<std::string>& demos) {
          std::to_string(kMaxReasonAttempts) + " times reasoning finished; nothing was written (run it again)";
 }
 
-/// A baseline (or ours-no-motion): trains or takes stored parameters, runs
-/// on every selected demo and stores the run with its decisions and goals.
-/// Reads in a snapshot, computes with no lock held, and writes in one short
-/// transaction if nothing it read has changed; else reads and computes again.
-ReasonReport RunGoalMethod(Database& db, const std::vector<DemoRecord>& demos, const MethodConfig& config, int jobs,
-                           bool progress, const BeforeWriteHook& before_write) {
-  const ReasoningParams reasoning = config.Reasoning();
-  const std::string started_at = UtcNow();
-  std::vector<std::string> changed;
-  for (int attempt = 1; attempt <= kMaxReasonAttempts; ++attempt) {
-    ReasonReport report;
-    std::unique_ptr<GoalMethod> method = MakeGoalMethod(config.method, reasoning);
-
-    // Read: one snapshot of everything the method looks at.
-    ReadSnapshot snapshot(db);
-    const std::string domain_sha = db.ReadDomainSha256();
-    const Domain domain = db.ReadDomain();
-    // The training demos: every demo with a ground-truth goal, or those of --train-tasks.
-    std::vector<std::string> training;
-    if (method->Trains()) {
-      const std::set<std::string> wanted(config.train_tasks.begin(), config.train_tasks.end());
-      std::set<std::string> found;
-      for (const auto& d : db.ReadAllDemos()) {
-        if (!d.info.has_goal) continue;
-        if (!wanted.empty() && !wanted.count(d.info.task)) continue;
-        training.push_back(d.info.id);
-        found.insert(d.info.task);
-      }
-      for (const auto& t : wanted)
-        if (!found.count(t))
-          throw CommandError("reason: --train-tasks names \"" + t + "\", which no demo with a ground-truth goal has");
-    }
-    std::vector<DemoInput> inputs;
-    std::set<std::string> selected;
-    for (const auto& d : demos) {
-      inputs.push_back(ReadDemoInput(db, d.info.id, 0, true, "reason"));
-      selected.insert(d.info.id);
-    }
-    for (const auto& name : training)
-      if (!selected.count(name)) inputs.push_back(ReadDemoInput(db, name, 0, true, "reason"));
-    const std::optional<RunRecord> stored = method->Trains() ? db.ReadLatestRun(config.method) : std::nullopt;
-    snapshot.End();
-
-    // Compute, with no lock held.
-    const auto cases = BuildCases(domain, inputs, config, MethodNeedsPlanning(config.method), jobs, progress);
-    std::string learned_json = "{}";
-    if (method->Trains()) {
-      std::vector<const DemoCase*> train_cases;
-      const std::set<std::string> training_names(training.begin(), training.end());
-      std::set<std::string> tasks;
-      for (size_t i = 0; i < inputs.size(); ++i) {
-        if (!training_names.count(inputs[i].demo.info.id)) continue;
-        train_cases.push_back(cases[i].get());
-        tasks.insert(inputs[i].demo.info.task);
-      }
-      if (!train_cases.empty()) {
-        method->Train(train_cases, config.seed);
-        report.training_demos = static_cast<int>(train_cases.size());
-        report.note = config.method + ": trained on " + std::to_string(train_cases.size()) +
-                      " demos with a ground-truth goal (" + std::to_string(tasks.size()) + " tasks" +
-                      (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
-      } else if (stored) {
-        const nlohmann::json params = nlohmann::json::parse(stored->params_json, nullptr, false);
-        if (params.is_discarded() || !params.contains("learned"))
-          throw CommandError("reason: no demo has a ground-truth goal, and run " + std::to_string(stored->id) +
-                             " of " + config.method + " stored no parameters to reuse");
-        method->LoadParametersJson(params["learned"].dump());
-        report.note = config.method + ": no demo has a ground-truth goal; parameters of run " +
-                      std::to_string(stored->id) + " reused";
-      } else if (config.method == "rnn" || config.method == "dgm") {
-        throw CommandError("reason: " + config.method +
-                           " learns from demos with a ground-truth goal, and there are none (and no earlier " +
-                           config.method + " run to take its parameters from)");
-      } else {
-        report.note = config.method + ": no demo has a ground-truth goal; default parameters";
-      }
-      learned_json = method->ParametersJson();
-    }
-    std::vector<MethodOutput> outputs(demos.size());
-    ParallelFor(demos.size(), method->name() == "rnn" ? 1 : jobs, [&](size_t i) { outputs[i] = method->Run(*cases[i]); });
-
-    // Write, if nothing read has changed since; else read and compute again.
-    if (before_write) before_write(attempt);
-    Transaction tx(db);
-    changed.clear();
-    if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
-    for (const auto& input : inputs)
-      if (db.ReadDemoFingerprint(input.demo.id, 0) != input.fingerprint) changed.push_back(input.demo.info.id);
-    if (!changed.empty()) continue;  // rolls back: nothing was written
-
-    for (auto& input : inputs)
-      if (input.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, input);
-    nlohmann::json params = nlohmann::json::parse(config.ParamsJson());
-    if (method->Trains()) {
-      params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
-                                                         : nlohmann::json(config.train_tasks);
-      params["training_demos"] = report.training_demos;
-      params["learned"] = nlohmann::json::parse(learned_json);
-    }
-    RunRecord run;
-    run.method = config.method;
-    run.params_json = params.dump();
-    run.seed = config.seed;
-    run.program_version = MOTIVE_VERSION;
-    run.started_at = started_at;
-    run.finished_at = UtcNow();
-    run.status = "complete";
-    run.note = report.note;
-    run.id = db.WriteRun(run);
-    report.run_id = run.id;
-    report.demos = static_cast<int>(demos.size());
-    for (size_t i = 0; i < demos.size(); ++i) {
-      const DemoCase& c = *cases[i];
-      const std::vector<Segment>& segments = inputs[i].segments;  // with the ids just stored
-      report.planner_queries += c.planner_queries;
-      std::vector<int64_t> ids;
-      for (const auto& s : segments) ids.push_back(s.id);
-      for (const SegmentDecision& d : outputs[i].decisions) {
-        const Segment& segment = segments.at(static_cast<size_t>(d.segment_index));
-        db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
-      }
-      db.WriteGoal(run.id, inputs[i].demo.id, outputs[i].goal);
-      report.demos_recomputed += 1;
-      report.segments_recomputed += static_cast<int>(outputs[i].decisions.size());
-    }
-    tx.Commit();
-    report.attempts = attempt;
-    return report;
+/// The demos with a ground-truth goal a method trains on: every one, or
+/// those of --train-tasks (which must all be found).
+std::vector<std::string> ReadTrainingDemos(Database& db, const MethodConfig& config) {
+  const std::set<std::string> wanted(config.train_tasks.begin(), config.train_tasks.end());
+  std::vector<std::string> training;
+  std::set<std::string> found;
+  for (const auto& d : db.ReadAllDemos()) {
+    if (!d.info.has_goal) continue;
+    if (!wanted.empty() && !wanted.count(d.info.task)) continue;
+    training.push_back(d.info.id);
+    found.insert(d.info.task);
   }
-  throw CommandError(InputsChangedError(changed));
+  for (const auto& t : wanted)
+    if (!found.count(t))
+      throw CommandError("reason: --train-tasks names \"" + t + "\", which no demo with a ground-truth goal has");
+  return training;
 }
 
-/// Reads one demo's job for `run` (id 0: a new run) in the caller's snapshot:
-/// which decisions are missing, stale or for an older revision.
-void ReadJob(Database& db, DemoJob& job, const RunRecord& run) {
-  const bool reuse = run.id != 0;
-  job.input = ReadDemoInput(db, job.input.demo.info.id, run.id, false, "reason");
-  const std::vector<Segment>& segments = job.input.segments;
-  job.kept.assign(segments.size(), StoredDecision());
-  if (reuse)
-    for (auto& s : db.ReadDecisions(run.id, job.input.demo.id))
-      job.kept[static_cast<size_t>(s.decision.segment_index)] = std::move(s);
-  job.to_compute.clear();
-  for (size_t i = 0; i < segments.size(); ++i) {
-    const StoredDecision& k = job.kept[i];
-    const bool valid = k.segment_id == segments[i].id && k.segment_revision == segments[i].revision && !k.stale;
-    if (!valid) job.to_compute.push_back(static_cast<int>(i));
+/// Trains `method` on the training jobs' cases, or gives it the learned
+/// parameters of `stored` (its newest run) when there are none; returns
+/// the note the run records.
+std::string TrainMethod(GoalMethod& method, const MethodConfig& config, const std::vector<DemoJob>& work,
+                        const std::vector<std::unique_ptr<DemoCase>>& cases, const std::optional<RunRecord>& stored,
+                        int& training_demos) {
+  std::vector<const DemoCase*> train_cases;
+  std::set<std::string> tasks;
+  for (size_t i = 0; i < work.size(); ++i) {
+    if (!work[i].input.demo.info.has_goal) continue;
+    if (!config.train_tasks.empty() &&
+        std::find(config.train_tasks.begin(), config.train_tasks.end(), work[i].input.demo.info.task) ==
+            config.train_tasks.end())
+      continue;
+    train_cases.push_back(cases[i].get());
+    tasks.insert(work[i].input.demo.info.task);
   }
-  const auto goal = reuse ? db.ReadGoal(run.id, job.input.demo.id) : std::nullopt;
-  job.goal_needed = !job.to_compute.empty() || !goal || goal->stale;
-  if (job.goal_needed && !job.input.has_tracks) {
-    job.input.tracks = db.ReadTracks(job.input.demo.id);
-    job.input.has_tracks = true;
+  const std::string name = method.name();
+  if (!train_cases.empty()) {
+    method.Train(train_cases, config.seed);
+    training_demos = static_cast<int>(train_cases.size());
+    return name + ": trained on " + std::to_string(train_cases.size()) + " demos with a ground-truth goal (" +
+           std::to_string(tasks.size()) + " tasks" +
+           (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
   }
-  job.computed.clear();
-  job.goal.clear();
-  job.planner_queries = 0;
-  job.error.clear();
-  job.done = false;
+  if (stored) {
+    const nlohmann::json params = nlohmann::json::parse(stored->params_json, nullptr, false);
+    if (params.is_discarded() || !params.contains("learned"))
+      throw CommandError("reason: no demo has a ground-truth goal, and run " + std::to_string(stored->id) + " of " +
+                         name + " stored no parameters to reuse");
+    method.LoadParametersJson(params["learned"].dump());
+    return name + ": no demo has a ground-truth goal; parameters of run " + std::to_string(stored->id) + " reused";
+  }
+  if (!method.RunsUntrained())
+    throw CommandError("reason: " + name + " learns from demos with a ground-truth goal, and there are none (and no "
+                       "earlier " + name + " run to take its parameters from)");
+  return name + ": no demo has a ground-truth goal; default parameters";
+}
+
+/// Decides the segments each pending job lacks and pools its goal, with a
+/// method that decides segment by segment (GoalMethod::DecidesSegmentsIncrementally).
+void DecideIncrementally(const GoalMethod& method, const Domain& domain, const std::vector<DemoJob*>& pending,
+                         const MethodConfig& config, int jobs, bool progress) {
+  const ReasoningParams reasoning = config.Reasoning();
+  const SegmentationParams segmentation = config.Segmentation();
+  ProgressBar bar("reasoning", static_cast<int64_t>(pending.size()), progress);
+  ParallelFor(pending.size(), jobs, [&](size_t p) {
+    DemoJob& job = *pending[p];
+    const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
+    try {
+      if (job.segment_here) SegmentHere(domain, job, segmentation);
+      if (job.goal_needed) {
+        const std::vector<Segment>& segments = job.input.segments;
+        const DemoEvidence evidence = PrepareDemo(domain, *job.input.tracks, segments, reasoning, geometry);
+        std::vector<SegmentDecision> all(segments.size());
+        for (size_t s = 0; s < segments.size(); ++s) all[s] = job.kept[s].decision;
+        for (int index : job.to_compute) {
+          int queries = 0;
+          SegmentDecision d = method.DecideSegmentAt(evidence, index, config.seed, job.input.demo.info.id, &queries);
+          job.planner_queries += queries;
+          all[static_cast<size_t>(index)] = d;
+          job.computed.push_back(std::move(d));
+        }
+        job.goal = method.PoolGoal(evidence, all);
+      }
+    } catch (const std::exception& e) {
+      job.error = "demo " + job.input.demo.info.id + ": " + e.what();
+    }
+    job.done = true;
+    bar.Advance();
+  });
+  bar.Finish();
 }
 
 }  // namespace
@@ -450,123 +373,136 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
                        int jobs, bool progress, const BeforeWriteHook& before_write) {
   MethodConfig config = given_config;
   config.track_filter_json = DemosTrackFilterJson(demos);
-  if (config.method != "ours") {
-    if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
-    return RunGoalMethod(db, demos, config, jobs, progress, before_write);
-  }
+  if (!IsMethodName(config.method)) throw CommandError("reason: unknown method \"" + config.method + "\"");
   const ReasoningParams reasoning = config.Reasoning();
-  const SegmentationParams segmentation = config.Segmentation();
   const std::string params_json = config.ParamsJson();
   const std::string started_at = UtcNow();
+  // What the method is asks the method, not its name.
+  const std::unique_ptr<GoalMethod> probe = MakeGoalMethod(config.method, reasoning);
+  // A method that decides segment by segment continues its complete run of
+  // the same parameters and seed, deciding only what is missing, stale or
+  // changed; each demo is then read, computed and checked on its own, so
+  // that when another command changes one demo while the others are
+  // reasoned about, only that one is read and computed again. Any other
+  // method computes a new run from a fresh read of every demo (and of its
+  // training demos) on each attempt.
+  const bool incremental = probe->DecidesSegmentsIncrementally();
+  const bool trains = probe->TrainsBeforeReasoning();
 
-  // Each demo is read, computed and checked on its own: when another command
-  // changes one demo while the others are reasoned about, only that one is
-  // read and computed again.
   std::vector<DemoJob> work(demos.size());
   for (size_t i = 0; i < demos.size(); ++i) work[i].input.demo = demos[i];
-  std::vector<bool> read(demos.size(), false);
   Domain domain;
   std::string domain_sha;
   int64_t run_id_read = -1;
   std::vector<std::string> changed;
   for (int attempt = 1; attempt <= kMaxReasonAttempts; ++attempt) {
-    // Read: one snapshot of the run and of the demos not read yet or changed.
+    std::unique_ptr<GoalMethod> method = attempt == 1 ? nullptr : MakeGoalMethod(config.method, reasoning);
+    GoalMethod& m = method ? *method : *probe;
+    ReasonReport report;
+
+    // Read: one snapshot of the domain, the run and every demo not read yet or changed.
     RunRecord run;
+    std::optional<RunRecord> stored;
     {
       ReadSnapshot snapshot(db);
       const std::string sha = db.ReadDomainSha256();
       if (sha != domain_sha) {
         domain = db.ReadDomain();
         domain_sha = sha;
-        std::fill(read.begin(), read.end(), false);
+        for (auto& job : work) job.read = false;
       }
-      run = FindReusableRun(db, config, params_json);
+      if (incremental) run = FindReusableRun(db, config, params_json);
       if (run.id != run_id_read) {
         run_id_read = run.id;
-        std::fill(read.begin(), read.end(), false);
+        for (auto& job : work) job.read = false;
       }
-      for (size_t i = 0; i < work.size(); ++i)
-        if (!read[i]) {
-          ReadJob(db, work[i], run);
-          read[i] = true;
+      if (!incremental) {
+        work.resize(demos.size());
+        for (auto& job : work) job.read = false;
+        if (trains) {
+          std::set<std::string> selected;
+          for (const auto& d : demos) selected.insert(d.info.id);
+          for (const auto& name : ReadTrainingDemos(db, config))
+            if (!selected.count(name)) {
+              DemoJob job;
+              job.input.demo.info.id = name;
+              job.selected = false;
+              work.push_back(std::move(job));
+            }
+          stored = db.ReadLatestRun(config.method);
         }
+      }
+      for (auto& job : work)
+        if (!job.read) ReadJob(db, job, run.id, "reason");
       snapshot.End();
     }
 
-    // Compute, with no lock held: every demo to segment or whose goal must be recomputed.
+    // Compute, with no lock held.
     std::vector<DemoJob*> pending;
     for (auto& job : work)
-      if ((job.goal_needed || job.input.segment_here) && !job.done) pending.push_back(&job);
-    ProgressBar bar("reasoning", static_cast<int64_t>(pending.size()), progress);
-    ParallelFor(pending.size(), jobs, [&](size_t p) {
-      DemoJob& job = *pending[p];
-      const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
-      try {
-        if (job.input.segment_here) {
-          // As if segmented first: new segments have no decisions yet.
-          job.input.segments = SegmentDemo(domain, job.input.tracks, segmentation);
-          job.kept.assign(job.input.segments.size(), StoredDecision());
-          job.to_compute.clear();
-          for (size_t s = 0; s < job.input.segments.size(); ++s) job.to_compute.push_back(static_cast<int>(s));
-          job.goal_needed = job.goal_needed || !job.to_compute.empty();
-        }
-        if (!job.goal_needed) {
-          job.done = true;
-          bar.Advance();
-          return;
-        }
-        const std::vector<Segment>& segments = job.input.segments;
-        const DemoEvidence evidence = PrepareDemo(domain, job.input.tracks, segments, reasoning, geometry);
-        std::vector<SegmentDecision> all(segments.size());
-        for (size_t s = 0; s < segments.size(); ++s) all[s] = job.kept[s].decision;
-        for (int index : job.to_compute) {
-          SegmentDecision d = DecideSegment(evidence, index, reasoning, config.seed, job.input.demo.info.id, geometry,
-                                            PlanOptimalPath);
-          job.planner_queries += CountQueries(d);
-          all[static_cast<size_t>(index)] = d;
-          job.computed.push_back(std::move(d));
-        }
-        job.goal = PoolDecisions(evidence, all);
-      } catch (const std::exception& e) {
-        job.error = "demo " + job.input.demo.info.id + ": " + e.what();
+      if ((job.goal_needed || job.segment_here) && !job.done) pending.push_back(&job);
+    std::string learned_json = "{}";
+    if (incremental) {
+      DecideIncrementally(m, domain, pending, config, jobs, progress);
+      for (const auto& job : work)
+        if (!job.error.empty()) throw CommandError("reason: " + job.error);
+    } else {
+      const auto cases = BuildCases(domain, pending, config, m.NeedsPlanning(), jobs, progress);
+      if (trains) {
+        report.note = TrainMethod(m, config, work, cases, stored, report.training_demos);
+        learned_json = m.ParametersJson();
       }
-      job.done = true;
-      bar.Advance();
-    });
-    bar.Finish();
-    for (const auto& job : work)
-      if (!job.error.empty()) throw CommandError("reason: " + job.error);
+      std::vector<MethodOutput> outputs(pending.size());
+      ParallelFor(pending.size(), m.RunsConcurrently() ? jobs : 1, [&](size_t i) {
+        if (pending[i]->selected) outputs[i] = m.Run(*cases[i]);
+      });
+      for (size_t i = 0; i < pending.size(); ++i) {
+        DemoJob& job = *pending[i];
+        job.computed = std::move(outputs[i].decisions);
+        job.goal = std::move(outputs[i].goal);
+        job.planner_queries = cases[i]->planner_queries;
+        job.done = true;
+      }
+    }
 
     // Write, if nothing read has changed since; else read again what changed.
     if (before_write) before_write(attempt);
     Transaction tx(db);
     changed.clear();
     if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
-    if (FindReusableRun(db, config, params_json).id != run.id) changed.push_back("the run");
-    for (size_t i = 0; i < work.size(); ++i)
-      if (db.ReadDemoFingerprint(work[i].input.demo.id, run.id) != work[i].input.fingerprint) {
-        changed.push_back(work[i].input.demo.info.id);
-        read[i] = false;
+    if (incremental && FindReusableRun(db, config, params_json).id != run.id) changed.push_back("the run");
+    for (auto& job : work)
+      if (db.ReadDemoFingerprint(job.input.demo.id, run.id) != job.input.fingerprint) {
+        changed.push_back(job.input.demo.info.id);
+        job.read = false;
       }
     if (!changed.empty()) continue;  // rolls back: nothing was written
 
-    ReasonReport report;
     report.attempts = attempt;
     report.demos = static_cast<int>(demos.size());
     report.reused_run = run.id != 0;
     for (auto& job : work)
-      if (job.input.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, job.input);
+      if (job.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, job);
     if (run.id == 0) {
+      nlohmann::json params = nlohmann::json::parse(params_json);
+      if (trains) {
+        params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
+                                                           : nlohmann::json(config.train_tasks);
+        params["training_demos"] = report.training_demos;
+        params["learned"] = nlohmann::json::parse(learned_json);
+      }
       run.method = config.method;
-      run.params_json = params_json;
+      run.params_json = trains ? params.dump() : params_json;
       run.seed = config.seed;
       run.program_version = MOTIVE_VERSION;
       run.started_at = started_at;
       run.status = "running";
+      run.note = report.note;
       run.id = db.WriteRun(run);
     }
     report.run_id = run.id;
     for (const auto& job : work) {
+      if (!job.selected) continue;
       report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
       if (!job.goal_needed) continue;
       std::vector<int64_t> ids;

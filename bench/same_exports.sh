@@ -3,9 +3,10 @@
 # the same sample and seed, byte-identical exports.
 #   bench/same_exports.sh OLD_MOTIVE NEW_MOTIVE [WORK_DIR] [SAMPLE_ARGS...]
 # Generates the 96-demo kitchen sample (no video) with OLD, imports it into
-# one project per binary, reasons every demo with seed 1, and compares the
-# decisions export (JSON, CSV), the goals export (JSON, CSV) and the
-# first demo's goal as PDDL.
+# one project per binary, reasons every demo with seed 1 (ours, then the
+# baselines task-predicates, dgm and ours-no-motion), and compares ours'
+# decisions export (JSON, CSV), goals export (JSON, CSV) and the first
+# demo's goal as PDDL, and each baseline's decisions (JSON) and goals (CSV).
 # Prints one line per export and exits 1 if any differs.
 set -euo pipefail
 if [ $# -lt 2 ]; then
@@ -29,6 +30,10 @@ export_all() {  # BINARY NAME: project and exports in WORK_DIR/NAME (the same
       rm -f project.db*
       "$motive" import ../kitchen --db project.db >/dev/null
       "$motive" reason --all --seed 1 --db project.db >/dev/null 2>&1
+      # The baselines go through the same run loop (runs 2, 3, 4).
+      for method in task-predicates dgm ours-no-motion; do
+        "$motive" reason --all --seed 1 --method "$method" --db project.db >/dev/null 2>&1
+      done
       touch done
     fi
     "$motive" export decisions --db project.db --format json -o decisions.json --force >/dev/null
@@ -37,6 +42,10 @@ export_all() {  # BINARY NAME: project and exports in WORK_DIR/NAME (the same
     "$motive" export goals --db project.db --format csv -o goals.csv --force >/dev/null
     "$motive" export pddl 000001 --env ../kitchen/domain.json --db project.db -o pddl --force >/dev/null
     cat pddl/domain.pddl pddl/problem.pddl > goal.pddl
+    for run in 2 3 4; do
+      "$motive" export decisions --db project.db --run "$run" --format json -o "baseline$run.decisions.json" --force >/dev/null
+      "$motive" export goals --db project.db --run "$run" --format csv -o "baseline$run.goals.csv" --force >/dev/null
+    done
   )
 }
 # OLD's results are cached in WORK_DIR (old/done): pass the same WORK_DIR
@@ -45,7 +54,8 @@ export_all "$old" old
 rm -f "$work/new/done"
 export_all "$new" new
 status=0
-for f in decisions.json decisions.csv goals.json goals.csv goal.pddl; do
+for f in decisions.json decisions.csv goals.json goals.csv goal.pddl \
+         baseline{2,3,4}.decisions.json baseline{2,3,4}.goals.csv; do
   if cmp -s "$work/old/$f" "$work/new/$f"; then
     printf "%-16s byte-identical (%s bytes)\n" "$f" "$(stat -c %s "$work/new/$f")"
   else

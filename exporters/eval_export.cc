@@ -2,6 +2,7 @@
 
 #include "exporters/decisions_export.h"
 #include "exporters/png_io.h"
+#include "reasoning/text_format.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -17,11 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fixed(double value, int digits = 2) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
+std::string Fixed(double value, int digits = 2) { return FormatFixed(value, digits, {"nan", "inf", "-inf"}); }
 
 std::string MeanStd(double mean, double std) { return Fixed(mean) + " ± " + Fixed(std); }
 

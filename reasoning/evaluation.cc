@@ -1,13 +1,10 @@
 #include "reasoning/evaluation.h"
 
 #include "reasoning/atoms.h"
+#include "reasoning/parallel.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 namespace motive {
 
@@ -50,38 +47,22 @@ EvaluationResult Evaluate(const std::vector<const DemoCase*>& demos, const Evalu
     return (options.methods[a.method] == "rnn") > (options.methods[b.method] == "rnn");
   });
 
-  std::atomic<size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (size_t j = next++; j < jobs.size(); j = next++) {
-      Job& job = jobs[j];
-      try {
-        const TaskSplit& split = result.task_splits[static_cast<size_t>(job.split)];
-        std::vector<const DemoCase*> train, test;
-        for (const DemoCase* demo : demos)
-          (SetContains(split.train_tasks, demo->info.task) ? train : test).push_back(demo);
-        std::unique_ptr<GoalMethod> method = make_method(options.methods[job.method]);
-        if (method->Trains()) method->Train(train, SplitSeed(options.seed, job.split));
-        job.parameters = method->ParametersJson();
-        std::vector<GoalScores> scores;
-        for (const DemoCase* demo : test) {
-          scores.push_back(ScoreGoal(method->Run(*demo).goal, demo->info.goal, demo->info.blocking_object));
-          job.per_demo.emplace_back(demo->info.task, scores.back());
-        }
-        job.scores = MeanScores(scores);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
+  ParallelFor(jobs.size(), options.jobs, [&](size_t j) {
+    Job& job = jobs[j];
+    const TaskSplit& split = result.task_splits[static_cast<size_t>(job.split)];
+    std::vector<const DemoCase*> train, test;
+    for (const DemoCase* demo : demos)
+      (SetContains(split.train_tasks, demo->info.task) ? train : test).push_back(demo);
+    std::unique_ptr<GoalMethod> method = make_method(options.methods[job.method]);
+    if (method->Trains()) method->Train(train, SplitSeed(options.seed, job.split));
+    job.parameters = method->ParametersJson();
+    std::vector<GoalScores> scores;
+    for (const DemoCase* demo : test) {
+      scores.push_back(ScoreGoal(method->Run(*demo).goal, demo->info.goal, demo->info.blocking_object));
+      job.per_demo.emplace_back(demo->info.task, scores.back());
     }
-  };
-  const int threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    job.scores = MeanScores(scores);
+  });
 
   for (size_t m = 0; m < options.methods.size(); ++m) {
     MethodEvaluation evaluation;

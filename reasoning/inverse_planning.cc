@@ -26,51 +26,49 @@ double LogSigmoid(double x) { return x >= 0 ? -std::log1p(std::exp(-x)) : x - st
 double ReasoningParams::LogPriorTask() const { return LogSigmoid(task_log_odds); }
 double ReasoningParams::LogPriorMotion() const { return LogSigmoid(-task_log_odds); }
 
-ParamSet ReasoningParams::ToParamSet() const {
-  ParamSet p;
-  p.Declare("beta", beta, 0.0, 1e4, "rationality β of Eq. 2, per metre of path");
-  p.Declare("task_log_odds", task_log_odds, -100.0, 100.0,
-            "prior log-odds of the task predicate against the motion predicate");
-  p.Declare("planner_iterations", planner.iterations, 1, 1e7, "RRT* iterations per query", true);
-  p.Declare("planner_range", planner.range, 0.0, 10.0, "RRT* max extension, m (0: OMPL default)");
-  p.Declare("planner_goal_bias", planner.goal_bias, 0.0, 1.0, "RRT* goal bias");
-  p.Declare("planner_collision_resolution", planner.collision_resolution, 1e-4, 1.0,
-            "motion validation step, m");
-  p.Declare("planner_simplify", planner.simplify ? 1 : 0, 0, 1, "1: shortcut the solution path",
-            true);
-  p.Declare("planar", planar ? 1 : 0, 0, 1, "1: plan and measure x-y translation only", true);
-  p.Declare("max_lift", max_lift, 0.0, 5.0, "3-D planning: highest lift above the start, m");
-  p.Declare("smoothing_half_window", smoothing_half_window, 0, 60,
-            "frames each side when smoothing positions for C(ξ) and swept hulls", true);
-  p.Declare("swept_hull_max_poses", swept_hull_max_poses, 2, 10000,
-            "poses of a trajectory used for its swept hull", true);
-  p.Declare("planner_exact", exact_costs ? 1 : 0, 0, 1,
-            "1: planar queries take the exact planar optimum (visibility graph) instead of RRT*", true);
-  return p;
+namespace {
+
+/// Every parameter of ReasoningParams, declared once.
+const ParamTable<ReasoningParams>& ReasoningParamsTable() {
+  static const ParamTable<ReasoningParams> table = [] {
+    ParamTable<ReasoningParams> t;
+    t.Add("beta", &ReasoningParams::beta, 0.0, 1e4,
+          "rationality β of Eq. 2, per metre of path");
+    t.Add("task_log_odds", &ReasoningParams::task_log_odds, -100.0, 100.0,
+          "prior log-odds of the task predicate against the motion predicate");
+    t.Add("planner_iterations", [](ReasoningParams& p) -> int& { return p.planner.iterations; }, 1, 1e7,
+          "RRT* iterations per query");
+    t.Add("planner_range", [](ReasoningParams& p) -> double& { return p.planner.range; }, 0.0, 10.0,
+          "RRT* max extension, m (0: OMPL default)");
+    t.Add("planner_goal_bias", [](ReasoningParams& p) -> double& { return p.planner.goal_bias; }, 0.0, 1.0,
+          "RRT* goal bias");
+    t.Add("planner_collision_resolution",
+          [](ReasoningParams& p) -> double& { return p.planner.collision_resolution; }, 1e-4, 1.0,
+          "motion validation step, m");
+    t.Add("planner_simplify", [](ReasoningParams& p) -> bool& { return p.planner.simplify; }, 0, 1,
+          "1: shortcut the solution path");
+    t.Add("planar", &ReasoningParams::planar, 0, 1,
+          "1: plan and measure x-y translation only");
+    t.Add("max_lift", &ReasoningParams::max_lift, 0.0, 5.0,
+          "3-D planning: highest lift above the start, m");
+    t.Add("smoothing_half_window", &ReasoningParams::smoothing_half_window, 0, 60,
+          "frames each side when smoothing positions for C(ξ) and swept hulls");
+    t.Add("swept_hull_max_poses", &ReasoningParams::swept_hull_max_poses, 2, 10000,
+          "poses of a trajectory used for its swept hull");
+    t.Add("planner_exact", &ReasoningParams::exact_costs, 0, 1,
+          "1: planar queries take the exact planar optimum (visibility graph) instead of RRT*");
+    return t;
+  }();
+  return table;
 }
 
-ReasoningParams ReasoningParams::FromParamSet(const ParamSet& p) {
-  ReasoningParams r;
-  r.beta = p.Get("beta");
-  r.task_log_odds = p.Get("task_log_odds");
-  r.planner.iterations = static_cast<int>(p.Get("planner_iterations"));
-  r.planner.range = p.Get("planner_range");
-  r.planner.goal_bias = p.Get("planner_goal_bias");
-  r.planner.collision_resolution = p.Get("planner_collision_resolution");
-  r.planner.simplify = p.Get("planner_simplify") != 0.0;
-  r.planar = p.Get("planar") != 0.0;
-  r.max_lift = p.Get("max_lift");
-  r.smoothing_half_window = static_cast<int>(p.Get("smoothing_half_window"));
-  r.swept_hull_max_poses = static_cast<int>(p.Get("swept_hull_max_poses"));
-  r.exact_costs = p.Has("planner_exact") && p.Get("planner_exact") != 0.0;
-  return r;
-}
+}  // namespace
 
-void ReasoningParams::Set(std::string_view name, double value) {
-  ParamSet p = ToParamSet();
-  p.Set(name, value);
-  *this = FromParamSet(p);
-}
+ParamSet ReasoningParams::ToParamSet() const { return ReasoningParamsTable().ToParamSet(*this); }
+
+ReasoningParams ReasoningParams::FromParamSet(const ParamSet& p) { return ReasoningParamsTable().FromParamSet(p); }
+
+void ReasoningParams::Set(std::string_view name, double value) { ReasoningParamsTable().Set(*this, name, value); }
 
 DemoEvidence PrepareDemo(const Domain& domain, const DemoTracks& tracks,
                          const std::vector<Segment>& segments, const ReasoningParams& params,

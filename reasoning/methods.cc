@@ -37,6 +37,15 @@ std::string Number(double value) {
   return out.str();
 }
 
+/// The planner queries a decision made: its hypotheses that were planned
+/// (as `motive reason` reports them).
+int CountQueries(const SegmentDecision& d) {
+  int n = 0;
+  for (const auto& h : d.hypotheses)
+    n += (h.planner_status.find("not planned") == std::string::npos && !h.planner_status.empty()) ? 1 : 0;
+  return n;
+}
+
 int CountPlanned(const std::vector<Hypothesis>& hypotheses) {
   int n = 0;
   for (const Hypothesis& h : hypotheses) n += WasPlanned(h) ? 2 : 0;
@@ -56,7 +65,6 @@ bool IsMethodName(std::string_view name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-bool MethodNeedsPlanning(std::string_view name) { return name == "ours" || name == "ours-no-motion"; }
 
 std::unique_ptr<DemoCase> PrepareCase(const Domain& domain, DemoInfo info, DemoTracks tracks,
                                       std::vector<Segment> segments, const ReasoningParams& params,
@@ -266,6 +274,7 @@ class DgmMethod : public GoalMethod {
  public:
   std::string name() const override { return "dgm"; }
   bool Trains() const override { return true; }
+  bool RunsUntrained() const override { return false; }
 
   void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
     counts_.clear();
@@ -343,6 +352,7 @@ class OursNoMotionMethod : public GoalMethod {
  public:
   explicit OursNoMotionMethod(const ReasoningParams& params) : params_(params) {}
   std::string name() const override { return "ours-no-motion"; }
+  bool NeedsPlanning() const override { return true; }
   bool Trains() const override { return true; }
 
   void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
@@ -436,7 +446,23 @@ class OursMethod : public GoalMethod {
  public:
   explicit OursMethod(const ReasoningParams& params) : params_(params) {}
   std::string name() const override { return "ours"; }
+  bool NeedsPlanning() const override { return true; }
   bool Trains() const override { return true; }
+  bool TrainsBeforeReasoning() const override { return false; }
+  bool DecidesSegmentsIncrementally() const override { return true; }
+
+  SegmentDecision DecideSegmentAt(const DemoEvidence& evidence, int index, uint64_t run_seed,
+                                  const std::string& demo_id, int* planner_queries) const override {
+    const MotionGeometry geometry = MotionGeometry::Default(params_.swept_hull_max_poses);
+    SegmentDecision d = DecideSegment(evidence, index, params_, run_seed, demo_id, geometry, PlanOptimalPath);
+    if (planner_queries) *planner_queries = CountQueries(d);
+    return d;
+  }
+
+  std::vector<std::string> PoolGoal(const DemoEvidence& evidence,
+                                    const std::vector<SegmentDecision>& decisions) const override {
+    return PoolDecisions(evidence, decisions);
+  }
 
   void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
     trained_on_ = static_cast<int>(training.size());
@@ -492,6 +518,14 @@ class OursMethod : public GoalMethod {
 };
 
 }  // namespace
+
+SegmentDecision GoalMethod::DecideSegmentAt(const DemoEvidence&, int, uint64_t, const std::string&, int*) const {
+  throw std::logic_error(name() + " does not decide segments one by one");
+}
+
+std::vector<std::string> GoalMethod::PoolGoal(const DemoEvidence&, const std::vector<SegmentDecision>&) const {
+  throw std::logic_error(name() + " does not pool segment decisions");
+}
 
 std::unique_ptr<GoalMethod> MakeMethod(const std::string& name, const ReasoningParams& params) {
   if (name == "final-state") return std::make_unique<FinalStateMethod>();

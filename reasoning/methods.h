@@ -23,8 +23,6 @@ namespace motive {
 /// Every method, in the order of the paper's table.
 const std::vector<std::string>& MethodNames();
 bool IsMethodName(std::string_view name);
-/// The methods that need planner costs (PlanCosts) on their demos.
-bool MethodNeedsPlanning(std::string_view name);
 
 /// One demo with everything every method reads, computed once and reused
 /// across methods, parameter grids and splits. Neither copied nor moved:
@@ -75,13 +73,29 @@ struct MethodOutput {
   std::vector<SegmentDecision> decisions;  ///< one per segment, or empty
 };
 
-/// One method. Instances are not shared between threads.
+/// One method, behind the one interface every caller uses: `motive reason`
+/// (app/pipeline.cc, RunMethod), `motive eval` and the benchmarks. A caller
+/// asks what the method needs (planning, training) instead of comparing its
+/// name, in the spirit of OMPL's Planner. Instances are not shared between
+/// threads, except that Run and DecideSegmentAt are const and may be called
+/// on several demos at once when RunsConcurrently().
 class GoalMethod {
  public:
   virtual ~GoalMethod() = default;
   virtual std::string name() const = 0;
+  /// Whether Run reads the planner costs of PlanCosts on its demos.
+  virtual bool NeedsPlanning() const { return false; }
   /// Whether Train learns or chooses anything.
   virtual bool Trains() const { return false; }
+  /// Whether `motive reason` trains it before running (on demos with a
+  /// ground-truth goal): methods whose parameters are learned. Ours takes β
+  /// and the prior as given (--set) and is tuned only by `motive eval`.
+  virtual bool TrainsBeforeReasoning() const { return Trains(); }
+  /// Whether it can run with its default parameters when there is nothing
+  /// to train on and no stored run to take learned parameters from.
+  virtual bool RunsUntrained() const { return true; }
+  /// Whether Run may be called on several demos at once (from different threads).
+  virtual bool RunsConcurrently() const { return true; }
   /// Learns or chooses parameters from demos with a ground-truth goal.
   virtual void Train(const std::vector<const DemoCase*>& training, uint64_t seed) {}
   /// The declared grid, the chosen values and what was learned, as JSON text.
@@ -89,7 +103,23 @@ class GoalMethod {
   /// Restores what ParametersJson saved (e.g. from a stored run); throws
   /// std::invalid_argument on text this method did not write.
   virtual void LoadParametersJson(const std::string& json_text) {}
+  /// The goal of a prepared demo (PrepareCase; PlanCosts first when NeedsPlanning()).
   virtual MethodOutput Run(const DemoCase& demo) const = 0;
+
+  /// Whether the method decides each segment on its own from the demo's
+  /// evidence (PrepareDemo) and pools the decisions into the goal: then a
+  /// stored run of it is completed by deciding only the segments that are
+  /// missing, stale or changed (DecideSegmentAt), and pooling again (PoolGoal).
+  virtual bool DecidesSegmentsIncrementally() const { return false; }
+  /// Decides segment `index` of `evidence`, seeded by `run_seed` and the
+  /// demo's id. Only for DecidesSegmentsIncrementally(); throws
+  /// std::logic_error otherwise. Returns the number of planner queries made
+  /// in `planner_queries`.
+  virtual SegmentDecision DecideSegmentAt(const DemoEvidence& evidence, int index, uint64_t run_seed,
+                                          const std::string& demo_id, int* planner_queries) const;
+  /// The goal pooled from every segment's decision (DecidesSegmentsIncrementally()).
+  virtual std::vector<std::string> PoolGoal(const DemoEvidence& evidence,
+                                            const std::vector<SegmentDecision>& decisions) const;
 };
 
 /// Any method but rnn (see MakeRnnMethod); `params` gives ours' defaults

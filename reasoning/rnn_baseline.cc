@@ -259,6 +259,8 @@ class RnnMethod : public GoalMethod {
   explicit RnnMethod(RnnParams params) : params_(params) {}
   std::string name() const override { return "rnn"; }
   bool Trains() const override { return true; }
+  bool RunsUntrained() const override { return false; }
+  bool RunsConcurrently() const override { return false; }
 
   void Train(const std::vector<const DemoCase*>& training, uint64_t seed) override {
     std::vector<const DemoTracks*> tracks;

@@ -11,69 +11,58 @@
 
 namespace motive {
 
-ParamSet SegmentationParams::ToParamSet() const {
-  ParamSet p;
-  p.Declare("seg_smoothing_half_window", smoothing_half_window, 0, 60,
-            "frames each side of the local linear fit that smooths positions", true);
-  p.Declare("seg_speed_enter", speed_enter, 0.0, 10.0, "m/s above which an object starts moving");
-  p.Declare("seg_speed_leave", speed_leave, 0.0, 10.0, "m/s below which a moving object is still");
-  p.Declare("seg_displacement_enter", displacement_enter, 0.0, 10.0,
-            "m from the rest position that starts a segment");
-  p.Declare("seg_rotation_enter", rotation_enter, 0.0, M_PI,
-            "rad from the rest orientation that starts a segment");
-  p.Declare("seg_angular_speed_enter", angular_speed_enter, 0.0, 100.0,
-            "rad/s above which an object starts moving");
-  p.Declare("seg_angular_speed_leave", angular_speed_leave, 0.0, 100.0,
-            "rad/s below which a moving object is still");
-  p.Declare("seg_rest_frames", rest_frames, 1, 1000, "still frames that end a segment", true);
-  p.Declare("seg_merge_gap_frames", merge_gap_frames, 0, 1000,
-            "segments of one object at most this many frames apart are merged", true);
-  p.Declare("seg_min_segment_frames", min_segment_frames, 1, 10000,
-            "segments shorter than this are dropped", true);
-  p.Declare("seg_require_support", require_support ? 1 : 0, 0, 1,
-            "1: an object rests only when lying on the table", true);
-  p.Declare("seg_support_tolerance", support_tolerance, 0.0, 1.0,
-            "m above the table that still counts as lying on it");
-  p.Declare("seg_adapt_to_noise", adapt_to_noise ? 1 : 0, 0, 1,
-            "1: raise every threshold to what the track's noise, measured at rest, produces there", true);
-  p.Declare("seg_noise_margin", noise_margin, 1.0, 100.0,
-            "leave thresholds at least this times the 99th percentile of their signal at rest");
-  p.Declare("seg_noise_speed_target", noise_speed_target, 1e-4, 10.0,
-            "m/s: smoothing widens until white noise moves the speed less than this");
-  p.Declare("seg_max_smoothing_half_window", max_smoothing_half_window, 0, 120,
-            "the widest smoothing half window noise may ask for", true);
-  p.Declare("seg_min_displacement", min_displacement, 0.0, 10.0,
-            "m: a segment moves its object at least this far from its start, or turns it past the rotation threshold");
-  return p;
+namespace {
+
+/// Every parameter of SegmentationParams, declared once.
+const ParamTable<SegmentationParams>& SegmentationParamsTable() {
+  static const ParamTable<SegmentationParams> table = [] {
+    ParamTable<SegmentationParams> t;
+    t.Add("seg_smoothing_half_window", &SegmentationParams::smoothing_half_window, 0, 60,
+          "frames each side of the local linear fit that smooths positions");
+    t.Add("seg_speed_enter", &SegmentationParams::speed_enter, 0.0, 10.0,
+          "m/s above which an object starts moving");
+    t.Add("seg_speed_leave", &SegmentationParams::speed_leave, 0.0, 10.0,
+          "m/s below which a moving object is still");
+    t.Add("seg_displacement_enter", &SegmentationParams::displacement_enter, 0.0, 10.0,
+          "m from the rest position that starts a segment");
+    t.Add("seg_rotation_enter", &SegmentationParams::rotation_enter, 0.0, M_PI,
+          "rad from the rest orientation that starts a segment");
+    t.Add("seg_angular_speed_enter", &SegmentationParams::angular_speed_enter, 0.0, 100.0,
+          "rad/s above which an object starts moving");
+    t.Add("seg_angular_speed_leave", &SegmentationParams::angular_speed_leave, 0.0, 100.0,
+          "rad/s below which a moving object is still");
+    t.Add("seg_rest_frames", &SegmentationParams::rest_frames, 1, 1000,
+          "still frames that end a segment");
+    t.Add("seg_merge_gap_frames", &SegmentationParams::merge_gap_frames, 0, 1000,
+          "segments of one object at most this many frames apart are merged");
+    t.Add("seg_min_segment_frames", &SegmentationParams::min_segment_frames, 1, 10000,
+          "segments shorter than this are dropped");
+    t.Add("seg_require_support", &SegmentationParams::require_support, 0, 1,
+          "1: an object rests only when lying on the table");
+    t.Add("seg_support_tolerance", &SegmentationParams::support_tolerance, 0.0, 1.0,
+          "m above the table that still counts as lying on it");
+    t.Add("seg_adapt_to_noise", &SegmentationParams::adapt_to_noise, 0, 1,
+          "1: raise every threshold to what the track's noise, measured at rest, produces there");
+    t.Add("seg_noise_margin", &SegmentationParams::noise_margin, 1.0, 100.0,
+          "leave thresholds at least this times the 99th percentile of their signal at rest");
+    t.Add("seg_noise_speed_target", &SegmentationParams::noise_speed_target, 1e-4, 10.0,
+          "m/s: smoothing widens until white noise moves the speed less than this");
+    t.Add("seg_max_smoothing_half_window", &SegmentationParams::max_smoothing_half_window, 0, 120,
+          "the widest smoothing half window noise may ask for");
+    t.Add("seg_min_displacement", &SegmentationParams::min_displacement, 0.0, 10.0,
+          "m: a segment moves its object at least this far from its start, or turns it past the rotation threshold");
+    return t;
+  }();
+  return table;
 }
 
-SegmentationParams SegmentationParams::FromParamSet(const ParamSet& p) {
-  SegmentationParams s;
-  s.smoothing_half_window = static_cast<int>(p.Get("seg_smoothing_half_window"));
-  s.speed_enter = p.Get("seg_speed_enter");
-  s.speed_leave = p.Get("seg_speed_leave");
-  s.displacement_enter = p.Get("seg_displacement_enter");
-  s.rotation_enter = p.Get("seg_rotation_enter");
-  s.angular_speed_enter = p.Get("seg_angular_speed_enter");
-  s.angular_speed_leave = p.Get("seg_angular_speed_leave");
-  s.rest_frames = static_cast<int>(p.Get("seg_rest_frames"));
-  s.merge_gap_frames = static_cast<int>(p.Get("seg_merge_gap_frames"));
-  s.min_segment_frames = static_cast<int>(p.Get("seg_min_segment_frames"));
-  s.require_support = p.Get("seg_require_support") != 0.0;
-  s.support_tolerance = p.Get("seg_support_tolerance");
-  s.adapt_to_noise = p.Get("seg_adapt_to_noise") != 0.0;
-  s.noise_margin = p.Get("seg_noise_margin");
-  s.noise_speed_target = p.Get("seg_noise_speed_target");
-  s.max_smoothing_half_window = static_cast<int>(p.Get("seg_max_smoothing_half_window"));
-  s.min_displacement = p.Get("seg_min_displacement");
-  return s;
-}
+}  // namespace
 
-void SegmentationParams::Set(std::string_view name, double value) {
-  ParamSet p = ToParamSet();
-  p.Set(name, value);
-  *this = FromParamSet(p);
-}
+ParamSet SegmentationParams::ToParamSet() const { return SegmentationParamsTable().ToParamSet(*this); }
+
+SegmentationParams SegmentationParams::FromParamSet(const ParamSet& p) { return SegmentationParamsTable().FromParamSet(p); }
+
+void SegmentationParams::Set(std::string_view name, double value) { SegmentationParamsTable().Set(*this, name, value); }
 
 namespace {
 

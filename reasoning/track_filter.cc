@@ -11,48 +11,42 @@
 
 namespace motive {
 
-ParamSet TrackFilterParams::ToParamSet() const {
-  ParamSet p;
-  p.Declare("filter_enabled", enabled ? 1 : 0, 0, 1,
-            "1: reject gross outliers before interpolation (symmetries always apply)", true);
-  p.Declare("filter_fit_half_window", fit_half_window, 2, 60,
-            "observed frames each side of the robust local fit that judges an observation", true);
-  p.Declare("filter_outlier_sigmas", outlier_sigmas, 1.0, 1000.0,
-            "residual, in measured noise sigmas, beyond which an observation is a gross error");
-  p.Declare("filter_outlier_min_distance", outlier_min_distance, 0.0, 10.0,
-            "m: a position residual below this is never a gross error");
-  p.Declare("filter_outlier_min_rotation", outlier_min_rotation, 0.0, M_PI,
-            "rad: a rotation residual below this is never a gross error");
-  p.Declare("filter_max_speed", max_speed, 0.01, 1000.0,
-            "m/s: an observation that needs a faster move to and from its neighbours is a gross error");
-  p.Declare("filter_below_table", below_table, 0.0, 100.0,
-            "m: an object whose lowest point is this far under the table is a gross error");
-  p.Declare("filter_off_table", off_table, 0.0, 1000.0,
-            "m: an object this far outside the table's edges is a gross error");
-  p.Declare("filter_max_height", max_height, 0.01, 1000.0,
-            "m: an object this far above the table is a gross error");
-  return p;
+namespace {
+
+/// Every parameter of TrackFilterParams, declared once.
+const ParamTable<TrackFilterParams>& TrackFilterParamsTable() {
+  static const ParamTable<TrackFilterParams> table = [] {
+    ParamTable<TrackFilterParams> t;
+    t.Add("filter_enabled", &TrackFilterParams::enabled, 0, 1,
+          "1: reject gross outliers before interpolation (symmetries always apply)");
+    t.Add("filter_fit_half_window", &TrackFilterParams::fit_half_window, 2, 60,
+          "observed frames each side of the robust local fit that judges an observation");
+    t.Add("filter_outlier_sigmas", &TrackFilterParams::outlier_sigmas, 1.0, 1000.0,
+          "residual, in measured noise sigmas, beyond which an observation is a gross error");
+    t.Add("filter_outlier_min_distance", &TrackFilterParams::outlier_min_distance, 0.0, 10.0,
+          "m: a position residual below this is never a gross error");
+    t.Add("filter_outlier_min_rotation", &TrackFilterParams::outlier_min_rotation, 0.0, M_PI,
+          "rad: a rotation residual below this is never a gross error");
+    t.Add("filter_max_speed", &TrackFilterParams::max_speed, 0.01, 1000.0,
+          "m/s: an observation that needs a faster move to and from its neighbours is a gross error");
+    t.Add("filter_below_table", &TrackFilterParams::below_table, 0.0, 100.0,
+          "m: an object whose lowest point is this far under the table is a gross error");
+    t.Add("filter_off_table", &TrackFilterParams::off_table, 0.0, 1000.0,
+          "m: an object this far outside the table's edges is a gross error");
+    t.Add("filter_max_height", &TrackFilterParams::max_height, 0.01, 1000.0,
+          "m: an object this far above the table is a gross error");
+    return t;
+  }();
+  return table;
 }
 
-TrackFilterParams TrackFilterParams::FromParamSet(const ParamSet& p) {
-  TrackFilterParams f;
-  f.enabled = p.Get("filter_enabled") != 0.0;
-  f.fit_half_window = static_cast<int>(p.Get("filter_fit_half_window"));
-  f.outlier_sigmas = p.Get("filter_outlier_sigmas");
-  f.outlier_min_distance = p.Get("filter_outlier_min_distance");
-  f.outlier_min_rotation = p.Get("filter_outlier_min_rotation");
-  f.max_speed = p.Get("filter_max_speed");
-  f.below_table = p.Get("filter_below_table");
-  f.off_table = p.Get("filter_off_table");
-  f.max_height = p.Get("filter_max_height");
-  return f;
-}
+}  // namespace
 
-void TrackFilterParams::Set(std::string_view name, double value) {
-  ParamSet p = ToParamSet();
-  p.Set(name, value);
-  *this = FromParamSet(p);
-}
+ParamSet TrackFilterParams::ToParamSet() const { return TrackFilterParamsTable().ToParamSet(*this); }
+
+TrackFilterParams TrackFilterParams::FromParamSet(const ParamSet& p) { return TrackFilterParamsTable().FromParamSet(p); }
+
+void TrackFilterParams::Set(std::string_view name, double value) { TrackFilterParamsTable().Set(*this, name, value); }
 
 namespace {
 

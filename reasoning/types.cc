@@ -22,6 +22,11 @@ const ObjectModel* Domain::FindObjectById(int obj_id) const {
   return nullptr;
 }
 
+std::string Domain::ObjectName(int obj_id) const {
+  const ObjectModel* o = FindObjectById(obj_id);
+  return o ? o->name : "object " + std::to_string(obj_id);
+}
+
 const Region* Domain::FindRegion(std::string_view region_name) const {
   for (const auto& r : regions)
     if (r.name == region_name) return &r;

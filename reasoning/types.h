@@ -86,6 +86,8 @@ struct Domain {
 
   const ObjectModel* FindObject(std::string_view name) const;
   const ObjectModel* FindObjectById(int obj_id) const;
+  /// The object's name, or "object N" for an obj_id the domain lacks.
+  std::string ObjectName(int obj_id) const;
   const Region* FindRegion(std::string_view name) const;
   const RegionPredicate* FindRegionPredicate(std::string_view name) const;
 };
