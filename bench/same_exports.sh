@@ -36,11 +36,11 @@ export_all() {  # BINARY NAME: project and exports in WORK_DIR/NAME (the same
       done
       touch done
     fi
-    "$motive" export decisions --db project.db --format json -o decisions.json --force >/dev/null
-    "$motive" export decisions --db project.db --format csv -o decisions.csv --force >/dev/null
-    "$motive" export goals --db project.db --format json -o goals.json --force >/dev/null
-    "$motive" export goals --db project.db --format csv -o goals.csv --force >/dev/null
-    "$motive" export pddl 000001 --env ../kitchen/domain.json --db project.db -o pddl --force >/dev/null
+    "$motive" export decisions --db project.db --run 1 --format json -o decisions.json --force >/dev/null
+    "$motive" export decisions --db project.db --run 1 --format csv -o decisions.csv --force >/dev/null
+    "$motive" export goals --db project.db --run 1 --format json -o goals.json --force >/dev/null
+    "$motive" export goals --db project.db --run 1 --format csv -o goals.csv --force >/dev/null
+    "$motive" export pddl 000001 --env ../kitchen/domain.json --db project.db --run 1 -o pddl --force >/dev/null
     cat pddl/domain.pddl pddl/problem.pddl > goal.pddl
     for run in 2 3 4; do
       "$motive" export decisions --db project.db --run "$run" --format json -o "baseline$run.decisions.json" --force >/dev/null
