@@ -6,7 +6,7 @@
 // only in that containment case. Hulls are exact convex solids.
 #pragma once
 
-#include "reasoning/planning.h"
+#include "reasoning/geometry_types.h"
 
 #include <memory>
 

@@ -3,7 +3,7 @@
 // footprints (hulls of x-y projections) of placed meshes and hulls.
 #pragma once
 
-#include "reasoning/planning.h"
+#include "reasoning/geometry_types.h"
 
 #include <vector>
 

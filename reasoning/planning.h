@@ -3,8 +3,14 @@
 // the other objects as obstacles. Read like OMPL: a query (what the problem
 // is) handed to a planner with a stopping rule (who solves it), returning an
 // outcome as data, a cost and a path.
+//
+// Inside (namespace motive::planning): planning_scene.h, the query's collision
+// and goal tests and its search space; planning_goal.h, goal sampling and the
+// refinement of a path's end; ompl_adapters.h, those as OMPL's checkers, goal
+// and seeded planner. planning.cc builds and runs the query.
 #pragma once
 
+#include "reasoning/geometry_types.h"
 #include "reasoning/types.h"
 
 #include <cstdint>
@@ -12,20 +18,6 @@
 #include <vector>
 
 namespace motive {
-
-/// A closed convex polyhedron (e.g. Qhull's hull of a swept volume), world frame.
-struct ConvexHull3 {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;  ///< outward-facing
-  bool empty() const { return vertices.empty(); }
-};
-
-/// A mesh placed in the world.
-struct PlacedMesh {
-  int obj_id = 0;
-  const TriangleMesh* mesh = nullptr;  ///< not owned; outlives the query
-  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-};
 
 /// What it means to have reached g.
 struct GoalRegion {
