@@ -1,5 +1,6 @@
 #include "samples/demonstrator.h"
 
+#include "reasoning/numeric.h"
 #include "reasoning/polygon2.h"
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 
 namespace motive {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Projections of `polygon` onto `axis`.
 void Project(const Polygon2& polygon, const Eigen::Vector2d& axis, double& low, double& high) {

@@ -1,6 +1,7 @@
 #include "samples/kitchen.h"
 
 #include "reasoning/atoms.h"
+#include "reasoning/numeric.h"
 #include "reasoning/polygon2.h"
 #include "reasoning/predicates.h"
 #include "samples/demonstrator.h"
@@ -16,7 +17,6 @@
 namespace motive {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFps = 30.0;
 
 // Spacing kept between resting objects, and between an object moved out of

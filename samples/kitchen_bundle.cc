@@ -4,6 +4,7 @@
 #include "samples/kitchen.h"
 
 #include "exporters/mp4_writer.h"
+#include "reasoning/numeric.h"
 #include "render/mesh_io.h"
 #include "render/scene_renderer.h"
 
@@ -22,8 +23,6 @@ namespace motive {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kPi = 3.14159265358979323846;
 
 uint64_t Mix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;

@@ -1,12 +1,12 @@
 #include "samples/procedural_meshes.h"
 
+#include "reasoning/numeric.h"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace motive {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Ring {
   double z = 0.0;
