@@ -10,6 +10,7 @@
 #include "reasoning/planning.h"
 #include "reasoning/types.h"
 
+#include <algorithm>
 #include <limits>
 #include <vector>
 
