@@ -4,40 +4,61 @@
 
 #include "motive/version.h"
 
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
 namespace motive {
+namespace {
 
-const std::vector<CommandSpec>& CommandTable() {
-  static const std::vector<CommandSpec> table = [] {
-    std::vector<CommandSpec> t;
-    AddSamplesCommands(t);
-    AddDatasetCommands(t);
-    AddReasonCommands(t);
-    AddExportCommands(t);
-    AddOverlayCommands(t);
-    AddEvalCommands(t);
-    AddPlanCommands(t);
-    AddEditCommands(t);
-    AddShellCommands(t);
-    return t;
-  }();
-  return table;
+/// Declares the positionals of a command registered in a file that does not
+/// declare them itself yet (app/cmd_reason.cc, app/cmd_dataset.cc).
+void DeclareArgs(std::vector<CommandSpec>& table, const std::string& name, std::vector<ArgSpec> args) {
+  for (auto& spec : table)
+    if (spec.name == name) spec.args = std::move(args);
 }
 
-void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
-  db = env.default_db;
-  sub.add_option("--db", db, "the project file (SQLite)")->capture_default_str();
+CommandShape ShapeOf(CLI::App& app) {
+  CommandShape shape;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_positional()) continue;
+    for (const auto& name : option->get_lnames()) {
+      shape.options.push_back("--" + name);
+      if (option->get_type_size() != 0) shape.value_options.insert("--" + name);
+    }
+    for (const auto& name : option->get_snames()) {
+      shape.options.push_back("-" + name);
+      if (option->get_type_size() != 0) shape.value_options.insert("-" + name);
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands({})) {
+    CommandShape child = ShapeOf(*sub);
+    // Options the verb lets fall through to its parent are completed there too.
+    if (sub->get_fallthrough()) {
+      for (const auto& o : shape.options)
+        if (std::find(child.options.begin(), child.options.end(), o) == child.options.end()) child.options.push_back(o);
+      child.value_options.insert(shape.value_options.begin(), shape.value_options.end());
+    }
+    shape.subcommands[sub->get_name()] = std::move(child);
+  }
+  return shape;
 }
 
-int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
-  CLI::App app{"motive: finds the motive behind each motion in video demonstrations of manipulation tasks", "motive"};
+bool IsOption(const std::string& word) { return !word.empty() && word[0] == '-'; }
+
+/// Parses `args` into `run`: -1 when parsed (run may still be empty), else
+/// the exit code after printing help, the version or the usage error. `run`
+/// reads the options of `holder`, which must outlive the call of `run`.
+int Parse(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr<CLI::App>& holder,
+          std::function<int()>& run) {
+  holder = std::make_unique<CLI::App>(
+      "motive: finds the motive behind each motion in video demonstrations of manipulation tasks", "motive");
+  CLI::App& app = *holder;
   app.set_version_flag("--version", MOTIVE_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
-  std::function<int()> run;
   for (const auto& spec : CommandTable()) {
+    if (spec.shell_only) continue;
     CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
     auto runner = std::make_shared<std::function<int()>>(spec.setup(*sub, env));
     sub->callback([&run, runner] { run = *runner; });
@@ -68,16 +89,166 @@ int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
     err << "Run 'motive --help' or 'motive COMMAND --help' for usage.\n";
     return 2;
   }
-  if (!run) return 2;
+  return -1;
+}
+
+}  // namespace
+
+const std::vector<CommandSpec>& CommandTable() {
+  static const std::vector<CommandSpec> table = [] {
+    std::vector<CommandSpec> t;
+    AddSamplesCommands(t);
+    AddDatasetCommands(t);
+    AddReasonCommands(t);
+    AddExportCommands(t);
+    AddOverlayCommands(t);
+    AddEvalCommands(t);
+    AddPlanCommands(t);
+    AddEditCommands(t);
+    AddShellCommands(t);
+    DeclareArgs(t, "import", {{"DATASET", ArgKind::kPath}});
+    DeclareArgs(t, "ls", {{"WHAT", ArgKind::kWord, false, {"demos", "runs", "segments"}}, {"DEMO", ArgKind::kDemo}});
+    DeclareArgs(t, "explain", {{"DEMO", ArgKind::kDemo}, {"SEGMENT", ArgKind::kSegment}});
+    DeclareArgs(t, "goal", {{"DEMO", ArgKind::kDemo}});
+    return t;
+  }();
+  return table;
+}
+
+const CommandSpec* FindCommand(const std::string& name) {
+  for (const auto& spec : CommandTable())
+    if (spec.name == name || std::find(spec.aliases.begin(), spec.aliases.end(), name) != spec.aliases.end())
+      return &spec;
+  return nullptr;
+}
+
+const CommandShape* ShapeOfCommand(const std::string& name) {
+  static const std::map<std::string, CommandShape> shapes = [] {
+    std::map<std::string, CommandShape> result;
+    CommandEnv env;  // the runners are never called
+    CLI::App app;
+    for (const auto& spec : CommandTable()) {
+      if (spec.shell_only) continue;
+      CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
+      spec.setup(*sub, env);
+      result[spec.name] = ShapeOf(*sub);
+    }
+    return result;
+  }();
+  const auto it = shapes.find(name);
+  return it == shapes.end() ? nullptr : &it->second;
+}
+
+CommandWords ReadCommandWords(const std::vector<std::string>& words) {
+  CommandWords line;
+  if (words.empty()) return line;
+  line.spec = FindCommand(words[0]);
+  if (!line.spec) return line;
+  line.shape = ShapeOfCommand(line.spec->name);
+  line.args = &line.spec->args;
+  std::string pending;
+  for (size_t i = 1; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    if (!pending.empty()) {
+      pending.clear();
+      continue;
+    }
+    if (IsOption(w)) {
+      if (line.shape && line.shape->value_options.count(w) && w.find('=') == std::string::npos) pending = w;
+      continue;
+    }
+    // The first positional that names a subcommand is the verb (options of
+    // the command may come before it).
+    if (line.verb.empty() && line.positionals.empty() && line.shape && line.shape->subcommands.count(w)) {
+      line.verb = w;
+      line.shape = &line.shape->subcommands.at(w);
+      const auto args = line.spec->verb_args.find(w);
+      static const std::vector<ArgSpec> kNone;
+      line.args = args == line.spec->verb_args.end() ? &kNone : &args->second;
+      line.args_at = i + 1;
+      continue;
+    }
+    line.positionals.push_back(w);
+  }
+  line.pending_option = pending;
+  return line;
+}
+
+std::vector<std::string> WithContextDefaults(const std::vector<std::string>& words, const CommandEnv& env) {
+  const CommandWords line = ReadCommandWords(words);
+  if (!line.args) return words;
+  const std::vector<ArgSpec>& args = *line.args;
+  size_t leading = 0;
+  while (leading < args.size() && args[leading].from_context) ++leading;
+  const size_t given = line.positionals.size();
+  // Complete, or short of more than the context has: the command says what is missing.
+  if (leading == 0 || given >= args.size() || args.size() - given > leading) return words;
+  std::string command = line.spec->name + (line.verb.empty() ? "" : " " + line.verb);
+  std::string usage = command;
+  bool wants_segment = false;
+  for (size_t i = 0; i < leading; ++i) {
+    usage += " " + args[i].name;
+    wants_segment = wants_segment || args[i].kind == ArgKind::kSegment;
+  }
+  std::vector<std::string> filled;
+  for (size_t i = 0; i < args.size() - given; ++i) {
+    if (args[i].kind == ArgKind::kDemo) {
+      if (env.current_demo.empty())
+        throw CommandError(command + (wants_segment ? ": name the demo and segment (" + usage +
+                                                          "), or choose them with `open` and `seg` in the shell"
+                                                    : ": name the demo (" + usage + "), or `open` one in the shell"));
+      filled.push_back(env.current_demo);
+    } else if (args[i].kind == ArgKind::kSegment) {
+      if (env.current_segment < 0)
+        throw CommandError(command + ": name the segment (" + usage + "), or choose one with `seg N` in the shell");
+      filled.push_back(std::to_string(env.current_segment));
+    }
+  }
+  std::vector<std::string> result(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(line.args_at));
+  result.insert(result.end(), filled.begin(), filled.end());
+  result.insert(result.end(), words.begin() + static_cast<std::ptrdiff_t>(line.args_at), words.end());
+  return result;
+}
+
+void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
+  db = env.default_db;
+  sub.add_option("--db", db, "the project file (SQLite)")->capture_default_str();
+}
+
+int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
+  std::ostream& err = *env.err;
+  std::unique_ptr<CLI::App> app;
+  std::function<int()> run;
+  if (const int code = Parse(args, env, app, run); code >= 0) return code;
+  // Parsed as given (usage errors and help come first); then what the
+  // command leaves out is filled in from the shell's context, and parsed again.
   try {
-    return run();
-  } catch (const CLI::ParseError& e) {
-    err << "motive: " << e.what() << "\n";
-    return 2;
+    const std::vector<std::string> filled = WithContextDefaults(args, env);
+    if (filled != args) {
+      run = nullptr;
+      if (const int code = Parse(filled, env, app, run); code >= 0) return code;
+    }
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return 1;
   }
+  if (!run) return 2;
+  env.edit_focus.reset();
+  int code = 1;
+  try {
+    code = run();
+  } catch (const CLI::ParseError& e) {
+    err << "motive: " << e.what() << "\n";
+    code = 2;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    code = 1;
+  }
+  // An edit points the shell's context at the segment it leaves in focus.
+  if (env.edit_focus && !env.current_demo.empty() && env.current_demo == env.edit_focus->first)
+    env.current_segment = env.edit_focus->second;
+  env.edit_focus.reset();
+  return code;
 }
 
 int RunCommandLine(int argc, char** argv) {

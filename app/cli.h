@@ -1,13 +1,18 @@
 // The motive command table: one list of commands, each declaring its options
-// on a CLI11 subcommand and doing one job, shared by the command line and
-// the interactive shell.
+// on a CLI11 subcommand, the kinds of its positional arguments and which of
+// them the shell's context fills in, and doing one job; shared by the
+// command line and the interactive shell, whose own verbs (open, seg, set,
+// next, ...) are entries of the same table.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 #include <functional>
 #include <iosfwd>
+#include <map>
 #include <memory>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -26,25 +31,104 @@ struct CommandEnv {
   std::ostream* err = nullptr;  ///< messages, warnings
   bool progress = false;        ///< draw progress bars on stderr
   std::string default_db = "motive.db";
-  /// The shell's current context, filled in where a command leaves it out.
+  /// The shell's current context. The table's dispatcher (RunCommand) fills
+  /// it in where a command declares a positional `from_context` and leaves
+  /// it out.
   std::string current_demo;
   int current_segment = -1;
   int current_frame = -1;
   /// The segments the last `find` listed (demo, segment id), for the shell's `next`.
   std::vector<std::pair<std::string, int64_t>> found_segments;
   size_t found_next = 0;
+  /// The shell's session parameters (name → value text), passed to `reason`
+  /// and `segment` as --set.
+  std::map<std::string, std::string> session_params;
+  /// The segment an edit leaves in focus (demo, index; -1 when none); the
+  /// dispatcher makes it the current segment when its demo is the current one.
+  std::optional<std::pair<std::string, int>> edit_focus;
+  /// Set by the shell's `quit`.
+  bool quit = false;
 };
 
-/// One entry of the table. `setup` declares the subcommand's options on
-/// `sub` and returns the function that runs it once parsed.
+/// What a positional argument names; completion offers the candidates of its kind.
+enum class ArgKind {
+  kText,       ///< anything (no candidates)
+  kDemo,       ///< a demo id of the project
+  kSegment,    ///< a segment index of the demo named before it, else of the current demo
+  kFrame,      ///< a frame number (no candidates)
+  kPath,       ///< a file or folder (completed as a file name)
+  kJudgement,  ///< intended, unintended or unsure
+  kParam,      ///< a reasoning or segmentation parameter name
+  kFindTerm,   ///< a `find` term KEY OP VALUE
+  kCommand,    ///< a command of the table
+  kWord,       ///< one of ArgSpec::words
+};
+
+/// One positional argument of a command.
+struct ArgSpec {
+  std::string name;               ///< as usage messages write it: DEMO, SEG
+  ArgKind kind = ArgKind::kText;
+  /// Left out, it is the shell's current demo (kDemo) or segment (kSegment).
+  /// Only leading arguments come from the context.
+  bool from_context = false;
+  std::vector<std::string> words = {};  ///< the choices of a kWord argument
+  bool repeated = false;           ///< takes any number of words (the last argument only)
+};
+
+/// One entry of the table: a command of `motive` (with `setup`) or a verb of
+/// the shell alone (with `shell_run`).
 struct CommandSpec {
   std::string name;
   std::string summary;
+  /// Declares the subcommand's options on `sub` and returns the function
+  /// that runs it once parsed.
   std::function<std::function<int()>(CLI::App& sub, CommandEnv& env)> setup;
+  /// The positional arguments, in order.
+  std::vector<ArgSpec> args = {};
+  /// The positional arguments of the subcommands (verb → arguments).
+  std::map<std::string, std::vector<ArgSpec>> verb_args = {};
+  /// A verb of the shell, not of the command line: `shell_run` runs it on
+  /// the words of its line (the verb first).
+  bool shell_only = false;
+  std::function<int(const std::vector<std::string>& words, CommandEnv& env)> shell_run = {};
+  std::vector<std::string> aliases = {};  ///< other names of a shell verb
+  std::string usage = {};            ///< its synopsis in the shell's help (empty: not listed)
 };
 
-/// Every command, in the order `motive --help` lists them.
+/// Every command, in the order `motive --help` lists them, then the shell's verbs.
 const std::vector<CommandSpec>& CommandTable();
+
+/// The entry named `name` (or one of its aliases); null when none is.
+const CommandSpec* FindCommand(const std::string& name);
+
+/// The options and subcommands of a command of the table, as its setup declares them.
+struct CommandShape {
+  std::vector<std::string> options;
+  std::set<std::string> value_options;  ///< options that take a value
+  std::map<std::string, CommandShape> subcommands;
+};
+
+/// The shape of the command `name`; null for a shell verb or an unknown name.
+const CommandShape* ShapeOfCommand(const std::string& name);
+
+/// A command line read by the table's declarations, without parsing it.
+struct CommandWords {
+  const CommandSpec* spec = nullptr;    ///< null: no such command
+  const CommandShape* shape = nullptr;  ///< of the command, or of its verb
+  std::string verb;                     ///< the subcommand named, if any
+  const std::vector<ArgSpec>* args = nullptr;  ///< the positionals declared (of the verb, if any)
+  size_t args_at = 1;                   ///< the index just after the command (and its verb)
+  std::vector<std::string> positionals;  ///< the words that are neither options nor their values
+  std::string pending_option;           ///< the last word is this option, waiting for its value
+};
+
+/// Reads `words` (the command first) against the table.
+CommandWords ReadCommandWords(const std::vector<std::string>& words);
+
+/// The command line with the positionals it leaves out filled in from the
+/// shell's context, where the command declares them `from_context`. Throws
+/// CommandError when the context does not have them either.
+std::vector<std::string> WithContextDefaults(const std::vector<std::string>& words, const CommandEnv& env);
 
 /// Runs one command line (without the program name): 0 success, 1 failure,
 /// 2 usage error. Never exits the process.
@@ -62,7 +146,7 @@ void AddOverlayCommands(std::vector<CommandSpec>& table);  // app/cmd_overlay.cc
 void AddEvalCommands(std::vector<CommandSpec>& table);
 void AddPlanCommands(std::vector<CommandSpec>& table);
 void AddEditCommands(std::vector<CommandSpec>& table);   // app/cmd_edit.cc
-void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc
+void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc: `shell` and the shell's verbs
 
 /// Declares the edit verbs (set, nudge, split, merge, delete, add) as
 /// subcommands of `segment`; `db` is the project file `segment --db` names.
@@ -72,5 +156,26 @@ std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segmen
 
 /// Adds the --db option every command has.
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);
+
+/// The common command: its options in an `Options` struct with a `db`
+/// member (declared first, as --db), the rest declared by `declare`, run by
+/// `run`.
+template <typename Options>
+CommandSpec DbCommand(std::string name, std::string summary, std::vector<ArgSpec> args,
+                      std::function<void(CLI::App&, Options&)> declare,
+                      std::function<int(const Options&, CommandEnv&)> run) {
+  CommandSpec spec;
+  spec.name = std::move(name);
+  spec.summary = std::move(summary);
+  spec.args = std::move(args);
+  spec.setup = [declare = std::move(declare), run = std::move(run)](CLI::App& sub,
+                                                                     CommandEnv& env) -> std::function<int()> {
+    auto options = std::make_shared<Options>();
+    AddDbOption(sub, options->db, env);
+    declare(sub, *options);
+    return [options, run, &env] { return run(*options, env); };
+  };
+  return spec;
+}
 
 }  // namespace motive

@@ -1,8 +1,10 @@
 #include "app/shell.h"
 
 #include "app/editing.h"
+#include "app/find_query.h"
 #include "app/pipeline.h"
 #include "app/table.h"
+#include "reasoning/agreement.h"
 #include "store/database.h"
 
 #include <readline/history.h>
@@ -10,6 +12,7 @@
 #include <sys/select.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -31,23 +34,6 @@ constexpr int kHistoryLines = 1000;
 // One shell per process: a nested `shell` would fight over the terminal.
 bool g_in_shell = false;
 
-const std::vector<std::string>& ShellCommands() {
-  static const std::vector<std::string> names = {"open", "seg",  "frame", "context", "where", "set",
-                                                 "unset", "show", "next", "help",    "quit",  "exit"};
-  return names;
-}
-
-const std::vector<std::string>& Judgements() {
-  static const std::vector<std::string> names = {"intended", "unintended", "unsure"};
-  return names;
-}
-
-const std::vector<std::string>& FindKeys() {
-  static const std::vector<std::string> keys = {"demo", "object", "decision", "margin", "label", "origin",
-                                                "start", "end",   "length",   "stale",  "task", "uncertain"};
-  return keys;
-}
-
 bool IsNumber(const std::string& text) {
   if (text.empty()) return false;
   for (char c : text)
@@ -67,56 +53,6 @@ std::string FixedText(double value) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(3) << value;
   return s.str();
-}
-
-// ------------------------------------------------------ command structure
-
-/// The options and subcommands of each command of the table, for completion.
-struct CommandShape {
-  std::vector<std::string> options;
-  std::set<std::string> value_options;  ///< options that take a value
-  std::map<std::string, CommandShape> subcommands;
-};
-
-CommandShape ShapeOf(CLI::App& app) {
-  CommandShape shape;
-  for (const CLI::Option* option : app.get_options()) {
-    if (option->get_positional()) continue;
-    for (const auto& name : option->get_lnames()) {
-      shape.options.push_back("--" + name);
-      if (option->get_type_size() != 0) shape.value_options.insert("--" + name);
-    }
-    for (const auto& name : option->get_snames()) {
-      shape.options.push_back("-" + name);
-      if (option->get_type_size() != 0) shape.value_options.insert("-" + name);
-    }
-  }
-  for (CLI::App* sub : app.get_subcommands({})) {
-    CommandShape child = ShapeOf(*sub);
-    // Options the verb lets fall through to its parent are completed there too.
-    if (sub->get_fallthrough()) {
-      for (const auto& o : shape.options)
-        if (std::find(child.options.begin(), child.options.end(), o) == child.options.end()) child.options.push_back(o);
-      child.value_options.insert(shape.value_options.begin(), shape.value_options.end());
-    }
-    shape.subcommands[sub->get_name()] = std::move(child);
-  }
-  return shape;
-}
-
-const std::map<std::string, CommandShape>& Shapes() {
-  static const std::map<std::string, CommandShape> shapes = [] {
-    std::map<std::string, CommandShape> result;
-    CommandEnv env;  // the runners are never called
-    CLI::App app;
-    for (const auto& spec : CommandTable()) {
-      CLI::App* sub = app.add_subcommand(spec.name, spec.summary);
-      spec.setup(*sub, env);
-      result[spec.name] = ShapeOf(*sub);
-    }
-    return result;
-  }();
-  return shapes;
 }
 
 std::vector<std::string> ParamNames() {
@@ -171,135 +107,11 @@ DbFacts ReadFacts(const std::string& db_path) {
   return facts;
 }
 
-// ---------------------------------------------------------------- session
+// ------------------------------------------------------------ shell verbs
+// Each runs on the words of its line (the verb first) against the session's
+// context in `env`; env.default_db is the shell's project file.
 
-class Shell {
- public:
-  Shell(const std::string& db, CommandEnv& outer) : db_(db) {
-    env_ = outer;
-    env_.default_db = db;
-  }
-
-  /// Runs one line; false when the session should end. `ok` turns false on failure.
-  bool Execute(const std::string& line, bool& ok, std::ostream& err);
-  std::string Prompt() const;
-  CommandEnv& env() { return env_; }
-  const std::string& db() const { return db_; }
-
- private:
-  int RunContextCommand(const std::vector<std::string>& words, std::ostream& out, bool& quit);
-  int Open(const std::vector<std::string>& words, std::ostream& out);
-  int Seg(const std::vector<std::string>& words, std::ostream& out);
-  int Frame(const std::vector<std::string>& words, std::ostream& out);
-  int Context(std::ostream& out);
-  int Set(const std::vector<std::string>& words, std::ostream& out);
-  int ShowParams(std::ostream& out);
-  int Next(std::ostream& out);
-  int Help(const std::vector<std::string>& words, std::ostream& out);
-  void PrintSegment(Database& db, const DemoRecord& demo, int index, std::ostream& out);
-  std::vector<std::string> WithSessionParams(std::vector<std::string> words) const;
-
-  std::string db_;
-  CommandEnv env_;
-  std::map<std::string, std::string> params_;  ///< session parameters, name → value text
-};
-
-std::string Shell::Prompt() const {
-  std::string context;
-  if (!env_.current_demo.empty()) {
-    context = " " + env_.current_demo;
-    if (env_.current_segment >= 0) context += ":" + std::to_string(env_.current_segment);
-    if (env_.current_frame >= 0) context += "@" + std::to_string(env_.current_frame);
-  }
-  return "motive" + context + "> ";
-}
-
-bool Shell::Execute(const std::string& line, bool& ok, std::ostream& err) {
-  std::ostream* const saved_err = env_.err;
-  env_.err = &err;
-  bool quit = false;
-  int code = 0;
-  try {
-    const std::vector<std::string> words = SplitCommandLine(line);
-    if (!words.empty()) {
-      const std::string& name = words[0];
-      if (std::find(ShellCommands().begin(), ShellCommands().end(), name) != ShellCommands().end()) {
-        code = RunContextCommand(words, *env_.out, quit);
-      } else if (name == "shell") {
-        throw CommandError("shell: already in the shell");
-      } else {
-        code = RunCommand(WithSessionParams(words), env_);
-      }
-    }
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    code = 1;
-  }
-  env_.err = saved_err;
-  if (code != 0) ok = false;
-  env_.out->flush();
-  return !quit;
-}
-
-std::vector<std::string> Shell::WithSessionParams(std::vector<std::string> words) const {
-  if (params_.empty()) return words;
-  const bool reason = words[0] == "reason";
-  const bool segment_all = words[0] == "segment" &&
-                           (words.size() < 2 || Shapes().at("segment").subcommands.count(words[1]) == 0);
-  if (!reason && !segment_all) return words;
-  std::set<std::string> given;
-  for (size_t i = 1; i < words.size(); ++i) {
-    std::string assignment;
-    if (words[i] == "--set" && i + 1 < words.size()) assignment = words[i + 1];
-    else if (words[i].rfind("--set=", 0) == 0) assignment = words[i].substr(6);
-    if (!assignment.empty()) given.insert(assignment.substr(0, assignment.find('=')));
-  }
-  for (const auto& [name, value] : params_) {
-    if (given.count(name)) continue;
-    // `segment` segments only: it takes the segmentation parameters.
-    if (segment_all && name.rfind("seg_", 0) != 0) continue;
-    words.push_back("--set");
-    words.push_back(name + "=" + value);
-  }
-  return words;
-}
-
-int Shell::RunContextCommand(const std::vector<std::string>& words, std::ostream& out, bool& quit) {
-  const std::string& name = words[0];
-  if (name == "quit" || name == "exit") {
-    quit = true;
-    return 0;
-  }
-  if (name == "open") return Open(words, out);
-  if (name == "seg") return Seg(words, out);
-  if (name == "frame") return Frame(words, out);
-  if (name == "context" || name == "where") return Context(out);
-  if (name == "set" || name == "unset") return Set(words, out);
-  if (name == "show") {
-    if (words.size() == 2 && words[1] == "params") return ShowParams(out);
-    if (words.size() == 2 && words[1] == "context") return Context(out);
-    throw CommandError("show: show params | show context");
-  }
-  if (name == "next") return Next(out);
-  return Help(words, out);
-}
-
-int Shell::Open(const std::vector<std::string>& words, std::ostream& out) {
-  if (words.size() != 2) throw CommandError("open: open DEMO");
-  auto db = Database::Open(db_, Database::Mode::kReadOnly);
-  const auto demo = db->ReadDemo(words[1]);
-  if (!demo) throw CommandError("open: no demo \"" + words[1] + "\" in " + db_);
-  env_.current_demo = demo->info.id;
-  env_.current_segment = -1;
-  env_.current_frame = -1;
-  const size_t segments = db->ReadSegments(demo->id).size();
-  out << "demo " << demo->info.id << (demo->info.task.empty() ? "" : " (" + demo->info.task + ")") << ": "
-      << demo->info.num_frames << " frames at " << demo->info.fps << " fps, " << segments << " segment"
-      << (segments == 1 ? "" : "s") << "\n";
-  return 0;
-}
-
-void Shell::PrintSegment(Database& db, const DemoRecord& demo, int index, std::ostream& out) {
+void PrintSegment(Database& db, const DemoRecord& demo, int index, std::ostream& out) {
   const auto segments = db.ReadSegments(demo.id);
   const Segment& s = segments.at(static_cast<size_t>(index));
   const Domain domain = db.ReadDomain();
@@ -320,62 +132,81 @@ void Shell::PrintSegment(Database& db, const DemoRecord& demo, int index, std::o
   out << "\n";
 }
 
-int Shell::Seg(const std::vector<std::string>& words, std::ostream& out) {
-  if (words.size() != 2) throw CommandError("seg: seg N (the segment index in the current demo)");
-  if (env_.current_demo.empty()) throw CommandError("seg: open a demo first (open DEMO)");
-  const int index = ParseWhole(words[1], "seg");
-  auto db = Database::Open(db_, Database::Mode::kReadOnly);
-  const auto demo = db->ReadDemo(env_.current_demo);
-  if (!demo) throw CommandError("seg: demo " + env_.current_demo + " is no longer in " + db_);
-  const int n = static_cast<int>(db->ReadSegments(demo->id).size());
-  if (index >= n)
-    throw CommandError("seg: demo " + env_.current_demo + " has " + std::to_string(n) + " segments" +
-                       (n ? " (0.." + std::to_string(n - 1) + ")" : "") + ", not " + std::to_string(index));
-  env_.current_segment = index;
-  PrintSegment(*db, *demo, index, out);
+int Open(const std::vector<std::string>& words, CommandEnv& env) {
+  if (words.size() != 2) throw CommandError("open: open DEMO");
+  const std::string& path = env.default_db;
+  auto db = Database::Open(path, Database::Mode::kReadOnly);
+  const auto demo = db->ReadDemo(words[1]);
+  if (!demo) throw CommandError("open: no demo \"" + words[1] + "\" in " + path);
+  env.current_demo = demo->info.id;
+  env.current_segment = -1;
+  env.current_frame = -1;
+  const size_t segments = db->ReadSegments(demo->id).size();
+  *env.out << "demo " << demo->info.id << (demo->info.task.empty() ? "" : " (" + demo->info.task + ")") << ": "
+           << demo->info.num_frames << " frames at " << demo->info.fps << " fps, " << segments << " segment"
+           << (segments == 1 ? "" : "s") << "\n";
   return 0;
 }
 
-int Shell::Frame(const std::vector<std::string>& words, std::ostream& out) {
+/// The current demo, read again from the project file (`command` names who asks).
+DemoRecord CurrentDemo(Database& db, const CommandEnv& env, const std::string& command) {
+  if (env.current_demo.empty()) throw CommandError(command + ": open a demo first (open DEMO)");
+  const auto demo = db.ReadDemo(env.current_demo);
+  if (!demo) throw CommandError(command + ": demo " + env.current_demo + " is no longer in " + env.default_db);
+  return *demo;
+}
+
+int Seg(const std::vector<std::string>& words, CommandEnv& env) {
+  if (words.size() != 2) throw CommandError("seg: seg N (the segment index in the current demo)");
+  if (env.current_demo.empty()) throw CommandError("seg: open a demo first (open DEMO)");
+  const int index = ParseWhole(words[1], "seg");
+  auto db = Database::Open(env.default_db, Database::Mode::kReadOnly);
+  const DemoRecord demo = CurrentDemo(*db, env, "seg");
+  const int n = static_cast<int>(db->ReadSegments(demo.id).size());
+  if (index >= n)
+    throw CommandError("seg: demo " + env.current_demo + " has " + std::to_string(n) + " segments" +
+                       (n ? " (0.." + std::to_string(n - 1) + ")" : "") + ", not " + std::to_string(index));
+  env.current_segment = index;
+  PrintSegment(*db, demo, index, *env.out);
+  return 0;
+}
+
+int Frame(const std::vector<std::string>& words, CommandEnv& env) {
   if (words.size() != 2) throw CommandError("frame: frame N");
-  if (env_.current_demo.empty()) throw CommandError("frame: open a demo first (open DEMO)");
+  if (env.current_demo.empty()) throw CommandError("frame: open a demo first (open DEMO)");
   const int frame = ParseWhole(words[1], "frame");
-  auto db = Database::Open(db_, Database::Mode::kReadOnly);
-  const auto demo = db->ReadDemo(env_.current_demo);
-  if (!demo) throw CommandError("frame: demo " + env_.current_demo + " is no longer in " + db_);
-  if (frame >= demo->info.num_frames)
-    throw CommandError("frame: demo " + demo->info.id + " has frames 0–" + std::to_string(demo->info.num_frames - 1) +
+  auto db = Database::Open(env.default_db, Database::Mode::kReadOnly);
+  const DemoRecord demo = CurrentDemo(*db, env, "frame");
+  if (frame >= demo.info.num_frames)
+    throw CommandError("frame: demo " + demo.info.id + " has frames 0–" + std::to_string(demo.info.num_frames - 1) +
                        ", not " + std::to_string(frame));
-  env_.current_frame = frame;
+  env.current_frame = frame;
+  std::ostream& out = *env.out;
   out << "frame " << frame;
-  if (demo->info.fps > 0) out << " (" << std::fixed << std::setprecision(2) << frame / demo->info.fps << " s)";
+  if (demo.info.fps > 0) out << " (" << std::fixed << std::setprecision(2) << frame / demo.info.fps << " s)";
   out << "\n";
   out.unsetf(std::ios::floatfield);
   return 0;
 }
 
-int Shell::Context(std::ostream& out) {
-  out << "db       " << db_ << "\n";
-  out << "demo     " << (env_.current_demo.empty() ? "-" : env_.current_demo) << "\n";
-  out << "segment  " << (env_.current_segment < 0 ? "-" : std::to_string(env_.current_segment)) << "\n";
-  out << "frame    " << (env_.current_frame < 0 ? "-" : std::to_string(env_.current_frame)) << "\n";
+int Context(const CommandEnv& env) {
+  std::ostream& out = *env.out;
+  out << "db       " << env.default_db << "\n";
+  out << "demo     " << (env.current_demo.empty() ? "-" : env.current_demo) << "\n";
+  out << "segment  " << (env.current_segment < 0 ? "-" : std::to_string(env.current_segment)) << "\n";
+  out << "frame    " << (env.current_frame < 0 ? "-" : std::to_string(env.current_frame)) << "\n";
   out << "params   ";
-  if (params_.empty()) out << "defaults";
-  for (auto it = params_.begin(); it != params_.end(); ++it)
-    out << (it == params_.begin() ? "" : " ") << it->first << "=" << it->second;
+  const auto& params = env.session_params;
+  if (params.empty()) out << "defaults";
+  for (auto it = params.begin(); it != params.end(); ++it)
+    out << (it == params.begin() ? "" : " ") << it->first << "=" << it->second;
   out << "\n";
-  if (!env_.found_segments.empty())
-    out << "found    " << env_.found_segments.size() << " segments, next is " << env_.found_next + 1 << "\n";
+  if (!env.found_segments.empty())
+    out << "found    " << env.found_segments.size() << " segments, next is " << env.found_next + 1 << "\n";
   return 0;
 }
 
-int Shell::Set(const std::vector<std::string>& words, std::ostream& out) {
-  if (words[0] == "unset") {
-    if (words.size() != 2) throw CommandError("unset: unset NAME");
-    if (!params_.erase(words[1])) throw CommandError("unset: " + words[1] + " is not set in this session");
-    out << words[1] << " back to its default\n";
-    return 0;
-  }
+int Set(const std::vector<std::string>& words, CommandEnv& env) {
   std::string name, value;
   if (words.size() == 3) {
     name = words[1];
@@ -388,73 +219,268 @@ int Shell::Set(const std::vector<std::string>& words, std::ostream& out) {
   }
   MethodConfig config = MethodConfig::Defaults("ours");
   config.Apply({name + "=" + value});  // checks the name and the range
-  params_[name] = value;
-  out << name << " = " << value << " (passed to `reason` in this session)\n";
+  env.session_params[name] = value;
+  *env.out << name << " = " << value << " (passed to `reason` in this session)\n";
   return 0;
 }
 
-int Shell::ShowParams(std::ostream& out) {
+int Unset(const std::vector<std::string>& words, CommandEnv& env) {
+  if (words.size() != 2) throw CommandError("unset: unset NAME");
+  if (!env.session_params.erase(words[1])) throw CommandError("unset: " + words[1] + " is not set in this session");
+  *env.out << words[1] << " back to its default\n";
+  return 0;
+}
+
+int ShowParams(const CommandEnv& env) {
   Table table({"name", "value", "default", "range", "what"});
   const MethodConfig defaults = MethodConfig::Defaults("ours");
   for (const auto& spec : defaults.params.List()) {
     std::ostringstream def, range;
     def << spec.value;
     range << spec.min << " … " << spec.max;
-    const auto it = params_.find(spec.name);
-    table.AddRow({spec.name, it == params_.end() ? def.str() : it->second + " *", def.str(), range.str(), spec.help});
+    const auto it = env.session_params.find(spec.name);
+    table.AddRow({spec.name, it == env.session_params.end() ? def.str() : it->second + " *", def.str(), range.str(),
+                  spec.help});
   }
-  table.Print(out);
-  out << "* set in this session (set NAME VALUE, unset NAME)\n";
+  table.Print(*env.out);
+  *env.out << "* set in this session (set NAME VALUE, unset NAME)\n";
   return 0;
 }
 
-int Shell::Next(std::ostream& out) {
-  if (env_.found_segments.empty()) throw CommandError("next: no find result yet (find FILTER... first)");
-  auto db = Database::Open(db_, Database::Mode::kReadOnly);
-  while (env_.found_next < env_.found_segments.size()) {
-    const size_t position = env_.found_next++;
-    const auto& [demo_name, segment_id] = env_.found_segments[position];
+int Show(const std::vector<std::string>& words, CommandEnv& env) {
+  if (words.size() == 2 && words[1] == "params") return ShowParams(env);
+  if (words.size() == 2 && words[1] == "context") return Context(env);
+  throw CommandError("show: show params | show context");
+}
+
+int Next(const std::vector<std::string>& /*words*/, CommandEnv& env) {
+  if (env.found_segments.empty()) throw CommandError("next: no find result yet (find FILTER... first)");
+  std::ostream& out = *env.out;
+  auto db = Database::Open(env.default_db, Database::Mode::kReadOnly);
+  while (env.found_next < env.found_segments.size()) {
+    const size_t position = env.found_next++;
+    const auto& [demo_name, segment_id] = env.found_segments[position];
     const auto demo = db->ReadDemo(demo_name);
     const int index = demo ? SegmentIndexOf(*db, demo->id, segment_id) : -1;
     if (index < 0) {
-      out << "[" << position + 1 << "/" << env_.found_segments.size() << "] a segment of demo " << demo_name
+      out << "[" << position + 1 << "/" << env.found_segments.size() << "] a segment of demo " << demo_name
           << " that is gone since the find\n";
       continue;
     }
-    if (env_.current_demo != demo_name) env_.current_frame = -1;
-    env_.current_demo = demo_name;
-    env_.current_segment = index;
-    out << "[" << position + 1 << "/" << env_.found_segments.size() << "] ";
+    if (env.current_demo != demo_name) env.current_frame = -1;
+    env.current_demo = demo_name;
+    env.current_segment = index;
+    out << "[" << position + 1 << "/" << env.found_segments.size() << "] ";
     PrintSegment(*db, *demo, index, out);
     return 0;
   }
-  out << "end of the find result (" << env_.found_segments.size() << " segments); find again to start over\n";
+  out << "end of the find result (" << env.found_segments.size() << " segments); find again to start over\n";
   return 0;
 }
 
-int Shell::Help(const std::vector<std::string>& words, std::ostream& out) {
+int Help(const std::vector<std::string>& words, CommandEnv& env) {
   if (words.size() >= 2) {
     std::vector<std::string> args(words.begin() + 1, words.end());
     args.push_back("--help");
-    return RunCommand(args, env_);
+    return RunCommand(args, env);
   }
   Table commands({"command", "what"});
-  for (const auto& spec : CommandTable())
-    if (spec.name != "shell") commands.AddRow({spec.name, spec.summary});
-  commands.Print(out);
-  out << "\nin the shell:\n";
   Table shell({"command", "what"});
-  shell.AddRow({"open DEMO", "make DEMO the current demo (commands may leave it out)"});
-  shell.AddRow({"seg N", "make segment N of the current demo the current segment"});
-  shell.AddRow({"frame N", "make frame N the current frame"});
-  shell.AddRow({"context | where", "the current demo, segment, frame and session parameters"});
-  shell.AddRow({"set NAME VALUE", "a parameter passed to `reason` as --set (unset NAME)"});
-  shell.AddRow({"show params", "every parameter with its value, default and range"});
-  shell.AddRow({"next", "step to the next segment of the last `find`"});
-  shell.AddRow({"help [COMMAND]", "this list, or a command's options"});
-  shell.AddRow({"quit | exit", "leave (Ctrl-D too)"});
-  shell.Print(out);
+  for (const auto& spec : CommandTable()) {
+    if (spec.shell_only && !spec.usage.empty()) shell.AddRow({spec.usage, spec.summary});
+    if (!spec.shell_only && spec.name != "shell") commands.AddRow({spec.name, spec.summary});
+  }
+  commands.Print(*env.out);
+  *env.out << "\nin the shell:\n";
+  shell.Print(*env.out);
   return 0;
+}
+
+int Quit(const std::vector<std::string>& /*words*/, CommandEnv& env) {
+  env.quit = true;
+  return 0;
+}
+
+// ---------------------------------------------------------------- session
+
+class Shell {
+ public:
+  Shell(const std::string& db, CommandEnv& outer) {
+    env_ = outer;
+    env_.default_db = db;
+    env_.quit = false;
+  }
+
+  /// Runs one line; false when the session should end. `ok` turns false on failure.
+  bool Execute(const std::string& line, bool& ok, std::ostream& err);
+  std::string Prompt() const;
+  CommandEnv& env() { return env_; }
+
+ private:
+  std::vector<std::string> WithSessionParams(std::vector<std::string> words) const;
+
+  CommandEnv env_;
+};
+
+std::string Shell::Prompt() const {
+  std::string context;
+  if (!env_.current_demo.empty()) {
+    context = " " + env_.current_demo;
+    if (env_.current_segment >= 0) context += ":" + std::to_string(env_.current_segment);
+    if (env_.current_frame >= 0) context += "@" + std::to_string(env_.current_frame);
+  }
+  return "motive" + context + "> ";
+}
+
+bool Shell::Execute(const std::string& line, bool& ok, std::ostream& err) {
+  std::ostream* const saved_err = env_.err;
+  env_.err = &err;
+  int code = 0;
+  try {
+    const std::vector<std::string> words = SplitCommandLine(line);
+    if (!words.empty()) {
+      const CommandSpec* spec = FindCommand(words[0]);
+      if (spec && spec->shell_only) code = spec->shell_run(words, env_);
+      else if (words[0] == "shell") throw CommandError("shell: already in the shell");
+      else code = RunCommand(WithSessionParams(words), env_);
+    }
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    code = 1;
+  }
+  env_.err = saved_err;
+  if (code != 0) ok = false;
+  env_.out->flush();
+  return !env_.quit;
+}
+
+std::vector<std::string> Shell::WithSessionParams(std::vector<std::string> words) const {
+  const auto& params = env_.session_params;
+  if (params.empty()) return words;
+  const bool reason = words[0] == "reason";
+  const bool segment_all = words[0] == "segment" && ReadCommandWords(words).verb.empty();
+  if (!reason && !segment_all) return words;
+  std::set<std::string> given;
+  for (size_t i = 1; i < words.size(); ++i) {
+    std::string assignment;
+    if (words[i] == "--set" && i + 1 < words.size()) assignment = words[i + 1];
+    else if (words[i].rfind("--set=", 0) == 0) assignment = words[i].substr(6);
+    if (!assignment.empty()) given.insert(assignment.substr(0, assignment.find('=')));
+  }
+  for (const auto& [name, value] : params) {
+    if (given.count(name)) continue;
+    // `segment` segments only: it takes the segmentation parameters.
+    if (segment_all && name.rfind("seg_", 0) != 0) continue;
+    words.push_back("--set");
+    words.push_back(name + "=" + value);
+  }
+  return words;
+}
+
+// ------------------------------------------------------------- completion
+
+/// What the next positional word may be: the argument, and the demo a
+/// kSegment argument indexes.
+struct NextArg {
+  const ArgSpec* arg = nullptr;
+  std::string demo;
+};
+
+bool Fits(const ArgSpec& arg, const std::string& word, const DbFacts& facts) {
+  const auto in = [&word](const std::vector<std::string>& items) {
+    return std::find(items.begin(), items.end(), word) != items.end();
+  };
+  switch (arg.kind) {
+    case ArgKind::kDemo: return in(facts.demos);
+    case ArgKind::kSegment: return IsNumber(word);
+    case ArgKind::kJudgement: return in(AgreementJudgements());
+    case ArgKind::kWord: return in(arg.words);
+    default: return true;
+  }
+}
+
+/// The arguments the positional after `typed` may be: one for each number of
+/// leading context arguments left out that fits the words typed so far.
+std::vector<NextArg> NextArgs(const std::vector<ArgSpec>& args, const std::vector<std::string>& typed,
+                              const CommandEnv& env, const DbFacts& facts) {
+  const auto at = [&args](size_t i) -> const ArgSpec* {
+    if (i < args.size()) return &args[i];
+    return !args.empty() && args.back().repeated ? &args.back() : nullptr;
+  };
+  size_t leading = 0;
+  while (leading < args.size() && args[leading].from_context) ++leading;
+  std::vector<NextArg> next;
+  for (size_t omitted = 0; omitted <= leading; ++omitted) {
+    // Typed word i stands for argument i + omitted; the ones left out come from the context.
+    std::string demo = env.current_demo;
+    bool fits = true;
+    for (size_t i = 0; i < typed.size() && fits; ++i) {
+      const ArgSpec* arg = at(i + omitted);
+      fits = arg && Fits(*arg, typed[i], facts);
+      if (fits && arg->kind == ArgKind::kDemo) demo = typed[i];
+    }
+    if (const ArgSpec* arg = at(typed.size() + omitted); fits && arg) next.push_back({arg, demo});
+  }
+  return next;
+}
+
+/// The candidates of the argument `next` for the word `text` being typed.
+void AddCandidates(const NextArg& next, const std::string& text, const std::string& db, const DbFacts& facts,
+                   std::vector<std::string>& out) {
+  const auto add = [&out](const std::vector<std::string>& items, const std::string& prefix = "",
+                          const std::string& suffix = "") {
+    for (const auto& item : items) out.push_back(prefix + item + suffix);
+  };
+  switch (next.arg->kind) {
+    case ArgKind::kDemo: add(facts.demos); break;
+    case ArgKind::kSegment: add(SegmentIndices(db, next.demo)); break;
+    case ArgKind::kJudgement: add(AgreementJudgements()); break;
+    case ArgKind::kParam: add(ParamNames()); break;
+    case ArgKind::kWord: add(next.arg->words); break;
+    case ArgKind::kCommand:
+      for (const auto& spec : CommandTable())
+        if (!spec.shell_only) out.push_back(spec.name);
+      break;
+    case ArgKind::kFindTerm: {
+      const size_t eq = text.find_first_of("=!~");
+      const std::string key = eq == std::string::npos ? "" : text.substr(0, eq);
+      const std::string op = eq == std::string::npos ? "" : text.substr(eq, text[eq] == '!' ? 2 : 1);
+      if (key.empty()) {
+        add(FindTextKeys(), "", "=");
+        add(FindNumericKeys(), "", "=");
+      } else if (key == "demo") {
+        add(facts.demos, key + op);
+      } else if (key == "object") {
+        add(facts.objects, key + op);
+      } else if (key == "decision") {
+        add(AgreementDecisions(), key + op);
+      } else if (key == "label") {
+        add(AgreementJudgements(), key + op);
+        out.push_back(key + op + "-");
+      } else if (key == "origin") {
+        add({"automatic", "edited"}, key + op);
+      }
+      break;
+    }
+    case ArgKind::kText:
+    case ArgKind::kFrame:
+    case ArgKind::kPath: break;
+  }
+}
+
+/// Splits the line before the cursor into the words before the one being
+/// typed and that one (empty when the line ends in a blank); false when it
+/// does not split (an open quote).
+bool SplitForCompletion(const std::string& before, std::vector<std::string>& words, std::string& text) {
+  try {
+    words = SplitCommandLine(before);
+  } catch (const CommandError&) {
+    return false;
+  }
+  const bool fresh = before.empty() || before.back() == ' ' || before.back() == '\t';
+  text = fresh || words.empty() ? "" : words.back();
+  if (!fresh && !words.empty()) words.pop_back();
+  return true;
 }
 
 // --------------------------------------------------------------- readline
@@ -478,26 +504,24 @@ char* CompletionGenerator(const char* text, int state) {
 }
 
 /// Whether the word being typed is a path: the value of a file option, or
-/// the dataset folder of `import`.
-bool WantsPath(const std::string& before) {
+/// a positional the command declares a path (the dataset folder of `import`).
+bool WantsPath(const std::string& before, const std::string& db, const CommandEnv& env) {
   std::vector<std::string> words;
-  try {
-    words = SplitCommandLine(before);
-  } catch (const CommandError&) {
-    return false;
-  }
-  const bool fresh = before.empty() || before.back() == ' ' || before.back() == '\t';
-  if (!fresh && !words.empty()) words.pop_back();
-  if (words.empty()) return false;
+  std::string text;
+  if (!SplitForCompletion(before, words, text) || words.empty()) return false;
   static const std::set<std::string> path_options = {"--db", "-o", "--out", "--env", "--state", "--png"};
   if (path_options.count(words.back())) return true;
-  return words[0] == "import" && words.size() == 1;
+  const CommandWords line = ReadCommandWords(words);
+  if (!line.args || !line.pending_option.empty()) return false;
+  for (const auto& next : NextArgs(*line.args, line.positionals, env, ReadFacts(db)))
+    if (next.arg->kind == ArgKind::kPath) return true;
+  return false;
 }
 
 char** AttemptCompletion(const char* text, int /*start*/, int /*end*/) {
   const std::string before(rl_line_buffer, static_cast<size_t>(rl_point));
   // Paths complete as file names (readline's own completion); nothing else does.
-  rl_attempted_completion_over = WantsPath(before) ? 0 : 1;
+  rl_attempted_completion_over = WantsPath(before, g_completion.db, *g_completion.env) ? 0 : 1;
   if (!rl_attempted_completion_over) return nullptr;
   g_completion.candidates = CompleteLine(before, g_completion.db, *g_completion.env);
   bool all_open = !g_completion.candidates.empty();
@@ -671,18 +695,12 @@ std::vector<std::string> CompleteLine(const std::string& line_before_cursor, con
                                       const CommandEnv& env) {
   // Words so far; the last one is being completed unless the line ends in a blank.
   std::vector<std::string> words;
-  try {
-    words = SplitCommandLine(line_before_cursor);
-  } catch (const CommandError&) {
-    return {};
-  }
-  const bool fresh = line_before_cursor.empty() || line_before_cursor.back() == ' ' || line_before_cursor.back() == '\t';
-  const std::string text = fresh || words.empty() ? "" : words.back();
-  if (!fresh && !words.empty()) words.pop_back();
+  std::string text;
+  if (!SplitForCompletion(line_before_cursor, words, text)) return {};
 
   std::vector<std::string> out;
-  auto add = [&](const std::vector<std::string>& items, const std::string& prefix = "", const std::string& suffix = "") {
-    for (const auto& item : items) out.push_back(prefix + item + suffix);
+  auto add = [&](const std::vector<std::string>& items, const std::string& suffix = "") {
+    for (const auto& item : items) out.push_back(item + suffix);
   };
   auto finish = [&] {
     std::vector<std::string> matching;
@@ -693,98 +711,32 @@ std::vector<std::string> CompleteLine(const std::string& line_before_cursor, con
   };
 
   if (words.empty()) {
-    for (const auto& spec : CommandTable())
-      if (spec.name != "shell") out.push_back(spec.name);
-    add(ShellCommands());
+    for (const auto& spec : CommandTable()) {
+      if (spec.name == "shell") continue;
+      out.push_back(spec.name);
+      add(spec.aliases);
+    }
     return finish();
   }
-  const std::string command = words[0];
-  const auto& shapes = Shapes();
-  const CommandShape* shape = nullptr;
-  if (const auto it = shapes.find(command); it != shapes.end()) shape = &it->second;
-  size_t first_positional = 1;
-  std::string verb;
-  if (shape && words.size() >= 2 && shape->subcommands.count(words[1])) {
-    verb = words[1];
-    shape = &shape->subcommands.at(verb);
-    first_positional = 2;
-  }
-  // Positional words so far: everything after the command that is not an
-  // option or an option's value.
-  std::vector<std::string> positionals;
-  std::string pending_option;
-  for (size_t i = first_positional; i < words.size(); ++i) {
-    const std::string& w = words[i];
-    if (!pending_option.empty()) {
-      pending_option.clear();
-      continue;
-    }
-    if (!w.empty() && w[0] == '-') {
-      if (shape && shape->value_options.count(w) && w.find('=') == std::string::npos) pending_option = w;
-      continue;
-    }
-    positionals.push_back(w);
-  }
+  const CommandWords line = ReadCommandWords(words);
   const DbFacts facts = ReadFacts(db);
-  if (!pending_option.empty()) {
-    if (pending_option == "--demo") add(facts.demos);
-    else if (pending_option == "--object") add(facts.objects);
-    else if (pending_option == "--run") add(facts.runs);
-    else if (pending_option == "--set") add(ParamNames(), "", "=");
+  if (!line.pending_option.empty()) {
+    const std::string& option = line.pending_option;
+    if (option == "--demo") add(facts.demos);
+    else if (option == "--object") add(facts.objects);
+    else if (option == "--run") add(facts.runs);
+    else if (option == "--set") add(ParamNames(), "=");
     return finish();
   }
   if (!text.empty() && text[0] == '-') {
-    if (shape) add(shape->options);
+    if (line.shape) add(line.shape->options);
     return finish();
   }
-  const size_t k = positionals.size();
-  const auto is_demo = [&](const std::string& w) {
-    return std::find(facts.demos.begin(), facts.demos.end(), w) != facts.demos.end();
-  };
-  const std::vector<std::string> current = SegmentIndices(db, env.current_demo);
-  if (command == "open" && k == 0) add(facts.demos);
-  else if (command == "seg" && k == 0) add(current);
-  else if ((command == "set" || command == "unset") && k == 0) add(ParamNames());
-  else if (command == "show" && k == 0) add({"params", "context"});
-  else if (command == "help" && k == 0) {
-    for (const auto& spec : CommandTable()) out.push_back(spec.name);
-  } else if (command == "ls") {
-    if (k == 0) add({"demos", "runs", "segments"});
-    else if (k == 1 && positionals[0] == "segments") add(facts.demos);
-  } else if (command == "goal" || command == "history") {
-    if (k == 0) add(facts.demos);
-  } else if (command == "explain" || (command == "segment" && !verb.empty() && verb != "add")) {
-    if (k == 0) {
-      add(facts.demos);
-      add(current);
-    } else if (k == 1 && is_demo(positionals[0])) {
-      add(SegmentIndices(db, positionals[0]));
-    }
-  } else if (command == "segment" && verb == "add") {
-    if (k == 0) add(facts.demos);
-  } else if (command == "label") {
-    if (k == 0) {
-      add(facts.demos);
-      add(current);
-      add(Judgements());
-    } else if (k == 1 && is_demo(positionals[0])) {
-      add(SegmentIndices(db, positionals[0]));
-    } else if (k <= 2) {
-      add(Judgements());
-    }
-  } else if (command == "find") {
-    const size_t eq = text.find_first_of("=!~");
-    const std::string key = eq == std::string::npos ? "" : text.substr(0, eq);
-    const std::string op = eq == std::string::npos ? "" : text.substr(eq, text[eq] == '!' ? 2 : 1);
-    if (key.empty()) add(FindKeys(), "", "=");
-    else if (key == "demo") add(facts.demos, key + op);
-    else if (key == "object") add(facts.objects, key + op);
-    else if (key == "decision") add({"task", "motion", "none", "-"}, key + op);
-    else if (key == "label") add({"intended", "unintended", "unsure", "-"}, key + op);
-    else if (key == "origin") add({"automatic", "edited"}, key + op);
-  } else if (shape && verb.empty() && k == 0 && !shape->subcommands.empty()) {
-    for (const auto& [name, child] : shape->subcommands) out.push_back(name);
-  }
+  if (line.args)
+    for (const auto& next : NextArgs(*line.args, line.positionals, env, facts)) AddCandidates(next, text, db, facts, out);
+  // A command with verbs (segment set, ...): the verb.
+  if (line.shape && line.verb.empty() && line.positionals.empty())
+    for (const auto& [name, child] : line.shape->subcommands) out.push_back(name);
   return finish();
 }
 
@@ -797,6 +749,33 @@ void AddShellCommands(std::vector<CommandSpec>& table) {
                      AddDbOption(sub, *db, env);
                      return [db, &env] { return RunShellCommand(*db, env); };
                    }});
+  // The shell's own verbs, in the order its help lists them.
+  const auto verb = [&table](std::string name, std::string usage, std::string summary, std::vector<ArgSpec> args,
+                             std::function<int(const std::vector<std::string>&, CommandEnv&)> run,
+                             std::vector<std::string> aliases = {}) {
+    CommandSpec spec;
+    spec.name = std::move(name);
+    spec.summary = std::move(summary);
+    spec.args = std::move(args);
+    spec.shell_only = true;
+    spec.shell_run = std::move(run);
+    spec.aliases = std::move(aliases);
+    spec.usage = std::move(usage);
+    table.push_back(std::move(spec));
+  };
+  verb("open", "open DEMO", "make DEMO the current demo (commands may leave it out)", {{"DEMO", ArgKind::kDemo}}, Open);
+  verb("seg", "seg N", "make segment N of the current demo the current segment", {{"N", ArgKind::kSegment}}, Seg);
+  verb("frame", "frame N", "make frame N the current frame", {{"N", ArgKind::kFrame}}, Frame);
+  verb("context", "context | where", "the current demo, segment, frame and session parameters", {},
+       [](const std::vector<std::string>&, CommandEnv& env) { return Context(env); }, {"where"});
+  verb("set", "set NAME VALUE", "a parameter passed to `reason` as --set (unset NAME)",
+       {{"NAME", ArgKind::kParam}, {"VALUE", ArgKind::kText}}, Set);
+  verb("unset", "", "a session parameter back to its default", {{"NAME", ArgKind::kParam}}, Unset);
+  verb("show", "show params", "every parameter with its value, default and range",
+       {{"WHAT", ArgKind::kWord, false, {"params", "context"}}}, Show);
+  verb("next", "next", "step to the next segment of the last `find`", {}, Next);
+  verb("help", "help [COMMAND]", "this list, or a command's options", {{"COMMAND", ArgKind::kCommand}}, Help);
+  verb("quit", "quit | exit", "leave (Ctrl-D too)", {}, Quit, {"exit"});
 }
 
 }  // namespace motive

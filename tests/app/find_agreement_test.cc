@@ -1,7 +1,10 @@
 // `find` (the filter language over segments, checked against the project
 // file) and `agreement` (labels against decisions) on the reasoned kitchen
-// project.
+// project; the query language (app/find_query.h) and the agreement counts
+// (reasoning/agreement.h) on their own.
+#include "app/find_query.h"
 #include "kitchen_project.h"
+#include "reasoning/agreement.h"
 
 #include <nlohmann/json.hpp>
 
@@ -146,6 +149,64 @@ TEST_F(FindTest, AgreementCountsLabelsAgainstDecisionsAndListsDisagreements) {
   EXPECT_NE(text.out.find("agreement: 2 of 3 compared segments (66.7%)"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("disagreements:"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("spilled"), std::string::npos) << text.out;
+}
+
+SegmentRow MakeRow() {
+  SegmentRow row;
+  row.demo = "000001";
+  row.object = "cracker_box";
+  row.start = 10;
+  row.end = 19;
+  row.origin = "automatic";
+  row.decision = "motion";
+  row.margin = 0.05;
+  row.uncertain = 1.0;
+  row.task_predicates = {"in_storage(cracker_box)"};
+  return row;
+}
+
+TEST(FindQuery, ParsesTermsAndMatchesRows) {
+  const SegmentRow row = MakeRow();
+  const auto matches = [&row](const std::string& term) { return Matches(row, ParseFindTerm(term)); };
+  EXPECT_TRUE(matches("decision=motion"));
+  EXPECT_FALSE(matches("decision!=motion"));
+  EXPECT_TRUE(matches("margin<0.1"));
+  EXPECT_TRUE(matches("length=10"));
+  EXPECT_TRUE(matches("uncertain=yes"));
+  EXPECT_TRUE(matches("stale=no"));
+  EXPECT_TRUE(matches("label=-")) << "no label reads as -";
+  EXPECT_TRUE(matches("task~storage"));
+  EXPECT_FALSE(matches("task=-"));
+  EXPECT_TRUE(matches("margin<inf"));
+  SegmentRow undecided;
+  EXPECT_FALSE(Matches(undecided, ParseFindTerm("margin<1"))) << "a missing number matches only !=";
+  EXPECT_TRUE(Matches(undecided, ParseFindTerm("margin!=1")));
+  EXPECT_TRUE(MatchesAll(row, {ParseFindTerm("object~box"), ParseFindTerm("start>=10")}));
+  EXPECT_FALSE(MatchesAll(row, {ParseFindTerm("object~box"), ParseFindTerm("start>10")}));
+  EXPECT_THROW(ParseFindTerm("colour=red"), CommandError);
+  EXPECT_THROW(ParseFindTerm("margin=>1"), CommandError);
+  EXPECT_NE(FindKeyList().find("demo, object, decision"), std::string::npos);
+}
+
+TEST(Agreement, CountsJudgementsAgainstDecisions) {
+  EXPECT_EQ(LabelAgrees("intended", "task"), true);
+  EXPECT_EQ(LabelAgrees("intended", "motion"), false);
+  EXPECT_EQ(LabelAgrees("unintended", "none"), true);
+  EXPECT_EQ(LabelAgrees("unsure", "task"), std::nullopt);
+  EXPECT_EQ(LabelAgrees("intended", "-"), std::nullopt);
+  AgreementTally tally;
+  EXPECT_FALSE(tally.Rate());
+  EXPECT_EQ(tally.Add("-", "task"), std::nullopt) << "an unlabelled segment is not counted";
+  EXPECT_EQ(tally.Add("intended", "task"), true);
+  EXPECT_EQ(tally.Add("unintended", "task"), false);
+  EXPECT_EQ(tally.Add("unsure", "motion"), std::nullopt);
+  EXPECT_EQ(tally.labelled, 3);
+  EXPECT_EQ(tally.compared, 2);
+  EXPECT_EQ(tally.agreed, 1);
+  EXPECT_EQ(tally.Count("unintended", "task"), 1);
+  EXPECT_EQ(tally.Count("unintended", "none"), 0);
+  ASSERT_TRUE(tally.Rate());
+  EXPECT_DOUBLE_EQ(*tally.Rate(), 0.5);
 }
 
 }  // namespace

@@ -1,14 +1,18 @@
 // motive shell driven through standard-input scripts (the built binary with
 // a pipe, as a user's `motive shell --db F < cmds.txt`): context commands,
 // what it prints, exit status, errors that do not stop the script, session
-// parameters, and what lands in the project file. Also the line splitter and
-// the completion candidates the interactive shell offers.
+// parameters, and what lands in the project file. Also the line splitter,
+// the completion candidates the interactive shell offers, and the one command
+// table the shell's verbs, help, completion and context defaults read.
 #include "app/shell.h"
 #include "kitchen_project.h"
 
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
 
 namespace motive {
 namespace {
@@ -183,6 +187,93 @@ TEST_F(ShellTest, CompletionOffersCommandsOptionsDemosSegmentsAndParameters) {
   EXPECT_TRUE(Has(CompleteLine("find object=" + object.substr(0, 3), db_, env), "object=" + object));
   EXPECT_TRUE(Has(CompleteLine("segment add --object " + object.substr(0, 3), db_, env), object));
   EXPECT_TRUE(CompleteLine("frobnicate --x", db_, env).empty());
+}
+
+TEST_F(ShellTest, HelpListsTheCommandsAndTheShellVerbsFromTheTable) {
+  const CommandResult r = Script("help\n");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const size_t shell = r.out.find("in the shell:");
+  ASSERT_NE(shell, std::string::npos) << r.out;
+  EXPECT_LT(r.out.find("label "), shell) << r.out;
+  for (const char* row : {"open DEMO", "seg N", "frame N", "context | where", "set NAME VALUE", "show params", "next",
+                          "help [COMMAND]", "quit | exit"})
+    EXPECT_NE(r.out.find(row, shell), std::string::npos) << row << "\n" << r.out;
+  EXPECT_EQ(r.out.find("\nshell "), std::string::npos) << r.out;
+}
+
+TEST(CommandTable, EachNameIsDeclaredOnceAndShellVerbsStayInTheShell) {
+  std::set<std::string> names;
+  for (const auto& spec : CommandTable()) {
+    EXPECT_TRUE(names.insert(spec.name).second) << spec.name;
+    for (const auto& alias : spec.aliases) EXPECT_TRUE(names.insert(alias).second) << alias;
+    EXPECT_EQ(spec.shell_only, static_cast<bool>(spec.shell_run)) << spec.name;
+    EXPECT_EQ(!spec.shell_only, static_cast<bool>(spec.setup)) << spec.name;
+  }
+  for (const char* verb :
+       {"open", "seg", "frame", "context", "where", "set", "unset", "show", "next", "help", "quit", "exit"}) {
+    const CommandSpec* spec = FindCommand(verb);
+    ASSERT_TRUE(spec) << verb;
+    EXPECT_TRUE(spec->shell_only) << verb;
+  }
+  CommandEnv env;
+  std::ostringstream out, err;
+  env.out = &out;
+  env.err = &err;
+  EXPECT_EQ(RunCommand({"open", "000001"}, env), 2) << "not a command of the command line";
+  EXPECT_EQ(FindCommand("label")->args.size(), 3u);
+  EXPECT_EQ(FindCommand("segment")->verb_args.at("nudge").size(), 2u);
+}
+
+TEST(CommandTable, ContextDefaultsFillTheLeadingPositionals) {
+  using Words = std::vector<std::string>;
+  CommandEnv env;
+  env.current_demo = "000001";
+  env.current_segment = 2;
+  EXPECT_EQ(WithContextDefaults({"label", "unintended", "--note", "x"}, env),
+            (Words{"label", "000001", "2", "unintended", "--note", "x"}));
+  EXPECT_EQ(WithContextDefaults({"label", "1", "intended"}, env), (Words{"label", "000001", "1", "intended"}));
+  EXPECT_EQ(WithContextDefaults({"label", "000002", "1", "intended"}, env),
+            (Words{"label", "000002", "1", "intended"}));
+  EXPECT_EQ(WithContextDefaults({"segment", "--db", "f", "nudge", "--end", "-1"}, env),
+            (Words{"segment", "--db", "f", "nudge", "000001", "2", "--end", "-1"}));
+  EXPECT_EQ(WithContextDefaults({"segment", "add", "--object", "bowl"}, env),
+            (Words{"segment", "add", "000001", "--object", "bowl"}));
+  EXPECT_EQ(WithContextDefaults({"segment", "--all"}, env), (Words{"segment", "--all"}));
+  EXPECT_EQ(WithContextDefaults({"history"}, env), (Words{"history"})) << "history's DEMO is a filter";
+  const auto message = [&env](const Words& words) {
+    try {
+      WithContextDefaults(words, env);
+    } catch (const CommandError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  env.current_segment = -1;
+  EXPECT_EQ(message({"segment", "merge"}),
+            "segment merge: name the segment (segment merge DEMO SEG), or choose one with `seg N` in the shell");
+  EXPECT_EQ(message({"segment", "merge", "1"}), "no error");
+  env.current_demo.clear();
+  EXPECT_EQ(message({"label", "intended"}),
+            "label: name the demo and segment (label DEMO SEG), or choose them with `open` and `seg` in the shell");
+  EXPECT_EQ(message({"segment", "add", "--object", "bowl"}),
+            "segment add: name the demo (segment add DEMO), or `open` one in the shell");
+}
+
+TEST_F(ShellTest, CompletionFollowsTheDeclaredArgumentKinds) {
+  CommandEnv env;
+  EXPECT_EQ(CompleteLine("show ", db_, env), (std::vector<std::string>{"params", "context"}));
+  EXPECT_EQ(CompleteLine("ls ", db_, env), (std::vector<std::string>{"demos", "runs", "segments"}));
+  EXPECT_EQ(CompleteLine("ls segments ", db_, env).size(), demos_.size());
+  EXPECT_TRUE(Has(CompleteLine("help la", db_, env), "label"));
+  EXPECT_TRUE(CompleteLine("import ", db_, env).empty()) << "a path: readline completes file names";
+  EXPECT_EQ(CompleteLine("find decision=mo", db_, env), (std::vector<std::string>{"decision=motion"}));
+  EXPECT_TRUE(Has(CompleteLine("find decision=motion ", db_, env), "margin=")) << "find takes any number of terms";
+  EXPECT_TRUE(Has(CompleteLine("w", db_, env), "where")) << "aliases complete too";
+  env.current_demo = Demo();
+  const auto label = CompleteLine("label ", db_, env);
+  EXPECT_TRUE(Has(label, Demo()) && Has(label, "0") && Has(label, "intended")) << label.size();
+  EXPECT_EQ(CompleteLine("label 1 ", db_, env), (std::vector<std::string>{"intended", "unintended", "unsure"}));
+  EXPECT_EQ(CompleteLine("segment --db " + db_ + " merge " + Demo() + " ", db_, env).size(), segments_.size());
 }
 
 }  // namespace
