@@ -480,8 +480,8 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
       "label", "label a segment: intended, unintended or unsure (with --note)", label_args,
       [json_flag](CLI::App& sub, LabelOptions& o) {
         sub.add_option("ARGS", o.positionals,
-                       "DEMO SEG JUDGEMENT: the demo, the segment and intended|unintended|unsure (in the shell DEMO and "
-                       "SEG may be left out)")
+                       "DEMO SEG JUDGEMENT: the demo, the segment and intended|unintended|unsure (in the shell "
+                       "DEMO and SEG may be left out)")
             ->expected(1, 3);
         sub.add_option("--note", o.note, "why");
         json_flag(sub, o.json_output, "print what was done as JSON");

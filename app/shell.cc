@@ -148,18 +148,23 @@ int Open(const std::vector<std::string>& words, CommandEnv& env) {
   return 0;
 }
 
+/// The N of `seg N` or `frame N` (words[0]), which needs a current demo; `usage` is the synopsis.
+int NumberInCurrentDemo(const std::vector<std::string>& words, const CommandEnv& env, const std::string& usage) {
+  const std::string& command = words[0];
+  if (words.size() != 2) throw CommandError(command + ": " + usage);
+  if (env.current_demo.empty()) throw CommandError(command + ": open a demo first (open DEMO)");
+  return ParseWhole(words[1], command);
+}
+
 /// The current demo, read again from the project file (`command` names who asks).
 DemoRecord CurrentDemo(Database& db, const CommandEnv& env, const std::string& command) {
-  if (env.current_demo.empty()) throw CommandError(command + ": open a demo first (open DEMO)");
   const auto demo = db.ReadDemo(env.current_demo);
   if (!demo) throw CommandError(command + ": demo " + env.current_demo + " is no longer in " + env.default_db);
   return *demo;
 }
 
 int Seg(const std::vector<std::string>& words, CommandEnv& env) {
-  if (words.size() != 2) throw CommandError("seg: seg N (the segment index in the current demo)");
-  if (env.current_demo.empty()) throw CommandError("seg: open a demo first (open DEMO)");
-  const int index = ParseWhole(words[1], "seg");
+  const int index = NumberInCurrentDemo(words, env, "seg N (the segment index in the current demo)");
   auto db = Database::Open(env.default_db, Database::Mode::kReadOnly);
   const DemoRecord demo = CurrentDemo(*db, env, "seg");
   const int n = static_cast<int>(db->ReadSegments(demo.id).size());
@@ -172,9 +177,7 @@ int Seg(const std::vector<std::string>& words, CommandEnv& env) {
 }
 
 int Frame(const std::vector<std::string>& words, CommandEnv& env) {
-  if (words.size() != 2) throw CommandError("frame: frame N");
-  if (env.current_demo.empty()) throw CommandError("frame: open a demo first (open DEMO)");
-  const int frame = ParseWhole(words[1], "frame");
+  const int frame = NumberInCurrentDemo(words, env, "frame N");
   auto db = Database::Open(env.default_db, Database::Mode::kReadOnly);
   const DemoRecord demo = CurrentDemo(*db, env, "frame");
   if (frame >= demo.info.num_frames)
@@ -733,7 +736,8 @@ std::vector<std::string> CompleteLine(const std::string& line_before_cursor, con
     return finish();
   }
   if (line.args)
-    for (const auto& next : NextArgs(*line.args, line.positionals, env, facts)) AddCandidates(next, text, db, facts, out);
+    for (const auto& next : NextArgs(*line.args, line.positionals, env, facts))
+      AddCandidates(next, text, db, facts, out);
   // A command with verbs (segment set, ...): the verb.
   if (line.shape && line.verb.empty() && line.positionals.empty())
     for (const auto& [name, child] : line.shape->subcommands) out.push_back(name);
