@@ -13,6 +13,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <pthread.h>
@@ -199,9 +200,9 @@ bool Unshared(const Yuv420Frame& f) { return Unshared(f.y) && Unshared(f.u) && U
 
 // Three stages on three threads: decoding (when `decode`), drawing (this
 // thread, the GL context's), encoding. The decoder starts first and runs
-// ahead while the painter sweeps hulls and GL starts; bounded queues keep
-// memory flat, and written frames go back to the decoder (no page faults
-// from fresh buffers). read(frame index, Frame&) (throws where the source
+// ahead while the evidence is computed (hulls swept) and GL starts; bounded
+// queues keep memory flat, and written frames go back to the decoder (no
+// page faults from fresh buffers). read(frame index, Frame&) (throws where the source
 // ends early), draw(frame index, Frame&) (the decoded frame, drawn in place;
 // empty without decoding), write(const Frame&).
 template <typename Frame, typename Read, typename Draw, typename Write>
@@ -260,8 +261,18 @@ void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, F
 
 }  // namespace
 
-OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run) {
-  OverlayDemo overlay;
+namespace {
+
+// A demo's overlay data as stored, without the evidence, and the run's
+// parameters of its swept hulls.
+struct StoredOverlay {
+  OverlayDemo demo;
+  OverlayEvidenceParams params;
+};
+
+StoredOverlay ReadStoredOverlay(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run) {
+  StoredOverlay stored_overlay;
+  OverlayDemo& overlay = stored_overlay.demo;
   overlay.demo_id = demo.info.id;
   overlay.domain = domain;
   overlay.camera = db.ReadCamera(demo.id);
@@ -285,13 +296,26 @@ OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord
     const nlohmann::json params = nlohmann::json::parse(run->params_json, nullptr, false);
     if (params.is_object()) {
       if (params.contains("smoothing_half_window") && params["smoothing_half_window"].is_number())
-        overlay.smoothing_half_window = params["smoothing_half_window"].get<int>();
+        stored_overlay.params.smoothing_half_window = params["smoothing_half_window"].get<int>();
       if (params.contains("swept_hull_max_poses") && params["swept_hull_max_poses"].is_number())
-        overlay.swept_hull_max_poses = params["swept_hull_max_poses"].get<int>();
+        stored_overlay.params.swept_hull_max_poses = params["swept_hull_max_poses"].get<int>();
     }
     overlay.run_text = "run " + std::to_string(run->id) + " (" + run->method + ")" + (stale ? " STALE" : "");
   }
-  return overlay;
+  return stored_overlay;
+}
+
+// The demo with the evidence the painter draws.
+OverlayDemo WithEvidence(StoredOverlay stored) {
+  OverlayDemo& demo = stored.demo;
+  demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, demo.decisions, stored.params);
+  return std::move(demo);
+}
+
+}  // namespace
+
+OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run) {
+  return WithEvidence(ReadStoredOverlay(db, domain, demo, run));
 }
 
 namespace {
@@ -306,6 +330,22 @@ std::optional<cv::Mat> DecodeFrame(Database& db, const DemoRecord& demo, int fra
   return image;
 }
 
+bool HasVideo(Database& db, const DemoRecord& demo) {
+  const auto video = db.ReadVideo(demo.id);
+  return video && !video->path.empty();
+}
+
+// The options of a painter of `data` showing `layers`, with its Renderer
+// started now, on a thread of its own, where its frames need GL (all of
+// them without video): beside computing the evidence and opening the video.
+OverlayOptions OptionsStartingGl(const OverlayDemo& data, const OverlayLayers& layers, bool has_video) {
+  OverlayOptions options;
+  options.layers = layers;
+  if (!has_video || OverlayNeedsGlOverVideo(data, layers))
+    options.renderer = std::make_shared<PendingRenderer>(OverlayRendererOptions(data, options));
+  return options;
+}
+
 void CheckFrame(const DemoRecord& demo, int frame, int num_frames) {
   if (frame < 0 || frame >= num_frames)
     throw std::out_of_range("frame " + std::to_string(frame) + " is outside demo " + demo.info.id + " (frames 0-" +
@@ -317,11 +357,10 @@ void CheckFrame(const DemoRecord& demo, int frame, int num_frames) {
 cv::Mat RenderOverlayFrame(Database& db, const DemoRecord& demo, const RunRecord* run, int frame,
                            const OverlayLayers& layers) {
   const Domain domain = db.ReadDomain();
-  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
-  CheckFrame(demo, frame, data.tracks.num_frames);
-  OverlayOptions options;
-  options.layers = layers;
-  OverlayPainter painter(std::move(data), options);
+  StoredOverlay stored = ReadStoredOverlay(db, domain, demo, run);
+  CheckFrame(demo, frame, stored.demo.tracks.num_frames);
+  const OverlayOptions options = OptionsStartingGl(stored.demo, layers, HasVideo(db, demo));
+  OverlayPainter painter(WithEvidence(std::move(stored)), options);
   const std::optional<cv::Mat> background = DecodeFrame(db, demo, frame);
   cv::Mat image;
   painter.DrawFrame(frame, background ? &*background : nullptr, image);
@@ -331,12 +370,11 @@ cv::Mat RenderOverlayFrame(Database& db, const DemoRecord& demo, const RunRecord
 cv::Mat RenderExplanationPicture(Database& db, const DemoRecord& demo, const RunRecord* run, int segment_index,
                                  const OverlayLayers& layers) {
   const Domain domain = db.ReadDomain();
-  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
-  if (segment_index < 0 || segment_index >= static_cast<int>(data.segments.size()))
+  StoredOverlay stored = ReadStoredOverlay(db, domain, demo, run);
+  if (segment_index < 0 || segment_index >= static_cast<int>(stored.demo.segments.size()))
     throw std::out_of_range("demo " + demo.info.id + " has no segment " + std::to_string(segment_index));
-  OverlayOptions options;
-  options.layers = layers;
-  OverlayPainter painter(std::move(data), options);
+  const OverlayOptions options = OptionsStartingGl(stored.demo, layers, HasVideo(db, demo));
+  OverlayPainter painter(WithEvidence(std::move(stored)), options);
   const std::optional<cv::Mat> background = DecodeFrame(db, demo, painter.KeyFrame(segment_index));
   cv::Mat image;
   painter.DrawExplanation(segment_index, background ? &*background : nullptr, image);
@@ -365,7 +403,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   RefuseExisting(out_path, options.force);
 
   const Domain domain = db.ReadDomain();
-  OverlayDemo data = ReadOverlayDemo(db, domain, demo, run);
+  // The evidence is computed on the first frame, beside GL's start and the
+  // first frames' decoding.
+  StoredOverlay stored = ReadStoredOverlay(db, domain, demo, run);
+  const OverlayDemo& data = stored.demo;
   const int num_frames = data.tracks.num_frames;
   const auto video = db.ReadVideo(demo.id);
   OverlayVideoResult result;
@@ -377,11 +418,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   if (result.width <= 0 || result.height <= 0)
     throw std::runtime_error("demo " + demo.info.id + " has no image size (its camera has no width and height)");
   // GL starts first, beside opening the video and the encoder.
-  OverlayOptions overlay_options;
-  overlay_options.layers = options.layers;
-  const bool has_video = video && !video->path.empty();
-  if (!has_video || OverlayNeedsGlOverVideo(data, options.layers))
-    overlay_options.renderer = std::make_shared<PendingRenderer>(OverlayRendererOptions(data, overlay_options));
+  const OverlayOptions overlay_options = OptionsStartingGl(data, options.layers, video && !video->path.empty());
   std::optional<FrameSource> source = OpenVideo(db, demo);
   result.video_background = source.has_value();
 
@@ -413,11 +450,11 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     ++result.frames;
     if (options.on_frame) options.on_frame();
   };
-  // Made on the first frame, once the decoder has started: its precomputing
-  // overlaps the first frames' decoding.
+  // Made on the first frame, once the decoder has started: the evidence and
+  // the painter's precomputing overlap the first frames' decoding.
   std::optional<OverlayPainter> painter_storage;
   const auto painter = [&]() -> OverlayPainter& {
-    if (!painter_storage) painter_storage.emplace(std::move(data), overlay_options);
+    if (!painter_storage) painter_storage.emplace(WithEvidence(std::move(stored)), overlay_options);
     return *painter_storage;
   };
   if (result.yuv_passthrough) {

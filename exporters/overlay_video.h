@@ -16,7 +16,8 @@
 namespace motive {
 
 /// The demo's overlay data: domain, camera, tracks, segments, labels and,
-/// with a run, its decisions (hull parameters from the run's parameters).
+/// with a run, its decisions; with its evidence computed as the run computed
+/// it (ComputeOverlayEvidence, the hull parameters from the run's parameters).
 OverlayDemo ReadOverlayDemo(Database& db, const Domain& domain, const DemoRecord& demo, const RunRecord* run);
 
 /// Frame `frame` of the demo with overlays, over its video frame (decoded

@@ -1,6 +1,5 @@
 #include "render/overlay.h"
 
-#include "reasoning/motion_predicate.h"
 #include "render/overlay_layer.h"
 
 #include <opencv2/imgproc.hpp>
@@ -518,46 +517,26 @@ struct OverlayPainter::State {
 void OverlayPainter::State::Precompute() {
   const int num_frames = demo.tracks.num_frames;
   const int num_segments = static_cast<int>(demo.segments.size());
-  for (const Segment& s : demo.segments)
-    if (s.start_frame < 0 || s.end_frame >= num_frames || s.end_frame < s.start_frame)
-      throw std::invalid_argument("overlay: demo " + demo.demo_id + " has a segment over frames " +
-                                  std::to_string(s.start_frame) + "-" + std::to_string(s.end_frame) +
-                                  " outside its " + std::to_string(num_frames) + " frames");
   moving_camera = demo.camera.frames.size() > 1;
 
   decision_of.assign(static_cast<size_t>(num_segments), nullptr);
-  bool any_blocked = false;
   for (const SegmentDecision& d : demo.decisions) {
     if (d.segment_index < 0 || d.segment_index >= num_segments) continue;
     decision_of[static_cast<size_t>(d.segment_index)] = &d;
-    any_blocked = any_blocked || !d.blocked.empty();
   }
-  if (demo.swept_hulls.empty() && any_blocked)
-    demo.swept_hulls = SegmentSweptHulls(demo.domain, demo.tracks, demo.segments,
-                                         MotionGeometry::Default(demo.swept_hull_max_poses),
-                                         demo.smoothing_half_window);
+  const std::vector<ConvexHull3>& swept_hulls = demo.evidence.swept_hulls;
   hull_meshes.assign(static_cast<size_t>(num_segments), TriangleMesh{});
   for (const SegmentDecision* d : decision_of) {
     if (d == nullptr) continue;
     for (int j : d->blocked) {
-      if (j < 0 || j >= num_segments || j >= static_cast<int>(demo.swept_hulls.size())) continue;
+      if (j < 0 || j >= num_segments) continue;
       TriangleMesh& mesh = hull_meshes[static_cast<size_t>(j)];
-      mesh.vertices = demo.swept_hulls[static_cast<size_t>(j)].vertices;
-      mesh.triangles = demo.swept_hulls[static_cast<size_t>(j)].triangles;
+      mesh.vertices = swept_hulls[static_cast<size_t>(j)].vertices;
+      mesh.triangles = swept_hulls[static_cast<size_t>(j)].triangles;
     }
   }
-
-  for (const Segment& s : demo.segments) {
-    std::optional<Eigen::Isometry3d> start, end;
-    try {
-      start = SegmentStartPose(demo.tracks, s);
-      end = SegmentEndPose(demo.tracks, s);
-    } catch (const std::invalid_argument&) {
-      // An object never seen has no pose to draw.
-    }
-    start_pose.push_back(start);
-    end_pose.push_back(end);
-  }
+  start_pose = demo.evidence.start_poses;
+  end_pose = demo.evidence.end_poses;
 
   for (const ObjectTrack& track : demo.tracks.tracks)
     trajectories.emplace_back(track.obj_id, SimplifiedTrajectory(track));
@@ -595,9 +574,10 @@ void OverlayPainter::State::Precompute() {
     outlines.push_back(std::move(outline));
   }
 
-  for (int f = 1; f < static_cast<int>(demo.timeline.atoms.size()); ++f) {
-    const auto& before = demo.timeline.atoms[static_cast<size_t>(f - 1)];
-    for (const std::string& atom : demo.timeline.atoms[static_cast<size_t>(f)])
+  const PredicateTimeline& timeline = demo.evidence.timeline;
+  for (int f = 1; f < static_cast<int>(timeline.atoms.size()); ++f) {
+    const auto& before = timeline.atoms[static_cast<size_t>(f - 1)];
+    for (const std::string& atom : timeline.atoms[static_cast<size_t>(f)])
       if (!std::binary_search(before.begin(), before.end(), atom)) onsets.push_back({f, atom});
   }
   BuildStrip();
@@ -1144,12 +1124,50 @@ RendererOptions OverlayRendererOptions(const OverlayDemo& demo, const OverlayOpt
   return renderer;
 }
 
+namespace {
+
+// What a painter needs of a demo: frames, a camera, segments within the
+// frames, and the evidence it draws (OverlayDemo::evidence).
+void CheckDemo(const OverlayDemo& demo) {
+  const std::string name = "overlay: demo " + demo.demo_id;
+  const int num_frames = demo.tracks.num_frames;
+  const size_t num_segments = demo.segments.size();
+  if (num_frames <= 0) throw std::invalid_argument(name + " has no frames");
+  if (demo.camera.frames.empty()) throw std::invalid_argument(name + " has no camera");
+  for (const Segment& s : demo.segments)
+    if (s.start_frame < 0 || s.end_frame >= num_frames || s.end_frame < s.start_frame)
+      throw std::invalid_argument(name + " has a segment over frames " + std::to_string(s.start_frame) + "-" +
+                                  std::to_string(s.end_frame) + " outside its " + std::to_string(num_frames) +
+                                  " frames");
+  const OverlayEvidence& evidence = demo.evidence;
+  const std::string missing = " (OverlayDemo::evidence is required: ComputeOverlayEvidence fills it)";
+  if (evidence.timeline.atoms.size() != static_cast<size_t>(num_frames))
+    throw std::invalid_argument(name + " is missing its predicate timeline: it has " +
+                                std::to_string(evidence.timeline.atoms.size()) + " frames of atoms for " +
+                                std::to_string(num_frames) + " frames" + missing);
+  if (evidence.start_poses.size() != num_segments || evidence.end_poses.size() != num_segments)
+    throw std::invalid_argument(name + " is missing the start and end poses of its segments: it has " +
+                                std::to_string(evidence.start_poses.size()) + " and " +
+                                std::to_string(evidence.end_poses.size()) + " for " + std::to_string(num_segments) +
+                                " segments" + missing);
+  for (const SegmentDecision& d : demo.decisions) {
+    if (d.segment_index < 0 || d.segment_index >= static_cast<int>(num_segments)) continue;
+    for (int j : d.blocked)
+      if (j >= 0 && j < static_cast<int>(num_segments) && static_cast<size_t>(j) >= evidence.swept_hulls.size())
+        throw std::invalid_argument(name + " is missing the swept hull of segment " + std::to_string(j) +
+                                    ", which segment " + std::to_string(d.segment_index) + " blocked: it has " +
+                                    std::to_string(evidence.swept_hulls.size()) + " swept hulls for " +
+                                    std::to_string(num_segments) + " segments" + missing);
+  }
+}
+
+}  // namespace
+
 OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.demo = std::move(demo);
   s.options = options;
-  if (s.demo.tracks.num_frames <= 0) throw std::invalid_argument("overlay: demo " + s.demo.demo_id + " has no frames");
-  if (s.demo.camera.frames.empty()) throw std::invalid_argument("overlay: demo " + s.demo.demo_id + " has no camera");
+  CheckDemo(s.demo);
   s.width = options.width > 0 ? options.width : s.demo.camera.width;
   s.height = options.height > 0 ? options.height : s.demo.camera.height;
   if (s.width <= 0 || s.height <= 0)
@@ -1163,7 +1181,6 @@ OverlayPainter::OverlayPainter(OverlayDemo demo, const OverlayOptions& options) 
   else if (OverlayNeedsGlOverVideo(s.demo, options.layers))
     s.pending_renderer = std::make_shared<PendingRenderer>(wanted);  // now, beside the precomputing
   s.scale = s.height / 480.0;
-  if (s.demo.timeline.atoms.empty()) s.demo.timeline = EvaluatePredicates(s.demo.domain, s.demo.tracks, s.demo.segments);
   s.Precompute();
 }
 

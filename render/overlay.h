@@ -3,15 +3,18 @@
 // swept hulls a segment blocked, the RRT* paths of both hypotheses of Eq. 2
 // from s and from q, start and end poses) and in 2-D on the read-back image
 // (labels, a timeline strip of segments and atoms). Takes plain data: the
-// caller reads the demo from the store and decodes the video.
+// caller reads the demo from the store, computes the evidence (the predicate
+// timeline, the swept hulls) and decodes the video; the painter only draws.
 //
 // Usage (one painter per demo; it owns one Renderer, so one thread):
 //   motive::OverlayDemo demo;            // domain, camera, tracks, segments, decisions, ...
+//   demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, demo.decisions);
 //   motive::OverlayPainter painter(std::move(demo), {});
 //   cv::Mat image;
 //   painter.DrawFrame(frame_index, &video_frame, image);  // nullptr: the rendered scene
 #pragma once
 
+#include "reasoning/overlay_evidence.h"
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/types.h"
@@ -61,16 +64,14 @@ struct OverlayDemo {
   std::vector<Segment> segments;
   /// A run's decisions (any order, matched by segment_index); may be empty.
   std::vector<SegmentDecision> decisions;
-  /// Per segment, the swept hull of its object along its trajectory. Left
-  /// empty, the painter computes the hulls of the segments a decision blocked
-  /// (SegmentSweptHulls with the two parameters below).
-  std::vector<ConvexHull3> swept_hulls;
-  int smoothing_half_window = 7;
-  int swept_hull_max_poses = 64;
   /// Per segment, a person's judgement ("intended", "unintended", "unsure") or empty.
   std::vector<std::string> labels;
-  /// Atoms on every frame; EvaluatePredicates is run when it is empty.
-  PredicateTimeline timeline;
+  /// What reasoning computed of the demo and the painter draws: the
+  /// predicate timeline (one set of atoms per frame), s and q of every
+  /// segment, the swept hulls of the segments a decision blocked. Required:
+  /// fill it with ComputeOverlayEvidence (reasoning/overlay_evidence.h); the
+  /// painter computes none of it.
+  OverlayEvidence evidence;
   /// Shown in the header, e.g. "run 3 (ours, seed 1)"; may be empty.
   std::string run_text;
 };
@@ -126,7 +127,10 @@ class OverlayPainter {
   /// waits for it, and frames that do not (over video, before any segment
   /// with hulls or poses) are drawn meanwhile. Throws std::invalid_argument
   /// for a demo without frames or camera, or whose segments lie outside its
-  /// frames; the drawing calls throw RenderError when GL could not start.
+  /// frames, or without the evidence it draws (a timeline of every frame,
+  /// s and q of every segment, the swept hulls of blocked segments), naming
+  /// what is missing; the
+  /// drawing calls throw RenderError when GL could not start.
   OverlayPainter(OverlayDemo demo, const OverlayOptions& options = {});
   ~OverlayPainter();
   OverlayPainter(const OverlayPainter&) = delete;

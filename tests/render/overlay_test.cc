@@ -49,6 +49,23 @@ Eigen::Isometry3d At(double x, double y) {
   return X_WO;
 }
 
+// The box's sweep, given rather than computed, so the pictures do not depend on Qhull.
+ConvexHull3 TheBoxsSweep() {
+  ConvexHull3 sweep;
+  const TriangleMesh sweep_mesh = Box({0.63, 0.10, 0.12});
+  for (const auto& v : sweep_mesh.vertices) sweep.vertices.push_back(v + Eigen::Vector3d(0.535, 0.30, 0.0));
+  sweep.triangles = sweep_mesh.triangles;
+  return sweep;
+}
+
+// The demo with its evidence computed as ReadOverlayDemo computes it (the
+// timeline, s and q), but for the swept hulls: the box's given sweep.
+OverlayDemo WithEvidence(OverlayDemo demo) {
+  demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, {});
+  demo.evidence.swept_hulls = {ConvexHull3{}, TheBoxsSweep()};
+  return demo;
+}
+
 // A table 1 m × 0.6 m with a workspace and a storage region; a bowl (1) is
 // moved out of the way (frames 5-20) of a box (2) that then goes to storage
 // (frames 26-36), seen from the front and above.
@@ -121,15 +138,9 @@ OverlayDemo TinyDemo() {
   stored.decision = "task";
   stored.margin = std::numeric_limits<double>::infinity();
   demo.decisions = {moved, stored};
-  // The box's sweep, given rather than computed, so the picture does not depend on Qhull.
-  ConvexHull3 sweep;
-  const TriangleMesh sweep_mesh = Box({0.63, 0.10, 0.12});
-  for (const auto& v : sweep_mesh.vertices) sweep.vertices.push_back(v + Eigen::Vector3d(0.535, 0.30, 0.0));
-  sweep.triangles = sweep_mesh.triangles;
-  demo.swept_hulls = {ConvexHull3{}, sweep};
   demo.labels = {"unintended", ""};
   demo.run_text = "run 1";
-  return demo;
+  return WithEvidence(std::move(demo));
 }
 
 // Where the tracker put the bowl at frame 12, rejected by the track filter
@@ -147,7 +158,7 @@ OverlayDemo TinyDemoWithARejection() {
   rejected.score = 0.4;
   rejected.reason = "0.27 m from the robust fit of its neighbours (allowed 0.05 m)";
   bowl.rejected = {rejected};
-  return demo;
+  return WithEvidence(std::move(demo));  // of the changed track
 }
 
 // A video frame stand-in: a smooth gradient, nothing like the overlay colours.
@@ -303,12 +314,44 @@ TEST(Overlay, BadRequestsThrow) {
   EXPECT_THROW(OverlayPainter{no_camera}, std::invalid_argument);
 }
 
-// Without given hulls the painter sweeps them itself (Qhull), and draws them.
-TEST(Overlay, ComputesTheBlockedHullWhenNotGiven) {
+// The painter draws the evidence it is given and computes none: without
+// the timeline, s and q, or the hull of a blocked segment it refuses,
+// naming what is missing.
+TEST(Overlay, MissingEvidenceThrowsNamingIt) {
+  const auto refusal = [](const OverlayDemo& demo) {
+    try {
+      OverlayPainter painter(demo);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  OverlayDemo no_timeline = TinyDemo();
+  no_timeline.evidence.timeline.atoms.clear();
+  EXPECT_THAT(refusal(no_timeline), HasSubstr("predicate timeline"));
+  OverlayDemo short_timeline = TinyDemo();
+  short_timeline.evidence.timeline.atoms.pop_back();
+  EXPECT_THAT(refusal(short_timeline), HasSubstr("predicate timeline"));
+  OverlayDemo no_poses = TinyDemo();
+  no_poses.evidence.start_poses.clear();
+  EXPECT_THAT(refusal(no_poses), HasSubstr("start and end poses"));
+  OverlayDemo no_hulls = TinyDemo();
+  no_hulls.evidence.swept_hulls.clear();
+  EXPECT_THAT(refusal(no_hulls), HasSubstr("swept hull of segment 1"));
+  // Without a blocked segment no hull is needed.
+  no_hulls.decisions[0].blocked.clear();
+  EXPECT_EQ(refusal(no_hulls), "accepted");
+}
+
+// The evidence as ReadOverlayDemo computes it sweeps the blocked segment's
+// hull (Qhull), and the painter draws it.
+TEST(Overlay, DrawsTheComputedBlockedHull) {
   OverlayOptions options;
   options.layers = OverlayLayers::Parse("hulls");
   OverlayDemo demo = TinyDemo();
-  demo.swept_hulls.clear();
+  demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, demo.decisions);
+  ASSERT_EQ(demo.evidence.swept_hulls.size(), 2u);
+  EXPECT_FALSE(demo.evidence.swept_hulls[1].empty());
   OverlayPainter painter(demo, options);
   const cv::Mat background = Background();
   cv::Mat image;
@@ -450,6 +493,7 @@ TEST(OverlayRejected, FaintInTheFramesAfter) {
 TEST(OverlayRejected, TheLayerTurnsOff) {
   OverlayDemo without = TinyDemoWithARejection();
   without.tracks.tracks[0].rejected.clear();
+  without = WithEvidence(std::move(without));
   OverlayOptions off;
   off.layers = OverlayLayers::Parse("regions,trajectories,hulls,paths,poses,labels,timeline");
   ASSERT_FALSE(off.layers.rejected);
