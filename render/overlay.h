@@ -18,42 +18,18 @@
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/types.h"
+#include "render/layer_selection.h"
+#include "render/overlay_gl.h"
 #include "render/overlay_layer.h"
 #include "render/scene_renderer.h"
 
 #include <opencv2/core.hpp>
 
-#include <future>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace motive {
-
-/// Which layers an overlay shows (`--layers regions,trajectories,...`).
-struct OverlayLayers {
-  bool regions = true;       ///< region outlines and names on the table
-  bool trajectories = true;  ///< each object's observed path so far, fading with age
-  bool hulls = true;         ///< swept hulls of the later motions a moving segment blocked
-  bool paths = true;         ///< RRT* paths of the task and motion hypotheses, from s and from q
-  bool poses = true;         ///< ghosts and markers at the moving segment's s and q
-  /// Observations the track filter rejected (ObjectTrack::rejected): a red ×
-  /// at the reported position, joined by a dashed line to the pose used at
-  /// that frame and named with the reason; fainter for recent frames; red
-  /// ticks on the timeline strip at every rejected frame.
-  bool rejected = true;
-  bool labels = true;        ///< object names, the segment's decision, a header line
-  bool timeline = true;      ///< the strip along the bottom: segments by decision, frame, atoms
-
-  /// Every layer name, in drawing order.
-  static const std::vector<std::string>& Names();
-  static OverlayLayers None();
-  /// Parses a comma-separated list of layer names, or "all" or "none";
-  /// throws std::invalid_argument naming an unknown layer and the known ones.
-  static OverlayLayers Parse(const std::string& comma_separated);
-  /// The comma-separated names of the layers that are on.
-  std::string ToString() const;
-};
 
 /// One demo as the overlay needs it, as plain data.
 struct OverlayDemo {
@@ -76,22 +52,7 @@ struct OverlayDemo {
   std::string run_text;
 };
 
-/// A Renderer being made on a thread of its own: loading the GL driver and
-/// compiling shaders is the dearest step before an overlay's first frame,
-/// and a caller can start it before reading and opening everything else.
-class PendingRenderer {
- public:
-  /// Starts the thread (the renderer is warmed up and its context released).
-  explicit PendingRenderer(const RendererOptions& options);
-  /// Waits for the renderer; rethrows its RenderError. Once only.
-  std::unique_ptr<Renderer> Take();
-  const RendererOptions& options() const { return options_; }
-
- private:
-  RendererOptions options_;
-  std::future<std::unique_ptr<Renderer>> future_;
-};
-
+/// How a painter draws: its layers, the image size, the trajectories' fade.
 struct OverlayOptions {
   OverlayLayers layers;
   int width = 0;   ///< image size; 0: the camera's
