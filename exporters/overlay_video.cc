@@ -202,12 +202,18 @@ bool Unshared(const Yuv420Frame& f) { return Unshared(f.y) && Unshared(f.u) && U
 // thread, the GL context's), encoding. The decoder starts first and runs
 // ahead while the evidence is computed (hulls swept) and GL starts; bounded
 // queues keep memory flat, and written frames go back to the decoder (no
-// page faults from fresh buffers). read(frame index, Frame&) (throws where the source
-// ends early), draw(frame index, Frame&) (the decoded frame, drawn in place;
-// empty without decoding), write(const Frame&).
+// page faults from fresh buffers). read(frame index, Frame&) (throws where
+// the source ends early), draw(frame index, Frame&) (the decoded frame,
+// drawn in place; empty without decoding), write(const Frame&).
 template <typename Frame, typename Read, typename Draw, typename Write>
 void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, FirstError& error) {
   BoundedQueue<Frame> decoded(24), drawn(4), recycled(12);
+  // A decoder's or encoder's error stops the other stages.
+  const auto fail = [&] {
+    error.Set(std::current_exception());
+    decoded.Close();
+    drawn.Close();
+  };
   std::thread decoder([&] {
     pthread_setname_np(pthread_self(), "motive-decode");  // for top and perf
     try {
@@ -219,9 +225,7 @@ void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, F
         }
       }
     } catch (...) {
-      error.Set(std::current_exception());
-      decoded.Close();
-      drawn.Close();
+      fail();
     }
     decoded.Close();
   });
@@ -234,9 +238,7 @@ void RunStages(int num_frames, bool decode, Read read, Draw draw, Write write, F
         if (Unshared(*frame)) recycled.TryPush(std::move(*frame));
       }
     } catch (...) {
-      error.Set(std::current_exception());
-      decoded.Close();
-      drawn.Close();
+      fail();
     }
   });
   try {
@@ -429,6 +431,11 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
   const std::string partial = out_path + ".partial.mp4";
   std::error_code ignored;
   std::optional<Mp4Writer> writer;
+  // On failure nothing is left behind.
+  const auto discard = [&] {
+    writer.reset();
+    fs::remove(partial, ignored);
+  };
   try {
     Mp4WriterSettings settings;
     if (result.yuv_passthrough) settings.colour = source->colour();
@@ -439,8 +446,7 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     settings.crf = options.crf;
     writer.emplace(partial, settings);
   } catch (const std::runtime_error& e) {
-    writer.reset();
-    fs::remove(partial, ignored);
+    discard();
     throw std::runtime_error(NamingTheOutput(e.what(), partial, out_path));
   }
   result.codec = writer->codec();
@@ -500,12 +506,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
                                " frames of " + out_path);
     fs::rename(partial, out_path);
   } catch (const std::runtime_error& e) {
-    writer.reset();
-    fs::remove(partial, ignored);
+    discard();
     throw std::runtime_error(NamingTheOutput(e.what(), partial, out_path));
   } catch (...) {
-    writer.reset();
-    fs::remove(partial, ignored);
+    discard();
     throw;
   }
   return result;

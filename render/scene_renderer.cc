@@ -150,18 +150,28 @@ out vec4 o_color;
 void main() { o_color = vec4(texture(u_image, v_uv).bgr, 1.0); }
 )";
 
+// Throws RenderError("<failure>: <info log>") when `object` (a shader or a
+// program) did not build by its `status` (GL_COMPILE_STATUS, GL_LINK_STATUS),
+// deleting it first; get_iv, get_log, remove: glGetShaderiv,
+// glGetShaderInfoLog, glDeleteShader or their program counterparts.
+template <typename GetIv, typename GetLog, typename Remove>
+void ThrowUnlessBuilt(GLuint object, GLenum status, GetIv get_iv, GetLog get_log, Remove remove,
+                      const std::string& failure) {
+  GLint ok = GL_FALSE;
+  get_iv(object, status, &ok);
+  if (ok == GL_TRUE) return;
+  char log[2048] = {0};
+  get_log(object, sizeof log, nullptr, log);
+  remove(object);
+  throw RenderError(failure + ": " + log);
+}
+
 GLuint CompileShader(GLenum type, const char* source, const char* name) {
   const GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {0};
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
-    throw RenderError(std::string("cannot compile the ") + name + " shader: " + log);
-  }
+  ThrowUnlessBuilt(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader,
+                   std::string("cannot compile the ") + name + " shader");
   return shader;
 }
 
@@ -174,14 +184,8 @@ GLuint LinkProgram(const char* vertex_source, const char* fragment_source, const
   glLinkProgram(program);
   glDeleteShader(vertex);
   glDeleteShader(fragment);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {0};
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    glDeleteProgram(program);
-    throw RenderError(std::string("cannot link the ") + name + " shader program: " + log);
-  }
+  ThrowUnlessBuilt(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram,
+                   std::string("cannot link the ") + name + " shader program");
   return program;
 }
 

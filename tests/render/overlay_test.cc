@@ -11,6 +11,8 @@
 // writes the actual picture to build/test-output/ for inspection.
 #include "render/overlay.h"
 
+#include "render/render_test_scene.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -30,18 +32,8 @@ constexpr int kHeight = 240;
 constexpr int kPixelTolerance = 40;
 constexpr double kMaxDifferingFraction = 0.01;
 
-TriangleMesh Box(const Eigen::Vector3d& size) {
-  TriangleMesh mesh;
-  // Origin at the bottom face's centre, as the kitchen's objects.
-  for (int i = 0; i < 8; ++i)
-    mesh.vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 1.0 : 0.0) * size.z());
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    mesh.triangles.emplace_back(f[0], f[1], f[2]);
-    mesh.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return mesh;
-}
+// Origin at the bottom face's centre, as the kitchen's objects.
+TriangleMesh Box(const Eigen::Vector3d& size) { return test::BoxMesh(size, 0.0); }
 
 Eigen::Isometry3d At(double x, double y) {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
@@ -83,16 +75,9 @@ OverlayDemo TinyDemo() {
   ObjectModel box{"box", 2, false, false, "", Box({0.06, 0.10, 0.12}), {}, 0.0, {}};
   domain.objects = {bowl, box};
 
-  const Eigen::Vector3d eye(0.5, -0.35, 0.6), target(0.5, 0.3, 0.0);
-  const Eigen::Vector3d z_C = (target - eye).normalized();
-  const Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y_C = z_C.cross(x_C);
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << x_C, y_C, z_C;
-  X_WC.translation() = eye;
-  CameraFrame camera;
-  camera.K << 260.0, 0.0, 159.5, 0.0, 260.0, 119.5, 0.0, 0.0, 1.0;
-  camera.X_CW = X_WC.inverse();
+  Eigen::Matrix3d K;
+  K << 260.0, 0.0, 159.5, 0.0, 260.0, 119.5, 0.0, 0.0, 1.0;
+  const CameraFrame camera = test::LookAt({0.5, -0.35, 0.6}, {0.5, 0.3, 0.0}, K);
   demo.camera.frames = {camera};
   demo.camera.width = kWidth;
   demo.camera.height = kHeight;

@@ -1,5 +1,7 @@
 #include "render/scene_renderer.h"
 
+#include "render/render_test_scene.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -15,32 +17,13 @@ using ::testing::HasSubstr;
 constexpr int kWidth = 640;
 constexpr int kHeight = 480;
 
-TriangleMesh Box(const Eigen::Vector3d& size) {
-  TriangleMesh mesh;
-  for (int i = 0; i < 8; ++i)
-    mesh.vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
-                               (i & 4 ? 0.5 : -0.5) * size.z());
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    mesh.triangles.emplace_back(f[0], f[1], f[2]);
-    mesh.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return mesh;
-}
+TriangleMesh Box(const Eigen::Vector3d& size) { return test::BoxMesh(size, -0.5); }
 
 // OpenCV camera at `eye` looking at `target`, world z up.
 CameraFrame LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z_C = (target - eye).normalized();
-  const Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y_C = z_C.cross(x_C);
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << x_C, y_C, z_C;
-  X_WC.translation() = eye;
-  CameraFrame camera;
-  camera.K << 610.0, 0.0, 318.4, 0.0, 600.0, 243.7, 0.0, 0.0, 1.0;
-  camera.X_CW = X_WC.inverse();
-  return camera;
+  Eigen::Matrix3d K;
+  K << 610.0, 0.0, 318.4, 0.0, 600.0, 243.7, 0.0, 0.0, 1.0;
+  return test::LookAt(eye, target, K);
 }
 
 // Independent of the renderer: pixel = K · X_CW · p, as cv::projectPoints.
