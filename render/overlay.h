@@ -3,54 +3,33 @@
 // swept hulls a segment blocked, the RRT* paths of both hypotheses of Eq. 2
 // from s and from q, start and end poses) and in 2-D on the read-back image
 // (labels, a timeline strip of segments and atoms). Takes plain data: the
-// caller reads the demo from the store and decodes the video.
+// caller reads the demo from the store, computes the evidence (the predicate
+// timeline, the swept hulls) and decodes the video; the painter only draws.
 //
 // Usage (one painter per demo; it owns one Renderer, so one thread):
 //   motive::OverlayDemo demo;            // domain, camera, tracks, segments, decisions, ...
+//   demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, demo.decisions);
 //   motive::OverlayPainter painter(std::move(demo), {});
 //   cv::Mat image;
 //   painter.DrawFrame(frame_index, &video_frame, image);  // nullptr: the rendered scene
 #pragma once
 
+#include "reasoning/overlay_evidence.h"
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/types.h"
+#include "render/layer_selection.h"
+#include "render/overlay_gl.h"
 #include "render/overlay_layer.h"
 #include "render/scene_renderer.h"
 
 #include <opencv2/core.hpp>
 
-#include <future>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace motive {
-
-/// Which layers an overlay shows (`--layers regions,trajectories,...`).
-struct OverlayLayers {
-  bool regions = true;       ///< region outlines and names on the table
-  bool trajectories = true;  ///< each object's observed path so far, fading with age
-  bool hulls = true;         ///< swept hulls of the later motions a moving segment blocked
-  bool paths = true;         ///< RRT* paths of the task and motion hypotheses, from s and from q
-  bool poses = true;         ///< ghosts and markers at the moving segment's s and q
-  /// Observations the track filter rejected (ObjectTrack::rejected): a red ×
-  /// at the reported position, joined by a dashed line to the pose used at
-  /// that frame and named with the reason; fainter for recent frames; red
-  /// ticks on the timeline strip at every rejected frame.
-  bool rejected = true;
-  bool labels = true;        ///< object names, the segment's decision, a header line
-  bool timeline = true;      ///< the strip along the bottom: segments by decision, frame, atoms
-
-  /// Every layer name, in drawing order.
-  static const std::vector<std::string>& Names();
-  static OverlayLayers None();
-  /// Parses a comma-separated list of layer names, or "all" or "none";
-  /// throws std::invalid_argument naming an unknown layer and the known ones.
-  static OverlayLayers Parse(const std::string& comma_separated);
-  /// The comma-separated names of the layers that are on.
-  std::string ToString() const;
-};
 
 /// One demo as the overlay needs it, as plain data.
 struct OverlayDemo {
@@ -61,36 +40,19 @@ struct OverlayDemo {
   std::vector<Segment> segments;
   /// A run's decisions (any order, matched by segment_index); may be empty.
   std::vector<SegmentDecision> decisions;
-  /// Per segment, the swept hull of its object along its trajectory. Left
-  /// empty, the painter computes the hulls of the segments a decision blocked
-  /// (SegmentSweptHulls with the two parameters below).
-  std::vector<ConvexHull3> swept_hulls;
-  int smoothing_half_window = 7;
-  int swept_hull_max_poses = 64;
   /// Per segment, a person's judgement ("intended", "unintended", "unsure") or empty.
   std::vector<std::string> labels;
-  /// Atoms on every frame; EvaluatePredicates is run when it is empty.
-  PredicateTimeline timeline;
+  /// What reasoning computed of the demo and the painter draws: the
+  /// predicate timeline (one set of atoms per frame), s and q of every
+  /// segment, the swept hulls of the segments a decision blocked. Required:
+  /// fill it with ComputeOverlayEvidence (reasoning/overlay_evidence.h); the
+  /// painter computes none of it.
+  OverlayEvidence evidence;
   /// Shown in the header, e.g. "run 3 (ours, seed 1)"; may be empty.
   std::string run_text;
 };
 
-/// A Renderer being made on a thread of its own: loading the GL driver and
-/// compiling shaders is the dearest step before an overlay's first frame,
-/// and a caller can start it before reading and opening everything else.
-class PendingRenderer {
- public:
-  /// Starts the thread (the renderer is warmed up and its context released).
-  explicit PendingRenderer(const RendererOptions& options);
-  /// Waits for the renderer; rethrows its RenderError. Once only.
-  std::unique_ptr<Renderer> Take();
-  const RendererOptions& options() const { return options_; }
-
- private:
-  RendererOptions options_;
-  std::future<std::unique_ptr<Renderer>> future_;
-};
-
+/// How a painter draws: its layers, the image size, the trajectories' fade.
 struct OverlayOptions {
   OverlayLayers layers;
   int width = 0;   ///< image size; 0: the camera's
@@ -126,7 +88,10 @@ class OverlayPainter {
   /// waits for it, and frames that do not (over video, before any segment
   /// with hulls or poses) are drawn meanwhile. Throws std::invalid_argument
   /// for a demo without frames or camera, or whose segments lie outside its
-  /// frames; the drawing calls throw RenderError when GL could not start.
+  /// frames, or without the evidence it draws (a timeline of every frame,
+  /// s and q of every segment, the swept hulls of blocked segments), naming
+  /// what is missing; the
+  /// drawing calls throw RenderError when GL could not start.
   OverlayPainter(OverlayDemo demo, const OverlayOptions& options = {});
   ~OverlayPainter();
   OverlayPainter(const OverlayPainter&) = delete;

@@ -11,6 +11,8 @@
 // writes the actual picture to build/test-output/ for inspection.
 #include "render/overlay.h"
 
+#include "render/render_test_scene.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -30,23 +32,30 @@ constexpr int kHeight = 240;
 constexpr int kPixelTolerance = 40;
 constexpr double kMaxDifferingFraction = 0.01;
 
-TriangleMesh Box(const Eigen::Vector3d& size) {
-  TriangleMesh mesh;
-  // Origin at the bottom face's centre, as the kitchen's objects.
-  for (int i = 0; i < 8; ++i)
-    mesh.vertices.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(), (i & 4 ? 1.0 : 0.0) * size.z());
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    mesh.triangles.emplace_back(f[0], f[1], f[2]);
-    mesh.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return mesh;
-}
+// Origin at the bottom face's centre, as the kitchen's objects.
+TriangleMesh Box(const Eigen::Vector3d& size) { return test::BoxMesh(size, 0.0); }
 
 Eigen::Isometry3d At(double x, double y) {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = Eigen::Vector3d(x, y, 0.0);
   return X_WO;
+}
+
+// The box's sweep, given rather than computed, so the pictures do not depend on Qhull.
+ConvexHull3 TheBoxsSweep() {
+  ConvexHull3 sweep;
+  const TriangleMesh sweep_mesh = Box({0.63, 0.10, 0.12});
+  for (const auto& v : sweep_mesh.vertices) sweep.vertices.push_back(v + Eigen::Vector3d(0.535, 0.30, 0.0));
+  sweep.triangles = sweep_mesh.triangles;
+  return sweep;
+}
+
+// The demo with its evidence computed as ReadOverlayDemo computes it (the
+// timeline, s and q), but for the swept hulls: the box's given sweep.
+OverlayDemo WithEvidence(OverlayDemo demo) {
+  demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, {});
+  demo.evidence.swept_hulls = {ConvexHull3{}, TheBoxsSweep()};
+  return demo;
 }
 
 // A table 1 m × 0.6 m with a workspace and a storage region; a bowl (1) is
@@ -66,16 +75,9 @@ OverlayDemo TinyDemo() {
   ObjectModel box{"box", 2, false, false, "", Box({0.06, 0.10, 0.12}), {}, 0.0, {}};
   domain.objects = {bowl, box};
 
-  const Eigen::Vector3d eye(0.5, -0.35, 0.6), target(0.5, 0.3, 0.0);
-  const Eigen::Vector3d z_C = (target - eye).normalized();
-  const Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ()).normalized();
-  const Eigen::Vector3d y_C = z_C.cross(x_C);
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << x_C, y_C, z_C;
-  X_WC.translation() = eye;
-  CameraFrame camera;
-  camera.K << 260.0, 0.0, 159.5, 0.0, 260.0, 119.5, 0.0, 0.0, 1.0;
-  camera.X_CW = X_WC.inverse();
+  Eigen::Matrix3d K;
+  K << 260.0, 0.0, 159.5, 0.0, 260.0, 119.5, 0.0, 0.0, 1.0;
+  const CameraFrame camera = test::LookAt({0.5, -0.35, 0.6}, {0.5, 0.3, 0.0}, K);
   demo.camera.frames = {camera};
   demo.camera.width = kWidth;
   demo.camera.height = kHeight;
@@ -121,15 +123,9 @@ OverlayDemo TinyDemo() {
   stored.decision = "task";
   stored.margin = std::numeric_limits<double>::infinity();
   demo.decisions = {moved, stored};
-  // The box's sweep, given rather than computed, so the picture does not depend on Qhull.
-  ConvexHull3 sweep;
-  const TriangleMesh sweep_mesh = Box({0.63, 0.10, 0.12});
-  for (const auto& v : sweep_mesh.vertices) sweep.vertices.push_back(v + Eigen::Vector3d(0.535, 0.30, 0.0));
-  sweep.triangles = sweep_mesh.triangles;
-  demo.swept_hulls = {ConvexHull3{}, sweep};
   demo.labels = {"unintended", ""};
   demo.run_text = "run 1";
-  return demo;
+  return WithEvidence(std::move(demo));
 }
 
 // Where the tracker put the bowl at frame 12, rejected by the track filter
@@ -147,7 +143,7 @@ OverlayDemo TinyDemoWithARejection() {
   rejected.score = 0.4;
   rejected.reason = "0.27 m from the robust fit of its neighbours (allowed 0.05 m)";
   bowl.rejected = {rejected};
-  return demo;
+  return WithEvidence(std::move(demo));  // of the changed track
 }
 
 // A video frame stand-in: a smooth gradient, nothing like the overlay colours.
@@ -303,12 +299,44 @@ TEST(Overlay, BadRequestsThrow) {
   EXPECT_THROW(OverlayPainter{no_camera}, std::invalid_argument);
 }
 
-// Without given hulls the painter sweeps them itself (Qhull), and draws them.
-TEST(Overlay, ComputesTheBlockedHullWhenNotGiven) {
+// The painter draws the evidence it is given and computes none: without
+// the timeline, s and q, or the hull of a blocked segment it refuses,
+// naming what is missing.
+TEST(Overlay, MissingEvidenceThrowsNamingIt) {
+  const auto refusal = [](const OverlayDemo& demo) {
+    try {
+      OverlayPainter painter(demo);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  OverlayDemo no_timeline = TinyDemo();
+  no_timeline.evidence.timeline.atoms.clear();
+  EXPECT_THAT(refusal(no_timeline), HasSubstr("predicate timeline"));
+  OverlayDemo short_timeline = TinyDemo();
+  short_timeline.evidence.timeline.atoms.pop_back();
+  EXPECT_THAT(refusal(short_timeline), HasSubstr("predicate timeline"));
+  OverlayDemo no_poses = TinyDemo();
+  no_poses.evidence.start_poses.clear();
+  EXPECT_THAT(refusal(no_poses), HasSubstr("start and end poses"));
+  OverlayDemo no_hulls = TinyDemo();
+  no_hulls.evidence.swept_hulls.clear();
+  EXPECT_THAT(refusal(no_hulls), HasSubstr("swept hull of segment 1"));
+  // Without a blocked segment no hull is needed.
+  no_hulls.decisions[0].blocked.clear();
+  EXPECT_EQ(refusal(no_hulls), "accepted");
+}
+
+// The evidence as ReadOverlayDemo computes it sweeps the blocked segment's
+// hull (Qhull), and the painter draws it.
+TEST(Overlay, DrawsTheComputedBlockedHull) {
   OverlayOptions options;
   options.layers = OverlayLayers::Parse("hulls");
   OverlayDemo demo = TinyDemo();
-  demo.swept_hulls.clear();
+  demo.evidence = ComputeOverlayEvidence(demo.domain, demo.tracks, demo.segments, demo.decisions);
+  ASSERT_EQ(demo.evidence.swept_hulls.size(), 2u);
+  EXPECT_FALSE(demo.evidence.swept_hulls[1].empty());
   OverlayPainter painter(demo, options);
   const cv::Mat background = Background();
   cv::Mat image;
@@ -450,6 +478,7 @@ TEST(OverlayRejected, FaintInTheFramesAfter) {
 TEST(OverlayRejected, TheLayerTurnsOff) {
   OverlayDemo without = TinyDemoWithARejection();
   without.tracks.tracks[0].rejected.clear();
+  without = WithEvidence(std::move(without));
   OverlayOptions off;
   off.layers = OverlayLayers::Parse("regions,trajectories,hulls,paths,poses,labels,timeline");
   ASSERT_FALSE(off.layers.rejected);
