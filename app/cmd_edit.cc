@@ -9,6 +9,7 @@
 #include "app/pipeline.h"
 #include "app/table.h"
 #include "reasoning/agreement.h"
+#include "reasoning/text_format.h"
 
 #include <nlohmann/json.hpp>
 
@@ -23,20 +24,9 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fixed(double value, int digits = 3) {
-  if (std::isnan(value)) return "-";
-  if (!std::isfinite(value)) return value > 0 ? "∞" : "−∞";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
+std::string Fixed(double value, int digits = 3) { return FormatFixed(value, digits); }
 
 json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
-
-std::string ObjectName(const Domain& domain, int obj_id) {
-  const ObjectModel* o = domain.FindObjectById(obj_id);
-  return o ? o->name : "object " + std::to_string(obj_id);
-}
 
 int ParseIndex(const std::string& text, const std::string& command) {
   size_t used = 0;
@@ -314,7 +304,7 @@ std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>
       row.demo = demo.info.id;
       row.index = static_cast<int>(i);
       row.segment_id = s.id;
-      row.object = ObjectName(domain, s.obj_id);
+      row.object = domain.ObjectName(s.obj_id);
       row.start = s.start_frame;
       row.end = s.end_frame;
       row.origin = s.origin == SegmentOrigin::kEdited ? "edited" : "automatic";

@@ -3,8 +3,7 @@
 #include "exporters/mp4_writer.h"
 #include "exporters/png_io.h"
 #include "exporters/video_reader.h"
-
-#include <nlohmann/json.hpp>
+#include "store/demo_snapshot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -295,13 +294,9 @@ StoredOverlay ReadStoredOverlay(Database& db, const Domain& domain, const DemoRe
       stale = stale || stored.stale;
     }
     // The hulls are drawn as the run computed them.
-    const nlohmann::json params = nlohmann::json::parse(run->params_json, nullptr, false);
-    if (params.is_object()) {
-      if (params.contains("smoothing_half_window") && params["smoothing_half_window"].is_number())
-        stored_overlay.params.smoothing_half_window = params["smoothing_half_window"].get<int>();
-      if (params.contains("swept_hull_max_poses") && params["swept_hull_max_poses"].is_number())
-        stored_overlay.params.swept_hull_max_poses = params["swept_hull_max_poses"].get<int>();
-    }
+    const ReasoningParams params = RunReasoningParams(*run);
+    stored_overlay.params.smoothing_half_window = params.smoothing_half_window;
+    stored_overlay.params.swept_hull_max_poses = params.swept_hull_max_poses;
     overlay.run_text = "run " + std::to_string(run->id) + " (" + run->method + ")" + (stale ? " STALE" : "");
   }
   return stored_overlay;

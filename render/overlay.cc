@@ -4,6 +4,7 @@
 // text_sprites, the 3-D layer through overlay_gl).
 #include "render/overlay.h"
 
+#include "reasoning/text_format.h"
 #include "render/overlay_layer.h"
 #include "render/overlay_marks.h"
 #include "render/overlay_strokes.h"
@@ -54,13 +55,7 @@ void DrawDot(OverlayLayer& layer, cv::Point centre, int outer_radius, const cv::
              kSubpixelBits);
 }
 
-std::string Number(double value, int digits = 2) {
-  if (std::isnan(value)) return "n/a";
-  if (!std::isfinite(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
+std::string Number(double value, int digits = 2) { return FormatFixed(value, digits, {"n/a", "inf", "-inf"}); }
 
 }  // namespace
 

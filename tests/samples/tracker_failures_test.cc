@@ -6,6 +6,7 @@
 #include "samples/kitchen.h"
 
 #include "exporters/bundle_reader.h"
+#include "reasoning/numeric.h"
 #include "render/mesh_io.h"
 #include "samples/procedural_meshes.h"
 
@@ -31,8 +32,6 @@ namespace motive {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
