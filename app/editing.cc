@@ -25,6 +25,8 @@ struct SegmentState {
   Segment segment;
   std::optional<LabelRecord> label;
 };
+using States = std::vector<SegmentState>;
+using Segments = std::vector<Segment>;
 
 std::string CommandName(const std::string& kind) {
   std::string name = kind;
@@ -284,34 +286,56 @@ EditOutcome CommitEdit(Database& db, const DemoContext& c, const std::string& ki
   return outcome;
 }
 
+/// "N (start–end)": where an edited segment now stands among `now`.
+std::string IndexAndFrames(const Segments& now, const SegmentState& state) {
+  return std::to_string(IndexOfSegment(now, state.segment.id)) + " (" +
+         Frames(state.segment.start_frame, state.segment.end_frame) + ")";
+}
+
 std::string Describe(const DemoContext& c, int index, const Segment& s) {
   return "demo " + c.demo.info.id + " segment " + std::to_string(index) + " (" + c.domain.ObjectName(s.obj_id) +
          ")";
 }
 
+/// One edit of `demo` in one transaction: reads its context (LoadDemo),
+/// runs `edit` on it and commits what it wrote; nothing is written when it throws.
+template <class Edit>
+EditOutcome EditDemo(Database& db, const std::string& demo, const std::string& command, bool geometry,
+                     const Edit& edit) {
+  Transaction tx(db);
+  const DemoContext c = LoadDemo(db, demo, command, geometry);
+  EditOutcome outcome = edit(c);
+  tx.Commit();
+  return outcome;
+}
+
+template <class Edit>
+EditOutcome EditDemo(Database& db, const std::string& demo, const std::string& command, const Edit& edit) {
+  return EditDemo(db, demo, command, /*geometry=*/true, edit);
+}
+
 EditOutcome ChangeFrames(Database& db, const std::string& demo, int index, const std::string& kind,
                          const std::function<void(Segment&)>& change) {
   const std::string command = CommandName(kind);
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
-  const Segment& old = SegmentAt(c, index, command);
-  Segment moved = old;
-  change(moved);
-  moved.origin = SegmentOrigin::kEdited;
-  if (SameGeometry(moved, old))
-    throw CommandError(command + ": " + Describe(c, index, old) + " already spans frames " +
-                       Frames(old.start_frame, old.end_frame));
-  CheckSegment(c, moved, {old.id}, command);
-  const SegmentState before = CurrentState(c, old);
-  SegmentState after = before;
-  after.segment = moved;
-  EditOutcome outcome = CommitEdit(db, c, kind, {before}, {after}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
-    const int index_now = IndexOfSegment(now, a.front().segment.id);
-    return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " → " +
-           Frames(moved.start_frame, moved.end_frame) + (index_now != index ? " (now segment " + std::to_string(index_now) + ")" : "");
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const Segment& old = SegmentAt(c, index, command);
+    Segment moved = old;
+    change(moved);
+    moved.origin = SegmentOrigin::kEdited;
+    if (SameGeometry(moved, old))
+      throw CommandError(command + ": " + Describe(c, index, old) + " already spans frames " +
+                         Frames(old.start_frame, old.end_frame));
+    CheckSegment(c, moved, {old.id}, command);
+    const SegmentState before = CurrentState(c, old);
+    SegmentState after = before;
+    after.segment = moved;
+    return CommitEdit(db, c, kind, {before}, {after}, [&](const States& a, const Segments& now) {
+      const int index_now = IndexOfSegment(now, a.front().segment.id);
+      return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " → " +
+             Frames(moved.start_frame, moved.end_frame) +
+             (index_now != index ? " (now segment " + std::to_string(index_now) + ")" : "");
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome Restore(Database& db, const EditRecord& edit, bool undo) {
@@ -374,96 +398,87 @@ EditOutcome NudgeSegment(Database& db, const std::string& demo, int index, int s
 
 EditOutcome SplitSegment(Database& db, const std::string& demo, int index, int at_frame) {
   const std::string command = "segment split";
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
-  const Segment& old = SegmentAt(c, index, command);
-  if (at_frame <= old.start_frame || at_frame > old.end_frame)
-    throw CommandError(command + ": --at " + std::to_string(at_frame) + " must lie in " +
-                       Frames(old.start_frame + 1, old.end_frame) + " to split " + Describe(c, index, old) +
-                       " (frames " + Frames(old.start_frame, old.end_frame) + ")");
-  const SegmentState before = CurrentState(c, old);
-  SegmentState first = before, second;
-  first.segment.end_frame = at_frame - 1;
-  first.segment.origin = SegmentOrigin::kEdited;
-  second.segment = old;
-  second.segment.id = 0;
-  second.segment.revision = 1;
-  second.segment.start_frame = at_frame;
-  second.segment.origin = SegmentOrigin::kEdited;
-  EditOutcome outcome = CommitEdit(db, c, "segment.split", {before}, {first, second}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
-    return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " split at " +
-           std::to_string(at_frame) + " into segments " + std::to_string(IndexOfSegment(now, a[0].segment.id)) +
-           " (" + Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ") and " +
-           std::to_string(IndexOfSegment(now, a[1].segment.id)) + " (" +
-           Frames(a[1].segment.start_frame, a[1].segment.end_frame) + ")";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const Segment& old = SegmentAt(c, index, command);
+    if (at_frame <= old.start_frame || at_frame > old.end_frame)
+      throw CommandError(command + ": --at " + std::to_string(at_frame) + " must lie in " +
+                         Frames(old.start_frame + 1, old.end_frame) + " to split " + Describe(c, index, old) +
+                         " (frames " + Frames(old.start_frame, old.end_frame) + ")");
+    const SegmentState before = CurrentState(c, old);
+    SegmentState first = before, second;
+    first.segment.end_frame = at_frame - 1;
+    first.segment.origin = SegmentOrigin::kEdited;
+    second.segment = old;
+    second.segment.id = 0;
+    second.segment.revision = 1;
+    second.segment.start_frame = at_frame;
+    second.segment.origin = SegmentOrigin::kEdited;
+    return CommitEdit(db, c, "segment.split", {before}, {first, second}, [&](const States& a, const Segments& now) {
+      return Describe(c, index, old) + ": frames " + Frames(old.start_frame, old.end_frame) + " split at " +
+             std::to_string(at_frame) + " into segments " + IndexAndFrames(now, a[0]) + " and " +
+             IndexAndFrames(now, a[1]);
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome MergeSegment(Database& db, const std::string& demo, int index) {
   const std::string command = "segment merge";
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
-  const Segment& first = SegmentAt(c, index, command);
-  // Segments of one object never overlap, so the next one in index order is the next in time.
-  int next = -1;
-  for (size_t i = static_cast<size_t>(index) + 1; i < c.segments.size() && next < 0; ++i)
-    if (c.segments[i].obj_id == first.obj_id) next = static_cast<int>(i);
-  if (next < 0)
-    throw CommandError(command + ": " + Describe(c, index, first) + " is the last segment of its object; nothing to merge it with");
-  const Segment& second = c.segments[static_cast<size_t>(next)];
-  const std::vector<SegmentState> before = {CurrentState(c, first), CurrentState(c, second)};
-  SegmentState merged = before[0];
-  merged.segment.end_frame = std::max(first.end_frame, second.end_frame);
-  merged.segment.origin = SegmentOrigin::kEdited;
-  CheckSegment(c, merged.segment, {first.id, second.id}, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.merge", before, {merged}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
-    return "demo " + c.demo.info.id + " segments " + std::to_string(index) + " and " + std::to_string(next) + " (" +
-           c.domain.ObjectName(first.obj_id) + ") merged into segment " +
-           std::to_string(IndexOfSegment(now, a[0].segment.id)) + " (frames " +
-           Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ")";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const Segment& first = SegmentAt(c, index, command);
+    // Segments of one object never overlap, so the next one in index order is the next in time.
+    int next = -1;
+    for (size_t i = static_cast<size_t>(index) + 1; i < c.segments.size() && next < 0; ++i)
+      if (c.segments[i].obj_id == first.obj_id) next = static_cast<int>(i);
+    if (next < 0)
+      throw CommandError(command + ": " + Describe(c, index, first) +
+                         " is the last segment of its object; nothing to merge it with");
+    const Segment& second = c.segments[static_cast<size_t>(next)];
+    const std::vector<SegmentState> before = {CurrentState(c, first), CurrentState(c, second)};
+    SegmentState merged = before[0];
+    merged.segment.end_frame = std::max(first.end_frame, second.end_frame);
+    merged.segment.origin = SegmentOrigin::kEdited;
+    CheckSegment(c, merged.segment, {first.id, second.id}, command);
+    return CommitEdit(db, c, "segment.merge", before, {merged}, [&](const States& a, const Segments& now) {
+      return "demo " + c.demo.info.id + " segments " + std::to_string(index) + " and " + std::to_string(next) + " (" +
+             c.domain.ObjectName(first.obj_id) + ") merged into segment " +
+             std::to_string(IndexOfSegment(now, a[0].segment.id)) + " (frames " +
+             Frames(a[0].segment.start_frame, a[0].segment.end_frame) + ")";
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome DeleteSegmentEdit(Database& db, const std::string& demo, int index) {
   const std::string command = "segment delete";
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
-  const Segment& old = SegmentAt(c, index, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.delete", {CurrentState(c, old)}, {}, [&](const std::vector<SegmentState>&, const std::vector<Segment>&) {
-    return Describe(c, index, old) + ", frames " + Frames(old.start_frame, old.end_frame) + ", deleted";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const Segment& old = SegmentAt(c, index, command);
+    return CommitEdit(db, c, "segment.delete", {CurrentState(c, old)}, {}, [&](const States&, const Segments&) {
+      return Describe(c, index, old) + ", frames " + Frames(old.start_frame, old.end_frame) + ", deleted";
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome AddSegment(Database& db, const std::string& demo, const std::string& object, int start_frame,
                        int end_frame) {
   const std::string command = "segment add";
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command);
-  const ObjectModel* model = c.domain.FindObject(object);
-  if (!model) {
-    std::string known;
-    for (const auto& o : c.domain.objects) known += (known.empty() ? "" : ", ") + o.name;
-    throw CommandError(command + ": no object \"" + object + "\" in the domain (objects: " + known + ")");
-  }
-  SegmentState added;
-  added.segment.obj_id = model->obj_id;
-  added.segment.start_frame = start_frame;
-  added.segment.end_frame = end_frame;
-  added.segment.origin = SegmentOrigin::kEdited;
-  added.segment.revision = 1;
-  CheckSegment(c, added.segment, {}, command);
-  EditOutcome outcome = CommitEdit(db, c, "segment.add", {}, {added}, [&](const std::vector<SegmentState>& a, const std::vector<Segment>& now) {
-    return "demo " + c.demo.info.id + ": added segment " + std::to_string(IndexOfSegment(now, a[0].segment.id)) +
-           " (" + object + ", frames " + Frames(start_frame, end_frame) + ")";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const ObjectModel* model = c.domain.FindObject(object);
+    if (!model) {
+      std::string known;
+      for (const auto& o : c.domain.objects) known += (known.empty() ? "" : ", ") + o.name;
+      throw CommandError(command + ": no object \"" + object + "\" in the domain (objects: " + known + ")");
+    }
+    SegmentState added;
+    added.segment.obj_id = model->obj_id;
+    added.segment.start_frame = start_frame;
+    added.segment.end_frame = end_frame;
+    added.segment.origin = SegmentOrigin::kEdited;
+    added.segment.revision = 1;
+    CheckSegment(c, added.segment, {}, command);
+    return CommitEdit(db, c, "segment.add", {}, {added}, [&](const States& a, const Segments& now) {
+      return "demo " + c.demo.info.id + ": added segment " + std::to_string(IndexOfSegment(now, a[0].segment.id)) +
+             " (" + object + ", frames " + Frames(start_frame, end_frame) + ")";
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const std::string& judgement,
@@ -471,18 +486,16 @@ EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const
   const std::string command = "label";
   if (judgement != "intended" && judgement != "unintended" && judgement != "unsure")
     throw CommandError(command + ": the judgement is intended, unintended or unsure, not \"" + judgement + "\"");
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command, /*geometry=*/false);
-  const Segment& s = SegmentAt(c, index, command);
-  const SegmentState before = CurrentState(c, s);
-  SegmentState after = before;
-  after.label = LabelRecord{s.id, judgement, note, UtcNow()};
-  EditOutcome outcome = CommitEdit(db, c, "label", {before}, {after}, [&](const std::vector<SegmentState>&, const std::vector<Segment>&) {
-    return Describe(c, index, s) + " labelled " + judgement +
-           (before.label ? " (was " + before.label->judgement + ")" : "") + (note.empty() ? "" : ": " + note);
+  return EditDemo(db, demo, command, /*geometry=*/false, [&](const DemoContext& c) {
+    const Segment& s = SegmentAt(c, index, command);
+    const SegmentState before = CurrentState(c, s);
+    SegmentState after = before;
+    after.label = LabelRecord{s.id, judgement, note, UtcNow()};
+    return CommitEdit(db, c, "label", {before}, {after}, [&](const States&, const Segments&) {
+      return Describe(c, index, s) + " labelled " + judgement +
+             (before.label ? " (was " + before.label->judgement + ")" : "") + (note.empty() ? "" : ": " + note);
+    });
   });
-  tx.Commit();
-  return outcome;
 }
 
 EditOutcome UndoEdit(Database& db) {

@@ -3,13 +3,7 @@
 # same rows, measured in the same run on the same machine.
 #   bench/import_bench.sh [BUILD_DIR] [WORK_DIR]
 set -euo pipefail
-build="${1:-build}"
-work="${2:-$(mktemp -d)}"
-motive="$build/app/motive"
-mkdir -p "$work"
-if [ ! -f "$work/kitchen/domain.json" ]; then
-  "$motive" samples kitchen --out "$work/kitchen" --no-video >/dev/null 2>&1
-fi
+source "$(dirname "$0")/common.sh"
 rm -f "$work/import.db"*
 start=$(date +%s.%N)
 "$motive" import "$work/kitchen" --db "$work/import.db" >/dev/null 2>&1

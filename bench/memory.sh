@@ -6,13 +6,7 @@
 # baseline: libraries, LibTorch, the domain) for both.
 #   bench/memory.sh [BUILD_DIR] [WORK_DIR]
 set -euo pipefail
-build="${1:-build}"
-work="${2:-$(mktemp -d)}"
-motive="$build/app/motive"
-mkdir -p "$work"
-if [ ! -f "$work/kitchen/domain.json" ]; then
-  "$motive" samples kitchen --out "$work/kitchen" --no-video >/dev/null 2>&1
-fi
+source "$(dirname "$0")/common.sh"
 peak_kb() {  # command... → maximum resident set size in KiB
   /usr/bin/time -v "$@" 2>&1 >/dev/null | sed -n 's/.*Maximum resident set size (kbytes): //p'
 }

@@ -4,13 +4,7 @@
 # (--jobs 1), measured in the same script.
 #   bench/reason_bench.sh [BUILD_DIR] [WORK_DIR]
 set -euo pipefail
-build="${1:-build}"
-work="${2:-$(mktemp -d)}"
-motive="$build/app/motive"
-mkdir -p "$work"
-if [ ! -f "$work/kitchen/domain.json" ]; then
-  "$motive" samples kitchen --out "$work/kitchen" --no-video >/dev/null 2>&1
-fi
+source "$(dirname "$0")/common.sh"
 run() {  # jobs → seconds, queries
   rm -f "$work/reason.db"*
   "$motive" import "$work/kitchen" --db "$work/reason.db" >/dev/null 2>&1

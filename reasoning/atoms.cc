@@ -145,31 +145,35 @@ bool IsRegionAtom(const Domain& domain, std::string_view text) {
   return atom.args.size() == 1 && domain.FindRegionPredicate(atom.name) != nullptr;
 }
 
+namespace {
+
+/// `operation` (std::set_union and kin) of two sorted lists, as a new list.
+template <class Operation>
+std::vector<std::string> SetOperation(const std::vector<std::string>& a, const std::vector<std::string>& b,
+                                      const Operation& operation) {
+  std::vector<std::string> out;
+  operation(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::string> SortedUnique(std::vector<std::string> atoms) {
   std::sort(atoms.begin(), atoms.end());
   atoms.erase(std::unique(atoms.begin(), atoms.end()), atoms.end());
   return atoms;
 }
 
-std::vector<std::string> SetUnion(const std::vector<std::string>& a,
-                                  const std::vector<std::string>& b) {
-  std::vector<std::string> out;
-  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
-  return out;
+std::vector<std::string> SetUnion(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return SetOperation(a, b, [](auto... range) { return std::set_union(range...); });
 }
 
-std::vector<std::string> SetDifference(const std::vector<std::string>& a,
-                                       const std::vector<std::string>& b) {
-  std::vector<std::string> out;
-  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
-  return out;
+std::vector<std::string> SetDifference(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return SetOperation(a, b, [](auto... range) { return std::set_difference(range...); });
 }
 
-std::vector<std::string> SetIntersection(const std::vector<std::string>& a,
-                                         const std::vector<std::string>& b) {
-  std::vector<std::string> out;
-  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
-  return out;
+std::vector<std::string> SetIntersection(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  return SetOperation(a, b, [](auto... range) { return std::set_intersection(range...); });
 }
 
 bool SetContains(const std::vector<std::string>& sorted_atoms, std::string_view atom) {

@@ -224,6 +224,24 @@ std::string DgmStateKey(const DemoCase& demo, int segment_index, const std::stri
 
 namespace {
 
+/// The point of `grid` whose method (`make(point)`) scores best on
+/// `training` by BetterForSelection, the first point winning ties (the
+/// defaults come first), with its scores.
+template <class Point, class Make>
+std::pair<Point, GoalScores> BestOnTraining(const std::vector<Point>& grid,
+                                            const std::vector<const DemoCase*>& training, const Make& make) {
+  std::pair<Point, GoalScores> best{grid.front(), GoalScores()};
+  bool first = true;
+  for (const Point& point : grid) {
+    const GoalScores s = ScoreMethod(make(point), training);
+    if (first || BetterForSelection(s, best.second)) {
+      best = {point, s};
+      first = false;
+    }
+  }
+  return best;
+}
+
 // ------------------------------------------------------------- final-state
 
 class FinalStateMethod : public GoalMethod {
@@ -359,19 +377,13 @@ class OursNoMotionMethod : public GoalMethod {
     threshold_ = NoMotionThresholdGrid().front();
     trained_on_ = static_cast<int>(training.size());
     if (training.empty()) return;
-    GoalScores best_scores;
-    bool first = true;
-    for (double threshold : NoMotionThresholdGrid()) {
+    const auto best = BestOnTraining(NoMotionThresholdGrid(), training, [&](double threshold) {
       OursNoMotionMethod candidate(params_);
       candidate.threshold_ = threshold;
-      const GoalScores s = ScoreMethod(candidate, training);
-      if (first || BetterForSelection(s, best_scores)) {
-        best_scores = s;
-        threshold_ = threshold;
-        first = false;
-      }
-    }
-    training_success_ = best_scores.success;
+      return candidate;
+    });
+    threshold_ = best.first;
+    training_success_ = best.second.success;
   }
 
   std::string ParametersJson() const override {
@@ -467,24 +479,18 @@ class OursMethod : public GoalMethod {
   void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
     trained_on_ = static_cast<int>(training.size());
     if (training.empty()) return;
-    GoalScores best_scores;
-    ReasoningParams best = params_;
-    bool first = true;
-    for (double beta : OursBetaGrid()) {
-      for (double log_odds : OursTaskLogOddsGrid()) {
-        OursMethod candidate(params_);
-        candidate.params_.beta = beta;
-        candidate.params_.task_log_odds = log_odds;
-        const GoalScores s = ScoreMethod(candidate, training);
-        if (first || BetterForSelection(s, best_scores)) {
-          best_scores = s;
-          best = candidate.params_;
-          first = false;
-        }
-      }
-    }
-    params_ = best;
-    training_success_ = best_scores.success;
+    std::vector<std::pair<double, double>> grid;  // (β, task log-odds), β outermost
+    for (double beta : OursBetaGrid())
+      for (double log_odds : OursTaskLogOddsGrid()) grid.emplace_back(beta, log_odds);
+    const auto best = BestOnTraining(grid, training, [&](const std::pair<double, double>& point) {
+      OursMethod candidate(params_);
+      candidate.params_.beta = point.first;
+      candidate.params_.task_log_odds = point.second;
+      return candidate;
+    });
+    params_.beta = best.first.first;
+    params_.task_log_odds = best.first.second;
+    training_success_ = best.second.success;
   }
 
   std::string ParametersJson() const override {

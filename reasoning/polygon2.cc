@@ -63,19 +63,24 @@ double DistanceToBoundary(const Polygon2& polygon, const Eigen::Vector2d& p) {
   return (ClosestBoundaryPoint(polygon, p) - p).norm();
 }
 
-bool Contains(const Polygon2& polygon, const Eigen::Vector2d& p, double tolerance) {
-  if (polygon.empty()) return false;
-  if (DistanceToBoundary(polygon, p) <= tolerance) return true;
-  bool inside = false;  // even-odd crossing rule
-  for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& point) {
+  bool inside = false;
+  const size_t n = polygon.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
     const Eigen::Vector2d& a = polygon[i];
     const Eigen::Vector2d& b = polygon[j];
-    if ((a.y() > p.y()) != (b.y() > p.y())) {
-      const double x_cross = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (p.x() < x_cross) inside = !inside;
+    if ((a.y() > point.y()) != (b.y() > point.y())) {
+      const double x_cross = a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (point.x() < x_cross) inside = !inside;
     }
   }
   return inside;
+}
+
+bool Contains(const Polygon2& polygon, const Eigen::Vector2d& p, double tolerance) {
+  if (polygon.empty()) return false;
+  if (DistanceToBoundary(polygon, p) <= tolerance) return true;
+  return PointInPolygon(polygon, p);  // even-odd crossing rule
 }
 
 bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, double margin) {

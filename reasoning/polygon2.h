@@ -32,6 +32,10 @@ double DistanceToBoundary(const Polygon2& polygon, const Eigen::Vector2d& p);
 /// The closest point to `p` on the boundary of `polygon` (which must not be empty).
 Eigen::Vector2d ClosestBoundaryPoint(const Polygon2& polygon, const Eigen::Vector2d& p);
 
+/// Whether `point` lies inside `polygon` (even-odd rule; the boundary counts
+/// for neither side in a consistent way). False for an empty polygon.
+bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& point);
+
 /// Whether `p` lies inside the simple polygon or within `tolerance` of its
 /// boundary (either orientation).
 bool Contains(const Polygon2& polygon, const Eigen::Vector2d& p, double tolerance = 1e-9);

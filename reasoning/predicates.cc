@@ -18,20 +18,6 @@ const std::vector<std::string>& PredicateTimeline::At(int frame) const {
   return atoms[static_cast<size_t>(std::clamp(frame, 0, num_frames() - 1))];
 }
 
-bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& point) {
-  bool inside = false;
-  const size_t n = polygon.size();
-  for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[j];
-    if ((a.y() > point.y()) != (b.y() > point.y())) {
-      const double x_cross = a.x() + (point.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (point.x() < x_cross) inside = !inside;
-    }
-  }
-  return inside;
-}
-
 namespace {
 
 double ContainerRadius(const ObjectModel& container) {

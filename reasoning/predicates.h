@@ -3,12 +3,16 @@
 // involve its object (paper, "Temporal Segmentation").
 #pragma once
 
+#include "reasoning/polygon2.h"
 #include "reasoning/types.h"
 
 #include <string>
 #include <vector>
 
 namespace motive {
+
+/// Whether a point lies inside a region's polygon (even-odd rule; reasoning/polygon2.h).
+using planar::PointInPolygon;
 
 /// The first frame a latched atom (in, cooked) held, and for cooked(X) the
 /// container it was cooked in.
@@ -28,10 +32,6 @@ struct PredicateTimeline {
   /// The atoms at `frame`, clamped to the demo (empty for an empty demo).
   const std::vector<std::string>& At(int frame) const;
 };
-
-/// Whether `point` lies inside `polygon` (even-odd rule; the boundary counts
-/// for neither side in a consistent way).
-bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& point);
 
 /// Whether `X_WO` puts X over container C at `X_WC` in the pouring sense:
 /// horizontal distance of the origins below C's radius (half its larger

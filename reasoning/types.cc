@@ -10,16 +10,24 @@ Eigen::AlignedBox3d TriangleMesh::Bounds() const {
   return box;
 }
 
-const ObjectModel* Domain::FindObject(std::string_view object_name) const {
-  for (const auto& o : objects)
-    if (o.name == object_name) return &o;
+namespace {
+
+/// The first item of `items` that `matches`, or nullptr.
+template <class Items, class Matches>
+auto FindIn(Items& items, const Matches& matches) -> decltype(&*items.begin()) {
+  for (auto& item : items)
+    if (matches(item)) return &item;
   return nullptr;
 }
 
+}  // namespace
+
+const ObjectModel* Domain::FindObject(std::string_view object_name) const {
+  return FindIn(objects, [&](const ObjectModel& o) { return o.name == object_name; });
+}
+
 const ObjectModel* Domain::FindObjectById(int obj_id) const {
-  for (const auto& o : objects)
-    if (o.obj_id == obj_id) return &o;
-  return nullptr;
+  return FindIn(objects, [&](const ObjectModel& o) { return o.obj_id == obj_id; });
 }
 
 std::string Domain::ObjectName(int obj_id) const {
@@ -28,27 +36,19 @@ std::string Domain::ObjectName(int obj_id) const {
 }
 
 const Region* Domain::FindRegion(std::string_view region_name) const {
-  for (const auto& r : regions)
-    if (r.name == region_name) return &r;
-  return nullptr;
+  return FindIn(regions, [&](const Region& r) { return r.name == region_name; });
 }
 
 const RegionPredicate* Domain::FindRegionPredicate(std::string_view predicate_name) const {
-  for (const auto& p : region_predicates)
-    if (p.name == predicate_name) return &p;
-  return nullptr;
+  return FindIn(region_predicates, [&](const RegionPredicate& p) { return p.name == predicate_name; });
 }
 
 const ObjectTrack* DemoTracks::Find(int obj_id) const {
-  for (const auto& t : tracks)
-    if (t.obj_id == obj_id) return &t;
-  return nullptr;
+  return FindIn(tracks, [&](const ObjectTrack& t) { return t.obj_id == obj_id; });
 }
 
 ObjectTrack* DemoTracks::Find(int obj_id) {
-  for (auto& t : tracks)
-    if (t.obj_id == obj_id) return &t;
-  return nullptr;
+  return FindIn(tracks, [&](const ObjectTrack& t) { return t.obj_id == obj_id; });
 }
 
 bool ObjectTrack::present() const {
