@@ -4,19 +4,14 @@
 
 #include "motive/version.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <iostream>
 #include <sstream>
 
 namespace motive {
 namespace {
-
-/// Declares the positionals of a command registered in a file that does not
-/// declare them itself yet (app/cmd_reason.cc, app/cmd_dataset.cc).
-void DeclareArgs(std::vector<CommandSpec>& table, const std::string& name, std::vector<ArgSpec> args) {
-  for (auto& spec : table)
-    if (spec.name == name) spec.args = std::move(args);
-}
 
 CommandShape ShapeOf(CLI::App& app) {
   CommandShape shape;
@@ -106,10 +101,6 @@ const std::vector<CommandSpec>& CommandTable() {
     AddPlanCommands(t);
     AddEditCommands(t);
     AddShellCommands(t);
-    DeclareArgs(t, "import", {{"DATASET", ArgKind::kPath}});
-    DeclareArgs(t, "ls", {{"WHAT", ArgKind::kWord, false, {"demos", "runs", "segments"}}, {"DEMO", ArgKind::kDemo}});
-    DeclareArgs(t, "explain", {{"DEMO", ArgKind::kDemo}, {"SEGMENT", ArgKind::kSegment}});
-    DeclareArgs(t, "goal", {{"DEMO", ArgKind::kDemo}});
     return t;
   }();
   return table;
@@ -209,6 +200,8 @@ std::vector<std::string> WithContextDefaults(const std::vector<std::string>& wor
   result.insert(result.end(), words.begin() + static_cast<std::ptrdiff_t>(line.args_at), words.end());
   return result;
 }
+
+void PrintJson(const CommandEnv& env, const nlohmann::json& value) { *env.out << value.dump(2) << "\n"; }
 
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
   db = env.default_db;

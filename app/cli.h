@@ -6,6 +6,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <functional>
 #include <iosfwd>
@@ -15,10 +16,15 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 namespace motive {
+
+struct DemoRecord;
+struct RunRecord;
+struct StoredGoal;
 
 /// A user error that is not about the command's syntax (exit code 1).
 struct CommandError : std::runtime_error {
@@ -157,13 +163,12 @@ std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segmen
 /// Adds the --db option every command has.
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);
 
-/// The common command: its options in an `Options` struct with a `db`
-/// member (declared first, as --db), the rest declared by `declare`, run by
-/// `run`.
+/// A command with its options in an `Options` struct, declared by `declare`
+/// (which is given the environment too), run by `run`.
 template <typename Options>
-CommandSpec DbCommand(std::string name, std::string summary, std::vector<ArgSpec> args,
-                      std::function<void(CLI::App&, Options&)> declare,
-                      std::function<int(const Options&, CommandEnv&)> run) {
+CommandSpec OptionsCommand(std::string name, std::string summary, std::vector<ArgSpec> args,
+                           std::function<void(CLI::App&, Options&, const CommandEnv&)> declare,
+                           std::function<int(const Options&, CommandEnv&)> run) {
   CommandSpec spec;
   spec.name = std::move(name);
   spec.summary = std::move(summary);
@@ -171,11 +176,40 @@ CommandSpec DbCommand(std::string name, std::string summary, std::vector<ArgSpec
   spec.setup = [declare = std::move(declare), run = std::move(run)](CLI::App& sub,
                                                                      CommandEnv& env) -> std::function<int()> {
     auto options = std::make_shared<Options>();
-    AddDbOption(sub, options->db, env);
-    declare(sub, *options);
+    declare(sub, *options, env);
     return [options, run, &env] { return run(*options, env); };
   };
   return spec;
 }
+
+/// The common command: its options in an `Options` struct with a `db`
+/// member (declared first, as --db), the rest declared by `declare`, run by
+/// `run`.
+template <typename Options>
+CommandSpec DbCommand(std::string name, std::string summary, std::vector<ArgSpec> args,
+                      std::function<void(CLI::App&, Options&)> declare,
+                      std::function<int(const Options&, CommandEnv&)> run) {
+  return OptionsCommand<Options>(
+      std::move(name), std::move(summary), std::move(args),
+      [declare = std::move(declare)](CLI::App& sub, Options& options, const CommandEnv& env) {
+        AddDbOption(sub, options.db, env);
+        declare(sub, options);
+      },
+      std::move(run));
+}
+
+/// Prints `value` on the command's output as indented JSON (two spaces), with a newline.
+void PrintJson(const CommandEnv& env, const nlohmann::json& value);
+
+/// The goal that run `run_id` (0: the newest complete run) recognized for the
+/// demo `demo` of the project `db_path` (empty: the shell's current demo), with
+/// the demo and the run: what `goal` and `export pddl` start from
+/// (app/cmd_reason.cc). Throws CommandError, starting with `command`, where
+/// there is no such demo, run or goal; the error for no demo at all shows
+/// `usage`, and `suggest_reason` adds to the one for no goal how to make it.
+std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db_path, const std::string& demo,
+                                                           int64_t run_id, const CommandEnv& env,
+                                                           const std::string& command, const std::string& usage,
+                                                           bool suggest_reason);
 
 }  // namespace motive

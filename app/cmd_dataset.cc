@@ -324,22 +324,20 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
     for (const auto& run : runs)
       run_list.push_back({{"id", run.id}, {"method", run.method}, {"seed", run.seed}, {"status", run.status},
                           {"started_at", run.started_at}});
-    *env.out << json{{"db", options.db},
-                     {"domain", domain_name},
-                     {"demos", demos.size()},
-                     {"tasks", tasks.size()},
-                     {"frames", frames},
-                     {"objects", objects},
-                     {"object_list", object_list},
-                     {"poses", observed + interpolated},
-                     {"rejected_poses", rejected},
-                     {"missing_pose_fraction", missing},
-                     {"interpolated_pose_fraction", expected ? static_cast<double>(interpolated) / expected : 0.0},
-                     {"runs", runs.size()},
-                     {"run_list", run_list},
-                     {"per_demo", per_demo}}
-                    .dump(2)
-             << "\n";
+    PrintJson(env, json{{"db", options.db},
+                        {"domain", domain_name},
+                        {"demos", demos.size()},
+                        {"tasks", tasks.size()},
+                        {"frames", frames},
+                        {"objects", objects},
+                        {"object_list", object_list},
+                        {"poses", observed + interpolated},
+                        {"rejected_poses", rejected},
+                        {"missing_pose_fraction", missing},
+                        {"interpolated_pose_fraction", expected ? static_cast<double>(interpolated) / expected : 0.0},
+                        {"runs", runs.size()},
+                        {"run_list", run_list},
+                        {"per_demo", per_demo}});
     return 0;
   }
   std::ostream& out = *env.out;
@@ -402,7 +400,7 @@ struct LsOptions {
   bool json_output = false;
 };
 
-int RunLs(LsOptions& options, CommandEnv& env) {
+int RunLs(LsOptions options, CommandEnv& env) {
   auto db = Database::Open(options.db, Database::Mode::kReadOnly);
   if (options.what == "demos") {
     json rows = json::array();
@@ -466,54 +464,54 @@ int RunLs(LsOptions& options, CommandEnv& env) {
 }  // namespace
 
 void AddDatasetCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"import", "import a dataset bundle (BOP layout + domain.json, demo.json) into the project file",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto options = std::make_shared<ImportOptions>();
-                     AddDbOption(sub, options->db, env);
-                     sub.add_option("DATASET", options->dataset, "the dataset folder")->required();
-                     sub.add_option("--poses", options->poses, "pose source: gt (scene_gt.json) or csv (poses.csv)")
-                         ->check(CLI::IsMember({"gt", "csv"}))
-                         ->capture_default_str();
-                     sub.add_flag("--replace", options->replace, "re-import demos (and the domain) whose files changed");
-                     sub.add_option("--max-gap", options->max_gap, "interpolate missing poses over gaps up to this many frames")
-                         ->check(CLI::Range(0, 1000))
-                         ->capture_default_str();
-                     std::string filter_help =
-                         "track filter parameter NAME=VALUE, repeatable (filter_enabled=0 keeps every observation):";
-                     const ParamSet filter_defaults = TrackFilterParams().ToParamSet();
-                     for (const auto& spec : filter_defaults.List()) {
-                       std::ostringstream line;
-                       line << "\n  " << spec.name << " (default " << spec.value << ", " << spec.min << ".." << spec.max
-                            << "): " << spec.help;
-                       filter_help += line.str();
-                     }
-                     sub.add_option("--set", options->set, filter_help);
-                     sub.add_flag("--json", options->json_output, "print the summary as JSON");
-                     return [options, &env] { return RunImport(*options, env); };
-                   }});
-  table.push_back({"info",
-                   "summarize the project: demos, tasks, frames, objects with their symmetries and tracking noise, "
-                   "missing and rejected poses, runs",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto options = std::make_shared<InfoOptions>();
-                     AddDbOption(sub, options->db, env);
-                     sub.add_flag("--noise", options->noise,
-                                  "also measure each object's tracking noise at rest from the stored tracks (median "
-                                  "over demos; reads every pose)");
-                     sub.add_flag("--json", options->json_output, "print as JSON");
-                     return [options, &env] { return RunInfo(*options, env); };
-                   }});
-  table.push_back({"ls", "list demos, runs or a demo's segments",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto options = std::make_shared<LsOptions>();
-                     AddDbOption(sub, options->db, env);
-                     sub.add_option("WHAT", options->what, "demos, runs or segments")
-                         ->check(CLI::IsMember({"demos", "runs", "segments"}))
-                         ->capture_default_str();
-                     sub.add_option("DEMO", options->demo, "the demo, for ls segments");
-                     sub.add_flag("--json", options->json_output, "print as JSON");
-                     return [options, &env] { return RunLs(*options, env); };
-                   }});
+  table.push_back(DbCommand<ImportOptions>(
+      "import", "import a dataset bundle (BOP layout + domain.json, demo.json) into the project file",
+      {{"DATASET", ArgKind::kPath}},
+      [](CLI::App& sub, ImportOptions& o) {
+        sub.add_option("DATASET", o.dataset, "the dataset folder")->required();
+        sub.add_option("--poses", o.poses, "pose source: gt (scene_gt.json) or csv (poses.csv)")
+            ->check(CLI::IsMember({"gt", "csv"}))
+            ->capture_default_str();
+        sub.add_flag("--replace", o.replace, "re-import demos (and the domain) whose files changed");
+        sub.add_option("--max-gap", o.max_gap, "interpolate missing poses over gaps up to this many frames")
+            ->check(CLI::Range(0, 1000))
+            ->capture_default_str();
+        std::string filter_help =
+            "track filter parameter NAME=VALUE, repeatable (filter_enabled=0 keeps every observation):";
+        const ParamSet filter_defaults = TrackFilterParams().ToParamSet();
+        for (const auto& spec : filter_defaults.List()) {
+          std::ostringstream line;
+          line << "\n  " << spec.name << " (default " << spec.value << ", " << spec.min << ".." << spec.max
+               << "): " << spec.help;
+          filter_help += line.str();
+        }
+        sub.add_option("--set", o.set, filter_help);
+        sub.add_flag("--json", o.json_output, "print the summary as JSON");
+      },
+      RunImport));
+  table.push_back(DbCommand<InfoOptions>(
+      "info",
+      "summarize the project: demos, tasks, frames, objects with their symmetries and tracking noise, "
+      "missing and rejected poses, runs",
+      {},
+      [](CLI::App& sub, InfoOptions& o) {
+        sub.add_flag("--noise", o.noise,
+                     "also measure each object's tracking noise at rest from the stored tracks (median "
+                     "over demos; reads every pose)");
+        sub.add_flag("--json", o.json_output, "print as JSON");
+      },
+      RunInfo));
+  table.push_back(DbCommand<LsOptions>(
+      "ls", "list demos, runs or a demo's segments",
+      {{"WHAT", ArgKind::kWord, false, {"demos", "runs", "segments"}}, {"DEMO", ArgKind::kDemo}},
+      [](CLI::App& sub, LsOptions& o) {
+        sub.add_option("WHAT", o.what, "demos, runs or segments")
+            ->check(CLI::IsMember({"demos", "runs", "segments"}))
+            ->capture_default_str();
+        sub.add_option("DEMO", o.demo, "the demo, for ls segments");
+        sub.add_flag("--json", o.json_output, "print as JSON");
+      },
+      RunLs));
 }
 
 }  // namespace motive

@@ -409,15 +409,13 @@ int RunAgreement(const AgreementOptions& o, CommandEnv& env) {
       for (const auto& d : decisions) table[l][d == "-" ? "undecided" : d] = tally.Count(l, d);
     json rows = json::array();
     for (const auto& r : disagreements) rows.push_back(RowJson(r));
-    *env.out << json{{"run", run.id},
-                     {"labelled", labelled},
-                     {"compared", compared},
-                     {"agreed", agreed},
-                     {"agreement", tally.Rate() ? json(*tally.Rate()) : json(nullptr)},
-                     {"confusion", table},
-                     {"disagreements", rows}}
-                    .dump(2)
-             << "\n";
+    PrintJson(env, json{{"run", run.id},
+                        {"labelled", labelled},
+                        {"compared", compared},
+                        {"agreed", agreed},
+                        {"agreement", tally.Rate() ? json(*tally.Rate()) : json(nullptr)},
+                        {"confusion", table},
+                        {"disagreements", rows}});
     return 0;
   }
   std::ostream& out = *env.out;

@@ -166,37 +166,37 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
   return 0;
 }
 
+/// Declares the options of `eval` (but --db) on `sub`.
+void DeclareEvalOptions(CLI::App& sub, EvalOptions& o) {
+  sub.add_option("--splits", o.splits, "random splits of the tasks (half train, half test)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub.add_option("--seed", o.seed, "seed of the splits, the planner queries and the RNN")->capture_default_str();
+  sub.add_option("--methods", o.methods,
+                 "all, or a comma-separated list of final-state, task-predicates, rnn, dgm, "
+                 "ours-no-motion, ours")
+      ->capture_default_str();
+  sub.add_option("--format", o.format, "table, markdown, json or csv")
+      ->check(CLI::IsMember({"table", "markdown", "json", "csv"}))
+      ->capture_default_str();
+  sub.add_option("-o,--output", o.output, "the output file (default: standard output)");
+  sub.add_option("--chart", o.chart, "also draw F1_blk and success per method into this PNG");
+  sub.add_flag("--force", o.force, "overwrite existing output files");
+  sub.add_flag("--by-task", o.by_task, "table and markdown: add success and F1_blk per task");
+  sub.add_option("--max-missing", o.max_missing,
+                 "leave out demos with more than this fraction of poses missing after interpolation")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub.add_option("--set", o.set, "reasoning parameter NAME=VALUE, repeatable (e.g. planner_iterations=300)");
+  sub.add_option("--jobs", o.jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
+}
+
 }  // namespace
 
 void AddEvalCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"eval", "compare ours with the baselines on random splits of the tasks (the paper's Table I)",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<EvalOptions>();
-                     AddDbOption(sub, o->db, env);
-                     sub.add_option("--splits", o->splits, "random splits of the tasks (half train, half test)")
-                         ->check(CLI::Range(1, 1000))
-                         ->capture_default_str();
-                     sub.add_option("--seed", o->seed, "seed of the splits, the planner queries and the RNN")
-                         ->capture_default_str();
-                     sub.add_option("--methods", o->methods,
-                                    "all, or a comma-separated list of final-state, task-predicates, rnn, dgm, "
-                                    "ours-no-motion, ours")
-                         ->capture_default_str();
-                     sub.add_option("--format", o->format, "table, markdown, json or csv")
-                         ->check(CLI::IsMember({"table", "markdown", "json", "csv"}))
-                         ->capture_default_str();
-                     sub.add_option("-o,--output", o->output, "the output file (default: standard output)");
-                     sub.add_option("--chart", o->chart, "also draw F1_blk and success per method into this PNG");
-                     sub.add_flag("--force", o->force, "overwrite existing output files");
-                     sub.add_flag("--by-task", o->by_task, "table and markdown: add success and F1_blk per task");
-                     sub.add_option("--max-missing", o->max_missing,
-                                    "leave out demos with more than this fraction of poses missing after interpolation")
-                         ->check(CLI::Range(0.0, 1.0))
-                         ->capture_default_str();
-                     sub.add_option("--set", o->set, "reasoning parameter NAME=VALUE, repeatable (e.g. planner_iterations=300)");
-                     sub.add_option("--jobs", o->jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
-                     return [o, &env] { return RunEval(*o, env); };
-                   }});
+  table.push_back(DbCommand<EvalOptions>(
+      "eval", "compare ours with the baselines on random splits of the tasks (the paper's Table I)", {},
+      DeclareEvalOptions, RunEval));
 }
 
 }  // namespace motive

@@ -77,33 +77,26 @@ struct ExportPddlOptions {
   bool force = false;
 };
 
-int RunExportPddl(ExportPddlOptions o, CommandEnv& env) {
-  if (o.demo.empty()) o.demo = env.current_demo;
-  if (o.demo.empty()) throw CommandError("export pddl: name a demo (export pddl DEMO --env OTHER/domain.json -o DIR)");
-  auto db = Database::Open(o.db, Database::Mode::kReadOnly);
-  const auto demo = db->ReadDemo(o.demo);
-  if (!demo) throw CommandError("export pddl: no demo \"" + o.demo + "\" in " + o.db);
-  const RunRecord run = SelectRun(*db, o.run, "export pddl");
-  const auto goal = db->ReadGoal(run.id, demo->id);
-  if (!goal)
-    throw CommandError("export pddl: run " + std::to_string(run.id) + " has no goal for demo " + o.demo +
-                       " (run `motive reason --demo " + o.demo + "`)");
-  if (goal->stale)
-    *env.err << "warning: the goal of demo " << o.demo << " in run " << run.id
+int RunExportPddl(const ExportPddlOptions& o, CommandEnv& env) {
+  const auto [demo, run, goal] = ReadDemoGoal(o.db, o.demo, o.run, env, "export pddl",
+                                              "export pddl DEMO --env OTHER/domain.json -o DIR",
+                                              /*suggest_reason=*/true);
+  if (goal.stale)
+    *env.err << "warning: the goal of demo " << demo.info.id << " in run " << run.id
              << " is stale (segments were edited since); run `motive reason` to update it\n";
-  if (goal->atoms.empty()) *env.err << "warning: the recognized goal of demo " << o.demo << " is empty\n";
+  if (goal.atoms.empty()) *env.err << "warning: the recognized goal of demo " << demo.info.id << " is empty\n";
 
   const Domain kitchen = ParseDomainJson(ReadTextFile(o.env_file, "export pddl", "the other kitchen's domain.json"), o.env_file);
   const KitchenState state =
       o.state_file.empty()
           ? DefaultKitchenState(kitchen)
           : ParseStateJson(ReadTextFile(o.state_file, "export pddl", "the state file"), o.state_file, kitchen);
-  PddlExportSource source{demo->info.id, run.id, run.method, o.db, o.env_file, o.state_file};
-  const PddlFiles files = MakePddlExport(kitchen, state, goal->atoms, source);
+  PddlExportSource source{demo.info.id, run.id, run.method, o.db, o.env_file, o.state_file};
+  const PddlFiles files = MakePddlExport(kitchen, state, goal.atoms, source);
   WritePddlFiles(o.output, files, o.force);
   *env.err << "wrote " << (fs::path(o.output) / "domain.pddl").string() << " and "
-           << (fs::path(o.output) / "problem.pddl").string() << " (demo " << demo->info.id << ", run " << run.id
-           << ", " << goal->atoms.size() << " goal atoms)\n";
+           << (fs::path(o.output) / "problem.pddl").string() << " (demo " << demo.info.id << ", run " << run.id
+           << ", " << goal.atoms.size() << " goal atoms)\n";
 
   // Check the files as a reader would see them: parse them back and plan.
   const StripsDomain parsed_domain = ParsePddlDomain(files.domain_text, "domain.pddl");

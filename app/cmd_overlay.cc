@@ -134,24 +134,25 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   return 0;
 }
 
+/// Declares the options of `render` (but --db) on `sub`.
+void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
+  sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
+  sub.add_option("--frame", o.frame, "the frame (default: the shell's current one)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("-o,--output", o.output, "the picture (.png)")->required();
+  sub.add_option("--run", o.run, "the run whose decisions are drawn (default: the newest complete run)");
+  sub.add_option("--layers", o.layers,
+                 "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
+      ->capture_default_str();
+  sub.add_flag("--force", o.force, "overwrite an existing picture");
+}
+
 }  // namespace
 
 void AddOverlayCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"render", "one frame of a demo with the reasoning drawn over it, as PNG",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<RenderOptions>();
-                     AddDbOption(sub, o->db, env);
-                     sub.add_option("DEMO", o->demo, "the demo (default: the shell's current one)");
-                     sub.add_option("--frame", o->frame, "the frame (default: the shell's current one)")
-                         ->check(CLI::NonNegativeNumber);
-                     sub.add_option("-o,--output", o->output, "the picture (.png)")->required();
-                     sub.add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
-                     sub.add_option("--layers", o->layers,
-                                    "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
-                         ->capture_default_str();
-                     sub.add_flag("--force", o->force, "overwrite an existing picture");
-                     return [o, &env] { return RunRender(*o, env); };
-                   }});
+  table.push_back(DbCommand<RenderOptions>(
+      "render", "one frame of a demo with the reasoning drawn over it, as PNG", {},
+      DeclareRenderOptions, RunRender));
 }
 
 VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {

@@ -69,19 +69,20 @@ int RunPlan(const PlanOptions& o, CommandEnv& env) {
   return 0;
 }
 
+/// Declares the options of `plan` on `sub`.
+void DeclarePlanOptions(CLI::App& sub, PlanOptions& o, const CommandEnv&) {
+  sub.add_option("dir", o.dir, "the folder `motive export pddl` wrote")->required();
+  sub.add_flag("--json", o.json_output, "print the plan as JSON");
+  sub.add_option("--max-expansions", o.max_expansions, "states the search may expand before it gives up")
+      ->capture_default_str();
+}
+
 }  // namespace
 
 void AddPlanCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"plan", "solve an exported PDDL problem (DIR/domain.pddl, DIR/problem.pddl) and print the plan",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<PlanOptions>();
-                     sub.add_option("dir", o->dir, "the folder `motive export pddl` wrote")->required();
-                     sub.add_flag("--json", o->json_output, "print the plan as JSON");
-                     sub.add_option("--max-expansions", o->max_expansions,
-                                    "states the search may expand before it gives up")
-                         ->capture_default_str();
-                     return [o, &env]() -> int { return RunPlan(*o, env); };
-                   }});
+  table.push_back(OptionsCommand<PlanOptions>(
+      "plan", "solve an exported PDDL problem (DIR/domain.pddl, DIR/problem.pddl) and print the plan", {},
+      DeclarePlanOptions, RunPlan));
 }
 
 }  // namespace motive

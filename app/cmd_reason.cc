@@ -231,46 +231,58 @@ struct GoalOptions {
   bool json_output = false;
 };
 
-int RunGoal(GoalOptions options, CommandEnv& env) {
-  if (options.demo.empty()) options.demo = env.current_demo;
-  if (options.demo.empty()) throw CommandError("goal: name a demo (goal DEMO)");
-  auto db = Database::Open(options.db, Database::Mode::kReadOnly);
-  const auto demo = db->ReadDemo(options.demo);
-  if (!demo) throw CommandError("goal: no demo \"" + options.demo + "\" in " + options.db);
-  const RunRecord run = SelectRun(*db, options.run, "goal");
-  const auto goal = db->ReadGoal(run.id, demo->id);
-  if (!goal) throw CommandError("goal: run " + std::to_string(run.id) + " has no goal for demo " + options.demo);
-  const auto& truth = demo->info.goal;
+int RunGoal(const GoalOptions& options, CommandEnv& env) {
+  const auto [demo, run, goal] =
+      ReadDemoGoal(options.db, options.demo, options.run, env, "goal", "goal DEMO", /*suggest_reason=*/false);
+  const auto& truth = demo.info.goal;
   if (options.json_output) {
-    json j = {{"demo", demo->info.id}, {"run", run.id}, {"method", run.method}, {"goal", goal->atoms},
-              {"stale", goal->stale}};
-    if (demo->info.has_goal) {
+    json j = {{"demo", demo.info.id}, {"run", run.id}, {"method", run.method}, {"goal", goal.atoms},
+              {"stale", goal.stale}};
+    if (demo.info.has_goal) {
       j["true_goal"] = truth;
-      j["missing"] = SetDifference(truth, goal->atoms);
-      j["extra"] = SetDifference(goal->atoms, truth);
-      j["exact"] = goal->atoms == truth;
+      j["missing"] = SetDifference(truth, goal.atoms);
+      j["extra"] = SetDifference(goal.atoms, truth);
+      j["exact"] = goal.atoms == truth;
     }
     *env.out << j.dump(2) << "\n";
     return 0;
   }
   std::ostream& out = *env.out;
-  out << "demo " << demo->info.id << (demo->info.task.empty() ? "" : " (" + demo->info.task + ")") << ", run "
-      << run.id << " (" << run.method << ")" << (goal->stale ? " [stale]" : "") << "\n";
-  std::vector<std::string> all = SetUnion(goal->atoms, demo->info.has_goal ? truth : std::vector<std::string>{});
+  out << "demo " << demo.info.id << (demo.info.task.empty() ? "" : " (" + demo.info.task + ")") << ", run "
+      << run.id << " (" << run.method << ")" << (goal.stale ? " [stale]" : "") << "\n";
+  std::vector<std::string> all = SetUnion(goal.atoms, demo.info.has_goal ? truth : std::vector<std::string>{});
   size_t width = 10;
   for (const auto& a : all) width = std::max(width, a.size());
   out << std::left << std::setw(static_cast<int>(width) + 2) << "atom" << "recognized  true\n";
   for (const auto& atom : all) {
     out << std::left << std::setw(static_cast<int>(width) + 2) << atom << std::setw(12)
-        << (SetContains(goal->atoms, atom) ? "yes" : "-")
-        << (demo->info.has_goal ? (SetContains(truth, atom) ? "yes" : "-") : "?") << "\n";
+        << (SetContains(goal.atoms, atom) ? "yes" : "-")
+        << (demo.info.has_goal ? (SetContains(truth, atom) ? "yes" : "-") : "?") << "\n";
   }
-  if (demo->info.has_goal)
-    out << (goal->atoms == truth ? "the recognized goal equals the true goal\n" : "the recognized goal differs from the true goal\n");
+  if (demo.info.has_goal)
+    out << (goal.atoms == truth ? "the recognized goal equals the true goal\n"
+                                : "the recognized goal differs from the true goal\n");
   return 0;
 }
 
 }  // namespace
+
+std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db_path, const std::string& demo,
+                                                           int64_t run_id, const CommandEnv& env,
+                                                           const std::string& command, const std::string& usage,
+                                                           bool suggest_reason) {
+  const std::string name = demo.empty() ? env.current_demo : demo;
+  if (name.empty()) throw CommandError(command + ": name a demo (" + usage + ")");
+  auto db = Database::Open(db_path, Database::Mode::kReadOnly);
+  const auto record = db->ReadDemo(name);
+  if (!record) throw CommandError(command + ": no demo \"" + name + "\" in " + db_path);
+  const RunRecord run = SelectRun(*db, run_id, command);
+  const auto goal = db->ReadGoal(run.id, record->id);
+  if (!goal)
+    throw CommandError(command + ": run " + std::to_string(run.id) + " has no goal for demo " + name +
+                       (suggest_reason ? " (run `motive reason --demo " + name + "`)" : ""));
+  return {*record, run, *goal};
+}
 
 void AddReasonCommands(std::vector<CommandSpec>& table) {
   table.push_back({"segment",
@@ -287,46 +299,46 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
                      auto edit = AddSegmentEditSubcommands(sub, std::shared_ptr<std::string>(o, &o->db), env);
                      return [o, edit, &env] { return *edit ? (*edit)() : RunSegment(*o, env); };
                    }});
-  table.push_back({"reason", "decide for each segment whether its task predicate was intended, and pool the goals",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<ReasonOptions>();
-                     AddDbOption(sub, o->db, env);
-                     auto* demo = sub.add_option("--demo", o->demo, "the demo to reason about");
-                     sub.add_flag("--all", o->all, "every demo")->excludes(demo);
-                     sub.add_option("--method", o->method, "the method: ours or a baseline (final-state, task-predicates, rnn, dgm, ours-no-motion)")
-                         ->check(CLI::IsMember(MethodNames()))
-                         ->capture_default_str();
-                     sub.add_option("--train-tasks", o->train_tasks,
-                                    "methods that learn or tune train on these tasks' demos (default: every demo with a ground-truth goal)")
-                         ->delimiter(',');
-                     sub.add_option("--seed", o->seed, "the run's seed (every planner query derives its own from it)")
-                         ->capture_default_str();
-                     sub.add_option("--set", o->set, "parameter NAME=VALUE, repeatable (e.g. beta=10)");
-                     sub.add_option("--jobs", o->jobs, "demos reasoned in parallel (default: all cores)")->check(CLI::Range(1, 256));
-                     sub.add_flag("--json", o->json_output, "print the summary as JSON");
-                     return [o, &env] { return RunReason(*o, env); };
-                   }});
-  table.push_back({"explain", "why a segment was judged as it was: predicates, blocked motions, costs, likelihoods",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<ExplainOptions>();
-                     AddDbOption(sub, o->db, env);
-                     sub.add_option("DEMO", o->demo, "the demo (default: the shell's current one)");
-                     sub.add_option("SEGMENT", o->segment, "the segment index")->check(CLI::NonNegativeNumber);
-                     sub.add_option("--run", o->run, "the run (default: the newest complete run)");
-                     sub.add_flag("--json", o->json_output, "print the segment object of the decisions export");
-                     sub.add_option("--png", o->png, "also draw the segment's evidence and numbers at its start frame (PNG)");
-                     sub.add_flag("--force", o->force, "overwrite an existing --png picture");
-                     return [o, &env] { return RunExplain(*o, env); };
-                   }});
-  table.push_back({"goal", "the recognized goal of a demo beside the true one",
-                   [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
-                     auto o = std::make_shared<GoalOptions>();
-                     AddDbOption(sub, o->db, env);
-                     sub.add_option("DEMO", o->demo, "the demo");
-                     sub.add_option("--run", o->run, "the run (default: the newest complete run)");
-                     sub.add_flag("--json", o->json_output, "print as JSON");
-                     return [o, &env] { return RunGoal(*o, env); };
-                   }});
+  table.push_back(DbCommand<ReasonOptions>(
+      "reason", "decide for each segment whether its task predicate was intended, and pool the goals", {},
+      [](CLI::App& sub, ReasonOptions& o) {
+        auto* demo = sub.add_option("--demo", o.demo, "the demo to reason about");
+        sub.add_flag("--all", o.all, "every demo")->excludes(demo);
+        sub.add_option("--method", o.method,
+                       "the method: ours or a baseline (final-state, task-predicates, rnn, dgm, ours-no-motion)")
+            ->check(CLI::IsMember(MethodNames()))
+            ->capture_default_str();
+        sub.add_option("--train-tasks", o.train_tasks,
+                       "methods that learn or tune train on these tasks' demos (default: every demo with a "
+                       "ground-truth goal)")
+            ->delimiter(',');
+        sub.add_option("--seed", o.seed, "the run's seed (every planner query derives its own from it)")
+            ->capture_default_str();
+        sub.add_option("--set", o.set, "parameter NAME=VALUE, repeatable (e.g. beta=10)");
+        sub.add_option("--jobs", o.jobs, "demos reasoned in parallel (default: all cores)")->check(CLI::Range(1, 256));
+        sub.add_flag("--json", o.json_output, "print the summary as JSON");
+      },
+      RunReason));
+  table.push_back(DbCommand<ExplainOptions>(
+      "explain", "why a segment was judged as it was: predicates, blocked motions, costs, likelihoods",
+      {{"DEMO", ArgKind::kDemo}, {"SEGMENT", ArgKind::kSegment}},
+      [](CLI::App& sub, ExplainOptions& o) {
+        sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
+        sub.add_option("SEGMENT", o.segment, "the segment index")->check(CLI::NonNegativeNumber);
+        sub.add_option("--run", o.run, "the run (default: the newest complete run)");
+        sub.add_flag("--json", o.json_output, "print the segment object of the decisions export");
+        sub.add_option("--png", o.png, "also draw the segment's evidence and numbers at its start frame (PNG)");
+        sub.add_flag("--force", o.force, "overwrite an existing --png picture");
+      },
+      RunExplain));
+  table.push_back(DbCommand<GoalOptions>(
+      "goal", "the recognized goal of a demo beside the true one", {{"DEMO", ArgKind::kDemo}},
+      [](CLI::App& sub, GoalOptions& o) {
+        sub.add_option("DEMO", o.demo, "the demo");
+        sub.add_option("--run", o.run, "the run (default: the newest complete run)");
+        sub.add_flag("--json", o.json_output, "print as JSON");
+      },
+      RunGoal));
 }
 
 }  // namespace motive
