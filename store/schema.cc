@@ -1,8 +1,74 @@
 #include "store/schema.h"
 
-namespace motive::schema {
+#include <array>
+#include <cstddef>
 
-const char* const kCreateV1 = R"SQL(
+namespace motive::schema {
+namespace {
+
+/// Copies the text of `part` (without its terminating NUL) to `text` at `at`, and advances `at`.
+template <size_t Size, size_t N>
+constexpr void Append(std::array<char, Size>& text, size_t& at, const char (&part)[N]) {
+  for (size_t i = 0; i + 1 < N; ++i) text[at++] = part[i];
+}
+
+/// The texts of `parts` one after another, NUL-terminated, joined at compile time: a schema step stays one
+/// constant where it repeats the text of another step.
+template <size_t... N>
+constexpr std::array<char, (N + ...) - sizeof...(N) + 1> Join(const char (&... parts)[N]) {
+  std::array<char, (N + ...) - sizeof...(N) + 1> text{};
+  size_t at = 0;
+  (Append(text, at, parts), ...);
+  return text;
+}
+
+// Text that stands in more than one step. Like the steps, it is history: never edit it (a change to the
+// schema is a new migration step).
+
+/// The edits table's columns after `id`: version 1 made them, version 2 rebuilt the table with them unchanged.
+constexpr char kEditsColumnsAfterId[] = R"SQL(
+  demo_id INTEGER NOT NULL REFERENCES demos(id) ON DELETE CASCADE,
+  kind    TEXT NOT NULL,
+  before  TEXT NOT NULL,             -- JSON
+  after   TEXT NOT NULL,             -- JSON
+  at      TEXT NOT NULL,
+  undone  INTEGER NOT NULL DEFAULT 0
+);)SQL";
+
+/// segment_view up to the end of version 1's columns; version 3 adds `uncertain` after them.
+constexpr char kSegmentViewHead[] = R"SQL(CREATE VIEW segment_view AS
+SELECT d.name AS demo, d.task AS task, s.id AS segment_id,
+       (SELECT COUNT(*) FROM segments s2 WHERE s2.demo_id = s.demo_id AND
+          (s2.start_frame < s.start_frame OR (s2.start_frame = s.start_frame AND
+           (s2.obj_id < s.obj_id OR (s2.obj_id = s.obj_id AND s2.id < s.id))))) AS segment_index,
+       o.name AS object, s.start_frame, s.end_frame, s.origin, s.revision,
+       dec.run_id AS run_id, dec.decision AS decision, dec.margin AS margin,
+       dec.observed_cost AS observed_cost, dec.stale AS stale,
+       l.judgement AS label, l.note AS label_note)SQL";
+
+/// segment_view from its FROM clause to its end, in versions 1 and 3 alike.
+constexpr char kSegmentViewFrom[] = R"SQL(
+FROM segments s
+JOIN demos d ON d.id = s.demo_id
+JOIN objects o ON o.obj_id = s.obj_id
+LEFT JOIN decisions dec ON dec.segment_id = s.id AND dec.run_id =
+       (SELECT MAX(run_id) FROM decisions WHERE segment_id = s.id)
+LEFT JOIN labels l ON l.segment_id = s.id;)SQL";
+
+/// demo_view up to and with `interpolated_poses`; version 3 adds `rejected_poses` after it and counts
+/// `expected_poses` otherwise.
+constexpr char kDemoViewHead[] = R"SQL(CREATE VIEW demo_view AS
+SELECT d.name AS demo, d.task, d.fps, d.num_frames, d.blocking_object, d.goal AS true_goal,
+       (SELECT COUNT(*) FROM segments s WHERE s.demo_id = d.id) AS segments,
+       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 1) AS observed_poses,
+       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 2) AS interpolated_poses,)SQL";
+
+/// demo_view from `latest_goal` to its end, in versions 1 and 3 alike.
+constexpr char kDemoViewTail[] = R"SQL(
+       (SELECT g.atoms FROM goals g WHERE g.demo_id = d.id ORDER BY g.run_id DESC LIMIT 1) AS latest_goal
+FROM demos d;)SQL";
+
+constexpr auto kCreateV1Text = Join(R"SQL(
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
@@ -145,69 +211,40 @@ CREATE TABLE goals (
 );
 
 CREATE TABLE edits (
-  id      INTEGER PRIMARY KEY,
-  demo_id INTEGER NOT NULL REFERENCES demos(id) ON DELETE CASCADE,
-  kind    TEXT NOT NULL,
-  before  TEXT NOT NULL,             -- JSON
-  after   TEXT NOT NULL,             -- JSON
-  at      TEXT NOT NULL,
-  undone  INTEGER NOT NULL DEFAULT 0
-);
+  id      INTEGER PRIMARY KEY,)SQL",
+                                    kEditsColumnsAfterId, R"SQL(
 
 -- Views for use from outside (sqlite3 motive.db 'select * from segment_view').
-CREATE VIEW segment_view AS
-SELECT d.name AS demo, d.task AS task, s.id AS segment_id,
-       (SELECT COUNT(*) FROM segments s2 WHERE s2.demo_id = s.demo_id AND
-          (s2.start_frame < s.start_frame OR (s2.start_frame = s.start_frame AND
-           (s2.obj_id < s.obj_id OR (s2.obj_id = s.obj_id AND s2.id < s.id))))) AS segment_index,
-       o.name AS object, s.start_frame, s.end_frame, s.origin, s.revision,
-       dec.run_id AS run_id, dec.decision AS decision, dec.margin AS margin,
-       dec.observed_cost AS observed_cost, dec.stale AS stale,
-       l.judgement AS label, l.note AS label_note
-FROM segments s
-JOIN demos d ON d.id = s.demo_id
-JOIN objects o ON o.obj_id = s.obj_id
-LEFT JOIN decisions dec ON dec.segment_id = s.id AND dec.run_id =
-       (SELECT MAX(run_id) FROM decisions WHERE segment_id = s.id)
-LEFT JOIN labels l ON l.segment_id = s.id;
+)SQL",
+                                    kSegmentViewHead, kSegmentViewFrom, R"SQL(
 
-CREATE VIEW demo_view AS
-SELECT d.name AS demo, d.task, d.fps, d.num_frames, d.blocking_object, d.goal AS true_goal,
-       (SELECT COUNT(*) FROM segments s WHERE s.demo_id = d.id) AS segments,
-       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 1) AS observed_poses,
-       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 2) AS interpolated_poses,
-       d.num_frames * (SELECT COUNT(*) FROM objects) AS expected_poses,
-       (SELECT g.atoms FROM goals g WHERE g.demo_id = d.id ORDER BY g.run_id DESC LIMIT 1) AS latest_goal
-FROM demos d;
+)SQL",
+                                    kDemoViewHead, R"SQL(
+       d.num_frames * (SELECT COUNT(*) FROM objects) AS expected_poses,)SQL",
+                                    kDemoViewTail, R"SQL(
 
 CREATE VIEW pose_view AS
 SELECT d.name AS demo, o.name AS object, p.frame, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz,
        p.score, CASE p.status WHEN 1 THEN 'observed' ELSE 'interpolated' END AS status
 FROM poses p JOIN demos d ON d.id = p.demo_id JOIN objects o ON o.obj_id = p.obj_id;
-)SQL";
+)SQL");
 
-const char* const kMigrateV1ToV2 = R"SQL(
+constexpr auto kMigrateV1ToV2Text = Join(R"SQL(
 -- Version 2: edit ids are never reused. Version 1 gave a new edit max(id) + 1,
 -- so after an undo and a new edit (which drops the undone ones) the new edit
 -- took the id of a dropped one, and an id quoted from `motive history` could
 -- name another edit later. SQLite cannot add AUTOINCREMENT to a table: it is
 -- rebuilt, its rows and ids kept (sqlite_sequence starts at their maximum).
 CREATE TABLE edits_v2 (
-  id      INTEGER PRIMARY KEY AUTOINCREMENT,
-  demo_id INTEGER NOT NULL REFERENCES demos(id) ON DELETE CASCADE,
-  kind    TEXT NOT NULL,
-  before  TEXT NOT NULL,             -- JSON
-  after   TEXT NOT NULL,             -- JSON
-  at      TEXT NOT NULL,
-  undone  INTEGER NOT NULL DEFAULT 0
-);
+  id      INTEGER PRIMARY KEY AUTOINCREMENT,)SQL",
+                                         kEditsColumnsAfterId, R"SQL(
 INSERT INTO edits_v2(id, demo_id, kind, before, after, at, undone)
   SELECT id, demo_id, kind, before, after, at, undone FROM edits ORDER BY id;
 DROP TABLE edits;
 ALTER TABLE edits_v2 RENAME TO edits;
-)SQL";
+)SQL");
 
-const char* const kMigrateV2ToV3 = R"SQL(
+constexpr auto kMigrateV2ToV3Text = Join(R"SQL(
 -- Version 3: real tracker output (issue 14).
 -- Object symmetries as models_info.json declares them, in BOP units (mm):
 -- {"symmetries_continuous": [{"axis": [x,y,z], "offset": [x,y,z]}],
@@ -249,36 +286,28 @@ FROM rejected_poses r JOIN demos d ON d.id = r.demo_id JOIN objects o ON o.obj_i
 -- expected_poses counts only the objects in the demo's scene: those with an
 -- observed or a rejected pose (FORMATS.md: absent objects are not missing).
 DROP VIEW demo_view;
-CREATE VIEW demo_view AS
-SELECT d.name AS demo, d.task, d.fps, d.num_frames, d.blocking_object, d.goal AS true_goal,
-       (SELECT COUNT(*) FROM segments s WHERE s.demo_id = d.id) AS segments,
-       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 1) AS observed_poses,
-       (SELECT COUNT(*) FROM poses p WHERE p.demo_id = d.id AND p.status = 2) AS interpolated_poses,
+)SQL",
+                                         kDemoViewHead, R"SQL(
        (SELECT COUNT(*) FROM rejected_poses r WHERE r.demo_id = d.id) AS rejected_poses,
        d.num_frames * (SELECT COUNT(*) FROM
           (SELECT obj_id FROM poses p WHERE p.demo_id = d.id AND p.status = 1
-           UNION SELECT obj_id FROM rejected_poses r WHERE r.demo_id = d.id)) AS expected_poses,
-       (SELECT g.atoms FROM goals g WHERE g.demo_id = d.id ORDER BY g.run_id DESC LIMIT 1) AS latest_goal
-FROM demos d;
+           UNION SELECT obj_id FROM rejected_poses r WHERE r.demo_id = d.id)) AS expected_poses,)SQL",
+                                         kDemoViewTail,
+                                         R"SQL(
 
 DROP VIEW segment_view;
-CREATE VIEW segment_view AS
-SELECT d.name AS demo, d.task AS task, s.id AS segment_id,
-       (SELECT COUNT(*) FROM segments s2 WHERE s2.demo_id = s.demo_id AND
-          (s2.start_frame < s.start_frame OR (s2.start_frame = s.start_frame AND
-           (s2.obj_id < s.obj_id OR (s2.obj_id = s.obj_id AND s2.id < s.id))))) AS segment_index,
-       o.name AS object, s.start_frame, s.end_frame, s.origin, s.revision,
-       dec.run_id AS run_id, dec.decision AS decision, dec.margin AS margin,
-       dec.observed_cost AS observed_cost, dec.stale AS stale,
-       l.judgement AS label, l.note AS label_note,
-       dec.uncertain AS uncertain
-FROM segments s
-JOIN demos d ON d.id = s.demo_id
-JOIN objects o ON o.obj_id = s.obj_id
-LEFT JOIN decisions dec ON dec.segment_id = s.id AND dec.run_id =
-       (SELECT MAX(run_id) FROM decisions WHERE segment_id = s.id)
-LEFT JOIN labels l ON l.segment_id = s.id;
-)SQL";
+)SQL", kSegmentViewHead, R"SQL(,
+       dec.uncertain AS uncertain)SQL",
+                                         kSegmentViewFrom, R"SQL(
+)SQL");
+
+}  // namespace
+
+const char* const kCreateV1 = kCreateV1Text.data();
+
+const char* const kMigrateV1ToV2 = kMigrateV1ToV2Text.data();
+
+const char* const kMigrateV2ToV3 = kMigrateV2ToV3Text.data();
 
 const std::vector<const char*>& Migrations() {
   static const std::vector<const char*> steps = {kMigrateV1ToV2, kMigrateV2ToV3};
