@@ -181,43 +181,48 @@ std::string UtcNow() {
 
 // ---------------------------------------------------------------- Transaction
 
-Transaction::Transaction(Database& db) : db_(&db) {
+ScopedTransaction::ScopedTransaction(Database& db, const char* begin) : db_(&db) {
   // A prepared statement that was not stepped to its end keeps the read
   // snapshot it started in. In WAL mode, a write transaction over a snapshot
   // that another process has since committed past fails at once with
   // SQLITE_BUSY_SNAPSHOT ("database is locked"), without waiting for the
   // busy timeout: release every snapshot first, so BEGIN IMMEDIATE waits.
+  // A read snapshot would likewise hold an older snapshot of its own.
   db_->ResetStatements();
-  sqlite::Exec(db_->db_, "BEGIN IMMEDIATE");
+  sqlite::Exec(db_->db_, begin);
 }
 
+void ScopedTransaction::ResetStatements() { db_->ResetStatements(); }
+
+void ScopedTransaction::ExecCommit() { sqlite::Exec(db_->db_, "COMMIT"); }
+
+void ScopedTransaction::RollbackQuietly() { sqlite3_exec(db_->db_, "ROLLBACK", nullptr, nullptr, nullptr); }
+
+Transaction::Transaction(Database& db) : ScopedTransaction(db, "BEGIN IMMEDIATE") {}
+
 Transaction::~Transaction() {
-  if (open_) sqlite3_exec(db_->db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  if (open_) RollbackQuietly();
 }
 
 void Transaction::Commit() {
-  sqlite::Exec(db_->db_, "COMMIT");
+  ExecCommit();
   open_ = false;
 }
 
-ReadSnapshot::ReadSnapshot(Database& db) : db_(&db) {
-  // A statement left unfinished before would hold an older snapshot of its own.
-  db_->ResetStatements();
-  sqlite::Exec(db_->db_, "BEGIN DEFERRED");
-}
+ReadSnapshot::ReadSnapshot(Database& db) : ScopedTransaction(db, "BEGIN DEFERRED") {}
 
 ReadSnapshot::~ReadSnapshot() {
   if (!open_) return;
-  db_->ResetStatements();
-  sqlite3_exec(db_->db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  ResetStatements();
+  RollbackQuietly();
 }
 
 void ReadSnapshot::End() {
   if (!open_) return;
   // An unfinished statement would keep the snapshot alive after the end.
-  db_->ResetStatements();
+  ResetStatements();
   open_ = false;
-  sqlite::Exec(db_->db_, "COMMIT");
+  ExecCommit();
 }
 
 void Database::ResetStatements() {

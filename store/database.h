@@ -108,35 +108,45 @@ struct EditRecord {
 
 class Database;
 
+/// What Transaction and ReadSnapshot share: a transaction begun on construction over a Database whose prepared
+/// statements were reset first (so that none keeps an older read snapshot), and `open_` until it ends.
+class ScopedTransaction {
+ public:
+  ScopedTransaction(const ScopedTransaction&) = delete;
+  ScopedTransaction& operator=(const ScopedTransaction&) = delete;
+
+ protected:
+  /// Resets every prepared statement of `db`, then runs `begin` ("BEGIN IMMEDIATE", "BEGIN DEFERRED").
+  ScopedTransaction(Database& db, const char* begin);
+  ~ScopedTransaction() = default;
+  /// Resets every prepared statement of the database.
+  void ResetStatements();
+  /// Runs COMMIT; throws StoreError when it fails.
+  void ExecCommit();
+  /// Runs ROLLBACK, ignoring any failure (for destructors).
+  void RollbackQuietly();
+
+  Database* db_;
+  bool open_ = true;
+};
+
 /// A write transaction (BEGIN IMMEDIATE). Rolls back unless committed.
-class Transaction {
+class Transaction : private ScopedTransaction {
  public:
   explicit Transaction(Database& db);
   ~Transaction();
-  Transaction(const Transaction&) = delete;
-  Transaction& operator=(const Transaction&) = delete;
   void Commit();
-
- private:
-  Database* db_;
-  bool open_ = true;
 };
 
 /// A read transaction (BEGIN DEFERRED, reads only): every read until End()
 /// sees the file as one commit left it, whatever other processes commit
 /// meanwhile (a WAL snapshot). It takes no lock a writer waits for.
-class ReadSnapshot {
+class ReadSnapshot : private ScopedTransaction {
  public:
   explicit ReadSnapshot(Database& db);
   ~ReadSnapshot();
-  ReadSnapshot(const ReadSnapshot&) = delete;
-  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
   /// Ends the snapshot (also done by the destructor).
   void End();
-
- private:
-  Database* db_;
-  bool open_ = true;
 };
 
 class Database {
@@ -246,8 +256,7 @@ class Database {
   std::vector<std::string> CheckIntegrity();
 
  private:
-  friend class Transaction;
-  friend class ReadSnapshot;
+  friend class ScopedTransaction;
   /// Resets every prepared statement, so that none keeps a read snapshot.
   void ResetStatements();
   Database(sqlite3* db, std::string path);
