@@ -76,6 +76,23 @@ Segment ReadSegmentRow(const Statement& s) {
   return segment;
 }
 
+/// Binds a pose to parameters 4 to 10 of a poses or rejected_poses insert: x, y, z (metres), then qw, qx, qy, qz.
+Statement& BindPose(Statement& s, const Eigen::Isometry3d& X_WO) {
+  const Eigen::Quaterniond q(X_WO.linear());
+  const Eigen::Vector3d& t = X_WO.translation();
+  return s.Bind(4, t.x()).Bind(5, t.y()).Bind(6, t.z()).Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z());
+}
+
+/// The pose in columns 2 to 8 of a poses or rejected_poses row (x, y, z, qw, qx, qy, qz), the quaternion
+/// normalized.
+Eigen::Isometry3d ReadPoseColumns(const Statement& s) {
+  Eigen::Quaterniond q(s.ColumnDouble(5), s.ColumnDouble(6), s.ColumnDouble(7), s.ColumnDouble(8));
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = q.normalized().toRotationMatrix();
+  X_WO.translation() = Eigen::Vector3d(s.ColumnDouble(2), s.ColumnDouble(3), s.ColumnDouble(4));
+  return X_WO;
+}
+
 int64_t QueryInt(sqlite3* db, const char* sql) {
   Statement s(db, sql);
   return s.Step() ? s.ColumnInt(0) : 0;
@@ -596,11 +613,7 @@ void Database::WriteTracks(int64_t demo_id, const DemoTracks& tracks) {
     for (size_t frame = 0; frame < track.samples.size(); ++frame) {
       const auto& sample = track.samples[frame];
       if (!sample.known()) continue;
-      const Eigen::Quaterniond q(sample.X_WO.linear());
-      const Eigen::Vector3d& t = sample.X_WO.translation();
-      s.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, static_cast<int64_t>(frame))
-          .Bind(4, t.x()).Bind(5, t.y()).Bind(6, t.z())
-          .Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z())
+      BindPose(s.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, static_cast<int64_t>(frame)), sample.X_WO)
           .Bind(11, sample.score).Bind(12, static_cast<int>(sample.status));
       s.Run();
     }
@@ -611,11 +624,7 @@ void Database::WriteTracks(int64_t demo_id, const DemoTracks& tracks) {
                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
   for (const auto& track : tracks.tracks) {
     for (const auto& rejected : track.rejected) {
-      const Eigen::Quaterniond q(rejected.X_WO.linear());
-      const Eigen::Vector3d& t = rejected.X_WO.translation();
-      r.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, rejected.frame)
-          .Bind(4, t.x()).Bind(5, t.y()).Bind(6, t.z())
-          .Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z())
+      BindPose(r.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, rejected.frame), rejected.X_WO)
           .Bind(11, rejected.score).Bind(12, rejected.reason);
       r.Run();
     }
@@ -637,38 +646,36 @@ DemoTracks Database::ReadTracks(int64_t demo_id) {
     index[track.obj_id] = tracks.tracks.size();
     tracks.tracks.push_back(std::move(track));
   }
-  auto& s = Prepared("poses.read",
-                     "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, status FROM poses WHERE demo_id = ?1");
-  s.Bind(1, demo_id);
-  while (s.Step()) {
-    const auto it = index.find(static_cast<int>(s.ColumnInt(0)));
-    const int64_t frame = s.ColumnInt(1);
-    if (it == index.end() || frame < 0 || frame >= tracks.num_frames) continue;
-    PoseSample& sample = tracks.tracks[it->second].samples[static_cast<size_t>(frame)];
-    Eigen::Quaterniond q(s.ColumnDouble(5), s.ColumnDouble(6), s.ColumnDouble(7), s.ColumnDouble(8));
-    sample.X_WO = Eigen::Isometry3d::Identity();
-    sample.X_WO.linear() = q.normalized().toRotationMatrix();
-    sample.X_WO.translation() = Eigen::Vector3d(s.ColumnDouble(2), s.ColumnDouble(3), s.ColumnDouble(4));
-    sample.score = s.ColumnDouble(9);
-    sample.status = static_cast<PoseStatus>(s.ColumnInt(10));
-  }
-  auto& r = Prepared("rejected.read",
-                     "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason FROM rejected_poses "
-                     "WHERE demo_id = ?1 ORDER BY obj_id, frame");
-  r.Bind(1, demo_id);
-  while (r.Step()) {
-    const auto it = index.find(static_cast<int>(r.ColumnInt(0)));
-    const int64_t frame = r.ColumnInt(1);
-    if (it == index.end() || frame < 0 || frame >= tracks.num_frames) continue;
-    RejectedPose rejected;
-    rejected.frame = static_cast<int>(frame);
-    Eigen::Quaterniond q(r.ColumnDouble(5), r.ColumnDouble(6), r.ColumnDouble(7), r.ColumnDouble(8));
-    rejected.X_WO.linear() = q.normalized().toRotationMatrix();
-    rejected.X_WO.translation() = Eigen::Vector3d(r.ColumnDouble(2), r.ColumnDouble(3), r.ColumnDouble(4));
-    rejected.score = r.ColumnDouble(9);
-    rejected.reason = r.ColumnText(10);
-    tracks.tracks[it->second].rejected.push_back(std::move(rejected));
-  }
+  // Steps `rows` over the demo's rows and calls take(row, track, frame) for each whose object (column 0) has a
+  // track and whose frame (column 1) is in the demo; the others are passed over.
+  auto for_each_row = [&](Statement& rows, auto&& take) {
+    rows.Bind(1, demo_id);
+    while (rows.Step()) {
+      const auto it = index.find(static_cast<int>(rows.ColumnInt(0)));
+      const int64_t frame = rows.ColumnInt(1);
+      if (it == index.end() || frame < 0 || frame >= tracks.num_frames) continue;
+      take(rows, tracks.tracks[it->second], frame);
+    }
+  };
+  for_each_row(Prepared("poses.read",
+                        "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, status FROM poses WHERE demo_id = ?1"),
+               [](const Statement& row, ObjectTrack& track, int64_t frame) {
+                 PoseSample& sample = track.samples[static_cast<size_t>(frame)];
+                 sample.X_WO = ReadPoseColumns(row);
+                 sample.score = row.ColumnDouble(9);
+                 sample.status = static_cast<PoseStatus>(row.ColumnInt(10));
+               });
+  for_each_row(Prepared("rejected.read",
+                        "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason FROM rejected_poses "
+                        "WHERE demo_id = ?1 ORDER BY obj_id, frame"),
+               [](const Statement& row, ObjectTrack& track, int64_t frame) {
+                 RejectedPose rejected;
+                 rejected.frame = static_cast<int>(frame);
+                 rejected.X_WO = ReadPoseColumns(row);
+                 rejected.score = row.ColumnDouble(9);
+                 rejected.reason = row.ColumnText(10);
+                 track.rejected.push_back(std::move(rejected));
+               });
   return tracks;
 }
 
