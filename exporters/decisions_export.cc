@@ -1,5 +1,7 @@
 #include "exporters/decisions_export.h"
 
+#include "store/decision_json.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -10,8 +12,6 @@ namespace motive {
 namespace {
 
 using nlohmann::json;
-
-json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 std::string ObjectName(const Domain& domain, int obj_id) {
   const ObjectModel* object = domain.FindObjectById(obj_id);
@@ -48,15 +48,7 @@ std::string Join(const json& list, const char* separator) {
 
 json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment, const Domain& domain) {
   json hypotheses = json::array();
-  for (const auto& h : decision.hypotheses) {
-    hypotheses.push_back({{"kind", h.kind == HypothesisKind::kTask ? "task" : "motion"},
-                          {"atom", h.atom.empty() ? json(nullptr) : json(h.atom)},
-                          {"cost_from_start", Number(h.cost_from_start)},
-                          {"cost_from_end", Number(h.cost_from_end)},
-                          {"log_likelihood", Number(h.log_likelihood)},
-                          {"log_prior", Number(h.log_prior)},
-                          {"planner_status", h.planner_status}});
-  }
+  for (const auto& h : decision.hypotheses) hypotheses.push_back(HypothesisJson(h));
   return {{"index", decision.segment_index},
           {"start_frame", segment.start_frame},
           {"end_frame", segment.end_frame},
@@ -65,11 +57,11 @@ json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment
           {"task_predicates", decision.task_predicates},
           {"blocked", decision.blocked},
           {"unblocks", decision.unblocks},
-          {"observed_cost", Number(decision.observed_cost)},
+          {"observed_cost", JsonNumberOrNull(decision.observed_cost)},
           {"hypotheses", hypotheses},
           {"decision", decision.decision},
           {"intended", decision.intended},
-          {"margin", Number(decision.margin)},
+          {"margin", JsonNumberOrNull(decision.margin)},
           {"reason", decision.reason},
           {"uncertain", decision.uncertain},
           {"uncertainty", decision.uncertainty}};

@@ -1,5 +1,6 @@
 #include "store/database.h"
 
+#include "store/decision_json.h"
 #include "store/schema.h"
 
 #include <nlohmann/json.hpp>
@@ -18,8 +19,6 @@ namespace {
 
 using nlohmann::json;
 using sqlite::Statement;
-
-json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 double NumberOrNaN(const json& value) {
   return value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
@@ -890,15 +889,10 @@ void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_rev
   json hypotheses = json::array();
   std::vector<double> paths;
   for (const auto& h : decision.hypotheses) {
-    hypotheses.push_back({{"kind", h.kind == HypothesisKind::kTask ? "task" : "motion"},
-                          {"atom", h.atom.empty() ? json(nullptr) : json(h.atom)},
-                          {"cost_from_start", NumberOrNull(h.cost_from_start)},
-                          {"cost_from_end", NumberOrNull(h.cost_from_end)},
-                          {"log_likelihood", NumberOrNull(h.log_likelihood)},
-                          {"log_prior", NumberOrNull(h.log_prior)},
-                          {"planner_status", h.planner_status},
-                          {"path_from_start_points", h.path_from_start.size()},
-                          {"path_from_end_points", h.path_from_end.size()}});
+    json hypothesis = HypothesisJson(h);
+    hypothesis["path_from_start_points"] = h.path_from_start.size();
+    hypothesis["path_from_end_points"] = h.path_from_end.size();
+    hypotheses.push_back(std::move(hypothesis));
     for (const auto* path : {&h.path_from_start, &h.path_from_end})
       for (const auto& p : *path) paths.insert(paths.end(), {p.x(), p.y(), p.z()});
   }
