@@ -361,17 +361,27 @@ class DgmMethod : public GoalMethod {
 
 // ---------------------------------------------------------- ours-no-motion
 
-void RequirePlanned(const DemoCase& demo, const char* method) {
-  if (!demo.planned)
-    throw std::logic_error(std::string(method) + ": demo " + demo.info.id + " has no planner costs (PlanCosts)");
-}
-
-class OursNoMotionMethod : public GoalMethod {
+/// The methods of inverse planning (ours, ours-no-motion): they read the
+/// planner costs of PlanCosts and choose their parameters on a grid.
+class PlannedMethod : public GoalMethod {
  public:
-  explicit OursNoMotionMethod(const ReasoningParams& params) : params_(params) {}
-  std::string name() const override { return "ours-no-motion"; }
+  explicit PlannedMethod(const ReasoningParams& params) : params_(params) {}
   bool NeedsPlanning() const override { return true; }
   bool Trains() const override { return true; }
+
+ protected:
+  void RequirePlanned(const DemoCase& demo) const {
+    if (!demo.planned)
+      throw std::logic_error(name() + ": demo " + demo.info.id + " has no planner costs (PlanCosts)");
+  }
+
+  ReasoningParams params_;
+};
+
+class OursNoMotionMethod : public PlannedMethod {
+ public:
+  using PlannedMethod::PlannedMethod;
+  std::string name() const override { return "ours-no-motion"; }
 
   void Train(const std::vector<const DemoCase*>& training, uint64_t) override {
     threshold_ = NoMotionThresholdGrid().front();
@@ -405,7 +415,7 @@ class OursNoMotionMethod : public GoalMethod {
   }
 
   MethodOutput Run(const DemoCase& demo) const override {
-    RequirePlanned(demo, "ours-no-motion");
+    RequirePlanned(demo);
     const Domain& domain = *demo.domain;
     std::vector<SegmentDecision> decisions;
     for (int i = 0; i < static_cast<int>(demo.segments.size()); ++i) {
@@ -446,7 +456,6 @@ class OursNoMotionMethod : public GoalMethod {
   }
 
  private:
-  ReasoningParams params_;
   double threshold_ = NoMotionThresholdGrid().front();
   int trained_on_ = 0;
   double training_success_ = 0.0;
@@ -454,12 +463,10 @@ class OursNoMotionMethod : public GoalMethod {
 
 // -------------------------------------------------------------------- ours
 
-class OursMethod : public GoalMethod {
+class OursMethod : public PlannedMethod {
  public:
-  explicit OursMethod(const ReasoningParams& params) : params_(params) {}
+  using PlannedMethod::PlannedMethod;
   std::string name() const override { return "ours"; }
-  bool NeedsPlanning() const override { return true; }
-  bool Trains() const override { return true; }
   bool TrainsBeforeReasoning() const override { return false; }
   bool DecidesSegmentsIncrementally() const override { return true; }
 
@@ -511,14 +518,13 @@ class OursMethod : public GoalMethod {
   }
 
   MethodOutput Run(const DemoCase& demo) const override {
-    RequirePlanned(demo, "ours");
+    RequirePlanned(demo);
     std::vector<SegmentDecision> decisions;
     for (const SegmentDecision& planned : demo.ours_decisions) decisions.push_back(RedecideSegment(planned, params_));
     return Pooled(demo, std::move(decisions));
   }
 
  private:
-  ReasoningParams params_;
   int trained_on_ = 0;
   double training_success_ = 0.0;
 };
