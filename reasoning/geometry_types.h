@@ -8,6 +8,10 @@
 
 namespace motive {
 
+/// How many poses of a trajectory its swept hull is built from, by default
+/// (ReasoningParams::swept_hull_max_poses).
+inline constexpr int kDefaultSweptHullMaxPoses = 64;
+
 /// A closed convex polyhedron (e.g. Qhull's hull of a swept volume), world frame.
 struct ConvexHull3 {
   std::vector<Eigen::Vector3d> vertices;

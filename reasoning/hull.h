@@ -19,7 +19,7 @@ ConvexHull3 ConvexHullOfPoints(const std::vector<Eigen::Vector3d>& points);
 /// `max_poses` of them, evenly spaced, first and last always included).
 /// Throws std::invalid_argument for an empty mesh or no poses.
 ConvexHull3 SweptHull(const TriangleMesh& mesh, const std::vector<Eigen::Isometry3d>& X_WO_along,
-                      int max_poses = 64);
+                      int max_poses = kDefaultSweptHullMaxPoses);
 
 /// Volume enclosed by a closed outward-facing triangulated hull, cubic metres.
 double HullVolume(const ConvexHull3& hull);

@@ -8,6 +8,7 @@
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/track_filter.h"
+#include "reasoning/tracks.h"
 #include "reasoning/types.h"
 
 #include <cstdint>
@@ -29,8 +30,8 @@ struct ReasoningParams {
   PlannerOptions planner;      ///< seed is replaced per query by QuerySeed()
   bool planar = true;          ///< plan x-y at the start height and measure C(ξ) in x-y
   double max_lift = 0.30;      ///< 3-D planning: highest z above the start, metres
-  int smoothing_half_window = 7;  ///< frames each side when smoothing C(ξ) and swept hulls
-  int swept_hull_max_poses = 64;
+  int smoothing_half_window = kDefaultSmoothingHalfWindow;  ///< frames each side when smoothing C(ξ) and swept hulls
+  int swept_hull_max_poses = kDefaultSweptHullMaxPoses;
   /// Planar queries answered by the exact planar optimum (visibility.h)
   /// instead of RRT*: the reference C* of the method, for measuring what the
   /// planner's estimates cost.

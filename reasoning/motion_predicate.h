@@ -18,7 +18,7 @@ struct MotionGeometry {
   std::function<bool(const TriangleMesh&, const Eigen::Isometry3d&, const ConvexHull3&)> intersects;
 
   /// SweptHull with at most `max_poses` poses, and MeshIntersectsHull.
-  static MotionGeometry Default(int max_poses = 64);
+  static MotionGeometry Default(int max_poses = kDefaultSweptHullMaxPoses);
 };
 
 /// The pose s of the segment's object at its start frame: the orientation of

@@ -8,6 +8,7 @@
 
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
+#include "reasoning/tracks.h"
 #include "reasoning/types.h"
 
 #include <optional>
@@ -15,11 +16,11 @@
 
 namespace motive {
 
-/// The run's parameters of the swept hulls (InversePlanningParams' defaults
+/// The run's parameters of the swept hulls (ReasoningParams' defaults
 /// where a run does not say).
 struct OverlayEvidenceParams {
-  int smoothing_half_window = 7;
-  int swept_hull_max_poses = 64;
+  int smoothing_half_window = kDefaultSmoothingHalfWindow;
+  int swept_hull_max_poses = kDefaultSweptHullMaxPoses;
 };
 
 struct OverlayEvidence {

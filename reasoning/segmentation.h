@@ -5,6 +5,7 @@
 
 #include "reasoning/params.h"
 #include "reasoning/track_filter.h"
+#include "reasoning/tracks.h"
 #include "reasoning/types.h"
 
 #include <string_view>
@@ -16,7 +17,7 @@ namespace motive {
 /// and ends once the object has been still ("leave" tests) and, with
 /// require_support, lying on the table for rest_frames known frames.
 struct SegmentationParams {
-  int smoothing_half_window = 7;       ///< frames each side for the local linear fit
+  int smoothing_half_window = kDefaultSmoothingHalfWindow;  ///< frames each side for the local linear fit
   double speed_enter = 0.08;           ///< m/s
   double speed_leave = 0.04;           ///< m/s
   double displacement_enter = 0.03;    ///< m from the rest position

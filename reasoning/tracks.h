@@ -10,6 +10,9 @@
 namespace motive {
 
 inline constexpr int kDefaultMaxInterpolationGap = 10;
+/// Frames each side of the local fit that smooths positions, by default
+/// (ReasoningParams::smoothing_half_window, SegmentationParams's).
+inline constexpr int kDefaultSmoothingHalfWindow = 7;
 
 /// The pose a fraction `t` in [0, 1] of the way from `X_WA` to `X_WB`:
 /// translation linear, rotation by SLERP.
