@@ -3,6 +3,7 @@
 // ground truth is known. Tests mutate its files to provoke errors.
 #pragma once
 
+#include "common/files.h"  // MakeTempDir, WriteFile, ReadFile
 #include "render/mesh_io.h"
 
 #include <nlohmann/json.hpp>
@@ -19,30 +20,6 @@
 #include <vector>
 
 namespace motive::testing {
-
-inline std::filesystem::path MakeTempDir(const std::string& tag) {
-  static int counter = 0;
-  std::random_device rd;
-  auto dir = std::filesystem::temp_directory_path() /
-             ("motive_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
-              std::to_string(rd() % 100000));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-inline void WriteFile(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-inline std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// An axis-aligned box with its origin at the centre of the bottom face.
 inline TriangleMesh BoxMesh(double sx, double sy, double sz) {

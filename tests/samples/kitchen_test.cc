@@ -3,6 +3,7 @@
 // demonstrations show what the tasks say (goal, blocking, the hard case).
 #include "samples/kitchen.h"
 
+#include "common/files.h"
 #include "exporters/bundle_reader.h"
 #include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
@@ -34,14 +35,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadFile(path)); }
+using testing::ReadFile;
+using testing::ReadJson;
 
 // A fresh folder under the system's temporary directory, removed afterwards.
 class TempFolder {

@@ -5,6 +5,7 @@
 // the bundle is the checked-in sample's, byte for byte.
 #include "samples/kitchen.h"
 
+#include "common/files.h"
 #include "exporters/bundle_reader.h"
 #include "reasoning/numeric.h"
 #include "render/mesh_io.h"
@@ -33,14 +34,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadFile(path)); }
+using testing::ReadFile;
+using testing::ReadJson;
 
 std::string DemoId(int number) {
   char id[16];
