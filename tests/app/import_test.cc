@@ -3,6 +3,7 @@
 // frame/line/key, and the project file exactly as it was.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/mini_import_fixture.h"
 #include "common/run_motive.h"
 #include "store/database.h"
 
@@ -38,21 +39,9 @@ std::string Fingerprint(const std::string& db_path) {
   return s.str();
 }
 
-class ImportTest : public ::testing::Test {
+class ImportTest : public testing::MiniImportTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::MakeTempDir("import");
-    bundle_ = dir_ / "bundle";
-    db_ = (dir_ / "motive.db").string();
-    testing::WriteMiniBundle(bundle_);
-  }
-  CommandResult Import(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"import", bundle_.string(), "--db", db_};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return RunInProcess(args);
-  }
-  fs::path dir_, bundle_;
-  std::string db_;
+  ImportTest() : MiniImportTest("import") {}
 };
 
 TEST_F(ImportTest, ImportsDomainDemosAndWorldFramePoses) {

@@ -6,7 +6,9 @@
 // measured tracking noise in info.
 #include "app/cli.h"
 #include "common/mini_bundle.h"
+#include "common/mini_import_fixture.h"
 #include "common/run_motive.h"
+#include "common/sqlite_query.h"
 #include "store/database.h"
 
 #include <gtest/gtest.h>
@@ -48,14 +50,7 @@ std::string Fingerprint(const std::string& db_path) {
 std::string QueryText(const std::string& db_path, const std::string& sql) {
   sqlite3* raw = nullptr;
   EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* statement = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(raw, sql.c_str(), -1, &statement, nullptr), SQLITE_OK) << sql;
-  std::string out = "<no row>";
-  if (sqlite3_step(statement) == SQLITE_ROW)
-    out = sqlite3_column_type(statement, 0) == SQLITE_NULL
-              ? "NULL"
-              : reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
-  sqlite3_finalize(statement);
+  const std::string out = testing::QueryText(raw, sql);
   sqlite3_close(raw);
   return out;
 }
@@ -95,19 +90,9 @@ void DeclareSymmetries(const fs::path& bundle) {
   WriteFile(bundle / "models/models_info.json", info.dump(2));
 }
 
-class TrackerOutput : public ::testing::Test {
+class TrackerOutput : public testing::MiniImportTest {
  protected:
-  void SetUp() override {
-    dir_ = testing::MakeTempDir("tracker_output");
-    bundle_ = dir_ / "bundle";
-    db_ = (dir_ / "motive.db").string();
-    testing::WriteMiniBundle(bundle_);
-  }
-  CommandResult Import(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"import", bundle_.string(), "--db", db_};
-    args.insert(args.end(), extra.begin(), extra.end());
-    return RunInProcess(args);
-  }
+  TrackerOutput() : MiniImportTest("tracker_output") {}
   json Info(bool noise = false) {
     std::vector<std::string> args = {"info", "--db", db_, "--json"};
     if (noise) args.push_back("--noise");
@@ -115,8 +100,6 @@ class TrackerOutput : public ::testing::Test {
     EXPECT_EQ(r.code, 0) << r.err;
     return json::parse(r.out);
   }
-  fs::path dir_, bundle_;
-  std::string db_;
 };
 
 TEST_F(TrackerOutput, SymmetriesAreImportedStoredAndShownByInfo) {

@@ -1,6 +1,7 @@
 #include "store/database.h"
 
 #include "common/mini_bundle.h"
+#include "common/sqlite_query.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -332,17 +333,7 @@ TEST(Database, EditIdsAreNeverReusedAfterTheRedoBranchIsDropped) {
 }
 
 /// One column of one row, as text ("NULL" for NULL), read with SQLite itself.
-std::string QueryText(Database& db, const std::string& sql) {
-  sqlite3_stmt* statement = nullptr;
-  EXPECT_EQ(sqlite3_prepare_v2(db.handle(), sql.c_str(), -1, &statement, nullptr), SQLITE_OK) << sql;
-  std::string out = "<no row>";
-  if (sqlite3_step(statement) == SQLITE_ROW)
-    out = sqlite3_column_type(statement, 0) == SQLITE_NULL
-              ? "NULL"
-              : reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
-  sqlite3_finalize(statement);
-  return out;
-}
+std::string QueryText(Database& db, const std::string& sql) { return testing::QueryText(db.handle(), sql); }
 
 TEST(Database, SymmetriesRoundTripInMetresAndAreStoredInBopMillimetres) {
   const auto dir = MakeTempDir("db");
