@@ -5,6 +5,8 @@
 
 #include "exporters/bundle_reader.h"
 
+#include "common/three_objects.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -12,16 +14,7 @@
 namespace motive {
 namespace {
 
-Domain ThreeObjects() {
-  Domain domain;
-  for (const auto& [name, id] : std::vector<std::pair<std::string, int>>{{"cracker_box", 2}, {"tomato_soup_can", 4}, {"bowl", 13}}) {
-    ObjectModel object;
-    object.name = name;
-    object.obj_id = id;
-    domain.objects.push_back(object);
-  }
-  return domain;
-}
+using testing::ThreeObjects;
 
 Eigen::Isometry3d RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);

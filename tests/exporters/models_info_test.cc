@@ -4,6 +4,8 @@
 // the obj_id and what is wrong, and no JSON shape escapes as anything else.
 #include "exporters/bundle_reader.h"
 
+#include "common/three_objects.h"
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -15,19 +17,9 @@ namespace motive {
 namespace {
 
 using nlohmann::json;
+using testing::ThreeObjects;
 
 const char* const kFile = "models/models_info.json";
-
-Domain ThreeObjects() {
-  Domain domain;
-  for (const auto& [name, id] : std::vector<std::pair<std::string, int>>{{"cracker_box", 2}, {"tomato_soup_can", 4}, {"bowl", 13}}) {
-    ObjectModel object;
-    object.name = name;
-    object.obj_id = id;
-    domain.objects.push_back(object);
-  }
-  return domain;
-}
 
 std::string ErrorOf(const std::string& text) {
   try {
