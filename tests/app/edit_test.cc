@@ -59,11 +59,7 @@ class EditTest : public ::testing::Test {
     ASSERT_GE(segments_.size(), 3u);
     domain_ = db->ReadDomain();
   }
-  CommandResult Run(std::vector<std::string> args) {
-    args.push_back("--db");
-    args.push_back(db_);
-    return RunInProcess(args);
-  }
+  CommandResult Run(std::vector<std::string> args) { return testing::RunInProcessOnDb(std::move(args), db_); }
   std::vector<Segment> Segments() {
     auto db = Database::Open(db_, Database::Mode::kReadOnly);
     return db->ReadSegments(demo_.id);

@@ -44,22 +44,10 @@ class FindTest : public ::testing::Test {
     }
     ASSERT_EQ(rows_.size(), 12u);
   }
-  CommandResult Run(std::vector<std::string> args) {
-    args.push_back("--db");
-    args.push_back(db_);
-    return RunInProcess(args);
-  }
+  CommandResult Run(std::vector<std::string> args) { return testing::RunInProcessOnDb(std::move(args), db_); }
   /// (demo, index) of what `find TERMS --json` lists.
   std::set<std::pair<std::string, int>> Found(const std::vector<std::string>& terms) {
-    std::vector<std::string> args = {"find"};
-    args.insert(args.end(), terms.begin(), terms.end());
-    args.push_back("--json");
-    const CommandResult r = Run(args);
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::set<std::pair<std::string, int>> found;
-    const json listed = json::parse(r.out);
-    for (const auto& s : listed.at("segments")) found.emplace(s.at("demo").get<std::string>(), s.at("segment").get<int>());
-    return found;
+    return testing::FoundSegments(db_, terms);
   }
   std::set<std::pair<std::string, int>> Expected(const std::function<bool(const Row&)>& keep) {
     std::set<std::pair<std::string, int>> expected;

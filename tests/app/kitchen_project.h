@@ -12,12 +12,15 @@
 #include "store/database.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace motive::testing {
@@ -49,6 +52,21 @@ inline std::string KitchenProjectCopy(const std::filesystem::path& dir) {
   const fs::path copy = dir / "kitchen.db";
   fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
   return copy.string();
+}
+
+/// (demo, segment index) of what `find TERMS --json --db DB` lists.
+inline std::set<std::pair<std::string, int>> FoundSegments(const std::string& db,
+                                                           const std::vector<std::string>& terms) {
+  std::vector<std::string> args = {"find"};
+  args.insert(args.end(), terms.begin(), terms.end());
+  args.push_back("--json");
+  const CommandResult r = RunInProcessOnDb(args, db);
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::set<std::pair<std::string, int>> found;
+  const nlohmann::json listed = nlohmann::json::parse(r.out);
+  for (const auto& s : listed.at("segments"))
+    found.emplace(s.at("demo").get<std::string>(), s.at("segment").get<int>());
+  return found;
 }
 
 }  // namespace motive::testing

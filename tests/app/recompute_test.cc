@@ -49,11 +49,7 @@ class RecomputeTest : public ::testing::Test {
     dir_ = testing::MakeTempDir("recompute");
     db_ = testing::KitchenProjectCopy(dir_);
   }
-  CommandResult Run(std::vector<std::string> args) {
-    args.push_back("--db");
-    args.push_back(db_);
-    return RunInProcess(args);
-  }
+  CommandResult Run(std::vector<std::string> args) { return testing::RunInProcessOnDb(std::move(args), db_); }
   json Reason() {
     std::vector<std::string> args = testing::ReasonArgs(db_);
     args.push_back("--json");

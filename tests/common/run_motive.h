@@ -63,6 +63,14 @@ inline CommandResult RunInProcess(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
+/// `args --db DB` through the command table, in this process: a command on
+/// the project file `db`.
+inline CommandResult RunInProcessOnDb(std::vector<std::string> args, const std::string& db) {
+  args.push_back("--db");
+  args.push_back(db);
+  return RunInProcess(args);
+}
+
 /// `word` as one single-quoted word for /bin/sh.
 inline std::string ShellQuote(const std::string& word) {
   std::string quoted = "'";
