@@ -5,6 +5,7 @@
 #include "app/cli.h"
 #include "common/mini_bundle.h"
 #include "common/run_motive.h"
+#include "common/suite_project.h"
 #include "exporters/bundle_reader.h"
 #include "samples/kitchen.h"
 #include "store/database.h"
@@ -38,7 +39,7 @@ const char* kOtherKitchen = R"js({
   }
 })js";
 
-class ExportCommands : public ::testing::Test {
+class ExportCommands : public testing::SuiteProject<ExportCommands> {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(testing::MakeTempDir("export_cmds"));
@@ -55,16 +56,7 @@ class ExportCommands : public ::testing::Test {
     const CommandResult reasoned = RunInProcess({"reason", "--all", "--db", *db_, "--set", "planner_iterations=300"});
     ASSERT_EQ(reasoned.code, 0) << reasoned.err;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-    delete db_;
-  }
-  static fs::path* dir_;
-  static std::string* db_;
 };
-fs::path* ExportCommands::dir_ = nullptr;
-std::string* ExportCommands::db_ = nullptr;
 
 std::vector<std::string> RecognizedGoal(const std::string& db, const std::string& demo) {
   const CommandResult goal = RunInProcess({"goal", demo, "--db", db, "--json"});

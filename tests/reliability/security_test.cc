@@ -2,6 +2,7 @@
 // makes the importer read outside the bundle; no export or render command
 // overwrites an existing file without --force. (All SQL is parameterised and
 // the shell runs no shell commands: reviewed, docs/reliability.md.)
+#include "common/suite_project.h"
 #include "reliability/reliability_common.h"
 #include "store/database.h"
 
@@ -108,7 +109,7 @@ TEST_F(BundleEscape, LinksThatStayInsideTheBundleAreFine) {
 
 // ------------------------------------------------------------------ --force
 
-class NoOverwrite : public ::testing::Test {
+class NoOverwrite : public testing::SuiteProject<NoOverwrite> {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(testing::MakeTempDir("overwrite"));
@@ -122,16 +123,7 @@ class NoOverwrite : public ::testing::Test {
         {"reason", "--all", "--db", *db_, "--set", "planner_iterations=200", "--jobs", "1"});
     ASSERT_EQ(r.code, 0) << r.err;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-    delete db_;
-  }
-  static fs::path* dir_;
-  static std::string* db_;
 };
-fs::path* NoOverwrite::dir_ = nullptr;
-std::string* NoOverwrite::db_ = nullptr;
 
 /// Each export or render command with an output that already exists: it
 /// fails without --force and leaves the file as it was.
