@@ -94,10 +94,12 @@ TEST(SegmentEditsTest, ChangedSegmentsAndThoseWhoseEvidenceChangedAreStale) {
   other_predicates.decisions[0].task_predicates = {"in_workspace(cracker_box)"};
   EXPECT_EQ(StaleSegments(scene.domain, scene.tracks, scene.segments, {other_predicates}, {}),
             (std::vector<int64_t>{11}));
-  // The same when recomputed on shorter frames (the carry no longer ends in the storage).
-  std::vector<Segment> shortened = scene.segments;
-  shortened[0].end_frame = 20;
-  EXPECT_EQ(StaleSegments(scene.domain, scene.tracks, shortened, {run}, {}), (std::vector<int64_t>{11}));
+  // A decision whose segment is unchanged but whose predicates change with
+  // the others: split at frame 9, the carry is a new segment's, and the first
+  // part achieves nothing.
+  const std::vector<Segment> split = {MakeSegment(11, test::kCrackerBox, 0, 8),
+                                      MakeSegment(13, test::kCrackerBox, 10, 40), scene.segments[1]};
+  EXPECT_EQ(StaleSegments(scene.domain, scene.tracks, split, {run}, {13}), (std::vector<int64_t>{11}));
 }
 
 TEST(SegmentEditsTest, DecisionsOfDeletedSegmentsAreSkipped) {
