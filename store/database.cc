@@ -75,6 +75,14 @@ Segment ReadSegmentRow(const Statement& s) {
   return segment;
 }
 
+/// Every row `s` still has, each as `read` makes it.
+template <class Read>
+auto AllRows(Statement& s, const Read& read) {
+  std::vector<std::decay_t<decltype(read(s))>> rows;
+  while (s.Step()) rows.push_back(read(s));
+  return rows;
+}
+
 /// Binds a pose to parameters 4 to 10 of a poses or rejected_poses insert: x, y, z (metres), then qw, qx, qy, qz.
 Statement& BindPose(Statement& s, const Eigen::Isometry3d& X_WO) {
   const Eigen::Quaterniond q(X_WO.linear());
@@ -500,9 +508,7 @@ DemoRecord ReadDemoRow(const Statement& s) {
 
 std::vector<DemoRecord> Database::ReadAllDemos() {
   auto& s = Prepared("demos.all", std::string("SELECT ") + kDemoColumns + " FROM demos ORDER BY name");
-  std::vector<DemoRecord> demos;
-  while (s.Step()) demos.push_back(ReadDemoRow(s));
-  return demos;
+  return AllRows(s, ReadDemoRow);
 }
 
 std::optional<DemoRecord> Database::ReadDemo(const std::string& name) {
@@ -705,9 +711,7 @@ std::vector<int> Database::ReadPresentObjects(int64_t demo_id) {
                      "SELECT obj_id FROM poses WHERE demo_id = ?1 AND status = 1 "
                      "UNION SELECT obj_id FROM rejected_poses WHERE demo_id = ?1 ORDER BY obj_id");
   s.Bind(1, demo_id);
-  std::vector<int> ids;
-  while (s.Step()) ids.push_back(static_cast<int>(s.ColumnInt(0)));
-  return ids;
+  return AllRows(s, [](const Statement& row) { return static_cast<int>(row.ColumnInt(0)); });
 }
 
 int64_t Database::NumRejectedPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM rejected_poses"); }
@@ -721,9 +725,7 @@ std::vector<Segment> Database::ReadSegments(int64_t demo_id) {
                      "SELECT id, obj_id, start_frame, end_frame, origin, revision FROM segments WHERE demo_id = ?1 "
                      "ORDER BY start_frame, obj_id, id");
   s.Bind(1, demo_id);
-  std::vector<Segment> segments;
-  while (s.Step()) segments.push_back(ReadSegmentRow(s));
-  return segments;
+  return AllRows(s, ReadSegmentRow);
 }
 
 std::optional<Segment> Database::ReadSegmentById(int64_t segment_id) {
@@ -809,9 +811,9 @@ std::vector<LabelRecord> Database::ReadLabels(int64_t demo_id) {
                      "SELECT l.segment_id, l.judgement, l.note, l.updated_at FROM labels l JOIN segments s ON "
                      "s.id = l.segment_id WHERE s.demo_id = ?1 ORDER BY s.start_frame, s.obj_id, s.id");
   s.Bind(1, demo_id);
-  std::vector<LabelRecord> labels;
-  while (s.Step()) labels.push_back({s.ColumnInt(0), s.ColumnText(1), s.ColumnText(2), s.ColumnText(3)});
-  return labels;
+  return AllRows(s, [](const Statement& row) {
+    return LabelRecord{row.ColumnInt(0), row.ColumnText(1), row.ColumnText(2), row.ColumnText(3)};
+  });
 }
 
 // ---------------------------------------------------------------------- Runs
@@ -853,9 +855,7 @@ void Database::UpdateRun(const RunRecord& run) {
 
 std::vector<RunRecord> Database::ReadRuns() {
   auto& s = Prepared("runs.all", std::string("SELECT ") + kRunColumns + " FROM runs ORDER BY id");
-  std::vector<RunRecord> runs;
-  while (s.Step()) runs.push_back(ReadRunRow(s));
-  return runs;
+  return AllRows(s, ReadRunRow);
 }
 
 std::optional<RunRecord> Database::ReadRun(int64_t run_id) {
