@@ -5,6 +5,7 @@
 #include "exporters/decisions_export.h"
 
 #include "common/mini_bundle.h"
+#include "common/one_box_domain.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -21,14 +22,7 @@ class DecisionsExport : public ::testing::Test {
   void SetUp() override {
     dir_ = testing::MakeTempDir("decisions_export");
     db_ = Database::Open((dir_ / "p.db").string());
-    Domain domain;
-    domain.name = "unit";
-    domain.table_max = Eigen::Vector2d(1.2, 0.8);
-    ObjectModel box;
-    box.name = "cracker_box";
-    box.obj_id = 2;
-    box.mesh = testing::BoxMesh(0.06, 0.158, 0.21);
-    domain.objects.push_back(box);
+    const Domain domain = testing::OneBoxDomain();
     Transaction tx(*db_);
     db_->WriteDomain(domain, "{}", "sha");
     DemoRecord demo;

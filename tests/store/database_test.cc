@@ -1,6 +1,7 @@
 #include "store/database.h"
 
 #include "common/mini_bundle.h"
+#include "common/one_box_domain.h"
 #include "common/sqlite_query.h"
 
 #include <gtest/gtest.h>
@@ -19,18 +20,10 @@ using testing::MakeTempDir;
 using testing::ReadFile;
 
 Domain SmallDomain() {
-  Domain domain;
-  domain.name = "unit";
-  domain.table_max = Eigen::Vector2d(1.2, 0.8);
+  Domain domain = testing::OneBoxDomain();
   domain.regions.push_back({"storage", {{0.3, 0.55}, {0.9, 0.55}, {0.9, 0.8}, {0.3, 0.8}}});
   domain.region_predicates.push_back({"in_storage", {"storage"}});
-  ObjectModel box;
-  box.name = "cracker_box";
-  box.obj_id = 2;
-  box.mesh = testing::BoxMesh(0.06, 0.158, 0.21);
-  box.size = box.mesh.Bounds().sizes();
-  domain.objects.push_back(box);
-  ObjectModel bowl = box;
+  ObjectModel bowl = domain.objects.front();
   bowl.name = "bowl";
   bowl.obj_id = 13;
   bowl.container = true;

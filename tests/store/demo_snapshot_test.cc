@@ -3,6 +3,7 @@
 #include "store/demo_snapshot.h"
 
 #include "common/mini_bundle.h"
+#include "common/one_box_domain.h"
 
 #include <gtest/gtest.h>
 
@@ -19,15 +20,7 @@ struct Project {
 
   Project() {
     db = Database::Open((MakeTempDir("snapshot") / "p.db").string());
-    Domain domain;
-    domain.name = "unit";
-    domain.table_max = Eigen::Vector2d(1.2, 0.8);
-    ObjectModel box;
-    box.name = "cracker_box";
-    box.obj_id = 2;
-    box.mesh = testing::BoxMesh(0.06, 0.158, 0.21);
-    box.size = box.mesh.Bounds().sizes();
-    domain.objects.push_back(box);
+    const Domain domain = testing::OneBoxDomain();
     DemoRecord demo;
     demo.info.id = "000001";
     demo.info.fps = 30;
