@@ -12,6 +12,7 @@
 #include <ctime>
 #include <filesystem>
 #include <set>
+#include <thread>
 #include <unordered_map>
 
 namespace motive {
@@ -262,6 +263,24 @@ Database::~Database() {
   if (db_ != nullptr) sqlite3_close_v2(db_);
 }
 
+namespace {
+
+/// Runs `sql`, trying again for up to `budget` while another connection
+/// holds a lock SQLite will not wait for: where waiting could deadlock it
+/// answers SQLITE_BUSY at once without calling the busy handler, e.g. when
+/// a new file is switched to WAL while another process creates its schema
+/// (two imports into a new file at once).
+void ExecRetryingBusy(sqlite3* db, const char* sql, std::chrono::milliseconds budget) {
+  const auto deadline = std::chrono::steady_clock::now() + budget;
+  while ((sqlite3_exec(db, sql, nullptr, nullptr, nullptr) & 0xff) == SQLITE_BUSY &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Once more, reporting what stands in the way (or doing nothing: the mode is set).
+  sqlite::Exec(db, sql);
+}
+
+}  // namespace
+
 std::unique_ptr<Database> Database::Open(const std::string& path, Mode mode) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -294,9 +313,16 @@ void Database::Configure(Mode mode) {
   int64_t user_version = 0;
   int64_t num_tables = 0;
   try {
-    application_id = QueryInt(db_, "PRAGMA application_id");
-    user_version = QueryInt(db_, "PRAGMA user_version");
-    num_tables = QueryInt(db_, "SELECT COUNT(*) FROM sqlite_master");
+    // One statement, so one read: a schema another process creates meanwhile
+    // (two imports into a new file at once) is seen whole or not at all.
+    Statement header(db_,
+                     "SELECT (SELECT application_id FROM pragma_application_id), "
+                     "(SELECT user_version FROM pragma_user_version), (SELECT COUNT(*) FROM sqlite_master)");
+    if (header.Step()) {
+      application_id = header.ColumnInt(0);
+      user_version = header.ColumnInt(1);
+      num_tables = header.ColumnInt(2);
+    }
   } catch (const StoreError& e) {
     throw StoreError(path_ + ": not a motive project file (" + e.what() + ")");
   }
@@ -311,7 +337,7 @@ void Database::Configure(Mode mode) {
 
   sqlite::Exec(db_, "PRAGMA foreign_keys = ON");
   if (mode != Mode::kReadOnly) {
-    sqlite::Exec(db_, "PRAGMA journal_mode = WAL");
+    ExecRetryingBusy(db_, "PRAGMA journal_mode = WAL", std::chrono::milliseconds(10000));
     sqlite::Exec(db_, "PRAGMA synchronous = NORMAL");
   }
   if (fresh) {
