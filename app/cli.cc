@@ -3,10 +3,13 @@
 #include "app/progress.h"
 
 #include "motive/version.h"
+#include "store/store_error.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
@@ -201,6 +204,16 @@ std::vector<std::string> WithContextDefaults(const std::vector<std::string>& wor
   return result;
 }
 
+void ThrowWriteFailure(const StoreError& error, const std::string& doing, const std::string& consequence) {
+  if (!error.write_failed()) throw error;
+  const int system_errno = error.system_errno();
+  const std::string cause = system_errno == EFBIG ? "the file-size limit was reached"
+                            : system_errno != 0   ? std::strerror(system_errno)
+                                                  : "";
+  throw CommandError(std::string(error.kind() == StoreError::Kind::kDiskFull ? "disk full" : "a write failed") +
+                     " while " + doing + (cause.empty() ? "" : " (" + cause + ")") + ": " + consequence);
+}
+
 void PrintJson(const CommandEnv& env, const nlohmann::json& value) { *env.out << value.dump(2) << "\n"; }
 
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
@@ -233,6 +246,10 @@ int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
   } catch (const CLI::ParseError& e) {
     err << "motive: " << e.what() << "\n";
     code = 2;
+  } catch (const StoreError& e) {
+    // Every write is one transaction, rolled back on the way here.
+    err << "error: " << e.what() << (e.write_failed() ? ": nothing was changed" : "") << "\n";
+    code = 1;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     code = 1;

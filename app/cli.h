@@ -25,11 +25,19 @@ namespace motive {
 struct DemoRecord;
 struct RunRecord;
 struct StoredGoal;
+struct StoreError;
 
 /// A user error that is not about the command's syntax (exit code 1).
 struct CommandError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// A write to the project file that failed (a full disk, an I/O error) as
+/// the one line a user acts on: "disk full while DOING (No space left on
+/// device): CONSEQUENCE", e.g. DOING "importing demo 000023 into k.db" and
+/// CONSEQUENCE "nothing was imported". Any other StoreError is rethrown
+/// as it is.
+[[noreturn]] void ThrowWriteFailure(const StoreError& error, const std::string& doing, const std::string& consequence);
 
 /// Where a command writes and what it may assume about its caller.
 struct CommandEnv {

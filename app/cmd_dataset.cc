@@ -144,61 +144,75 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   }
 
   auto db = Database::Open(options.db, Database::Mode::kCreate);
-  Transaction tx(*db);
-  if (db->HasDomain() && db->ReadDomainSha256() != domain_bundle.sha256 && !options.replace)
-    throw CommandError(root_name + "domain.json: the domain or its models differ from the ones in " + options.db +
-                       " (use --replace to import them anyway)");
-  if (!db->HasDomain() || db->ReadDomainSha256() != domain_bundle.sha256) {
-    db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
-  } else {
-    // The same files, imported before this program read their symmetries
-    // (a project made with schema version 2): fill them in.
-    const Domain stored = db->ReadDomain();
-    bool same = stored.objects.size() == domain_bundle.domain.objects.size();
-    for (size_t i = 0; same && i < stored.objects.size(); ++i) {
-      const ObjectModel* object = domain_bundle.domain.FindObjectById(stored.objects[i].obj_id);
-      same = object != nullptr && SameSymmetries(object->symmetries, stored.objects[i].symmetries);
-    }
-    if (!same) db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
-  }
-
+  // What the import was writing when it failed: the message names it.
+  std::string writing = "the domain";
   int added = 0, unchanged = 0, replaced = 0;
   int64_t poses = 0, interpolated = 0, rejected = 0;
   ProgressBar bar("importing", static_cast<int64_t>(demos.size()), env.progress);
-  for (size_t k = 0; k < demos.size(); ++k) {
-    auto& demo = demos[k];
-    const auto existing = db->ReadDemo(demo.record.info.id);
-    const bool same_files = existing && existing->source_sha256 == demo.record.source_sha256;
-    const std::string filter_change = existing ? FilterDifference(existing->track_filter_json, filter_set) : "";
-    if (same_files && filter_change.empty()) {
-      ++unchanged;
-      bar.Advance();
-      continue;
-    }
-    if (existing) {
-      if (!options.replace)
-        throw CommandError(root_name + "demos/" + demo.record.info.id + ": demo " + demo.record.info.id +
-                           " is already imported and " +
-                           (same_files ? filter_change : std::string("its files changed")) +
-                           " (use --replace to re-import it)");
-      db->DeleteDemo(existing->id);
-      ++replaced;
+  try {
+    Transaction tx(*db);
+    if (db->HasDomain() && db->ReadDomainSha256() != domain_bundle.sha256 && !options.replace)
+      throw CommandError(root_name + "domain.json: the domain or its models differ from the ones in " + options.db +
+                         " (use --replace to import them anyway)");
+    if (!db->HasDomain() || db->ReadDomainSha256() != domain_bundle.sha256) {
+      db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
     } else {
-      ++added;
-    }
-    const int64_t demo_id = db->WriteDemo(demo.record);
-    db->WriteCamera(demo_id, demo.camera);
-    if (demo.video) db->WriteVideo(demo_id, *demo.video);
-    db->WriteTracks(demo_id, demo.tracks);
-    for (const auto& track : demo.tracks.tracks)
-      for (const auto& sample : track.samples) {
-        poses += sample.known() ? 1 : 0;
-        interpolated += sample.status == PoseStatus::kInterpolated ? 1 : 0;
+      // The same files, imported before this program read their symmetries
+      // (a project made with schema version 2): fill them in.
+      const Domain stored = db->ReadDomain();
+      bool same = stored.objects.size() == domain_bundle.domain.objects.size();
+      for (size_t i = 0; same && i < stored.objects.size(); ++i) {
+        const ObjectModel* object = domain_bundle.domain.FindObjectById(stored.objects[i].obj_id);
+        same = object != nullptr && SameSymmetries(object->symmetries, stored.objects[i].symmetries);
       }
-    rejected += rejected_of[k];
-    bar.Advance();
+      if (!same) db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
+    }
+
+    for (size_t k = 0; k < demos.size(); ++k) {
+      auto& demo = demos[k];
+      writing = "demo " + demo.record.info.id;
+      const auto existing = db->ReadDemo(demo.record.info.id);
+      const bool same_files = existing && existing->source_sha256 == demo.record.source_sha256;
+      const std::string filter_change = existing ? FilterDifference(existing->track_filter_json, filter_set) : "";
+      if (same_files && filter_change.empty()) {
+        ++unchanged;
+        bar.Advance();
+        continue;
+      }
+      if (existing) {
+        if (!options.replace)
+          throw CommandError(root_name + "demos/" + demo.record.info.id + ": demo " + demo.record.info.id +
+                             " is already imported and " +
+                             (same_files ? filter_change : std::string("its files changed")) +
+                             " (use --replace to re-import it)");
+        db->DeleteDemo(existing->id);
+        ++replaced;
+      } else {
+        ++added;
+      }
+      const int64_t demo_id = db->WriteDemo(demo.record);
+      db->WriteCamera(demo_id, demo.camera);
+      if (demo.video) db->WriteVideo(demo_id, *demo.video);
+      db->WriteTracks(demo_id, demo.tracks);
+      for (const auto& track : demo.tracks.tracks)
+        for (const auto& sample : track.samples) {
+          poses += sample.known() ? 1 : 0;
+          interpolated += sample.status == PoseStatus::kInterpolated ? 1 : 0;
+        }
+      rejected += rejected_of[k];
+      bar.Advance();
+    }
+    writing = std::to_string(added + replaced) + (added + replaced == 1 ? " demo" : " demos");
+    tx.Commit();
+  } catch (const StoreError& e) {
+    // The transaction is rolled back; a file this import created goes too.
+    const bool removed = db->DiscardIfNewAndEmpty();
+    ThrowWriteFailure(e, "importing " + writing + " into " + options.db,
+                      removed ? "nothing was imported, and the new project file was removed" : "nothing was imported");
+  } catch (...) {
+    db->DiscardIfNewAndEmpty();
+    throw;
   }
-  tx.Commit();
   bar.Finish();
 
   if (options.json_output) {

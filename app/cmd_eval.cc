@@ -5,6 +5,7 @@
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
 #include "exporters/eval_export.h"
+#include "exporters/output_files.h"
 #include "reasoning/evaluation.h"
 
 #include <nlohmann/json.hpp>

@@ -6,6 +6,7 @@
 #include "exporters/bop_export.h"
 #include "exporters/bundle_reader.h"
 #include "exporters/decisions_export.h"
+#include "exporters/output_files.h"
 #include "exporters/pddl.h"
 
 #include <filesystem>
@@ -147,12 +148,16 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
         poses += (o.observed_only ? sample.status == PoseStatus::kObserved : sample.known()) ? 1 : 0;
   }
   outputs.emplace_back(root / "results.csv", results);
-  for (const auto& [path, text] : outputs)
-    if (fs::exists(path) && !o.force) throw CommandError("export bop: " + path.string() + ": exists; use --force to overwrite it");
-  for (const auto& [path, text] : outputs) {
-    fs::create_directories(path.parent_path());
-    WriteOutputFile(path.string(), text, o.force);
+  // All of them or none, the folders made only if they are written.
+  OutputFiles files(o.force, /*create_folders=*/true);
+  for (auto& [path, text] : outputs) {
+    try {
+      files.Add(path.string(), std::move(text));
+    } catch (const std::runtime_error& e) {
+      throw CommandError(std::string("export bop: ") + e.what());
+    }
   }
+  files.Write();
   *env.err << "wrote " << demos.size() << " BOP scene" << (demos.size() == 1 ? "" : "s") << " (" << poses
            << (o.observed_only ? " observed" : " known") << " poses) and " << (root / "results.csv").string() << "\n";
   return 0;

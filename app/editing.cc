@@ -302,11 +302,15 @@ std::string Describe(const DemoContext& c, int index, const Segment& s) {
 template <class Edit>
 EditOutcome EditDemo(Database& db, const std::string& demo, const std::string& command, bool geometry,
                      const Edit& edit) {
-  Transaction tx(db);
-  const DemoContext c = LoadDemo(db, demo, command, geometry);
-  EditOutcome outcome = edit(c);
-  tx.Commit();
-  return outcome;
+  try {
+    Transaction tx(db);
+    const DemoContext c = LoadDemo(db, demo, command, geometry);
+    EditOutcome outcome = edit(c);
+    tx.Commit();
+    return outcome;
+  } catch (const StoreError& e) {
+    ThrowWriteFailure(e, command + " on demo " + demo + " in " + db.path(), "the edit was not made");
+  }
 }
 
 template <class Edit>

@@ -467,60 +467,65 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
 
     // Write, if nothing read has changed since; else read again what changed.
     if (before_write) before_write(attempt);
-    Transaction tx(db);
-    changed.clear();
-    if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
-    if (incremental && FindReusableRun(db, config, params_json).id != run.id) changed.push_back("the run");
-    for (auto& job : work)
-      if (db.ReadDemoFingerprint(job.input.demo.id, run.id) != job.input.fingerprint) {
-        changed.push_back(job.input.demo.info.id);
-        job.read = false;
-      }
-    if (!changed.empty()) continue;  // rolls back: nothing was written
+    try {
+      Transaction tx(db);
+      changed.clear();
+      if (db.ReadDomainSha256() != domain_sha) changed.push_back("the domain");
+      if (incremental && FindReusableRun(db, config, params_json).id != run.id) changed.push_back("the run");
+      for (auto& job : work)
+        if (db.ReadDemoFingerprint(job.input.demo.id, run.id) != job.input.fingerprint) {
+          changed.push_back(job.input.demo.info.id);
+          job.read = false;
+        }
+      if (!changed.empty()) continue;  // rolls back: nothing was written
 
-    report.attempts = attempt;
-    report.demos = static_cast<int>(demos.size());
-    report.reused_run = run.id != 0;
-    for (auto& job : work)
-      if (job.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, job);
-    if (run.id == 0) {
-      nlohmann::json params = nlohmann::json::parse(params_json);
-      if (trains) {
-        params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
-                                                           : nlohmann::json(config.train_tasks);
-        params["training_demos"] = report.training_demos;
-        params["learned"] = nlohmann::json::parse(learned_json);
+      report.attempts = attempt;
+      report.demos = static_cast<int>(demos.size());
+      report.reused_run = run.id != 0;
+      for (auto& job : work)
+        if (job.segment_here) report.segments_written_by_segmentation += StoreComputedSegments(db, job);
+      if (run.id == 0) {
+        nlohmann::json params = nlohmann::json::parse(params_json);
+        if (trains) {
+          params["train_tasks"] = config.train_tasks.empty() ? nlohmann::json("all with a ground-truth goal")
+                                                             : nlohmann::json(config.train_tasks);
+          params["training_demos"] = report.training_demos;
+          params["learned"] = nlohmann::json::parse(learned_json);
+        }
+        run.method = config.method;
+        run.params_json = trains ? params.dump() : params_json;
+        run.seed = config.seed;
+        run.program_version = MOTIVE_VERSION;
+        run.started_at = started_at;
+        run.status = "running";
+        run.note = report.note;
+        run.id = db.WriteRun(run);
       }
-      run.method = config.method;
-      run.params_json = trains ? params.dump() : params_json;
-      run.seed = config.seed;
-      run.program_version = MOTIVE_VERSION;
-      run.started_at = started_at;
-      run.status = "running";
-      run.note = report.note;
-      run.id = db.WriteRun(run);
-    }
-    report.run_id = run.id;
-    for (const auto& job : work) {
-      if (!job.selected) continue;
-      report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
-      if (!job.goal_needed) continue;
-      std::vector<int64_t> ids;
-      for (const auto& s : job.input.segments) ids.push_back(s.id);
-      for (const auto& d : job.computed) {
-        const Segment& segment = job.input.segments.at(static_cast<size_t>(d.segment_index));
-        db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+      report.run_id = run.id;
+      for (const auto& job : work) {
+        if (!job.selected) continue;
+        report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
+        if (!job.goal_needed) continue;
+        std::vector<int64_t> ids;
+        for (const auto& s : job.input.segments) ids.push_back(s.id);
+        for (const auto& d : job.computed) {
+          const Segment& segment = job.input.segments.at(static_cast<size_t>(d.segment_index));
+          db.WriteDecision(run.id, segment.id, segment.revision, d, ids);
+        }
+        db.WriteGoal(run.id, job.input.demo.id, job.goal);
+        report.demos_recomputed += 1;
+        report.segments_recomputed += static_cast<int>(job.computed.size());
+        report.planner_queries += job.planner_queries;
       }
-      db.WriteGoal(run.id, job.input.demo.id, job.goal);
-      report.demos_recomputed += 1;
-      report.segments_recomputed += static_cast<int>(job.computed.size());
-      report.planner_queries += job.planner_queries;
+      run.status = "complete";
+      run.finished_at = UtcNow();
+      db.UpdateRun(run);
+      tx.Commit();
+      return report;
+    } catch (const StoreError& e) {
+      ThrowWriteFailure(e, "writing the " + config.method + " run's decisions and goals into " + db.path(),
+                        "nothing was written");
     }
-    run.status = "complete";
-    run.finished_at = UtcNow();
-    db.UpdateRun(run);
-    tx.Commit();
-    return report;
   }
   throw CommandError(InputsChangedError(changed));
 }

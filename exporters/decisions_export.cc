@@ -149,26 +149,4 @@ std::string GoalsCsv(const json& decisions) {
   return csv.str();
 }
 
-void WriteOutputFile(const std::string& path, const std::string& text, bool force) {
-  namespace fs = std::filesystem;
-  if (path.empty()) throw std::runtime_error("no output file given (-o FILE)");
-  if (fs::exists(path) && !force) throw std::runtime_error(path + ": exists; use --force to overwrite it");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent)) throw std::runtime_error(path + ": folder " + parent.string() + " does not exist");
-  // Write beside the target and rename, so that a failure never leaves half a file.
-  const std::string temporary = path + ".part";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot be written");
-    out << text;
-    if (!out.good()) throw std::runtime_error(path + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw std::runtime_error(path + ": cannot be written (" + ec.message() + ")");
-  }
-}
-
 }  // namespace motive

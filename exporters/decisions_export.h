@@ -29,8 +29,5 @@ std::string DecisionsCsv(const nlohmann::json& decisions_json);
 /// The goals of a run as CSV: demo, task, atoms (';'-separated), true goal.
 std::string GoalsCsv(const nlohmann::json& decisions_json);
 
-/// Writes `text` to `path`; refuses to overwrite an existing file unless
-/// `force`. Throws std::runtime_error naming the file.
-void WriteOutputFile(const std::string& path, const std::string& text, bool force);
 
 }  // namespace motive

@@ -1,6 +1,7 @@
 #include "exporters/eval_export.h"
 
 #include "exporters/decisions_export.h"
+#include "exporters/output_files.h"
 #include "exporters/png_io.h"
 #include "reasoning/text_format.h"
 

@@ -9,6 +9,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <cerrno>
 #include <cstring>
 #include <stdexcept>
 
@@ -38,6 +39,11 @@ struct Mp4Writer::Impl {
   bool finished = false;
 
   [[noreturn]] void Fail(const std::string& what, int code) const {
+    if (code == AVERROR(ENOSPC) || code == AVERROR(EFBIG) || code == AVERROR(EDQUOT))
+      throw std::runtime_error("disk full while writing " + path + " (" +
+                               (code == AVERROR(EFBIG) ? std::string("the file-size limit was reached")
+                                                       : libav::ErrorText(code)) +
+                               "): nothing was written");
     throw std::runtime_error(path + ": " + what + ": " + libav::ErrorText(code));
   }
   [[noreturn]] void Fail(const std::string& what) const { throw std::runtime_error(path + ": " + what); }

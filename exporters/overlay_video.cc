@@ -113,8 +113,9 @@ std::optional<FrameSource> OpenVideo(Database& db, const DemoRecord& demo) {
 
 // The writer's messages name the temporary file; the user asked for the other.
 std::string NamingTheOutput(const std::string& message, const std::string& partial, const std::string& out_path) {
-  if (message.rfind(partial, 0) == 0) return out_path + message.substr(partial.size());
-  return message;
+  const size_t at = message.find(partial);
+  if (at == std::string::npos) return message;
+  return message.substr(0, at) + out_path + message.substr(at + partial.size());
 }
 
 std::runtime_error EndedEarly(const DemoRecord& demo, int decoded, int expected) {

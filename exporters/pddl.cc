@@ -1,6 +1,7 @@
 #include "exporters/pddl.h"
 
 #include "exporters/decisions_export.h"
+#include "exporters/output_files.h"
 #include "reasoning/atoms.h"
 #include "reasoning/predicates.h"
 
@@ -265,11 +266,11 @@ void WritePddlFiles(const std::filesystem::path& dir, const PddlFiles& files, bo
   if (fs::exists(dir) && !fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": exists and is not a folder");
   const fs::path domain_path = dir / "domain.pddl";
   const fs::path problem_path = dir / "problem.pddl";
-  for (const auto& path : {domain_path, problem_path})
-    if (fs::exists(path) && !force) throw std::runtime_error(path.string() + ": exists; use --force to overwrite it");
-  fs::create_directories(dir);
-  WriteOutputFile(domain_path.string(), files.domain_text, force);
-  WriteOutputFile(problem_path.string(), files.problem_text, force);
+  // Both or neither, in a folder made only if they are written.
+  OutputFiles(force, /*create_folders=*/true)
+      .Add(domain_path.string(), files.domain_text)
+      .Add(problem_path.string(), files.problem_text)
+      .Write();
 }
 
 }  // namespace motive

@@ -1,5 +1,7 @@
 #include "exporters/png_io.h"
 
+#include "exporters/output_files.h"
+
 #include <png.h>
 
 #include <cstring>
@@ -67,9 +69,9 @@ std::string EncodePng(const cv::Mat& image) {
 }
 
 void WritePng(const std::string& path, const cv::Mat& image) {
-  png_image png = Describe(image, path);
-  if (!png_image_write_to_file(&png, path.c_str(), 0, image.data, RowStride(image), nullptr))
-    throw std::runtime_error(path + ": cannot write the PNG (" + png.message + ")");
+  // Encoded in memory, then written with every write checked: libpng's own
+  // file writer says only "Write Error" when the disk is full.
+  WriteWholeFile(path, EncodePng(image));
 }
 
 }  // namespace motive

@@ -5,7 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -281,27 +285,154 @@ void ExecRetryingBusy(sqlite3* db, const char* sql, std::chrono::milliseconds bu
 
 }  // namespace
 
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The folder a path names a file in ("." for a bare name).
+std::string FolderOf(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  return parent.empty() ? std::string(".") : parent.string();
+}
+
+/// errno of access(path, how), or 0 when allowed.
+int AccessError(const std::string& path, int how) { return ::access(path.c_str(), how) == 0 ? 0 : errno; }
+
+std::string Reason(int error) { return std::string(" (") + std::strerror(error) + ")"; }
+
+/// Refuses, before any work, a project file that a writing command could
+/// not write: the file itself, or the folder SQLite keeps F-wal and F-shm in.
+void CheckWritable(const std::string& path, bool exists) {
+  const std::string folder = FolderOf(path);
+  if (exists) {
+    if (const int error = AccessError(path, W_OK); error != 0)
+      throw StoreError(path + ": the project file is read-only" + Reason(error) +
+                           ": this command writes to it (make it writable, or work on a copy)",
+                       StoreError::Kind::kReadOnly);
+  } else {
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec))
+      throw StoreError(path + ": cannot create the project file: folder " + folder + " does not exist");
+  }
+  if (const int error = AccessError(folder, W_OK | X_OK); error != 0) {
+    if (!exists)
+      throw StoreError(path + ": cannot create the project file: folder " + folder + " is not writable" + Reason(error),
+                       StoreError::Kind::kReadOnly);
+    // With both beside it and writable, SQLite needs nothing new in the folder.
+    const bool journals_writable = AccessError(path + "-wal", W_OK) == 0 && AccessError(path + "-shm", W_OK) == 0;
+    if (!journals_writable)
+      throw StoreError(path + ": folder " + folder + " is not writable" + Reason(error) +
+                           ", and SQLite writes its journal (" + fs::path(path).filename().string() +
+                           "-wal, -shm) beside the project file: make the folder writable, or work on a copy",
+                       StoreError::Kind::kReadOnly);
+  }
+}
+
+/// `path` as an SQLite URI (file:...), percent-encoding what a URI reserves.
+std::string FileUri(const std::string& path) {
+  std::string uri = "file:";
+  for (const unsigned char c : fs::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      static const char* kHex = "0123456789ABCDEF";
+      uri += '%';
+      uri += kHex[c >> 4];
+      uri += kHex[c & 15];
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri;
+}
+
+}  // namespace
+
 std::unique_ptr<Database> Database::Open(const std::string& path, Mode mode) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   const bool exists = fs::exists(path, ec);
   if (!exists && mode != Mode::kCreate)
     throw StoreError(path + ": no such project file (run `motive import` first)");
   if (exists && fs::is_directory(path, ec)) throw StoreError(path + ": is a directory, not a project file");
+  if (exists)
+    if (const int error = AccessError(path, R_OK); error != 0)
+      throw StoreError(path + ": cannot read the project file" + Reason(error), StoreError::Kind::kReadOnly);
+  if (mode != Mode::kReadOnly) CheckWritable(path, exists);
 
   int flags = SQLITE_OPEN_NOMUTEX;
   flags |= mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (mode == Mode::kCreate) flags |= SQLITE_OPEN_CREATE;
+  std::string name = path;
+  // A reader of a file in a folder nobody can write, without a journal
+  // beside it: SQLite could not make the shared-memory file a WAL reader
+  // needs, and nobody can write the file meanwhile (a writer would need that
+  // folder too), so it is read as immutable.
+  if (mode == Mode::kReadOnly && AccessError(FolderOf(path), W_OK | X_OK) != 0 && !fs::exists(path + "-wal", ec) &&
+      !fs::exists(path + "-shm", ec)) {
+    name = FileUri(path) + "?immutable=1";
+    flags |= SQLITE_OPEN_URI;
+  }
   sqlite3* handle = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &handle, flags, nullptr);
+  const int rc = sqlite3_open_v2(name.c_str(), &handle, flags, nullptr);
   if (rc != SQLITE_OK) {
-    std::string message = path + ": cannot open: " + (handle ? sqlite3_errmsg(handle) : sqlite3_errstr(rc));
+    const int system_errno = handle != nullptr ? sqlite3_system_errno(handle) : 0;
+    std::string message = sqlite::DescribeFailure(sqlite::KindOf(rc, system_errno), path, system_errno);
+    if (message.empty())
+      message = path + ": cannot open: " + (handle ? sqlite3_errmsg(handle) : sqlite3_errstr(rc)) +
+                (system_errno != 0 ? Reason(system_errno) : "");
     if (handle) sqlite3_close_v2(handle);
-    throw StoreError(message);
+    throw StoreError(message, sqlite::KindOf(rc, system_errno));
   }
   std::unique_ptr<Database> db(new Database(handle, path));
-  db->Configure(mode);
+  db->created_file_ = !exists;
+  try {
+    db->Configure(mode);
+  } catch (...) {
+    db->DiscardIfNewAndEmpty();
+    throw;
+  }
   return db;
+}
+
+bool Database::DiscardIfNewAndEmpty() noexcept {
+  if (!created_file_ || db_ == nullptr) return false;
+  try {
+    // Nothing but the schema: no table other than meta has a row.
+    std::vector<std::string> tables;
+    {
+      Statement list(db_, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
+      while (list.Step()) tables.push_back(list.ColumnText(0));
+    }
+    for (const auto& table : tables) {
+      if (table == "meta") continue;
+      std::string quoted = "\"";
+      for (const char c : table) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+      Statement any(db_, "SELECT EXISTS(SELECT 1 FROM " + quoted + "\")");
+      if (any.Step() && any.ColumnInt(0) != 0) return false;
+    }
+  } catch (...) {
+    return false;
+  }
+  // Every connection to a WAL file holds a shared lock on the DMS byte of
+  // F-shm (SQLite's os_unix.c, UNIX_SHM_DMS = 128) for as long as it is
+  // open; a conflicting lock of another process means someone else has the
+  // new file open (two imports into a new file at once) and it stays.
+  const std::string shm = path_ + "-shm";
+  const int fd = ::open(shm.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    struct flock probe = {};
+    probe.l_type = F_WRLCK;
+    probe.l_whence = SEEK_SET;
+    probe.l_start = 128;
+    probe.l_len = 1;
+    const bool other = ::fcntl(fd, F_GETLK, &probe) != 0 || probe.l_type != F_UNLCK;
+    ::close(fd);
+    if (other) return false;
+  }
+  statements_.clear();
+  sqlite3_close_v2(db_);
+  db_ = nullptr;
+  std::error_code ignored;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path_ + suffix, ignored);
+  return true;
 }
 
 void Database::Configure(Mode mode) {
@@ -324,7 +455,11 @@ void Database::Configure(Mode mode) {
       num_tables = header.ColumnInt(2);
     }
   } catch (const StoreError& e) {
-    throw StoreError(path_ + ": not a motive project file (" + e.what() + ")");
+    // A file that cannot be read, or whose journal cannot be made, says so.
+    if (e.kind() == StoreError::Kind::kReadOnly || e.kind() == StoreError::Kind::kIo ||
+        e.kind() == StoreError::Kind::kDiskFull)
+      throw;
+    throw StoreError(path_ + ": not a motive project file (" + e.what() + ")", e.kind());
   }
   const bool fresh = application_id == 0 && num_tables == 0;
   if (!fresh && application_id != kApplicationId)

@@ -162,6 +162,16 @@ class Database {
   Database& operator=(const Database&) = delete;
 
   const std::string& path() const { return path_; }
+  /// Whether this Open created the file (it did not exist before).
+  bool created_file() const { return created_file_; }
+
+  /// After a failed command: removes the project file (and its -wal and -shm)
+  /// when this Open created it, it holds nothing but the empty schema, and no
+  /// other process has it open (SQLite's shared lock on F-shm says so). The
+  /// connection is closed then; the Database must not be used afterwards.
+  /// A command that fails on a file it created leaves no file behind.
+  /// Returns whether the file was removed; never throws.
+  bool DiscardIfNewAndEmpty() noexcept;
   sqlite3* handle() const { return db_; }
   int SchemaVersion();
 
@@ -267,6 +277,7 @@ class Database {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool created_file_ = false;
   std::map<std::string, sqlite::Statement> statements_;
 };
 

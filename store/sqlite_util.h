@@ -4,6 +4,8 @@
 // SQLite's message. Only store/ includes this header.
 #pragma once
 
+#include "store/store_error.h"
+
 #include <sqlite3.h>
 
 #include <cstdint>
@@ -13,11 +15,6 @@
 #include <vector>
 
 namespace motive {
-
-/// Any SQLite failure, or a project file that cannot be used.
-struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 namespace sqlite {
 
@@ -75,6 +72,16 @@ class Statement {
 
 /// Runs one or more SQL statements that return no rows.
 void Exec(sqlite3* db, std::string_view sql);
+
+/// What kind of failure an SQLite result code is, with the operating
+/// system's errno of the connection's last I/O failure (sqlite3_system_errno)
+/// telling a full disk or a read-only file from other I/O errors.
+StoreError::Kind KindOf(int code, int system_errno);
+
+/// The words for a failure of `kind` on `file` (e.g. "F: the disk is full
+/// (No space left on device)"), or "" for kOther and kCorrupt, whose SQLite
+/// message says more.
+std::string DescribeFailure(StoreError::Kind kind, const std::string& file, int system_errno);
 
 }  // namespace sqlite
 }  // namespace motive
