@@ -84,9 +84,9 @@ namespace detail {
 /// `stdin_path`, standard output and error into dir/stdout.txt and
 /// dir/stderr.txt (overwritten each call).
 inline CommandResult RunExecutableFrom(const std::vector<std::string>& args, const std::string& stdin_path,
-                                       const std::filesystem::path& dir) {
+                                       const std::filesystem::path& dir, const std::string& shell_prefix = "") {
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  std::string command = ShellQuote(MOTIVE_EXE);
+  std::string command = shell_prefix + ShellQuote(MOTIVE_EXE);
   for (const auto& a : args) command += " " + ShellQuote(a);
   command += " < " + stdin_path + " > " + ShellQuote(out.string()) + " 2> " + ShellQuote(err.string());
   const int status = std::system(command.c_str());
@@ -110,6 +110,16 @@ inline CommandResult RunExecutable(const std::vector<std::string>& args, const s
   const auto in = dir / "stdin.txt";
   WriteFile(in, input);
   return detail::RunExecutableFrom(args, ShellQuote(in.string()), dir);
+}
+
+/// The built motive binary with `args` after the /bin/sh words
+/// `shell_prefix` (e.g. "ulimit -f 64; trap '' XFSZ; exec " for a file-size
+/// limit, or a command that runs it as another user), standard input from
+/// /dev/null. Output and error go to dir/stdout.txt and dir/stderr.txt, so
+/// `dir` must be writable by whoever runs it.
+inline CommandResult RunExecutableWithPrefix(const std::string& shell_prefix, const std::vector<std::string>& args,
+                                             const std::filesystem::path& dir) {
+  return detail::RunExecutableFrom(args, "/dev/null", dir, shell_prefix);
 }
 
 /// `a` followed by `b`.
