@@ -547,34 +547,43 @@ void SplitQuadsAtReflexCorners(const std::vector<Eigen::Vector3d>& positions, co
 // The mesh of the vertices a face refers to, those at one position merged into
 // the first of them, in file order; the triangles renumbered. Sorting, not
 // hashing, finds the equal positions: O(n log n) whatever the coordinates.
-TriangleMesh CompactVertices(const std::vector<Eigen::Vector3d>& positions, const std::vector<bool>& referenced,
+// In place, with two ints per vertex besides.
+TriangleMesh CompactVertices(std::vector<Eigen::Vector3d> positions, const std::vector<bool>& referenced,
                              std::vector<Eigen::Vector3i> triangles) {
-  std::vector<int> kept;
+  std::vector<int> by_position;
   for (std::size_t i = 0; i < positions.size(); ++i)
-    if (referenced[i]) kept.push_back(static_cast<int>(i));
-  std::vector<int> by_position = kept;
+    if (referenced[i]) by_position.push_back(static_cast<int>(i));
   const auto less = [&](int a, int b) {
     const Eigen::Vector3d& p = positions[static_cast<std::size_t>(a)];
     const Eigen::Vector3d& q = positions[static_cast<std::size_t>(b)];
     return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
   };
   std::stable_sort(by_position.begin(), by_position.end(), less);  // stable: the first of equals leads
-  std::vector<int> representative(positions.size(), -1);
+
+  // index[i]: first the vertex that i merges into (itself or an earlier one) ...
+  std::vector<int> index(positions.size(), -1);
   for (std::size_t k = 0; k < by_position.size(); ++k) {
     const auto i = static_cast<std::size_t>(by_position[k]);
-    const bool same_as_previous = k > 0 && positions[static_cast<std::size_t>(by_position[k - 1])] == positions[i];
-    representative[i] = same_as_previous ? representative[static_cast<std::size_t>(by_position[k - 1])] : by_position[k];
+    const bool same = k > 0 && positions[static_cast<std::size_t>(by_position[k - 1])] == positions[i];
+    index[i] = same ? index[static_cast<std::size_t>(by_position[k - 1])] : by_position[k];
   }
-  TriangleMesh mesh;
-  std::vector<int> new_index(positions.size(), -1);
-  for (const int i : kept) {
-    if (representative[static_cast<std::size_t>(i)] != i) continue;
-    new_index[static_cast<std::size_t>(i)] = static_cast<int>(mesh.vertices.size());
-    mesh.vertices.push_back(positions[static_cast<std::size_t>(i)]);
+  // ... then, in file order, its number in the mesh: a vertex that merges
+  // into an earlier one takes that one's, which is already renumbered.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (index[i] < 0) continue;
+    if (static_cast<std::size_t>(index[i]) == i) {
+      positions[kept] = positions[i];  // kept <= i: compacts in place
+      index[i] = static_cast<int>(kept++);
+    } else {
+      index[i] = index[static_cast<std::size_t>(index[i])];
+    }
   }
+  positions.resize(kept);
   for (auto& triangle : triangles)
-    for (int k = 0; k < 3; ++k)
-      triangle[k] = new_index[static_cast<std::size_t>(representative[static_cast<std::size_t>(triangle[k])])];
+    for (int k = 0; k < 3; ++k) triangle[k] = index[static_cast<std::size_t>(triangle[k])];
+  TriangleMesh mesh;
+  mesh.vertices = std::move(positions);
   mesh.triangles = std::move(triangles);
   return mesh;
 }
@@ -669,7 +678,7 @@ TriangleMesh ParsePly(std::string_view bytes, const std::string& file, double sc
   if (layout.face_element < 0) ThrowMeshError(file, "contains no triangles (it has no face element)");
   if (triangles.empty()) ThrowMeshError(file, "contains no triangles");
   SplitQuadsAtReflexCorners(positions, quads, triangles);
-  return CompactVertices(positions, referenced, std::move(triangles));
+  return CompactVertices(std::move(positions), referenced, std::move(triangles));
 }
 
 }  // namespace motive
