@@ -596,9 +596,10 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
     try {
       object.mesh = LoadMesh(mesh_path.string(), 1e-3);
     } catch (const MeshError& e) {
+      // "mesh 'FULL PATH': why" names the file as the bundle does already.
       std::string what = e.what();
-      const std::string full = mesh_path.string();
-      if (what.rfind(full, 0) == 0) what = what.substr(full.size() + (what.size() > full.size() + 1 ? 2 : 0));
+      const std::string prefix = "mesh '" + mesh_path.string() + "': ";
+      if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
       Fail(mesh_file, "mesh does not load: " + what);
     }
     object.mesh_file = mesh_file;

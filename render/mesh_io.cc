@@ -408,6 +408,8 @@ TriangleMesh DecodeResult(const std::string& path, std::string_view data) {
 
 }  // namespace
 
+bool AssimpMemoryLimitApplies() { return !kUnderSanitizer; }
+
 TriangleMesh LoadMeshWithAssimp(const std::string& path, double scale, const MeshLoadLimits& limits) {
   CheckMeshFile(path);
   if (!std::isfinite(scale) || scale <= 0.0) ThrowMeshError(path, "scale must be a positive finite number");

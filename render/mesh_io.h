@@ -43,6 +43,10 @@ struct MeshLoadLimits {
   std::uint64_t memory_bytes = kAssimpMemoryLimitBytes;  ///< 0: no limit
 };
 
+/// Whether LoadMeshWithAssimp applies MeshLoadLimits::memory_bytes: not in a
+/// build with AddressSanitizer (or ThreadSanitizer, MemorySanitizer).
+bool AssimpMemoryLimitApplies();
+
 /// Loads a triangle mesh, scaling its coordinates by `scale` (0.001 for a
 /// BOP mesh in millimetres): a PLY file (named .ply, or whose first line is
 /// `ply`) with ParsePly, any other with LoadMeshWithAssimp and the default
