@@ -139,8 +139,8 @@ std::string AppendScene(const aiScene& scene, double scale, TriangleMesh& out) {
     for (unsigned int k = 0; k < node->mNumMeshes; ++k) {
       if (node->mMeshes[k] >= scene.mNumMeshes) return "assimp returned a node with mesh " + std::to_string(node->mMeshes[k]) + " of " + std::to_string(scene.mNumMeshes);
       const aiMesh& mesh = *scene.mMeshes[node->mMeshes[k]];
-      if (out.vertices.size() + mesh.mNumVertices > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        return "has more than " + std::to_string(std::numeric_limits<int>::max()) + " vertices";
+      if (out.vertices.size() + mesh.mNumVertices > kMaxMeshVertices)
+        return "has more than the " + std::to_string(kMaxMeshVertices) + " vertices a mesh may have";
       const int first_vertex = static_cast<int>(out.vertices.size());
       for (unsigned int v = 0; v < mesh.mNumVertices; ++v) {
         const aiVector3D& p = mesh.mVertices[v];
@@ -155,6 +155,8 @@ std::string AppendScene(const aiScene& scene, double scale, TriangleMesh& out) {
           if (face.mIndices[c] >= mesh.mNumVertices)
             return "assimp returned a face with vertex " + std::to_string(face.mIndices[c]) + " of " +
                    std::to_string(mesh.mNumVertices);
+        if (out.triangles.size() == kMaxMeshTriangles)
+          return "has more than the " + std::to_string(kMaxMeshTriangles) + " triangles a mesh may have";
         out.triangles.emplace_back(first_vertex + static_cast<int>(face.mIndices[0]),
                                    first_vertex + static_cast<int>(face.mIndices[1]),
                                    first_vertex + static_cast<int>(face.mIndices[2]));
@@ -195,7 +197,8 @@ std::string ReadWithAssimp(const std::string& path, double scale, const MeshLoad
 }
 
 // What the child sends back through its pipe, in this machine's byte order:
-//   'M', uint64 V, uint64 T, V × 3 float64 (x y z), T × 3 int32 (i j k);
+//   'M', uint64 V, uint64 T, V × 3 float64 (x y z), T × 3 int32 (i j k),
+//        V <= kMaxMeshVertices and T <= kMaxMeshTriangles;
 //   'E', uint32 N, N bytes: why the file does not load.
 constexpr char kMeshTag = 'M';
 constexpr char kErrorTag = 'E';
@@ -378,8 +381,7 @@ TriangleMesh DecodeResult(const std::string& path, std::string_view data) {
   if (data.size() < kMeshHeaderBytes) malformed("a truncated header");
   std::uint64_t counts[2] = {0, 0};
   std::memcpy(counts, data.data() + 1, sizeof(counts));
-  const std::uint64_t max_count = static_cast<std::uint64_t>(std::numeric_limits<int>::max());
-  if (counts[0] > max_count || counts[1] > max_count) malformed("counts beyond int");
+  if (counts[0] > kMaxMeshVertices || counts[1] > kMaxMeshTriangles) malformed("counts beyond a mesh's");
   const std::uint64_t expected = kMeshHeaderBytes + counts[0] * 3 * sizeof(double) + counts[1] * 3 * sizeof(std::int32_t);
   if (data.size() != expected)
     malformed(std::to_string(data.size()) + " bytes for " + std::to_string(counts[0]) + " vertices and " +
@@ -439,9 +441,8 @@ TriangleMesh LoadMeshWithAssimp(const std::string& path, double scale, const Mes
   ::close(fds[1]);
   AssimpChild child(pid, fds[0]);
 
-  // The mesh cannot be larger than the memory the child may use.
-  const std::uint64_t max_bytes =
-      kMeshHeaderBytes + (limits.memory_bytes > 0 ? limits.memory_bytes : kAssimpMemoryLimitBytes);
+  const std::uint64_t max_bytes = kMeshHeaderBytes + kMaxMeshVertices * sizeof(Eigen::Vector3d) +
+                                  kMaxMeshTriangles * sizeof(Eigen::Vector3i);
   std::string data;
   const Received received = ReceiveAll(child.fd(), deadline, max_bytes, data);
   child.CloseFd();

@@ -33,8 +33,8 @@ inline constexpr std::uint64_t kAssimpMemoryLimitBytes = std::uint64_t{4} << 30;
 /// The largest mesh file LoadMesh reads, of any format: 256 MiB. BOP's object
 /// models are a few MiB; the cap keeps a mistaken or hostile file from taking
 /// all memory (the PLY reader holds the file and needs a small multiple of
-/// its size besides: about 3 times for a binary mesh with normals, at most
-/// about 25 times for one crafted to be all vertices or all polygons).
+/// its size besides, about 3 times for a binary mesh with normals; the
+/// vertex and triangle caps of render/ply_reader.h bound a crafted one).
 inline constexpr std::uint64_t kMaxMeshFileBytes = std::uint64_t{256} << 20;
 
 /// Limits of one assimp read in its child process.
@@ -52,6 +52,8 @@ bool AssimpMemoryLimitApplies();
 /// `ply`) with ParsePly, any other with LoadMeshWithAssimp and the default
 /// limits. Throws MeshError naming the file and what went wrong (missing, not
 /// a regular file, larger than kMaxMeshFileBytes, unreadable, no triangles,
+/// more than kMaxMeshVertices vertices or kMaxMeshTriangles triangles
+/// (render/ply_reader.h),
 /// non-finite coordinates, assimp out of time or memory or crashed).
 TriangleMesh LoadMesh(const std::string& path, double scale = 0.001);
 

@@ -288,10 +288,9 @@ MeshLayout FindLayout(const Header& header, const std::string& file) {
       ThrowMeshError(file, "line " + std::to_string(property.line) + ": vertex property " + Quoted(name) +
                                " is a list, not a number");
   }
-  if (vertices.count > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+  if (vertices.count > kMaxMeshVertices)
     ThrowMeshError(file, "line " + std::to_string(vertices.line) + ": " + std::to_string(vertices.count) +
-                             " vertices are more than the " + std::to_string(std::numeric_limits<int>::max()) +
-                             " supported");
+                             " vertices are more than the " + std::to_string(kMaxMeshVertices) + " a mesh may have");
 
   if (layout.face_element >= 0) {
     const Element& faces = header.elements[static_cast<std::size_t>(layout.face_element)];
@@ -599,7 +598,7 @@ TriangleMesh ParsePly(std::string_view bytes, const std::string& file, double sc
   CheckCountsFit(header, bytes.size() - header.body_offset, file);
 
   const Element& vertex_element = header.elements[static_cast<std::size_t>(layout.vertex_element)];
-  const auto num_vertices = static_cast<std::size_t>(vertex_element.count);  // checked: at most INT_MAX
+  const auto num_vertices = static_cast<std::size_t>(vertex_element.count);  // checked: at most kMaxMeshVertices
   std::vector<Eigen::Vector3d> positions;
   std::vector<bool> referenced(num_vertices, false);  // by a face; faces may come before the vertices
   std::vector<Eigen::Vector3i> triangles;
@@ -661,8 +660,9 @@ TriangleMesh ParsePly(std::string_view bytes, const std::string& file, double sc
             referenced[static_cast<std::size_t>(v)] = true;
             if (k == 0) first = v;
             if (k >= 2) {
-              if (triangles.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()))
-                reader.Fail("more than " + std::to_string(std::numeric_limits<int>::max()) + " triangles");
+              if (triangles.size() == kMaxMeshTriangles)
+                reader.Fail("the mesh has more than the " + std::to_string(kMaxMeshTriangles) +
+                            " triangles a mesh may have");
               triangles.emplace_back(first, previous, v);
             }
             previous = v;

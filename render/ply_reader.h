@@ -36,8 +36,8 @@
 // an unknown format, version, keyword or type; a vertex element without x, y
 // or z, or a face element without its index list; a list whose count or
 // index type is not an integer type; counts that the bytes after the header
-// cannot hold (checked before anything is allocated) or that do not fit an
-// int; a value that does not parse or the file ending inside an element; a
+// cannot hold (checked before anything is allocated), more than
+// kMaxMeshVertices vertices or kMaxMeshTriangles triangles; a value that does not parse or the file ending inside an element; a
 // vertex index out of range; a coordinate that is not finite; a mesh without
 // triangles. Data after the last declared element is ignored, as assimp did
 // (some writers pad binary files): it cannot change what was read.
@@ -54,6 +54,14 @@ namespace motive {
 
 /// The header, `end_header` line included, must end within this many bytes.
 inline constexpr std::size_t kMaxPlyHeaderBytes = 64 * 1024;
+
+/// The most vertices and triangles a mesh may have, of any format (LoadMesh
+/// refuses larger ones whoever reads them): 2^24, far more than an object
+/// model needs, and few enough that a file crafted to be all polygons or all
+/// vertices reads in seconds and a few hundred MiB (a 256-corner polygon
+/// makes 254 triangles of 12 bytes from 257 bytes of file).
+inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 24;
+inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 24;
 
 /// Whether `bytes` (a file, or its first few bytes) begin with the line
 /// `ply`, the PLY magic.

@@ -1,13 +1,22 @@
 #include "render/mesh_io.h"
 
+#include "common/hostile_ply.h"
+#include "render/ply_reader.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 namespace motive {
 namespace {
@@ -27,7 +36,7 @@ class MeshIoTest : public ::testing::Test {
 
   std::string PathOf(const std::string& name) const { return (directory_ / name).string(); }
   std::string WriteText(const std::string& name, const std::string& text) const {
-    std::ofstream(PathOf(name)) << text;
+    std::ofstream(PathOf(name), std::ios::binary) << text;
     return PathOf(name);
   }
 
@@ -103,7 +112,20 @@ TEST_F(MeshIoTest, GarbageFileErrorNamesTheFile) {
     LoadMesh(path);
     FAIL() << "LoadMesh accepted garbage";
   } catch (const MeshError& error) {
-    EXPECT_THAT(error.what(), HasSubstr(path));
+    // A .ply is ours to read, whatever it holds.
+    EXPECT_THAT(error.what(), HasSubstr("mesh '" + path + "': not a PLY file: its first line is "
+                                        "'this is not a mesh \\x01\\x02\\x03 at all', not 'ply'"));
+  }
+}
+
+TEST_F(MeshIoTest, GarbageObjErrorNamesTheFile) {
+  const std::string path = WriteText("garbage.obj", "this is not a mesh \x01\x02\x03 at all\n");
+  try {
+    LoadMesh(path);
+    FAIL() << "LoadMesh accepted garbage";
+  } catch (const MeshError& error) {
+    // assimp's OBJ reader finds no faces in it.
+    EXPECT_EQ(std::string(error.what()), "mesh '" + path + "': contains no triangles");
   }
 }
 
@@ -129,6 +151,120 @@ TEST_F(MeshIoTest, NonFiniteCoordinatesAreRejected) {
     EXPECT_THAT(error.what(), HasSubstr(path));
     EXPECT_THAT(error.what(), HasSubstr("non-finite"));
   }
+}
+
+// The hostile-mesh issue: its file made `motive import` spin forever inside
+// assimp's PLY reader. LoadMesh reads a PLY with its own reader, which
+// refuses the file at once ...
+TEST_F(MeshIoTest, TheIssuesHangingPlyIsRefusedAtOnce) {
+  const std::string path = WriteText("hanging.ply", testing::HangingPlyBytes());
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    LoadMesh(path);
+    FAIL() << "LoadMesh accepted the hanging file";
+  } catch (const MeshError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("mesh '" + path + "': line 4: expected comment, element, property or end_header"));
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+// ... and assimp, which does hang on it, now runs in a child process that is
+// killed when its time is up.
+TEST_F(MeshIoTest, TheIssuesHangingPlyThroughAssimpEndsAtTheTimeLimit) {
+  const std::string path = WriteText("hanging.ply", testing::HangingPlyBytes());
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    LoadMeshWithAssimp(path, 0.001, MeshLoadLimits{2.0, kAssimpMemoryLimitBytes});
+    FAIL() << "assimp read the hanging file";
+  } catch (const MeshError& error) {
+    EXPECT_EQ(std::string(error.what()), "mesh '" + path + "': assimp did not finish reading it within 2 s");
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_GE(seconds, 1.9);
+  EXPECT_LT(seconds, 6.0);
+  // The child was killed and reaped: this process has none left.
+  errno = 0;
+  EXPECT_EQ(::waitpid(-1, nullptr, WNOHANG), -1);
+  EXPECT_EQ(errno, ECHILD);
+}
+
+TEST_F(MeshIoTest, ObjThroughTheAssimpSandboxLoadsWhatAssimpGaveInProcess) {
+  // The vertices and triangles LoadMesh returned when it ran assimp in
+  // process (before the sandbox), for ObjWithSeveralPartsLoadsAsOneMeshWithScale's file.
+  const std::string path = WriteText("parts.obj",
+                                     "o first\n"
+                                     "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\nf 1 2 3 4\n"
+                                     "o second\n"
+                                     "v 0 0 50\nv 10 0 50\nv 10 10 50\nf 5 6 7\n");
+  const TriangleMesh mesh = LoadMeshWithAssimp(path, 0.001);
+  EXPECT_EQ(mesh.vertices, (std::vector<Eigen::Vector3d>{{0, 0, 0},
+                                                         {0.01, 0, 0},
+                                                         {0.01, 0.01, 0},
+                                                         {0, 0.01, 0},
+                                                         {0, 0, 0.05},
+                                                         {0.01, 0, 0.05},
+                                                         {0.01, 0.01, 0.05}}));
+  EXPECT_EQ(mesh.triangles, (std::vector<Eigen::Vector3i>{{0, 1, 2}, {0, 2, 3}, {4, 5, 6}}));
+  // LoadMesh sends an OBJ the same way.
+  const TriangleMesh loaded = LoadMesh(path, 0.001);
+  EXPECT_EQ(loaded.vertices, mesh.vertices);
+  EXPECT_EQ(loaded.triangles, mesh.triangles);
+}
+
+TEST_F(MeshIoTest, PlyContentIsReadByOurReaderWhateverTheFileIsNamed) {
+  // Faces before vertices: assimp refuses that ("Vertices should be declared
+  // before faces"), ParsePly reads it.
+  const std::string path = WriteText("object.mesh",
+                                     "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                     "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                     "end_header\n3 0 1 2\n0 0 0\n1000 0 0\n0 1000 0\n");
+  const TriangleMesh mesh = LoadMesh(path, 0.001);
+  ASSERT_EQ(mesh.triangles.size(), 1u);
+  EXPECT_EQ(mesh.vertices[1], Eigen::Vector3d(1, 0, 0));
+}
+
+TEST_F(MeshIoTest, AFifoIsRefusedWithoutReadingIt) {
+  const std::string path = PathOf("fifo.ply");
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  EXPECT_THROW(
+      {
+        try {
+          LoadMesh(path);
+        } catch (const MeshError& error) {
+          EXPECT_EQ(std::string(error.what()), "mesh '" + path + "': is not a regular file");
+          throw;
+        }
+      },
+      MeshError);
+}
+
+TEST_F(MeshIoTest, AFileLargerThanTheCapIsRefusedBeforeItIsRead) {
+  for (const char* name : {"huge.ply", "huge.obj"}) {
+    const std::string path = WriteText(name, "ply\n");
+    fs::resize_file(path, kMaxMeshFileBytes + 1);  // sparse: no disk used
+    try {
+      LoadMesh(path);
+      FAIL() << "LoadMesh read " << name;
+    } catch (const MeshError& error) {
+      EXPECT_EQ(std::string(error.what()),
+                "mesh '" + path + "': is 256.0 MiB, larger than the 256 MiB a mesh file may be");
+    }
+  }
+}
+
+TEST_F(MeshIoTest, AssimpBeyondItsMemoryLimitIsAnError) {
+  if (!AssimpMemoryLimitApplies()) GTEST_SKIP() << "no memory limit under the sanitizers";
+  std::ostringstream obj;
+  for (int i = 0; i < 20000; ++i) obj << "v " << i << " " << i % 7 << " " << i % 13 << "\n";
+  for (int i = 1; i + 2 <= 20000; ++i) obj << "f " << i << " " << i + 1 << " " << i + 2 << "\n";
+  const std::string path = WriteText("big.obj", obj.str());
+  try {
+    LoadMeshWithAssimp(path, 0.001, MeshLoadLimits{20.0, 1 << 20});
+    FAIL() << "assimp read it within 1 MiB";
+  } catch (const MeshError& error) {
+    EXPECT_EQ(std::string(error.what()), "mesh '" + path + "': assimp ran out of memory reading it (its limit is 1 MiB)");
+  }
+  EXPECT_EQ(LoadMeshWithAssimp(path, 0.001).triangles.size(), 19998u);  // with the default limit it loads
 }
 
 TEST_F(MeshIoTest, WriteToUnwritablePathThrows) {

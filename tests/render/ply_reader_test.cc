@@ -339,8 +339,8 @@ std::vector<Refusal> Refusals() {
        "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
            "element face 1\nproperty list uchar int vertex_indices\nproperty list uchar int vertex_index\nend_header\n",
        "line 9: element 'face' has both vertex_indices and vertex_index"},
-      {"more_vertices_than_int", "ply\nformat ascii 1.0\nelement vertex 3000000000\n" + xyz + "end_header\n",
-       "line 3: 3000000000 vertices are more than the 2147483647 supported"},
+      {"more_vertices_than_a_mesh_may_have", "ply\nformat ascii 1.0\nelement vertex 16777217\n" + xyz + "end_header\n",
+       "line 3: 16777217 vertices are more than the 16777216 a mesh may have"},
       {"ascii_counts_larger_than_the_file", AsciiMesh(tri, 1000000, "3 0 1 2\n", 1),
        "line 3: 1000000 'vertex' elements need at least 6000000 bytes, but only 26 bytes of the file are left for them"},
       {"binary_counts_larger_than_the_file",
