@@ -2,6 +2,7 @@
 // and every kind of bad input: exit code 1, one line naming the file and the
 // frame/line/key, and the project file exactly as it was.
 #include "app/cli.h"
+#include "common/hostile_ply.h"
 #include "common/mini_bundle.h"
 #include "common/mini_import_fixture.h"
 #include "common/run_motive.h"
@@ -9,8 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
@@ -261,6 +264,9 @@ std::vector<BadInputCase> BadInputCases() {
       {"mesh_does_not_load",
        [](const fs::path& b) { WriteFile(b / "models/obj_000004.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n"); },
        {"models/obj_000004.ply", "mesh does not load"}},
+      {"mesh_is_the_hanging_ply_of_the_issue",
+       [](const fs::path& b) { WriteFile(b / "models/obj_000004.ply", testing::HangingPlyBytes()); },
+       {"models/obj_000004.ply: mesh does not load: line 4: expected comment, element, property or end_header"}},
       {"symmetry_axis_zero",
        [](const fs::path& b) {
          EditJson(b / "models/models_info.json",
@@ -325,6 +331,42 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   args[3] = fresh;
   EXPECT_EQ(RunInProcess(args).code, 1);
   EXPECT_FALSE(fs::exists(fresh));
+}
+
+/// Every file directly in `folder`, by name, with its bytes.
+std::map<std::string, std::string> FilesIn(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.is_regular_file()) files[entry.path().filename().string()] = ReadFile(entry.path());
+  return files;
+}
+
+// The hostile-mesh issue: a mesh whose header never ends made import spin
+// forever in assimp. Now it ends at once with one line naming the mesh, and
+// neither the project file (byte for byte, its -wal and -shm included) nor
+// the folder changes.
+TEST_F(ImportTest, TheHangingMeshOfTheIssueFailsAtOnceAndTouchesNoProjectFile) {
+  const fs::path good = dir_ / "good";
+  testing::WriteMiniBundle(good, 1);
+  ASSERT_EQ(RunInProcess({"import", good.string(), "--db", db_}).code, 0);
+  const auto before = FilesIn(dir_);
+  ASSERT_EQ(before.count("motive.db"), 1u);
+
+  WriteFile(bundle_ / "models/obj_000004.ply", testing::HangingPlyBytes());
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult r = Import();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(bundle_.string() + "/models/obj_000004.ply: mesh does not load: line 4: "), std::string::npos)
+      << r.err;
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_EQ(FilesIn(dir_), before);
+
+  const std::string fresh = (dir_ / "fresh.db").string();
+  EXPECT_EQ(RunInProcess({"import", bundle_.string(), "--db", fresh}).code, 1);
+  EXPECT_FALSE(fs::exists(fresh));
+  EXPECT_EQ(FilesIn(dir_), before);
 }
 
 INSTANTIATE_TEST_SUITE_P(Import, BadInputTest, ::testing::ValuesIn(BadInputCases()),
