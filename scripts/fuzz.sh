@@ -3,7 +3,7 @@
 # build-fuzz/ and runs each one on its seed corpus (tests/fuzz/corpus/NAME).
 #   scripts/fuzz.sh            each target for 10 s (the quick mode)
 #   scripts/fuzz.sh --long     each target for 10 min (MOTIVE_FUZZ_SECONDS overrides)
-#   scripts/fuzz.sh TARGET...  only these (domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+#   scripts/fuzz.sh TARGET...  only these (domain_json demo_json scene_camera scene_gt poses_csv models_info mesh_ply shell_tokenizer)
 # MOTIVE_FUZZ_SEED=N fixes libFuzzer's seed (CI uses 1, so that a CI run can
 # be repeated exactly); without it each run draws its own.
 # New inputs go to build-fuzz/corpus/NAME (the seeds in the repository stay
@@ -21,7 +21,7 @@ for arg in "$@"; do
     *) targets+=("$arg") ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+[ ${#targets[@]} -gt 0 ] || targets=(domain_json demo_json scene_camera scene_gt poses_csv models_info mesh_ply shell_tokenizer)
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 is not installed (scripts/install-deps.sh)" >&2; exit 1; }
 
 jobs="${MOTIVE_JOBS:-2}"

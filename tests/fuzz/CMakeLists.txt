@@ -1,5 +1,5 @@
-# libFuzzer targets for the readers of untrusted text: the bundle files and
-# the shell's command-line splitter (docs/reliability.md). Clang only; the
+# libFuzzer targets for the readers of untrusted input: the bundle files, the
+# PLY mesh reader and the shell's command-line splitter (docs/reliability.md). Clang only; the
 # libraries must be instrumented too, so configure the whole tree with
 #   CXX=clang++-14 -DMOTIVE_FUZZ=ON -DMOTIVE_SANITIZE=ON
 #   -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link
@@ -8,7 +8,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MOTIVE_FUZZ needs clang (configure with CXX=clang++-14; see scripts/fuzz.sh)")
 endif()
 
-set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv models_info mesh_ply shell_tokenizer)
 foreach(name ${MOTIVE_FUZZ_TARGETS})
   add_executable(fuzz_${name} ${name}_fuzz.cc)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
@@ -16,6 +16,9 @@ foreach(name ${MOTIVE_FUZZ_TARGETS})
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   if(name STREQUAL "shell_tokenizer")
     target_link_libraries(fuzz_${name} PRIVATE motive_app)
+  elseif(name STREQUAL "mesh_ply")
+    # ParsePly lives in render and needs nothing above it.
+    target_link_libraries(fuzz_${name} PRIVATE motive_render)
   else()
     target_link_libraries(fuzz_${name} PRIVATE motive_exporters)
   endif()

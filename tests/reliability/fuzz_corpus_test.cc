@@ -2,10 +2,12 @@
 // (tests/fuzz/corpus/TARGET, tests/fuzz/regressions/TARGET) through the same
 // readers in the ordinary build, so that CI keeps each fixed crash fixed
 // without a clang build: each input must parse or be refused with the
-// reader's own error (BundleError, CommandError), never anything else.
+// reader's own error (BundleError, MeshError, CommandError), never anything
+// else.
 #include "app/shell.h"
 #include "common/mini_bundle.h"
 #include "exporters/bundle_reader.h"
+#include "render/ply_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -54,6 +56,7 @@ const std::map<std::string, std::function<void(const std::string&)>>& Readers() 
        }},
       {"models_info",
        [](const std::string& in) { (void)ParseModelsInfo(in, "models/models_info.json", MiniDomain()); }},
+      {"mesh_ply", [](const std::string& in) { (void)ParsePly(in, "models/obj_000001.ply", 0.001); }},
       {"shell_tokenizer", [](const std::string& in) { (void)SplitCommandLine(in); }},
   };
   return readers;
@@ -73,6 +76,7 @@ TEST(FuzzCorpus, EverySeedAndEveryFormerCrashIsReadOrRefusedCleanly) {
         try {
           read(input);
         } catch (const BundleError&) {
+        } catch (const MeshError&) {
         } catch (const CommandError&) {
         } catch (const std::exception& e) {
           ADD_FAILURE() << entry.path() << ": " << typeid(e).name() << ": " << e.what();
@@ -80,7 +84,7 @@ TEST(FuzzCorpus, EverySeedAndEveryFormerCrashIsReadOrRefusedCleanly) {
       }
     }
   }
-  EXPECT_GE(inputs, 7);  // at least one seed per target
+  EXPECT_GE(inputs, 8);  // at least one seed per target
 }
 
 TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
@@ -93,6 +97,10 @@ TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
   EXPECT_NO_THROW(Readers().at("scene_gt")(testing::ReadFile(root / "scene_gt" / "four_frames.bin")));
   EXPECT_NO_THROW(Readers().at("poses_csv")(testing::ReadFile(root / "poses_csv" / "four_frames.bin")));
   EXPECT_NO_THROW(Readers().at("models_info")(testing::ReadFile(root / "models_info" / "symmetric.json")));
+  for (const char* seed : {"pyramid_ascii.ply", "pyramid_binary_le.ply", "pyramid_binary_be.ply"})
+    EXPECT_NO_THROW(Readers().at("mesh_ply")(testing::ReadFile(root / "mesh_ply" / seed))) << seed;
+  // The hostile-mesh issue's file, on which assimp hangs, is refused.
+  EXPECT_THROW(Readers().at("mesh_ply")(testing::ReadFile(root / "mesh_ply" / "hanging_header.ply")), MeshError);
 }
 
 }  // namespace
