@@ -415,7 +415,7 @@ class BodyReader {
     }
   }
 
-  /// Skips `count` values of `type`, which the caller checked fit (FitsValues).
+  /// Skips `count` values of `type` (a list's count is checked by ReadListCount).
   void SkipValues(ScalarType type, std::uint64_t count) {
     if (format_ == PlyFormat::kAscii) {
       for (std::uint64_t i = 0; i < count; ++i) NextToken();
@@ -427,13 +427,13 @@ class BodyReader {
   }
 
   /// Reads a list's count and checks that the rest of the file can hold that
-  /// many values of `type`; throws otherwise.
+  /// many of its values; throws otherwise.
   std::uint64_t ReadListCount(const Property& list) {
     const std::int64_t count = ReadInteger(list.count_type, list.name);
     if (count < 0) Fail("list " + Quoted(list.name) + " has a negative count, " + std::to_string(count));
     const auto unsigned_count = static_cast<std::uint64_t>(count);
     const std::uint64_t left = body_.size() - pos_;
-    // ASCII: a value and its separator take two bytes, the file's last one.
+    // ASCII: each value takes a separator and a digit at least.
     const bool fits = format_ == PlyFormat::kAscii ? unsigned_count <= (left + 1) / 2
                                                    : SaturatingMultiply(unsigned_count, SizeOf(list.type)) <= left;
     if (!fits)
