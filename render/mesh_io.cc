@@ -418,8 +418,9 @@ TriangleMesh LoadMeshWithAssimp(const std::string& path, double scale, const Mes
   if (!std::isfinite(limits.seconds) || limits.seconds <= 0.0)
     ThrowMeshError(path, "the time limit for reading it must be a positive number of seconds");
 
+  const double seconds = std::min(limits.seconds, 1e6);  // a deadline the clock can hold
   const Clock::time_point deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits.seconds));
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   const std::uint64_t address_space_bytes = CurrentAddressSpaceBytes();
   const pid_t parent = ::getpid();
   int fds[2];
