@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -44,6 +46,43 @@ CommandShape ShapeOf(CLI::App& app) {
 
 bool IsOption(const std::string& word) { return !word.empty() && word[0] == '-'; }
 
+/// CLI11 (2.1) reads an integer option as a C literal (strtoll or strtoull
+/// with base 0): "--frame 010" was frame 8, "--frame 09" did not convert,
+/// "0x10" was 16, and for an unsigned option "--seed -1" wrapped to 2^64 − 1
+/// and a number beyond 64 bits saturated, both silently. motive's integers
+/// are decimal: this transform checks the word and drops leading zeros
+/// before CLI11 converts it.
+std::string DecimalInteger(std::string& text, bool is_unsigned) {
+  const bool negative = !text.empty() && text[0] == '-';
+  const size_t begin = !text.empty() && (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (begin == text.size() || text.find_first_not_of("0123456789", begin) != std::string::npos)
+    return "\"" + text + "\" is not a whole number";
+  const size_t first = text.find_first_not_of('0', begin);
+  const std::string digits = first == std::string::npos ? "0" : text.substr(first);
+  if (is_unsigned && negative && digits != "0") return "must be 0 or more, not " + text;
+  const std::string normal = (negative && digits != "0" ? "-" : "") + digits;
+  errno = 0;
+  if (is_unsigned)
+    (void)std::strtoull(normal.c_str(), nullptr, 10);
+  else
+    (void)std::strtoll(normal.c_str(), nullptr, 10);
+  if (errno == ERANGE) return text + " is too large";
+  text = normal;
+  return "";
+}
+
+/// Puts DecimalInteger in front of every integer option of `app` and its subcommands.
+void MakeIntegersDecimal(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    const bool is_unsigned = type.rfind("UINT", 0) == 0;
+    if (!is_unsigned && type.rfind("INT", 0) != 0) continue;
+    option->transform(
+        CLI::Validator([is_unsigned](std::string& text) { return DecimalInteger(text, is_unsigned); }, "", "decimal"));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) MakeIntegersDecimal(*sub);
+}
+
 /// Parses `args` into `run`: -1 when parsed (run may still be empty), else
 /// the exit code after printing help, the version or the usage error. `run`
 /// reads the options of `holder`, which must outlive the call of `run`.
@@ -61,8 +100,23 @@ int Parse(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr
     auto runner = std::make_shared<std::function<int()>>(spec.setup(*sub, env));
     sub->callback([&run, runner] { run = *runner; });
   }
+  MakeIntegersDecimal(app);
   std::ostream& out = *env.out;
   std::ostream& err = *env.err;
+  // A first word that names no command: say so (CLI11 says "A subcommand is required").
+  const bool asks_for_help = std::any_of(args.begin(), args.end(), [](const std::string& word) {
+    return word == "--help" || word == "-h" || word == "--version";
+  });
+  if (!args.empty() && !IsOption(args[0]) && !asks_for_help) {
+    const CommandSpec* spec = FindCommand(args[0]);
+    if (spec == nullptr || spec->shell_only) {
+      err << "motive: " << (spec == nullptr ? "unknown command \"" + args[0] + "\""
+                                            : "\"" + args[0] + "\" works only inside the shell (motive shell)")
+          << "\n";
+      err << "Run 'motive --help' or 'motive COMMAND --help' for usage.\n";
+      return 2;
+    }
+  }
   try {
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
@@ -218,7 +272,27 @@ void PrintJson(const CommandEnv& env, const nlohmann::json& value) { *env.out <<
 
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
   db = env.default_db;
-  sub.add_option("--db", db, "the project file (SQLite)")->capture_default_str();
+  sub.add_option("--db", db, "the project file (SQLite)")
+      ->capture_default_str()
+      ->check([](const std::string& path) { return path.empty() ? std::string("the project file name is empty") : ""; });
+}
+
+CLI::Validator NonNegativeInteger() {
+  return CLI::Validator(
+      [](std::string& text) { return !text.empty() && text[0] == '-' ? "must be 0 or more, not " + text : std::string(); },
+      "", "non-negative");
+}
+
+void RefuseProjectFileAsOutput(const std::string& output, const std::string& db, const std::string& command) {
+  namespace fs = std::filesystem;
+  if (output.empty() || output == "-" || db.empty()) return;
+  for (const char* suffix : {"", "-wal", "-shm"}) {
+    std::error_code ec;
+    if (fs::equivalent(output, db + suffix, ec) && !ec)
+      throw CommandError(command + ": " + output + " is " +
+                         (*suffix == '\0' ? "the project file" : "the project file's SQLite journal") + " (--db " +
+                         db + "); write the output to another file");
+  }
 }
 
 int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {

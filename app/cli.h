@@ -168,8 +168,18 @@ void AddShellCommands(std::vector<CommandSpec>& table);  // app/shell.cc: `shell
 std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segment, std::shared_ptr<std::string> db,
                                                                  CommandEnv& env);
 
-/// Adds the --db option every command has.
+/// Adds the --db option every command has (an empty name is a usage error:
+/// SQLite would open a temporary database and lose everything written to it).
 void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);
+
+/// The check of a frame number or a segment index: a whole number ≥ 0
+/// ("--frame: must be 0 or more, not -1").
+CLI::Validator NonNegativeInteger();
+
+/// Refuses (a CommandError starting with `command`) an output path that is
+/// the project file `db` itself or one of its SQLite journals (-wal, -shm):
+/// not even --force may make an export overwrite the project it reads.
+void RefuseProjectFileAsOutput(const std::string& output, const std::string& db, const std::string& command);
 
 /// A command with its options in an `Options` struct, declared by `declare`
 /// (which is given the environment too), run by `run`.

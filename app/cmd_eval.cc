@@ -66,6 +66,8 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 int RunEval(const EvalOptions& o, CommandEnv& env) {
   const auto started = std::chrono::steady_clock::now();
   const std::vector<std::string> methods = ParseMethods(o.methods);
+  RefuseProjectFileAsOutput(o.output, o.db, "eval");
+  RefuseProjectFileAsOutput(o.chart, o.db, "eval");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const Domain domain = db->ReadDomain();
   MethodConfig config = MethodConfig::Defaults("ours");

@@ -33,6 +33,7 @@ struct ExportTableOptions {
 };
 
 int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only) {
+  RefuseProjectFileAsOutput(o.output, o.db, goals_only ? "export goals" : "export decisions");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const RunRecord run = SelectRun(*db, o.run, goals_only ? "export goals" : "export decisions");
   const auto demos = SelectDemos(*db, o.demo, true, "export");
@@ -94,6 +95,8 @@ int RunExportPddl(const ExportPddlOptions& o, CommandEnv& env) {
           : ParseStateJson(ReadTextFile(o.state_file, "export pddl", "the state file"), o.state_file, kitchen);
   PddlExportSource source{demo.info.id, run.id, run.method, o.db, o.env_file, o.state_file};
   const PddlFiles files = MakePddlExport(kitchen, state, goal.atoms, source);
+  for (const char* name : {"domain.pddl", "problem.pddl"})
+    RefuseProjectFileAsOutput((fs::path(o.output) / name).string(), o.db, "export pddl");
   WritePddlFiles(o.output, files, o.force);
   *env.err << "wrote " << (fs::path(o.output) / "domain.pddl").string() << " and "
            << (fs::path(o.output) / "problem.pddl").string() << " (demo " << demo.info.id << ", run " << run.id
@@ -148,6 +151,7 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
         poses += (o.observed_only ? sample.status == PoseStatus::kObserved : sample.known()) ? 1 : 0;
   }
   outputs.emplace_back(root / "results.csv", results);
+  for (const auto& [path, text] : outputs) RefuseProjectFileAsOutput(path.string(), o.db, "export bop");
   // All of them or none, the folders made only if they are written.
   OutputFiles files(o.force, /*create_folders=*/true);
   for (auto& [path, text] : outputs) {

@@ -68,6 +68,7 @@ int RunRender(RenderOptions o, CommandEnv& env) {
   if (o.frame < 0) o.frame = env.current_frame;
   if (o.frame < 0) throw CommandError("render: name a frame (--frame N)");
   const OverlayLayers layers = ParseLayers(o.layers, "render");
+  RefuseProjectFileAsOutput(o.output, o.db, "render");
   RefuseExistingOutput(o.output, o.force, "render");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, o.demo, "render");
@@ -109,7 +110,10 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   std::vector<std::string> outputs;
   for (const auto& demo : demos) outputs.push_back(o.all ? (fs::path(o.out_dir) / (demo.info.id + ".mp4")).string() : o.output);
   // Every output is checked before any is written.
-  for (const auto& path : outputs) RefuseExistingOutput(path, o.force, "export video");
+  for (const auto& path : outputs) {
+    RefuseProjectFileAsOutput(path, o.db, "export video");
+    RefuseExistingOutput(path, o.force, "export video");
+  }
   const auto run = PictureRun(*db, o.run, "export video");
   if (o.all) fs::create_directories(o.out_dir);
 
@@ -138,7 +142,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
 void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
   sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
   sub.add_option("--frame", o.frame, "the frame (default: the shell's current one)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegativeInteger());
   sub.add_option("-o,--output", o.output, "the picture (.png)")->required();
   sub.add_option("--run", o.run, "the run whose decisions are drawn (default: the newest complete run)");
   sub.add_option("--layers", o.layers,
@@ -180,6 +184,7 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
 
 void WriteExplanationPng(const std::string& db_path, const std::string& demo_name, int segment, int64_t run_id,
                          const std::string& png, bool force, CommandEnv& env) {
+  RefuseProjectFileAsOutput(png, db_path, "explain");
   RefuseExistingOutput(png, force, "explain");
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, demo_name, "explain");

@@ -324,7 +324,7 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
       {{"DEMO", ArgKind::kDemo}, {"SEGMENT", ArgKind::kSegment}},
       [](CLI::App& sub, ExplainOptions& o) {
         sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
-        sub.add_option("SEGMENT", o.segment, "the segment index")->check(CLI::NonNegativeNumber);
+        sub.add_option("SEGMENT", o.segment, "the segment index")->check(NonNegativeInteger());
         sub.add_option("--run", o.run, "the run (default: the newest complete run)");
         sub.add_flag("--json", o.json_output, "print the segment object of the decisions export");
         sub.add_option("--png", o.png, "also draw the segment's evidence and numbers at its start frame (PNG)");
