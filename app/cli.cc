@@ -274,12 +274,16 @@ void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
   db = env.default_db;
   sub.add_option("--db", db, "the project file (SQLite)")
       ->capture_default_str()
-      ->check([](const std::string& path) { return path.empty() ? std::string("the project file name is empty") : ""; });
+      ->check([](const std::string& path) {
+        return path.empty() ? std::string("the project file name is empty") : std::string();
+      });
 }
 
 CLI::Validator NonNegativeInteger() {
   return CLI::Validator(
-      [](std::string& text) { return !text.empty() && text[0] == '-' ? "must be 0 or more, not " + text : std::string(); },
+      [](std::string& text) {
+        return !text.empty() && text[0] == '-' ? "must be 0 or more, not " + text : std::string();
+      },
       "", "non-negative");
 }
 

@@ -130,7 +130,8 @@ std::vector<BundleCase> DomainCases() {
        {"domain.json: regions.storage: vertex 0 has 3 numbers, expected 2"}},
       {"region_two_vertices", Edit(f, [](json& j) { j["regions"]["storage"] = {{0, 0}, {1, 1}}; }),
        {"domain.json: regions.storage: a polygon needs at least 3 vertices, found 2"}},
-      {"region_repeats_a_vertex", Edit(f, [](json& j) { j["regions"]["storage"] = {{0.3, 0.55}, {0.3, 0.55}, {0.9, 0.8}}; }),
+      {"region_repeats_a_vertex",
+       Edit(f, [](json& j) { j["regions"]["storage"] = {{0.3, 0.55}, {0.3, 0.55}, {0.9, 0.8}}; }),
        {"domain.json: regions.storage: polygon repeats vertex 0"}},
       {"region_zero_area", Edit(f, [](json& j) { j["regions"]["storage"] = {{0.0, 0.0}, {0.5, 0.0}, {1.0, 0.0}}; }),
        {"domain.json: regions.storage: polygon has zero area"}},
@@ -201,7 +202,8 @@ std::vector<BundleCase> DemoJsonCases() {
   return {
       {"top_level_array", Write(kDemo, "[1, 2]"),
        {"demos/000002/demo.json: expected a JSON object at the top level, found array"}},
-      {"no_fps", Edit(kDemo, [](json& j) { j.erase("fps"); }), {"demos/000002/demo.json: missing required field \"fps\""}},
+      {"no_fps", Edit(kDemo, [](json& j) { j.erase("fps"); }),
+       {"demos/000002/demo.json: missing required field \"fps\""}},
       {"fps_null", Edit(kDemo, [](json& j) { j["fps"] = nullptr; }),
        {"demos/000002/demo.json: fps must be a number, found null"}},
       {"fps_zero", Edit(kDemo, [](json& j) { j["fps"] = 0; }), {"demos/000002/demo.json: fps must be positive"}},
@@ -231,7 +233,8 @@ std::vector<BundleCase> SceneCameraCases() {
   auto frame0 = [](std::function<void(json&)> edit) { return Edit(kCamera, [edit](json& j) { edit(j["0"]); }); };
   return {
       {"missing", Remove(kCamera), {"demos/000002/scene_camera.json: missing"}},
-      {"empty_object", Write(kCamera, "{}"), {"demos/000002/scene_camera.json: expected an object of frame → camera"}},
+      {"empty_object", Write(kCamera, "{}"),
+       {"demos/000002/scene_camera.json: expected an object of frame → camera"}},
       {"frame_key_not_a_number", Edit(kCamera, [](json& j) { j["x"] = j["0"]; }),
        {"demos/000002/scene_camera.json: frame key \"x\" is not a frame index"}},
       {"frame_key_negative", Edit(kCamera, [](json& j) { j["-1"] = j["0"]; }),
@@ -260,7 +263,8 @@ std::vector<BundleCase> SceneCameraCases() {
       {"cam_K_last_row", frame0([](json& c) { c["cam_K"][8] = 2; }),
        {"demos/000002/scene_camera.json: frame \"0\": cam_K's last row must be 0 0 1"}},
       {"cam_R_w2c_not_a_rotation", frame0([](json& c) { c["cam_R_w2c"] = {2, 0, 0, 0, -2, 0, 0, 0, -2}; }),
-       {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is not a rotation: |RᵀR − I| = 3.000000 exceeds 1e-3"}},
+       {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is not a rotation: |RᵀR − I| = 3.000000 exceeds "
+        "1e-3"}},
       {"cam_R_w2c_reflection", frame0([](json& c) { c["cam_R_w2c"] = {-1, 0, 0, 0, 1, 0, 0, 0, 1}; }),
        {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is a reflection (determinant < 0), not a rotation"}},
       {"cam_t_w2c_two_numbers", frame0([](json& c) { c["cam_t_w2c"] = {1, 2}; }),
@@ -306,7 +310,8 @@ std::vector<BundleCase> SceneGtCases() {
       {"cam_R_m2c_entry_not_a_number", entry([](json& e) { e["cam_R_m2c"][0] = "one"; }),
        {"demos/000002/scene_gt.json: frame \"5\", obj_id 2: cam_R_m2c[0] must be a number, found string"}},
       {"cam_R_m2c_reflection", entry([](json& e) { e["cam_R_m2c"] = {-1, 0, 0, 0, 1, 0, 0, 0, 1}; }),
-       {"demos/000002/scene_gt.json: frame \"5\", obj_id 2: cam_R_m2c is a reflection (determinant < 0), not a rotation"}},
+       {"demos/000002/scene_gt.json: frame \"5\", obj_id 2: cam_R_m2c is a reflection (determinant < 0), not a "
+        "rotation"}},
       {"cam_t_m2c_four_numbers", entry([](json& e) { e["cam_t_m2c"].push_back(1); }),
        {"demos/000002/scene_gt.json: frame \"5\", obj_id 2: cam_t_m2c has 4 numbers, expected 3"}},
       {"object_listed_twice", Edit(kGt, [](json& j) { j["5"].push_back(j["5"][0]); }),
@@ -339,7 +344,8 @@ std::vector<BundleCase> PosesCsvCases() {
        kCsvPoses},
       {"im_id_out_of_range", CsvField(2, 1, "30"), {"demos/000002/poses.csv: line 2: im_id 30 is outside 0..29"},
        kCsvPoses},
-      {"unknown_obj_id", CsvField(2, 2, "77"), {"demos/000002/poses.csv: line 2: unknown obj_id 77 (not in domain.json)"},
+      {"unknown_obj_id", CsvField(2, 2, "77"),
+       {"demos/000002/poses.csv: line 2: unknown obj_id 77 (not in domain.json)"},
        kCsvPoses},
       {"R_eight_numbers", CsvField(2, 4, "1 0 0 0 1 0 0 0"),
        {"demos/000002/poses.csv: line 2: R has 8 numbers, expected 9"},
@@ -352,6 +358,9 @@ std::vector<BundleCase> PosesCsvCases() {
       {"R_not_a_rotation", CsvField(2, 4, "5 0 0 0 1 0 0 0 1"),
        {"demos/000002/poses.csv: line 2: R is not a rotation: |RᵀR − I| = 24.000000 exceeds 1e-3"},
        kCsvPoses},
+      {"R_reflection", CsvField(2, 4, "-1 0 0 0 1 0 0 0 1"),
+       {"demos/000002/poses.csv: line 2: R is a reflection (determinant < 0), not a rotation"},
+       kCsvPoses},
       {"t_two_numbers", CsvField(2, 5, "1 2"), {"demos/000002/poses.csv: line 2: t has 2 numbers, expected 3"},
        kCsvPoses},
   };
@@ -359,7 +368,8 @@ std::vector<BundleCase> PosesCsvCases() {
 
 std::vector<BundleCase> CameraJsonCases() {
   return {
-      {"does_not_parse", Write("camera.json", "{"), {"camera.json: JSON does not parse: parse error at line 1, column 2"}},
+      {"does_not_parse", Write("camera.json", "{"),
+       {"camera.json: JSON does not parse: parse error at line 1, column 2"}},
       {"not_an_object", Write("camera.json", "[]"), {"camera.json: expected an object, found array"}},
       {"no_height", Write("camera.json", "{\"width\": 640}"), {"camera.json: missing required field \"height\""}},
       {"width_not_a_number", Write("camera.json", "{\"width\": \"640\", \"height\": 480}"),
@@ -439,7 +449,11 @@ class ProjectFileBadInput : public ::testing::Test {
 TEST_F(ProjectFileBadInput, AMissingFileIsNamedAndNotCreatedByReaders) {
   const std::string path = (dir_ / "none.db").string();
   for (const auto& args : std::vector<std::vector<std::string>>{
-           {"info"}, {"ls", "demos"}, {"reason", "--all"}, {"label", "000001", "0", "intended"}, {"export", "decisions"}})
+           {"info"},
+           {"ls", "demos"},
+           {"reason", "--all"},
+           {"label", "000001", "0", "intended"},
+           {"export", "decisions"}})
     ExpectRefused(args, path, "no such project file (run `motive import` first)");
 }
 
@@ -533,10 +547,12 @@ TEST_F(CommandBadInput, UnknownDemosRunsAndMissingNamesAreNamed) {
 TEST_F(CommandBadInput, BadParameterAssignmentsNameTheAssignment) {
   ExpectRefused({"reason", "--all", "--set", "beta"}, "--set beta: expected NAME=VALUE");
   ExpectRefused({"reason", "--all", "--set", "beta=big"}, "--set beta=big: parameter beta: 'big' is not a number");
-  ExpectRefused({"reason", "--all", "--set", "beta=nan"}, "--set beta=nan: parameter beta = nan is outside its range [0, 10000]");
+  ExpectRefused({"reason", "--all", "--set", "beta=nan"},
+                "--set beta=nan: parameter beta = nan is outside its range [0, 10000]");
   ExpectRefused({"reason", "--all", "--set", "planner_iterations=2.5"},
                 "--set planner_iterations=2.5: parameter planner_iterations takes whole numbers, not 2.5");
-  ExpectRefused({"segment", "--all", "--set", "seg_bogus=1"}, "--set seg_bogus=1: unknown parameter seg_bogus (known: ");
+  ExpectRefused({"segment", "--all", "--set", "seg_bogus=1"},
+                "--set seg_bogus=1: unknown parameter seg_bogus (known: ");
   ExpectRefused({"eval", "--set", "beta=-1"}, "--set beta=-1: parameter beta = -1 is outside its range [0, 10000]");
 }
 
@@ -563,7 +579,8 @@ TEST_F(CommandBadInput, ExportAndPictureRequestsNameWhatIsMissing) {
   ExpectRefused({"eval", "--methods", ","}, "eval: --methods names no method");
   ExpectRefused({"eval", "--methods", "final-state"},
                 "eval: " + *db_ + " has 1 task(s) with usable demos; the splits need at least two");
-  ExpectRefused({"plan", out}, "plan: " + (fs::path(out) / "domain.pddl").string() + ": missing (write it with `motive export pddl`)");
+  ExpectRefused({"plan", out},
+                "plan: " + (fs::path(out) / "domain.pddl").string() + ": missing (write it with `motive export pddl`)");
   ExpectRefused({"plan", out, "--max-expansions", "0"}, "plan: --max-expansions must be positive");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out + ".png"));
@@ -593,7 +610,8 @@ TEST_F(CommandBadInput, NoOutputMayBeTheProjectFileEvenWithForce) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.command);
-    ExpectRefused(c.args, c.command + ": " + db + " is the project file (--db " + db + "); write the output to another file");
+    ExpectRefused(c.args,
+                  c.command + ": " + db + " is the project file (--db " + db + "); write the output to another file");
   }
   // Named another way (a relative path, a link) it is still the same file.
   const fs::path link = *dir_ / "link.db";
@@ -612,8 +630,10 @@ TEST_F(CommandBadInput, IntegerOptionsAreDecimal) {
   EXPECT_EQ(octal.code, 0) << octal.err;
   EXPECT_NE(octal.err.find("frame 10,"), std::string::npos) << octal.err;
   fs::remove(png);
-  ExpectUsageError({"render", "000001", "--frame", "0x10", "-o", png.string()}, "--frame: \"0x10\" is not a whole number");
-  ExpectUsageError({"render", "000001", "--frame", "ten", "-o", png.string()}, "--frame: \"ten\" is not a whole number");
+  ExpectUsageError({"render", "000001", "--frame", "0x10", "-o", png.string()},
+                   "--frame: \"0x10\" is not a whole number");
+  ExpectUsageError({"render", "000001", "--frame", "ten", "-o", png.string()},
+                   "--frame: \"ten\" is not a whole number");
   ExpectUsageError({"render", "000001", "--frame", "-1", "-o", png.string()}, "--frame: must be 0 or more, not -1");
   ExpectUsageError({"explain", "000001", "-1"}, "SEGMENT: must be 0 or more, not -1");
   ExpectUsageError({"reason", "--all", "--seed", "-1"}, "--seed: must be 0 or more, not -1");
@@ -661,7 +681,8 @@ TEST_F(CommandBadInput, ShellContextErrorsNameTheLineAndTheScriptGoesOn) {
                 "line 5: error: frame: demo 000001 has frames 0–29, not 30\n"
                 "line 6: error: unset: beta is not set in this session\n"
                 "line 7: error: show: show params | show context\n"
-                "line 8: error: set: set NAME VALUE (a reasoning or segmentation parameter; `show params` lists them)\n");
+                "line 8: error: set: set NAME VALUE (a reasoning or segmentation parameter; `show params` lists "
+                "them)\n");
   EXPECT_TRUE(ReadFile(*db_) == before_);
 }
 
