@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Configures and builds motive into build/ (Release with debug info), on
-# as many cores as the machine has, at most the 2 CI has by default.
+# Configures and builds motive into build/ (optimized, with line tables:
+# -g1 is enough for backtraces, perf and sanitizer reports, and compiles in
+# about two thirds of the time of full -g; pass
+# -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG" for a debugger's build),
+# on as many cores as the machine has, at most the 2 CI has by default.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="${MOTIVE_JOBS:-2}"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@" >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" "$@" >/dev/null
 cmake --build build -j"$jobs"

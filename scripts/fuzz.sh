@@ -26,6 +26,7 @@ command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 is not installed
 
 jobs="${MOTIVE_JOBS:-2}"
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DMOTIVE_FUZZ=ON -DMOTIVE_SANITIZE=ON -DMOTIVE_WERROR=OFF -DMOTIVE_BUILD_TESTS=OFF -DMOTIVE_BUILD_BENCH=OFF \
   -DCMAKE_C_FLAGS=-fsanitize=fuzzer-no-link -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link >/dev/null
 cmake --build build-fuzz -j"$jobs" --target "${targets[@]/#/fuzz_}"
