@@ -13,46 +13,92 @@ bool IsNameCharacter(char c) {
          c == '-' || c == '.';
 }
 
-void CheckName(std::string_view part, std::string_view whole) {
-  if (part.empty()) {
-    throw std::invalid_argument("malformed atom '" + std::string(whole) + "': empty name or argument");
-  }
-  for (char c : part) {
-    if (!IsNameCharacter(c)) {
-      throw std::invalid_argument("malformed atom '" + std::string(whole) +
-                                  "': unexpected character '" + std::string(1, c) +
-                                  "' (atoms are written name(arg) or name(a,b), no spaces)");
-    }
-  }
+/// A character of a message: 'c' when printable ASCII, else its byte value
+/// (a newline or half of a UTF-8 sequence must not reach a one-line message).
+std::string CharacterName(char c) {
+  if (c >= 0x20 && c < 0x7f) return "'" + std::string(1, c) + "'";
+  static const char* const kHex = "0123456789ABCDEF";
+  const auto byte = static_cast<unsigned char>(c);
+  return std::string("byte 0x") + kHex[byte >> 4] + kHex[byte & 0xF];
 }
 
-}  // namespace
+/// Why `part` is not a name of an atom; empty when it is.
+std::string NameProblem(std::string_view part) {
+  if (part.empty()) return "empty name or argument";
+  for (char c : part)
+    if (!IsNameCharacter(c))
+      return "unexpected character " + CharacterName(c) + " (atoms are written name(arg) or name(a,b), no spaces)";
+  return {};
+}
 
-Atom ParseAtom(std::string_view text) {
+/// Parses `text` into `atom`; returns why it does not parse (empty when it does).
+std::string ParseInto(std::string_view text, Atom& atom) {
   const size_t open = text.find('(');
-  if (open == std::string_view::npos || text.empty() || text.back() != ')') {
-    throw std::invalid_argument("malformed atom '" + std::string(text) +
-                                "': expected name(arg) or name(a,b)");
-  }
-  Atom atom;
+  if (open == std::string_view::npos || text.empty() || text.back() != ')')
+    return "expected name(arg) or name(a,b)";
   const std::string_view name = text.substr(0, open);
-  CheckName(name, text);
+  if (std::string problem = NameProblem(name); !problem.empty()) return problem;
   atom.name = std::string(name);
+  atom.args.clear();
   std::string_view inner = text.substr(open + 1, text.size() - open - 2);
   while (true) {
     const size_t comma = inner.find(',');
     const std::string_view arg = inner.substr(0, comma);
-    CheckName(arg, text);
+    if (std::string problem = NameProblem(arg); !problem.empty()) return problem;
     atom.args.emplace_back(arg);
     if (comma == std::string_view::npos) break;
     inner.remove_prefix(comma + 1);
   }
-  if (atom.args.size() > 2) {
-    throw std::invalid_argument("malformed atom '" + std::string(text) +
-                                "': at most two arguments");
+  if (atom.args.size() > 2) return "at most two arguments";
+  return {};
+}
+
+/// Why the parsed `atom` is not in the domain's vocabulary; empty when it is.
+std::string VocabularyProblem(const Domain& domain, const Atom& atom, std::string_view domain_label) {
+  const std::string of = std::string(domain_label);
+  const auto arity = [&](const std::string& takes) {
+    return atom.name + " takes " + takes + ", not " + std::to_string(atom.args.size()) +
+           (atom.args.size() == 1 ? " argument" : " arguments");
+  };
+  // The first argument that names no object of the domain.
+  for (const std::string& arg : atom.args)
+    if (!domain.FindObject(arg)) return arg + " is not an object of " + of;
+  if (domain.FindRegionPredicate(atom.name)) return atom.args.size() == 1 ? std::string() : arity("one object");
+  if (atom.name == kCookedPredicate) {
+    if (atom.args.size() != 1) return arity("one ingredient");
+    if (!domain.FindObject(atom.args[0])->ingredient) return atom.args[0] + " is not an ingredient in " + of;
+    return {};
   }
+  if (atom.name == kInPredicate) {
+    if (atom.args.size() != 2) return arity("an ingredient and a container");
+    if (!domain.FindObject(atom.args[0])->ingredient) return atom.args[0] + " is not an ingredient in " + of;
+    if (!domain.FindObject(atom.args[1])->container) return atom.args[1] + " is not a container in " + of;
+    if (atom.args[0] == atom.args[1]) return atom.args[0] + " cannot be poured into itself";
+    return {};
+  }
+  std::string predicates;
+  for (const auto& predicate : domain.region_predicates) predicates += predicate.name + ", ";
+  return atom.name + " is not a predicate of " + of + " (its predicates: " + predicates +
+         std::string(kInPredicate) + ", " + std::string(kCookedPredicate) + ")";
+}
+
+std::string LabelOf(const Domain& domain) { return domain.name.empty() ? "the domain" : "domain " + domain.name; }
+
+}  // namespace
+
+Atom ParseAtom(std::string_view text) {
+  Atom atom;
+  const std::string problem = ParseInto(text, atom);
+  if (!problem.empty()) throw std::invalid_argument("malformed atom '" + std::string(text) + "': " + problem);
   return atom;
 }
+
+std::string AtomSyntaxProblem(std::string_view text) {
+  Atom atom;
+  return ParseInto(text, atom);
+}
+
+bool IsAtomName(std::string_view name) { return NameProblem(name).empty(); }
 
 std::string FormatAtom(const Atom& atom) {
   std::string text = atom.name + "(";
@@ -92,53 +138,17 @@ std::vector<std::string> AtomVocabulary(const Domain& domain) {
 
 void ValidateAtom(const Domain& domain, std::string_view text) {
   const Atom atom = ParseAtom(text);
-  const auto object = [&](const std::string& name) {
-    const ObjectModel* model = domain.FindObject(name);
-    if (!model) {
-      throw std::invalid_argument("atom '" + std::string(text) + "': unknown object '" + name +
-                                  "' in domain " + domain.name);
-    }
-    return model;
-  };
-  if (domain.FindRegionPredicate(atom.name)) {
-    if (atom.args.size() != 1)
-      throw std::invalid_argument("atom '" + std::string(text) + "': " + atom.name +
-                                  " takes one object");
-    object(atom.args[0]);
-    return;
-  }
-  if (atom.name == kCookedPredicate) {
-    if (atom.args.size() != 1)
-      throw std::invalid_argument("atom '" + std::string(text) + "': cooked takes one object");
-    if (!object(atom.args[0])->ingredient)
-      throw std::invalid_argument("atom '" + std::string(text) + "': " + atom.args[0] +
-                                  " is not an ingredient");
-    return;
-  }
-  if (atom.name == kInPredicate) {
-    if (atom.args.size() != 2)
-      throw std::invalid_argument("atom '" + std::string(text) +
-                                  "': in takes an ingredient and a container");
-    if (!object(atom.args[0])->ingredient)
-      throw std::invalid_argument("atom '" + std::string(text) + "': " + atom.args[0] +
-                                  " is not an ingredient");
-    if (!object(atom.args[1])->container || atom.args[0] == atom.args[1])
-      throw std::invalid_argument("atom '" + std::string(text) + "': " + atom.args[1] +
-                                  " is not a container");
-    return;
-  }
-  throw std::invalid_argument("atom '" + std::string(text) + "': unknown predicate '" + atom.name +
-                              "' in domain " + domain.name);
+  const std::string problem = VocabularyProblem(domain, atom, LabelOf(domain));
+  if (!problem.empty()) throw std::invalid_argument("atom '" + std::string(text) + "': " + problem);
 }
 
-bool IsValidAtom(const Domain& domain, std::string_view atom) {
-  try {
-    ValidateAtom(domain, atom);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
+std::string AtomProblem(const Domain& domain, std::string_view text, std::string_view domain_label) {
+  Atom atom;
+  if (std::string problem = ParseInto(text, atom); !problem.empty()) return "malformed atom: " + problem;
+  return VocabularyProblem(domain, atom, domain_label);
 }
+
+bool IsValidAtom(const Domain& domain, std::string_view atom) { return AtomProblem(domain, atom, {}).empty(); }
 
 bool IsRegionAtom(const Domain& domain, std::string_view text) {
   const Atom atom = ParseAtom(text);

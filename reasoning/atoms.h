@@ -22,6 +22,12 @@ struct Atom {
 /// Parses "name(arg)" or "name(a,b)"; throws std::invalid_argument with the
 /// offending text on anything else (spaces, empty parts, missing parenthesis).
 Atom ParseAtom(std::string_view text);
+/// Why `text` does not parse as an atom, without repeating it (e.g. "expected
+/// name(arg) or name(a,b)"); empty when it parses.
+std::string AtomSyntaxProblem(std::string_view text);
+/// Whether `name` may be a predicate name or an argument of an atom: not
+/// empty, only letters, digits, '_', '-' and '.'.
+bool IsAtomName(std::string_view name);
 /// The text form of `atom`, e.g. "in(tomato_soup_can,bowl)".
 std::string FormatAtom(const Atom& atom);
 std::string MakeAtom(std::string_view name, std::string_view arg);
@@ -40,8 +46,15 @@ inline constexpr std::string_view kOnStovePredicate = "on_stove";
 std::vector<std::string> AtomVocabulary(const Domain& domain);
 /// Whether `atom` parses and belongs to the domain's vocabulary.
 bool IsValidAtom(const Domain& domain, std::string_view atom);
-/// Throws std::invalid_argument saying why `atom` is not in the vocabulary.
+/// Throws std::invalid_argument saying why `atom` is not in the vocabulary,
+/// e.g. "atom 'in_storage(spoon)': spoon is not an object of domain kitchen".
 void ValidateAtom(const Domain& domain, std::string_view atom);
+/// Why `atom` is not in the domain's vocabulary, without repeating the atom,
+/// with `domain_label` naming the domain (e.g. "domain.json"): "malformed
+/// atom: expected name(arg) or name(a,b)", "toaster is not an object of
+/// domain.json", "bowl is not an ingredient in domain.json", ...; empty when
+/// it is in the vocabulary.
+std::string AtomProblem(const Domain& domain, std::string_view atom, std::string_view domain_label);
 /// Whether `atom` is a region predicate R(X) of the domain (a spatial goal).
 bool IsRegionAtom(const Domain& domain, std::string_view atom);
 

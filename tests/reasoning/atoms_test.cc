@@ -48,13 +48,44 @@ TEST(AtomsTest, ValidationExplainsWhatIsWrong) {
     }
     return std::string();
   };
-  EXPECT_NE(message("in_storage(spoon)").find("unknown object 'spoon'"), std::string::npos);
+  EXPECT_NE(message("in_storage(spoon)").find("spoon is not an object of domain"), std::string::npos);
   EXPECT_NE(message("cooked(bowl)").find("not an ingredient"), std::string::npos);
   EXPECT_NE(message("in(bowl,tomato_soup_can)").find("not an ingredient"), std::string::npos);
-  EXPECT_NE(message("on_table(bowl)").find("unknown predicate"), std::string::npos);
+  EXPECT_NE(message("on_table(bowl)").find("on_table is not a predicate of domain"), std::string::npos);
   EXPECT_NE(message("in_storage(bowl,bowl)").find("one object"), std::string::npos);
   EXPECT_TRUE(IsRegionAtom(domain, "on_stove(bowl)"));
   EXPECT_FALSE(IsRegionAtom(domain, "cooked(tomato_soup_can)"));
+}
+
+// The reasons without the atom, for messages that quote it themselves (the
+// bundle reader: goal[2] "in_storage(toaster)": toaster is not an object of domain.json).
+TEST(AtomsTest, ProblemsSayWhyWithoutRepeatingTheAtom) {
+  const Domain domain = test::KitchenDomain();
+  const auto problem = [&](const char* atom) { return AtomProblem(domain, atom, "domain.json"); };
+  for (const auto& atom : AtomVocabulary(domain)) EXPECT_EQ(AtomProblem(domain, atom, "domain.json"), "") << atom;
+  EXPECT_EQ(problem("in_storage(cracker_box"), "malformed atom: expected name(arg) or name(a,b)");
+  EXPECT_EQ(problem("in_storage(toaster)"), "toaster is not an object of domain.json");
+  EXPECT_EQ(problem("in(toaster,bowl)"), "toaster is not an object of domain.json");
+  EXPECT_EQ(problem("cooked(bowl)"), "bowl is not an ingredient in domain.json");
+  EXPECT_EQ(problem("in(tomato_soup_can,cracker_box)"), "cracker_box is not a container in domain.json");
+  EXPECT_EQ(problem("cooked(tomato_soup_can,bowl)"), "cooked takes one ingredient, not 2 arguments");
+  EXPECT_EQ(problem("in(tomato_soup_can)"), "in takes an ingredient and a container, not 1 argument");
+  EXPECT_EQ(problem("in_storage(bowl,bowl)"), "in_storage takes one object, not 2 arguments");
+  const std::string unknown = problem("on_table(bowl)");
+  EXPECT_EQ(unknown.rfind("on_table is not a predicate of domain.json (its predicates: in_workspace, ", 0), 0u)
+      << unknown;
+  EXPECT_NE(unknown.find("in, cooked)"), std::string::npos) << unknown;
+  // A newline or a byte of UTF-8 is named, not copied into a one-line message.
+  EXPECT_EQ(AtomSyntaxProblem("in_storage(box\n)"),
+            "unexpected character byte 0x0A (atoms are written name(arg) or name(a,b), no spaces)");
+  EXPECT_EQ(AtomSyntaxProblem("in_storage(box\n)").find('\n'), std::string::npos);
+  EXPECT_NE(AtomSyntaxProblem("in_storage(bo\xc3\xa9te)").find("byte 0xC3"), std::string::npos);
+  EXPECT_EQ(AtomSyntaxProblem("in(a,b)"), "");
+  EXPECT_TRUE(IsAtomName("cracker_box"));
+  EXPECT_TRUE(IsAtomName("obj-2.v1"));
+  EXPECT_FALSE(IsAtomName(""));
+  EXPECT_FALSE(IsAtomName("box#1"));
+  EXPECT_FALSE(IsAtomName("cracker box"));
 }
 
 TEST(AtomsTest, SortedSetHelpers) {
