@@ -3,6 +3,7 @@
 #include "exporters/png_io.h"
 #include "exporters/sha256.h"
 #include "exporters/video_reader.h"
+#include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
 #include "render/mesh_io.h"
 
@@ -24,6 +25,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 [[noreturn]] void Fail(const std::string& file, const std::string& what) { throw BundleError(file + ": " + what); }
+
+/// What a predicate or object name may be made of (atoms.h IsAtomName), for messages.
+std::string NameRule(const std::string& named) {
+  return "letters, digits, '_', '-' and '.' only (atoms name " + named + ", as in in_storage(cracker_box))";
+}
 
 std::string Prefix(const std::string& context) { return context.empty() ? std::string() : context + ": "; }
 
@@ -60,6 +66,16 @@ json ParseJson(const std::string& text, const std::string& file) {
 }
 
 const char* TypeName(const json& value) { return value.type_name(); }
+
+/// `text` as a JSON string for a one-line message: quoted, control
+/// characters escaped, cut after 80 bytes.
+std::string Quoted(const std::string& text) {
+  constexpr size_t kMax = 80;
+  const bool cut = text.size() > kMax;
+  const std::string quoted =
+      json(cut ? text.substr(0, kMax) : text).dump(-1, ' ', false, json::error_handler_t::replace);
+  return cut ? quoted.substr(0, quoted.size() - 1) + "...\"" : quoted;
+}
 
 const json& Require(const json& object, const std::string& key, const std::string& file,
                     const std::string& context) {
@@ -247,7 +263,12 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
     const json& predicates = root["region_predicates"];
     if (!predicates.is_object()) Fail(file, "region_predicates must be an object of name → [region, ...]");
     for (const auto& [name, list] : predicates.items()) {
+      if (!IsAtomName(name))
+        Fail(file, "region_predicates: " + Quoted(name) + " is not a predicate name: " + NameRule("predicates"));
       const std::string context = "region_predicates." + name;
+      if (name == kInPredicate || name == kCookedPredicate)
+        Fail(file, context + ": \"" + name + "\" is the built-in predicate " + name +
+                       (name == kInPredicate ? "(X,C)" : "(X)") + " (FORMATS.md, Atoms); choose another name");
       if (!list.is_array()) Fail(file, context + " must be an array of region names, found " + TypeName(list));
       RegionPredicate predicate;
       predicate.name = name;
@@ -265,9 +286,8 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   if (!objects.is_object() || objects.empty()) Fail(file, "objects must be a non-empty object of name → {obj_id}");
   std::set<int> ids;
   for (const auto& [name, spec] : objects.items()) {
+    if (!IsAtomName(name)) Fail(file, "objects: " + Quoted(name) + " is not an object name: " + NameRule("objects"));
     const std::string context = "objects." + name;
-    if (name.empty() || name.find_first_of("(), ") != std::string::npos)
-      Fail(file, context + ": an object name may not be empty or contain '(', ')', ',' or spaces");
     ObjectModel object;
     object.name = name;
     const json& id = Require(spec, "obj_id", file, context);
@@ -294,7 +314,8 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   return domain;
 }
 
-DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id) {
+DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id,
+                       const Domain* domain) {
   const json root = ParseJson(text, file);
   if (!root.is_object()) Fail(file, "expected a JSON object at the top level, found " + std::string(TypeName(root)));
   DemoInfo info;
@@ -309,12 +330,26 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
   if (root.contains("goal")) {
     const json& goal = root["goal"];
     if (!goal.is_array()) Fail(file, "goal must be an array of atoms, found " + std::string(TypeName(goal)));
-    for (size_t i = 0; i < goal.size(); ++i) info.goal.push_back(String(goal[i], file, "goal[" + std::to_string(i) + "]"));
-    std::sort(info.goal.begin(), info.goal.end());
-    info.goal.erase(std::unique(info.goal.begin(), info.goal.end()), info.goal.end());
+    for (size_t i = 0; i < goal.size(); ++i) {
+      const std::string key = "goal[" + std::to_string(i) + "]";
+      std::string atom = String(goal[i], file, key);
+      std::string problem;
+      if (domain) problem = AtomProblem(*domain, atom, "domain.json");
+      else if (const std::string syntax = AtomSyntaxProblem(atom); !syntax.empty())
+        problem = "malformed atom: " + syntax;
+      if (!problem.empty()) Fail(file, key + " " + Quoted(atom) + ": " + problem);
+      info.goal.push_back(std::move(atom));
+    }
+    info.goal = SortedUnique(std::move(info.goal));  // a set: an atom listed twice counts once
     info.has_goal = true;
   }
-  if (root.contains("blocking_object")) info.blocking_object = String(root["blocking_object"], file, "blocking_object");
+  if (root.contains("blocking_object")) {
+    info.blocking_object = String(root["blocking_object"], file, "blocking_object");
+    if (info.blocking_object.empty())
+      Fail(file, "blocking_object is empty (name an object of domain.json, or leave the key out)");
+    if (domain && !domain->FindObject(info.blocking_object))
+      Fail(file, "blocking_object " + Quoted(info.blocking_object) + " is not an object of domain.json");
+  }
   if (root.contains("video")) info.video = String(root["video"], file, "video");
   return info;
 }
@@ -652,7 +687,7 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
 
   const std::string demo_text = ReadText(InBundle(root, prefix + "demo.json"), prefix + "demo.json");
   hash.Update(demo_text);
-  DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id);
+  DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id, &domain);
 
   const std::string camera_text = ReadText(InBundle(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
   hash.Update(camera_text);

@@ -28,8 +28,12 @@ enum class PoseSource { kGroundTruth, kTrackerCsv };
 /// domain.json without meshes; `file` names it in messages.
 Domain ParseDomainJson(const std::string& text, const std::string& file);
 
-/// demo.json; `demo_id` is the folder name.
-DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id);
+/// demo.json; `demo_id` is the folder name. Every goal atom must parse; with
+/// a domain, each must also be an atom of its vocabulary and blocking_object
+/// one of its objects, e.g.
+///   demos/000007/demo.json: goal[2] "in_storage(toaster)": toaster is not an object of domain.json
+DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id,
+                       const Domain* domain = nullptr);
 
 /// scene_camera.json: either frame "0" only (a static camera) or every frame.
 DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames);

@@ -185,6 +185,51 @@ void ReplaceInFile(const fs::path& path, const std::string& from, const std::str
   WriteFile(path, text);
 }
 
+// A demo's ground truth (goal, blocking_object) is checked against the
+// domain: the error is one line naming the file, the key and the atom.
+TEST_F(ImportTest, GroundTruthOutsideTheDomainIsRefusedWithOneLine) {
+  const fs::path demo = bundle_ / "demos/000002/demo.json";
+  const std::string good_demo = ReadFile(demo);
+  const std::string root = bundle_.string() + "/";
+  const struct {
+    std::function<void(nlohmann::json&)> edit;
+    std::string line;
+  } cases[] = {
+      {[](auto& j) { j["goal"].push_back("in_storage(cracker_box"); },
+       "demos/000002/demo.json: goal[2] \"in_storage(cracker_box\": malformed atom: expected name(arg) or name(a,b)"},
+      {[](auto& j) { j["goal"].push_back("in_storage(toaster)"); },
+       "demos/000002/demo.json: goal[2] \"in_storage(toaster)\": toaster is not an object of domain.json"},
+      {[](auto& j) { j["blocking_object"] = "toaster"; },
+       "demos/000002/demo.json: blocking_object \"toaster\" is not an object of domain.json"},
+  };
+  ASSERT_EQ(Import().code, 0);  // an existing project
+  const std::string bytes_before = ReadFile(db_);
+  const std::string fresh = (dir_ / "fresh.db").string();
+  for (const auto& c : cases) {
+    WriteFile(demo, good_demo);
+    EditJson(demo, c.edit);
+    for (const std::string& db : {db_, fresh}) {
+      const CommandResult r = RunInProcess({"import", bundle_.string(), "--db", db, "--replace"});
+      EXPECT_EQ(r.code, 1) << c.line;
+      EXPECT_EQ(r.err, "error: " + root + c.line + "\n");
+      EXPECT_EQ(r.out, "");
+    }
+    EXPECT_TRUE(ReadFile(db_) == bytes_before) << c.line << ": the project file's bytes changed";
+    EXPECT_FALSE(fs::exists(fresh)) << c.line;
+  }
+}
+
+TEST_F(ImportTest, AGoalAtomListedTwiceCountsOnce) {
+  EditJson(bundle_ / "demos/000001/demo.json", [](auto& j) {
+    j["goal"] = {"in_workspace(bowl)", "in_storage(cracker_box)", "in_workspace(bowl)"};
+  });
+  const CommandResult r = Import();
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto db = Database::Open(db_, Database::Mode::kReadOnly);
+  EXPECT_EQ(db->ReadDemo("000001")->info.goal,
+            (std::vector<std::string>{"in_storage(cracker_box)", "in_workspace(bowl)"}));
+}
+
 std::vector<BadInputCase> BadInputCases() {
   const std::string gt = "demos/000002/scene_gt.json";
   return {
@@ -291,6 +336,60 @@ std::vector<BadInputCase> BadInputCases() {
          EditJson(b / "models/models_info.json", [](auto& j) { j["13"]["symmetries_discrete"] = "none"; });
        },
        {"models/models_info.json", "obj_id 13: symmetries_discrete must be an array"}},
+      {"goal_atom_does_not_parse",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"].push_back("in_storage(cracker_box"); });
+       },
+       {"demos/000002/demo.json: goal[2] \"in_storage(cracker_box\": malformed atom: expected name(arg) or name(a,b)"}},
+      {"goal_atom_names_an_unknown_object",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"].push_back("in_storage(toaster)"); });
+       },
+       {"demos/000002/demo.json: goal[2] \"in_storage(toaster)\": toaster is not an object of domain.json"}},
+      {"goal_atom_outside_the_vocabulary",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"][0] = "cooked(bowl)"; });
+       },
+       {"demos/000002/demo.json: goal[0] \"cooked(bowl)\": bowl is not an ingredient in domain.json"}},
+      {"goal_atom_with_an_unknown_predicate",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"][1] = "on_table(bowl)"; });
+       },
+       {"demos/000002/demo.json: goal[1] \"on_table(bowl)\": on_table is not a predicate of domain.json"}},
+      {"goal_atom_with_a_newline",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"][1] = "in_storage(\nbowl)"; });
+       },
+       {"demos/000002/demo.json: goal[1] \"in_storage(\\nbowl)\": malformed atom: unexpected character byte 0x0A"}},
+      {"goal_entry_not_a_string",
+       [](const fs::path& b) { EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"].push_back(7); }); },
+       {"demos/000002/demo.json: goal[2] must be a string, found number"}},
+      {"goal_not_an_array",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["goal"] = "in_storage(cracker_box)"; });
+       },
+       {"demos/000002/demo.json: goal must be an array of atoms, found string"}},
+      {"blocking_object_unknown",
+       [](const fs::path& b) {
+         EditJson(b / "demos/000002/demo.json", [](auto& j) { j["blocking_object"] = "toaster"; });
+       },
+       {"demos/000002/demo.json: blocking_object \"toaster\" is not an object of domain.json"}},
+      {"blocking_object_empty",
+       [](const fs::path& b) { EditJson(b / "demos/000002/demo.json", [](auto& j) { j["blocking_object"] = ""; }); },
+       {"demos/000002/demo.json: blocking_object is empty (name an object of domain.json, or leave the key out)"}},
+      {"object_name_not_an_atom_name",
+       [](const fs::path& b) {
+         EditJson(b / "domain.json", [](auto& j) {
+           j["objects"]["big bowl"] = j["objects"]["bowl"];
+           j["objects"].erase("bowl");
+         });
+       },
+       {"domain.json: objects: \"big bowl\" is not an object name: letters, digits"}},
+      {"region_predicate_named_like_a_built_in",
+       [](const fs::path& b) {
+         EditJson(b / "domain.json", [](auto& j) { j["region_predicates"]["in"] = {"storage"}; });
+       },
+       {"domain.json: region_predicates.in: \"in\" is the built-in predicate in(X,C)"}},
       {"region_not_simple",
        [](const fs::path& b) {
          EditJson(b / "domain.json", [](auto& j) {
@@ -309,6 +408,7 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   testing::WriteMiniBundle(good, 1);
   ASSERT_EQ(RunInProcess({"import", good.string(), "--db", db_}).code, 0);
   const std::string before = Fingerprint(db_);
+  const std::string bytes_before = ReadFile(db_);
 
   GetParam().damage(bundle_);
   std::vector<std::string> args = {"import", bundle_.string(), "--db", db_};
@@ -319,6 +419,7 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   for (const auto& part : GetParam().expected) EXPECT_NE(r.err.find(part), std::string::npos) << "want \"" << part << "\" in: " << r.err;
   EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_TRUE(ReadFile(db_) == bytes_before) << "the project file's bytes changed";
 
   // And into a project file that does not exist yet: none is created.
   const std::string fresh = (dir_ / "fresh.db").string();

@@ -38,7 +38,11 @@ DemoCamera MiniCamera() {
 const std::map<std::string, std::function<void(const std::string&)>>& Readers() {
   static const std::map<std::string, std::function<void(const std::string&)>> readers = {
       {"domain_json", [](const std::string& in) { (void)ParseDomainJson(in, "domain.json"); }},
-      {"demo_json", [](const std::string& in) { (void)ParseDemoJson(in, "demo.json", "000001"); }},
+      {"demo_json",
+       [](const std::string& in) {
+         (void)ParseDemoJson(in, "demo.json", "000001");
+         (void)ParseDemoJson(in, "demo.json", "000001", &MiniDomain());
+       }},
       {"scene_camera",
        [](const std::string& in) { (void)ParseSceneCamera(TextOf(in), "scene_camera.json", FramesOf(in)); }},
       {"scene_gt",
