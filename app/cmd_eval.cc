@@ -5,6 +5,7 @@
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
 #include "exporters/eval_export.h"
+#include "reasoning/atoms.h"
 #include "reasoning/evaluation.h"
 
 #include <nlohmann/json.hpp>
@@ -89,6 +90,13 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
       ++too_many_missing;
       continue;
     }
+    // Ground truth the domain does not have (imported before import checked
+    // it, or the domain replaced since) would stop the scoring half-way (a
+    // malformed atom) or skew it (an atom no method can predict; the F1_blk
+    // of a blocking object no atom names is 1): refuse it before any work.
+    if (const std::string problem = GroundTruthProblem(domain, d.info); !problem.empty())
+      throw CommandError("eval: demo " + d.info.id + ": " + problem +
+                         " (correct its demo.json and import it again with --replace)");
     demos.push_back(d);
   }
   std::set<std::string> tasks;

@@ -84,6 +84,19 @@ std::string VocabularyProblem(const Domain& domain, const Atom& atom, std::strin
 
 std::string LabelOf(const Domain& domain) { return domain.name.empty() ? "the domain" : "domain " + domain.name; }
 
+/// `text` for a one-line message: cut after 80 bytes, control characters as \xNN.
+std::string Printable(std::string_view text) {
+  constexpr size_t kMax = 80;
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string out;
+  for (char c : text.substr(0, kMax)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) out += std::string("\\x") + kHex[byte >> 4] + kHex[byte & 0xF];
+    else out += c;
+  }
+  return text.size() > kMax ? out + "..." : out;
+}
+
 }  // namespace
 
 Atom ParseAtom(std::string_view text) {
@@ -149,6 +162,16 @@ std::string AtomProblem(const Domain& domain, std::string_view text, std::string
 }
 
 bool IsValidAtom(const Domain& domain, std::string_view atom) { return AtomProblem(domain, atom, {}).empty(); }
+
+std::string GroundTruthProblem(const Domain& domain, const DemoInfo& info) {
+  const std::string label = LabelOf(domain);
+  for (const std::string& atom : info.goal)
+    if (std::string problem = AtomProblem(domain, atom, label); !problem.empty())
+      return "goal atom '" + Printable(atom) + "': " + problem;
+  if (!info.blocking_object.empty() && !domain.FindObject(info.blocking_object))
+    return "blocking object '" + Printable(info.blocking_object) + "' is not an object of " + label;
+  return {};
+}
 
 bool IsRegionAtom(const Domain& domain, std::string_view text) {
   const Atom atom = ParseAtom(text);

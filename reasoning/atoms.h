@@ -55,6 +55,11 @@ void ValidateAtom(const Domain& domain, std::string_view atom);
 /// domain.json", "bowl is not an ingredient in domain.json", ...; empty when
 /// it is in the vocabulary.
 std::string AtomProblem(const Domain& domain, std::string_view atom, std::string_view domain_label);
+/// Why a demo's ground truth does not belong to the domain: the first goal
+/// atom outside its vocabulary or a blocking object it does not have, e.g.
+/// "goal atom 'in_storage(toaster)': toaster is not an object of domain
+/// kitchen"; empty when it belongs (an empty blocking object is none).
+std::string GroundTruthProblem(const Domain& domain, const DemoInfo& info);
 /// Whether `atom` is a region predicate R(X) of the domain (a spatial goal).
 bool IsRegionAtom(const Domain& domain, std::string_view atom);
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sqlite3.h>
 
 #include <filesystem>
 
@@ -135,6 +136,35 @@ TEST_F(EvalTest, ReasonRunsABaselineAndExportsItsDecisions) {
   const auto bad = RunInProcess(Args({"reason", "--all", "--method", "rnn", "--train-tasks", "no/such/task"}));
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("no/such/task"), std::string::npos) << bad.err;
+}
+
+// A project whose stored ground truth the domain does not have (imported by
+// a motive that did not check it): eval refuses it at once, naming the demo.
+TEST_F(EvalTest, GroundTruthOutsideTheDomainIsRefusedBeforeAnyWork) {
+  std::string demo;
+  {
+    auto db = Database::Open(db_, Database::Mode::kReadOnly);
+    demo = db->ReadAllDemos().front().info.id;
+  }
+  const auto update = [&](const std::string& set) {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(db_.c_str(), &raw), SQLITE_OK);
+    const std::string sql = "UPDATE demos SET " + set + " WHERE name = '" + demo + "'";
+    EXPECT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+    sqlite3_close(raw);
+  };
+  const std::string prefix = "error: eval: demo " + demo + ": ";
+  const std::string advice = " (correct its demo.json and import it again with --replace)\n";
+  update("blocking_object = 'toaster'");
+  auto r = RunInProcess(Args({"eval", "--splits", "1", "--methods", "final-state"}));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, prefix + "blocking object 'toaster' is not an object of domain mockup_kitchen" + advice);
+  update("goal = '[\"in_storage(cracker_box\"]'");
+  r = RunInProcess(Args({"eval", "--splits", "1", "--methods", "final-state"}));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err,
+            prefix + "goal atom 'in_storage(cracker_box': malformed atom: expected name(arg) or name(a,b)" + advice);
+  EXPECT_EQ(r.out, "");
 }
 
 }  // namespace

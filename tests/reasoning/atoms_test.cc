@@ -88,6 +88,24 @@ TEST(AtomsTest, ProblemsSayWhyWithoutRepeatingTheAtom) {
   EXPECT_FALSE(IsAtomName("cracker box"));
 }
 
+TEST(AtomsTest, GroundTruthOutsideTheDomainIsNamed) {
+  const Domain domain = test::KitchenDomain();
+  DemoInfo info;
+  info.goal = {"in(tomato_soup_can,bowl)", "in_storage(cracker_box)"};
+  info.blocking_object = "cracker_box";
+  EXPECT_EQ(GroundTruthProblem(domain, info), "");
+  info.blocking_object.clear();
+  EXPECT_EQ(GroundTruthProblem(domain, info), "") << "no blocking object";
+  info.blocking_object = "toaster";
+  EXPECT_EQ(GroundTruthProblem(domain, info), "blocking object 'toaster' is not an object of domain test_kitchen");
+  info.goal.push_back("in_storage(toaster)");
+  EXPECT_EQ(GroundTruthProblem(domain, info),
+            "goal atom 'in_storage(toaster)': toaster is not an object of domain test_kitchen");
+  info.goal = {"in_storage(\ncracker_box"};
+  EXPECT_EQ(GroundTruthProblem(domain, info),
+            "goal atom 'in_storage(\\x0Acracker_box': malformed atom: expected name(arg) or name(a,b)");
+}
+
 TEST(AtomsTest, SortedSetHelpers) {
   const auto a = SortedUnique({"c(x)", "a(x)", "c(x)"});
   EXPECT_EQ(a, (std::vector<std::string>{"a(x)", "c(x)"}));
