@@ -208,10 +208,13 @@ void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env) {
   sub.add_option("--db", db, "the project file (SQLite)")->capture_default_str();
 }
 
-int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
-  std::ostream& err = *env.err;
-  std::unique_ptr<CLI::App> app;
-  std::function<int()> run;
+namespace {
+
+/// What RunCommand does before it runs the command: -1 when `run` is ready
+/// to be called (it reads the options of `app`), else the exit code, its
+/// message printed.
+int Prepare(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr<CLI::App>& app,
+            std::function<int()>& run) {
   if (const int code = Parse(args, env, app, run); code >= 0) return code;
   // Parsed as given (usage errors and help come first); then what the
   // command leaves out is filled in from the shell's context, and parsed again.
@@ -221,11 +224,32 @@ int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
       run = nullptr;
       if (const int code = Parse(filled, env, app, run); code >= 0) return code;
     }
-  } catch (const std::exception& e) {
+  } catch (const CommandError& e) {
+    *env.err << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return run ? -1 : 2;
+}
+
+}  // namespace
+
+int CheckCommandLine(const std::vector<std::string>& args, CommandEnv& env) {
+  std::unique_ptr<CLI::App> app;
+  std::function<int()> run;
+  const int code = Prepare(args, env, app, run);
+  return code >= 0 ? code : 0;
+}
+
+int RunCommand(const std::vector<std::string>& args, CommandEnv& env) {
+  std::ostream& err = *env.err;
+  std::unique_ptr<CLI::App> app;
+  std::function<int()> run;
+  try {
+    if (const int code = Prepare(args, env, app, run); code >= 0) return code;
+  } catch (const std::exception& e) {  // a bug (CheckCommandLine lets it out, for the fuzzer): fail, not abort
     err << "error: " << e.what() << "\n";
     return 1;
   }
-  if (!run) return 2;
   env.edit_focus.reset();
   int code = 1;
   try {

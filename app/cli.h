@@ -140,6 +140,14 @@ std::vector<std::string> WithContextDefaults(const std::vector<std::string>& wor
 /// 2 usage error. Never exits the process.
 int RunCommand(const std::vector<std::string>& args, CommandEnv& env);
 
+/// Reads one command line as RunCommand does and runs nothing: its options
+/// parsed, then what it leaves out filled in from the shell's context. 0 when
+/// RunCommand would run it (or would print help or the version instead), 2 on
+/// a usage error (a verb of the shell alone is one: it is not a command line),
+/// 1 when the shell's context cannot fill what it leaves out; the messages go
+/// to env.err as RunCommand writes them. Never throws for what the line holds.
+int CheckCommandLine(const std::vector<std::string>& args, CommandEnv& env);
+
 /// main(): the command line on std::cout and std::cerr.
 int RunCommandLine(int argc, char** argv);
 
