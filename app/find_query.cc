@@ -107,10 +107,15 @@ bool Matches(const SegmentRow& row, const FindTerm& t) {
   // Absent decisions and labels read as "-" (find label=- lists unlabelled segments).
   const std::string wanted = t.text.empty() ? "-" : t.text;
   if (t.key == "task") {
+    // task=ATOM: one of the segment's task predicates is ATOM; task=-: it has
+    // none; task~TEXT: one contains TEXT; != is the opposite of =.
     bool any = false;
-    for (const auto& atom : row.task_predicates)
-      any = any || (t.op == FindOp::kContains ? atom.find(t.text) != std::string::npos : atom == wanted);
-    if (t.op == FindOp::kEq && wanted == "-") any = row.task_predicates.empty();
+    if (t.op != FindOp::kContains && wanted == "-") {
+      any = row.task_predicates.empty();
+    } else {
+      for (const auto& atom : row.task_predicates)
+        any = any || (t.op == FindOp::kContains ? atom.find(t.text) != std::string::npos : atom == wanted);
+    }
     return t.op == FindOp::kNe ? !any : any;
   }
   const std::string& value = t.key == "demo"       ? row.demo

@@ -3,13 +3,14 @@
 # build-fuzz/ and runs each one on its seed corpus (tests/fuzz/corpus/NAME).
 #   scripts/fuzz.sh            each target for 10 s (the quick mode)
 #   scripts/fuzz.sh --long     each target for 10 min (MOTIVE_FUZZ_SECONDS overrides)
-#   scripts/fuzz.sh TARGET...  only these (domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+#   scripts/fuzz.sh TARGET...  only these (domain_json demo_json scene_camera scene_gt poses_csv models_info
+#                              shell_tokenizer shell_line find_query set_param; the last four link the whole app)
 # MOTIVE_FUZZ_SEED=N fixes libFuzzer's seed (CI uses 1, so that a CI run can
 # be repeated exactly); without it each run draws its own.
 # New inputs go to build-fuzz/corpus/NAME (the seeds in the repository stay
 # as they are); a crash leaves build-fuzz/artifacts/NAME/crash-* and exits 1.
 # Every crash found becomes a regression input under tests/fuzz/regressions/
-# (tests/reliability/fuzz_regression_test.cc replays them in the unit tests).
+# (tests/reliability/fuzz_corpus_test.cc replays them in the unit tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${MOTIVE_FUZZ_SECONDS:-10}"
@@ -21,7 +22,8 @@ for arg in "$@"; do
     *) targets+=("$arg") ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+[ ${#targets[@]} -gt 0 ] ||
+  targets=(domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer shell_line find_query set_param)
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 is not installed (scripts/install-deps.sh)" >&2; exit 1; }
 
 jobs="${MOTIVE_JOBS:-2}"

@@ -165,10 +165,19 @@ TEST(FindQuery, ParsesTermsAndMatchesRows) {
   EXPECT_TRUE(matches("label=-")) << "no label reads as -";
   EXPECT_TRUE(matches("task~storage"));
   EXPECT_FALSE(matches("task=-"));
+  EXPECT_TRUE(matches("task!=-")) << "it has a task predicate";
+  EXPECT_TRUE(matches("task=in_storage(cracker_box)"));
+  EXPECT_FALSE(matches("task!=in_storage(cracker_box)"));
   EXPECT_TRUE(matches("margin<inf"));
   SegmentRow undecided;
   EXPECT_FALSE(Matches(undecided, ParseFindTerm("margin<1"))) << "a missing number matches only !=";
   EXPECT_TRUE(Matches(undecided, ParseFindTerm("margin!=1")));
+  // Found by fuzz_find_query: task!=- matched segments without task
+  // predicates too, as task=- does.
+  EXPECT_TRUE(Matches(undecided, ParseFindTerm("task=-")));
+  EXPECT_FALSE(Matches(undecided, ParseFindTerm("task!=-")));
+  EXPECT_FALSE(Matches(undecided, ParseFindTerm("task!=")));
+  EXPECT_TRUE(Matches(undecided, ParseFindTerm("task!=in_storage(cracker_box)")));
   EXPECT_TRUE(MatchesAll(row, {ParseFindTerm("object~box"), ParseFindTerm("start>=10")}));
   EXPECT_FALSE(MatchesAll(row, {ParseFindTerm("object~box"), ParseFindTerm("start>10")}));
   EXPECT_THROW(ParseFindTerm("colour=red"), CommandError);

@@ -1,5 +1,7 @@
-# libFuzzer targets for the readers of untrusted text: the bundle files and
-# the shell's command-line splitter (docs/reliability.md). Clang only; the
+# libFuzzer targets for the readers of untrusted text: the bundle files, the
+# shell's command-line splitter and the rest of a shell line up to running
+# it, the `find` filter language and --set assignments (docs/reliability.md).
+# Those of the command line link the whole app (motive_app). Clang only; the
 # libraries must be instrumented too, so configure the whole tree with
 #   CXX=clang++-14 -DMOTIVE_FUZZ=ON -DMOTIVE_SANITIZE=ON
 #   -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link
@@ -8,13 +10,15 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MOTIVE_FUZZ needs clang (configure with CXX=clang++-14; see scripts/fuzz.sh)")
 endif()
 
-set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv models_info shell_tokenizer)
+set(MOTIVE_FUZZ_TARGETS domain_json demo_json scene_camera scene_gt poses_csv models_info
+                        shell_tokenizer shell_line find_query set_param)
+set(MOTIVE_FUZZ_APP_TARGETS shell_tokenizer shell_line find_query set_param)
 foreach(name ${MOTIVE_FUZZ_TARGETS})
   add_executable(fuzz_${name} ${name}_fuzz.cc)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  if(name STREQUAL "shell_tokenizer")
+  if(name IN_LIST MOTIVE_FUZZ_APP_TARGETS)
     target_link_libraries(fuzz_${name} PRIVATE motive_app)
   else()
     target_link_libraries(fuzz_${name} PRIVATE motive_exporters)

@@ -2,7 +2,12 @@
 // (tests/fuzz/corpus/TARGET, tests/fuzz/regressions/TARGET) through the same
 // readers in the ordinary build, so that CI keeps each fixed crash fixed
 // without a clang build: each input must parse or be refused with the
-// reader's own error (BundleError, CommandError), never anything else.
+// reader's own error (BundleError, CommandError), never anything else, and
+// where a fuzzer checks more than that (find_query, shell_line) the check
+// fails as a std::logic_error.
+#include "app/cli.h"
+#include "app/find_query.h"
+#include "app/pipeline.h"
 #include "app/shell.h"
 #include "common/mini_bundle.h"
 #include "exporters/bundle_reader.h"
@@ -12,7 +17,10 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace motive {
 namespace {
@@ -33,6 +41,81 @@ DemoCamera MiniCamera() {
   camera.frames.push_back({Eigen::Matrix3d::Identity(), testing::MiniX_CW()});
   return camera;
 }
+
+std::vector<std::string> LinesOf(const std::string& input) {
+  std::istringstream in(input);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// A decided, labelled segment with one task predicate.
+SegmentRow DecidedRow() {
+  SegmentRow row;
+  row.demo = "000001";
+  row.object = "cracker_box";
+  row.decision = "task";
+  row.margin = 0.26;
+  row.task_predicates = {"in_storage(cracker_box)"};
+  row.label = "intended";
+  return row;
+}
+
+/// tests/fuzz/find_query_fuzz.cc: every line a term; KEY!=VALUE matches
+/// exactly where KEY=VALUE does not.
+void ReadFindQuery(const std::string& input) {
+  const SegmentRow decided = DecidedRow();
+  const SegmentRow undecided;  // no decision, label or task predicate
+  std::vector<FindTerm> terms;
+  for (const std::string& line : LinesOf(input)) {
+    try {
+      terms.push_back(ParseFindTerm(line));
+    } catch (const CommandError&) {
+    }
+  }
+  for (const SegmentRow* row : {&decided, &undecided}) {
+    (void)MatchesAll(*row, terms);
+    for (const FindTerm& term : terms) {
+      if (term.op != FindOp::kEq && term.op != FindOp::kNe) continue;
+      FindTerm opposite = term;
+      opposite.op = term.op == FindOp::kEq ? FindOp::kNe : FindOp::kEq;
+      if (Matches(*row, term) == Matches(*row, opposite))
+        throw std::logic_error("find: " + term.key + " = and != agree on \"" + term.text + "\"");
+    }
+  }
+}
+
+/// tests/fuzz/shell_line_fuzz.cc: the first byte the shell's context, the
+/// rest a line; the code CheckCommandLine gives it (-1 when the shell would
+/// not give it to the command table: an unterminated quote, nothing, a verb
+/// of the shell).
+int CheckShellLine(const std::string& input) {
+  if (input.empty()) return -1;
+  const auto context = static_cast<unsigned char>(input[0]);
+  std::vector<std::string> words;
+  try {
+    words = SplitCommandLine(input.substr(1));
+  } catch (const CommandError&) {
+    return -1;
+  }
+  if (words.empty()) return -1;
+  const CommandSpec* spec = FindCommand(words[0]);
+  if ((spec && spec->shell_only) || words[0] == "shell") return -1;
+  std::ostringstream out, err;
+  CommandEnv env;
+  env.out = &out;
+  env.err = &err;
+  env.default_db = "fuzz.db";
+  if (context & 1) env.current_demo = "000001";
+  if (context & 2) env.current_segment = 2;
+  if (context & 4) env.current_frame = 40;
+  const int code = CheckCommandLine(words, env);
+  if (code < 0 || code > 2) throw std::logic_error("CheckCommandLine gave " + std::to_string(code));
+  return code;
+}
+
+/// tests/fuzz/set_param_fuzz.cc: every line one --set assignment.
+void ApplyAssignments(const std::string& input) { MethodConfig::Defaults("ours").Apply(LinesOf(input)); }
 
 /// The same call each fuzz target makes.
 const std::map<std::string, std::function<void(const std::string&)>>& Readers() {
@@ -59,6 +142,9 @@ const std::map<std::string, std::function<void(const std::string&)>>& Readers() 
       {"models_info",
        [](const std::string& in) { (void)ParseModelsInfo(in, "models/models_info.json", MiniDomain()); }},
       {"shell_tokenizer", [](const std::string& in) { (void)SplitCommandLine(in); }},
+      {"find_query", ReadFindQuery},
+      {"shell_line", [](const std::string& in) { (void)CheckShellLine(in); }},
+      {"set_param", ApplyAssignments},
   };
   return readers;
 }
@@ -84,7 +170,7 @@ TEST(FuzzCorpus, EverySeedAndEveryFormerCrashIsReadOrRefusedCleanly) {
       }
     }
   }
-  EXPECT_GE(inputs, 7);  // at least one seed per target
+  EXPECT_GE(inputs, static_cast<int>(Readers().size()));  // at least one seed per target
 }
 
 TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
@@ -97,6 +183,22 @@ TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
   EXPECT_NO_THROW(Readers().at("scene_gt")(testing::ReadFile(root / "scene_gt" / "four_frames.bin")));
   EXPECT_NO_THROW(Readers().at("poses_csv")(testing::ReadFile(root / "poses_csv" / "four_frames.bin")));
   EXPECT_NO_THROW(Readers().at("models_info")(testing::ReadFile(root / "models_info" / "symmetric.json")));
+}
+
+TEST(FuzzCorpus, SeedsOfTheCommandLineReadersAreAccepted) {
+  // Realistic lines, so that the fuzzers start deep in the parsers: every
+  // find term and every assignment is accepted, and every shell line would
+  // run but the one that leaves out a segment its context does not have.
+  const fs::path root = fs::path(MOTIVE_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+  for (const auto& entry : fs::directory_iterator(root / "find_query"))
+    for (const std::string& line : LinesOf(testing::ReadFile(entry.path())))
+      EXPECT_NO_THROW((void)ParseFindTerm(line)) << entry.path() << ": " << line;
+  for (const auto& entry : fs::directory_iterator(root / "set_param"))
+    EXPECT_NO_THROW(ApplyAssignments(testing::ReadFile(entry.path()))) << entry.path();
+  for (const auto& entry : fs::directory_iterator(root / "shell_line")) {
+    const bool short_of_a_segment = entry.path().filename() == "split_without_segment.bin";
+    EXPECT_EQ(CheckShellLine(testing::ReadFile(entry.path())), short_of_a_segment ? 1 : 0) << entry.path();
+  }
 }
 
 }  // namespace
