@@ -24,7 +24,29 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-[[noreturn]] void Fail(const std::string& file, const std::string& what) { throw BundleError(file + ": " + what); }
+/// `text` for a one-line message of at most about `max_bytes`: control
+/// characters as \xNN, cut ("...") at a character after `max_bytes`. A
+/// hostile file (a 50 MB string that does not parse, a key with a newline)
+/// must not make a 50 MB message or a second line.
+std::string OneLine(const std::string& text, size_t max_bytes) {
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    const bool starts_character = (byte & 0xC0) != 0x80;
+    // A UTF-8 character is not cut in two; a run of stray continuation bytes is.
+    if ((starts_character && out.size() >= max_bytes) || out.size() >= max_bytes + 4) return out + "...";
+    if (byte < 0x20 || byte == 0x7f) out += std::string("\\x") + kHex[byte >> 4] + kHex[byte & 0xF];
+    else out += c;
+  }
+  return out;
+}
+
+constexpr size_t kMaxMessageBytes = 500;
+
+[[noreturn]] void Fail(const std::string& file, const std::string& what) {
+  throw BundleError(OneLine(file + ": " + what, kMaxMessageBytes));
+}
 
 /// What a predicate or object name may be made of (atoms.h IsAtomName), for messages.
 std::string NameRule(const std::string& named) {
@@ -57,7 +79,7 @@ json ParseJson(const std::string& text, const std::string& file) {
         const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
         const auto line_start = text.rfind('\n', at);
         const auto column = at - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
-        what = "number " + token + " is not finite, at line " + std::to_string(line) + ", column " +
+        what = "number " + OneLine(token, 40) + " is not finite, at line " + std::to_string(line) + ", column " +
                std::to_string(column);
       }
     }

@@ -2,7 +2,8 @@
 // demo.json) into plain data, in metres and the world frame
 // (X_WO = X_CW⁻¹ · X_CO). Every problem is a BundleError whose message names
 // the file (relative to the bundle), the frame, line or key, and what is
-// wrong, e.g.
+// wrong, in one line of at most about 500 bytes whatever the file holds
+// (control characters written \xNN, the rest cut with "..."), e.g.
 //   demos/000003/scene_gt.json: frame "17", obj_id 2: cam_R_m2c has 8 numbers, expected 9
 // The Parse* functions work on text alone, for tests and fuzzing.
 #pragma once

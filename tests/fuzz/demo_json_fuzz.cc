@@ -1,8 +1,8 @@
-// demo.json: parses into DemoInfo or is a BundleError, nothing else; read
-// alone and against the mini domain, as import reads it. Against the domain,
-// what is accepted is ground truth of the domain: every goal atom in its
-// vocabulary, the blocking object one of its objects.
-#include "fuzz_input.h"
+// demo.json: parses into DemoInfo or is a BundleError of one line, nothing
+// else; read alone and against the mini domain, as import reads it. Against
+// the domain, what is accepted is ground truth of the domain: every goal atom
+// in its vocabulary, the blocking object one of its objects.
+#include "fuzz/fuzz_input.h"
 #include "reasoning/atoms.h"
 
 #include <algorithm>
@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const auto& atom : info.goal)
         if (!motive::IsValidAtom(*domain, atom)) std::abort();
       if (!info.blocking_object.empty() && !domain->FindObject(info.blocking_object)) std::abort();
-    } catch (const motive::BundleError&) {
+    } catch (const motive::BundleError& error) {
+      motive::fuzz::CheckMessage(error);
     }
   }
   return 0;

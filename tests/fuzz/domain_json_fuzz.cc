@@ -1,6 +1,7 @@
-// domain.json: any text either parses into a domain or is a BundleError;
-// nothing else may escape (a crash, another exception type, a sanitizer report).
-#include "exporters/bundle_reader.h"
+// domain.json: any text either parses into a domain or is a BundleError of
+// one line; nothing else may escape (a crash, another exception type, a
+// sanitizer report).
+#include "fuzz/fuzz_input.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -11,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const motive::Domain domain = motive::ParseDomainJson(text, "domain.json");
     for (const auto& object : domain.objects) (void)domain.FindObjectById(object.obj_id);
-  } catch (const motive::BundleError&) {
+  } catch (const motive::BundleError& error) {
+    motive::fuzz::CheckMessage(error);
   }
   return 0;
 }

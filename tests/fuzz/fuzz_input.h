@@ -1,5 +1,6 @@
 // Shared helpers of the fuzz targets: split the fuzzer's bytes into a few
-// small integer parameters and the text under test, and a fixed domain.
+// small integer parameters and the text under test, a fixed domain, and the
+// check of a bundle reader's refusal.
 #pragma once
 
 #include "common/mini_bundle.h"
@@ -7,7 +8,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
+#include <string_view>
 
 namespace motive::fuzz {
 
@@ -30,6 +33,13 @@ inline FramedText SplitInput(const uint8_t* data, size_t size) {
 inline const Domain& FuzzDomain() {
   static const Domain domain = ParseDomainJson(testing::MiniDomainJson(), "domain.json");
   return domain;
+}
+
+/// A refusal is one line of bounded length whatever the input holds
+/// (bundle_reader.h): a newline or a message past 1 KiB aborts, as a crash.
+inline void CheckMessage(const BundleError& error) {
+  const std::string_view what = error.what();
+  if (what.find_first_of("\n\r") != std::string_view::npos || what.size() > 1024) std::abort();
 }
 
 }  // namespace motive::fuzz

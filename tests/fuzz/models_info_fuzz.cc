@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const auto models = motive::ParseModelsInfo(text, "models/models_info.json", motive::fuzz::FuzzDomain());
     for (const auto& [obj_id, model] : models)
       for (const auto& symmetry : model.symmetries.continuous) (void)symmetry.axis.norm();
-  } catch (const motive::BundleError&) {
+  } catch (const motive::BundleError& error) {
+    motive::fuzz::CheckMessage(error);
   }
   return 0;
 }

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     motive::DemoCamera camera;
     camera.frames.push_back({Eigen::Matrix3d::Identity(), motive::testing::MiniX_CW()});
     (void)motive::ToWorldTracks(poses, nullptr, camera, domain, 30.0);
-  } catch (const motive::BundleError&) {
+  } catch (const motive::BundleError& error) {
+    motive::fuzz::CheckMessage(error);
   }
   return 0;
 }

@@ -162,7 +162,10 @@ TEST(FuzzCorpus, EverySeedAndEveryFormerCrashIsReadOrRefusedCleanly) {
         ++inputs;
         try {
           read(input);
-        } catch (const BundleError&) {
+        } catch (const BundleError& e) {
+          const std::string what = e.what();  // one line of bounded length (bundle_reader.h)
+          EXPECT_EQ(what.find_first_of("\n\r"), std::string::npos) << entry.path() << ": " << what;
+          EXPECT_LE(what.size(), 1024u) << entry.path();
         } catch (const CommandError&) {
         } catch (const std::exception& e) {
           ADD_FAILURE() << entry.path() << ": " << typeid(e).name() << ": " << e.what();
