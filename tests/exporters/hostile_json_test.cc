@@ -38,9 +38,10 @@ TEST(HostileJson, AMillionLevelsOfNestingAreRefused) {
   constexpr size_t kLevels = 1000000;
   const std::string open(kLevels, '[');
   EXPECT_EQ(DomainError(open),
-            "domain.json: JSON does not parse: parse error at line 1, column 1000001: syntax error while parsing value - "
-            "unexpected end of input; expected '[', '{', or a literal");
-  EXPECT_EQ(DemoError(open + std::string(kLevels, ']')), "demo.json: expected a JSON object at the top level, found array");
+            "domain.json: JSON does not parse: parse error at line 1, column 1000001: syntax error while parsing "
+            "value - unexpected end of input; expected '[', '{', or a literal");
+  EXPECT_EQ(DemoError(open + std::string(kLevels, ']')),
+            "demo.json: expected a JSON object at the top level, found array");
   std::string objects;
   for (size_t i = 0; i < kLevels; ++i) objects += "{\"table\":";
   objects += "1" + std::string(kLevels, '}');
