@@ -2,7 +2,8 @@
 // demo.json) into plain data, in metres and the world frame
 // (X_WO = X_CW⁻¹ · X_CO). Every problem is a BundleError whose message names
 // the file (relative to the bundle), the frame, line or key, and what is
-// wrong, e.g.
+// wrong, in one line of at most about 500 bytes whatever the file holds
+// (control characters written \xNN, the rest cut with "..."), e.g.
 //   demos/000003/scene_gt.json: frame "17", obj_id 2: cam_R_m2c has 8 numbers, expected 9
 // The Parse* functions work on text alone, for tests and fuzzing.
 #pragma once
@@ -28,8 +29,12 @@ enum class PoseSource { kGroundTruth, kTrackerCsv };
 /// domain.json without meshes; `file` names it in messages.
 Domain ParseDomainJson(const std::string& text, const std::string& file);
 
-/// demo.json; `demo_id` is the folder name.
-DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id);
+/// demo.json; `demo_id` is the folder name. Every goal atom must parse; with
+/// a domain, each must also be an atom of its vocabulary and blocking_object
+/// one of its objects, e.g.
+///   demos/000007/demo.json: goal[2] "in_storage(toaster)": toaster is not an object of domain.json
+DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id,
+                       const Domain* domain = nullptr);
 
 /// scene_camera.json: either frame "0" only (a static camera) or every frame.
 DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames);
