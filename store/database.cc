@@ -459,6 +459,9 @@ void Database::Configure(Mode mode) {
     if (e.kind() == StoreError::Kind::kReadOnly || e.kind() == StoreError::Kind::kIo ||
         e.kind() == StoreError::Kind::kDiskFull)
       throw;
+    if (e.kind() == StoreError::Kind::kCorrupt)
+      throw StoreError(path_ + ": not a motive project file (not an SQLite database, or its header is damaged)",
+                       e.kind());
     throw StoreError(path_ + ": not a motive project file (" + e.what() + ")", e.kind());
   }
   const bool fresh = application_id == 0 && num_tables == 0;
@@ -468,7 +471,9 @@ void Database::Configure(Mode mode) {
   if (user_version > kSchemaVersion)
     throw StoreError(path_ + ": written by a newer motive (schema version " + std::to_string(user_version) +
                      "; this program reads up to version " + std::to_string(kSchemaVersion) + ")");
-  if (fresh && mode == Mode::kReadOnly) throw StoreError(path_ + ": empty file, not a motive project file");
+  // Only import makes a project of an empty file: any other command would
+  // write a schema into a file it then fails on.
+  if (fresh && mode != Mode::kCreate) throw StoreError(path_ + ": empty file, not a motive project file");
 
   sqlite::Exec(db_, "PRAGMA foreign_keys = ON");
   if (mode != Mode::kReadOnly) {

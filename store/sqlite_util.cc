@@ -34,8 +34,9 @@ std::string DescribeFailure(StoreError::Kind kind, const std::string& file, int 
       return file + ": cannot be written" + (cause.empty() ? " (read-only)" : cause);
     case StoreError::Kind::kIo:
       return file + ": the operating system failed to read or write it" + cause;
-    case StoreError::Kind::kOther:
     case StoreError::Kind::kCorrupt:
+      return file + ": the project file is damaged or not an SQLite database (restore it from a copy)";
+    case StoreError::Kind::kOther:
       break;
   }
   return "";

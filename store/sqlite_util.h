@@ -79,8 +79,8 @@ void Exec(sqlite3* db, std::string_view sql);
 StoreError::Kind KindOf(int code, int system_errno);
 
 /// The words for a failure of `kind` on `file` (e.g. "F: the disk is full
-/// (No space left on device)"), or "" for kOther and kCorrupt, whose SQLite
-/// message says more.
+/// (No space left on device)"), or "" for kOther, whose SQLite message says
+/// more.
 std::string DescribeFailure(StoreError::Kind kind, const std::string& file, int system_errno);
 
 }  // namespace sqlite

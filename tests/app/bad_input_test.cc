@@ -469,6 +469,10 @@ TEST_F(ProjectFileBadInput, AnEmptyFileIsNoProjectForAReader) {
   WriteFile(path, "");
   ExpectRefused({"info"}, path, "empty file, not a motive project file");
   ExpectRefused({"ls", "demos"}, path, "empty file, not a motive project file");
+  // Nor for a writer other than import, which would leave a schema in it.
+  ExpectRefused({"reason", "--all"}, path, "empty file, not a motive project file");
+  ExpectRefused({"label", "000001", "0", "intended"}, path, "empty file, not a motive project file");
+  EXPECT_EQ(fs::file_size(path), 0u) << "a failing command wrote into the empty file";
 }
 
 TEST_F(ProjectFileBadInput, AnotherSqliteFileIsRefusedNamingItsApplicationId) {
@@ -480,6 +484,18 @@ TEST_F(ProjectFileBadInput, AnotherSqliteFileIsRefusedNamingItsApplicationId) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"info"}, {"reason", "--all"}, {"import", (dir_ / "mini").string()}})
     ExpectRefused(args, path, "not a motive project file (SQLite application_id 0, expected ");
+}
+
+TEST_F(ProjectFileBadInput, ADamagedFileIsNamedAndSaidToBeDamaged) {
+  const std::string path = (dir_ / "damaged.db").string();
+  ASSERT_EQ(RunInProcess({"import", (dir_ / "mini").string(), "--db", path}).code, 0);
+  // The header page intact, every page after it overwritten.
+  std::string bytes = ReadFile(path);
+  ASSERT_GT(bytes.size(), 8192u);
+  for (size_t i = 4096; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0xA5 ^ (i * 131));
+  WriteFile(path, bytes);
+  for (const auto& args : std::vector<std::vector<std::string>>{{"info"}, {"ls", "demos"}, {"reason", "--all"}})
+    ExpectRefused(args, path, "the project file is damaged or not an SQLite database (restore it from a copy)");
 }
 
 TEST_F(ProjectFileBadInput, AnOldSchemaIsNotMigratedByAReader) {

@@ -60,11 +60,11 @@ class CrashSafety : public ::testing::Test {
     if (!fs::exists(db)) return 0;
     std::unique_ptr<Database> store;
     try {
-      // Read-write, as the next command would: it replays or drops the WAL.
-      store = Database::Open(db, Database::Mode::kReadWrite);
+      // For writing, as the next import would: it replays or drops the WAL.
+      store = Database::Open(db, Database::Mode::kCreate);
     } catch (const std::exception& e) {
-      // A kill before the schema was committed leaves an empty file, which a
-      // command opening it for writing initialises; nothing else may fail.
+      // A kill before the schema was committed leaves an empty file, which
+      // import initialises (other commands refuse it); nothing else may fail.
       ADD_FAILURE() << "the project file does not open after a kill: " << e.what();
       return 0;
     }
