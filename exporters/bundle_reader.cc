@@ -13,10 +13,16 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
+#include <unordered_set>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace motive {
 namespace {
@@ -55,17 +61,146 @@ std::string NameRule(const std::string& named) {
 
 std::string Prefix(const std::string& context) { return context.empty() ? std::string() : context + ": "; }
 
-std::string ReadText(const fs::path& path, const std::string& file) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(file, fs::exists(path) ? "cannot be read" : "missing");
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
+std::string Quoted(const std::string& text);
+
+// Bounds on what a bundle may say. Beyond them a number is no measurement but
+// a typo or an attack (1e300 mm overflows the maths downstream into Inf/NaN
+// that the project file would store and every later command trip over).
+constexpr double kMaxCoordinateM = 1e4;            ///< |table, region, offset, translation| (10 km)
+constexpr double kMaxCoordinateMm = kMaxCoordinateM * 1e3;  ///< the same at the file boundary (BOP: mm)
+constexpr double kMinFps = 1e-3;                   ///< one frame in 1000 s
+constexpr double kMaxFps = 1e4;                    ///< 10000 frames a second
+constexpr double kMaxSeconds = 1e6;                ///< cook_seconds: about 11 days
+constexpr double kMaxPixels = 1e7;                 ///< |cam_K entries|, pixels
+constexpr int kMaxImageSide = 65536;               ///< image width and height, pixels
+
+/// What is at a path of the bundle, without opening it (a FIFO would block).
+enum class Entry { kAbsent, kFile, kFolder, kOther };
+
+/// `path` (named `name` in messages) after following links: kAbsent only when
+/// nothing is there, not even a link. A dangling link, a link loop or an entry
+/// that cannot be examined is an error naming it, not "absent" (a dangling
+/// scene_gt.json must not make the import fall back to poses.csv). kOther
+/// (FIFO, socket, device) comes with what it is in `*kind`.
+Entry Inspect(const fs::path& path, const std::string& name, std::string* kind = nullptr) {
+  std::error_code error;
+  const fs::file_status link = fs::symlink_status(path, error);
+  if (link.type() == fs::file_type::not_found) return Entry::kAbsent;
+  if (error) Fail(name, "cannot be read: " + error.message());
+  const fs::file_status target = fs::status(path, error);
+  if (target.type() == fs::file_type::not_found && link.type() == fs::file_type::symlink) {
+    std::error_code ignored;
+    Fail(name, "is a link to " + Quoted(fs::read_symlink(path, ignored).string()) + ", which does not exist");
+  }
+  if (error) Fail(name, "cannot be read: " + error.message());  // e.g. too many levels of symbolic links
+  switch (target.type()) {
+    case fs::file_type::regular: return Entry::kFile;
+    case fs::file_type::directory: return Entry::kFolder;
+    case fs::file_type::fifo: if (kind) *kind = "a FIFO"; break;
+    case fs::file_type::socket: if (kind) *kind = "a socket"; break;
+    case fs::file_type::block: if (kind) *kind = "a block device"; break;
+    case fs::file_type::character: if (kind) *kind = "a character device"; break;
+    default: if (kind) *kind = "of an unknown kind"; break;
+  }
+  return Entry::kOther;
 }
+
+/// Inspect for what must be a regular file when present: a folder, a FIFO or
+/// a device is an error naming it. (render/mesh_io.cc's CheckMeshFile does
+/// the same for meshes; reasoning/, the one module below both, does no I/O.)
+Entry InspectFile(const fs::path& path, const std::string& name) {
+  std::string kind;
+  const Entry entry = Inspect(path, name, &kind);
+  if (entry == Entry::kFolder) Fail(name, "is a folder, not a file");
+  if (entry == Entry::kOther) Fail(name, "not a regular file (" + kind + ")");
+  return entry;
+}
+
+/// The whole file. Opened without blocking and checked once more on the open
+/// descriptor: a FIFO swapped in after InspectFile must not hang the import.
+std::string ReadText(const fs::path& path, const std::string& file) {
+  if (InspectFile(path, file) == Entry::kAbsent) Fail(file, "missing");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) Fail(file, std::string("cannot be read: ") + std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    Fail(file, "not a regular file");
+  }
+  std::string text;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      Fail(file, std::string("cannot be read: ") + std::strerror(saved));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return text;
+}
+
+/// Refuses a key that appears twice in one object, wherever it is (nlohmann
+/// would keep the last silently: {"fps": -1, "fps": 30}). One set of keys per
+/// open object: linear in the size of the file.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        CountElement();
+        frames_.push_back({true, 0, {}, {}});
+        break;
+      case json::parse_event_t::array_start:
+        CountElement();
+        frames_.push_back({false, 0, {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        if (frames_.empty() || !frames_.back().object) break;
+        std::string key = parsed.get<std::string>();
+        if (!frames_.back().keys.insert(key).second) {
+          std::string where;
+          for (size_t i = 0; i + 1 < frames_.size(); ++i)
+            where += frames_[i].object ? (where.empty() ? "" : ".") + frames_[i].key
+                                       : "[" + std::to_string(frames_[i].count - 1) + "]";
+          Fail(file_, Prefix(where) + "key " + Quoted(key) + " appears twice (a key may be given once)");
+        }
+        frames_.back().key = std::move(key);
+        break;
+      }
+      case json::parse_event_t::value:
+        CountElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  void CountElement() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+  struct Frame {
+    bool object;
+    size_t count;  ///< arrays: elements so far
+    std::string key;  ///< objects: the current key
+    std::unordered_set<std::string> keys;
+  };
+  const std::string& file_;
+  std::vector<Frame> frames_;
+};
 
 json ParseJson(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeyCheck(file));
   } catch (const json::exception& e) {
     std::string what = e.what();
     const auto colon = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
@@ -88,6 +223,20 @@ json ParseJson(const std::string& text, const std::string& file) {
 }
 
 const char* TypeName(const json& value) { return value.type_name(); }
+
+/// A number for a message: 6 significant digits (1e+300, 0.001, 640.7).
+std::string FormatNumber(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+/// Whether `text` is a number in canonical decimal: digits only, no sign, no
+/// leading zero (but "0"), no spaces; at most `max_digits` digits.
+bool IsCanonicalDecimal(const std::string& text, size_t max_digits) {
+  if (text.empty() || text.size() > max_digits || (text[0] == '0' && text.size() > 1)) return false;
+  return std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
 
 /// `text` as a JSON string for a one-line message: quoted, control
 /// characters escaped, cut after 80 bytes.
@@ -134,6 +283,26 @@ std::vector<double> Numbers(const json& value, size_t expected, const std::strin
   return out;
 }
 
+/// `values` (Numbers' result) each within ±`limit` (`unit` for the message).
+const std::vector<double>& Bounded(const std::vector<double>& values, double limit, const char* unit,
+                                   const std::string& file, const std::string& context, const std::string& key) {
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!(std::abs(values[i]) <= limit))
+      Fail(file, Prefix(context) + key + "[" + std::to_string(i) + "] is " + FormatNumber(values[i]) +
+                     ", beyond ±" + FormatNumber(limit) + " " + unit);
+  return values;
+}
+
+/// Number(), also within [low, high].
+double NumberIn(const json& value, double low, double high, const std::string& file, const std::string& what,
+                const std::string& unit) {
+  const double number = Number(value, file, what);
+  if (!(number >= low && number <= high))
+    Fail(file, what + " is " + FormatNumber(number) + ", expected " + FormatNumber(low) + ".." + FormatNumber(high) +
+                   (unit.empty() ? "" : " " + unit));
+  return number;
+}
+
 std::string String(const json& value, const std::string& file, const std::string& what) {
   if (!value.is_string()) Fail(file, what + " must be a string, found " + TypeName(value));
   return value.get<std::string>();
@@ -143,11 +312,17 @@ Eigen::Matrix3d Rotation(const std::vector<double>& r, const std::string& file, 
                          const std::string& key) {
   Eigen::Matrix3d R;
   R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  // A rotation's entries lie in [-1, 1]: refused first, so that RᵀR of 1e300s
+  // cannot overflow into Inf − Inf = NaN, which no comparison would catch.
+  for (size_t i = 0; i < 9; ++i)
+    if (!(std::abs(r[i]) <= 1 + 1e-3))
+      Fail(file, Prefix(context) + key + " is not a rotation: entry " + std::to_string(i) + " is " +
+                     FormatNumber(r[i]) + ", beyond ±1");
   const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (error > 1e-3)
+  if (!(error <= 1e-3))
     Fail(file, Prefix(context) + key + " is not a rotation: |RᵀR − I| = " + std::to_string(error) +
                    " exceeds 1e-3");
-  if (R.determinant() < 0) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
+  if (!(R.determinant() > 0)) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
   // Re-orthonormalize within tolerance so later maths sees an exact rotation.
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
@@ -162,11 +337,10 @@ Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const std::vector<double>& t_mm
 
 /// Parses a frame key "17" of a BOP scene file; must be within [0, num_frames).
 int FrameKey(const std::string& key, int num_frames, const std::string& file) {
-  char* end = nullptr;
-  errno = 0;
-  const long frame = std::strtol(key.c_str(), &end, 10);
-  if (key.empty() || end != key.c_str() + key.size() || errno != 0)
-    Fail(file, "frame key \"" + key + "\" is not a frame index");
+  // Canonical only: "05", " 5" and "+5" would all be frame 5, silently merged.
+  if (!IsCanonicalDecimal(key, 9))
+    Fail(file, "frame key " + Quoted(key) + " is not a frame index (decimal digits without sign, spaces or leading zeros)");
+  const long frame = std::strtol(key.c_str(), nullptr, 10);
   if (frame < 0 || frame >= num_frames)
     Fail(file, "frame \"" + key + "\" is outside 0.." + std::to_string(num_frames - 1) + " (num_frames " +
                    std::to_string(num_frames) + " in demo.json)");
@@ -216,12 +390,31 @@ fs::path InBundle(const fs::path& root, const std::string& relative) {
   return path;
 }
 
-bool ParseDouble(const std::string& text, double* value) {
-  if (text.empty()) return false;
+/// Why `text` is no decimal number (strtod alone takes " 5", "0x3", "inf");
+/// empty when it is one. Underflow (1e-320) is the tiny value it rounds to,
+/// as in JSON; overflow (1e999) is "out of range".
+std::string DoubleProblem(const std::string& text, double* value) {
+  if (text.empty()) return "is empty, not a number";
+  if (text.find_first_not_of("0123456789+-.eE") != std::string::npos || text.find_first_of("0123456789") == std::string::npos)
+    return Quoted(text) + " is not a decimal number";
   char* end = nullptr;
   errno = 0;
   *value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno == 0;
+  if (end != text.c_str() + text.size()) return Quoted(text) + " is not a decimal number";
+  if (errno == ERANGE && !std::isfinite(*value)) return Quoted(text) + " is out of range (beyond ±1.8e308)";
+  return {};
+}
+
+/// Why `text` is no decimal integer ("-" and digits only: "0x3", "3.0" and
+/// "1e2" are not); empty when it is one, in `*value`.
+std::string IntegerProblem(const std::string& text, long long* value) {
+  const size_t digits = text.size() - (!text.empty() && text[0] == '-' ? 1 : 0);
+  if (digits == 0 || text.find_first_not_of("0123456789", text.size() - digits) != std::string::npos)
+    return Quoted(text) + " is not a decimal integer";
+  errno = 0;
+  *value = std::strtoll(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return Quoted(text) + " is out of range";
+  return {};
 }
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {
@@ -258,8 +451,10 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   if (root.contains("name")) domain.name = String(root["name"], file, "name");
 
   const json& table = Require(root, "table", file, "");
-  const auto table_min = Numbers(Require(table, "min", file, "table"), 2, file, "table", "min");
-  const auto table_max = Numbers(Require(table, "max", file, "table"), 2, file, "table", "max");
+  const auto table_min =
+      Bounded(Numbers(Require(table, "min", file, "table"), 2, file, "table", "min"), kMaxCoordinateM, "m", file, "table", "min");
+  const auto table_max =
+      Bounded(Numbers(Require(table, "max", file, "table"), 2, file, "table", "max"), kMaxCoordinateM, "m", file, "table", "max");
   domain.table_min = Eigen::Vector2d(table_min[0], table_min[1]);
   domain.table_max = Eigen::Vector2d(table_max[0], table_max[1]);
   if (!(domain.table_max.array() > domain.table_min.array()).all())
@@ -268,12 +463,14 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   const json& regions = Require(root, "regions", file, "");
   if (!regions.is_object()) Fail(file, "regions must be an object of name → polygon, found " + std::string(TypeName(regions)));
   for (const auto& [name, polygon_json] : regions.items()) {
+    if (!IsAtomName(name)) Fail(file, "regions: " + Quoted(name) + " is not a region name: " + NameRule("regions"));
     const std::string context = "regions." + name;
     if (!polygon_json.is_array()) Fail(file, context + " must be an array of [x, y] points");
     Region region;
     region.name = name;
     for (size_t i = 0; i < polygon_json.size(); ++i) {
-      const auto xy = Numbers(polygon_json[i], 2, file, context, "vertex " + std::to_string(i));
+      const std::string vertex = "vertex " + std::to_string(i);
+      const auto xy = Bounded(Numbers(polygon_json[i], 2, file, context, vertex), kMaxCoordinateM, "m", file, context, vertex);
       region.polygon.emplace_back(xy[0], xy[1]);
     }
     CheckSimplePolygon(region.polygon, file, context);
@@ -323,7 +520,10 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
       if (!spec[flag].is_boolean()) Fail(file, context + "." + flag + " must be true or false, found " + TypeName(spec[flag]));
       (std::string(flag) == "ingredient" ? object.ingredient : object.container) = spec[flag].get<bool>();
     }
-    if (spec.contains("mesh")) object.mesh_file = String(spec["mesh"], file, context + ".mesh");
+    if (spec.contains("mesh")) {
+      object.mesh_file = String(spec["mesh"], file, context + ".mesh");
+      if (object.mesh_file.empty()) Fail(file, context + ".mesh is empty (name a mesh file, or leave the key out)");
+    }
     domain.objects.push_back(std::move(object));
   }
   std::sort(domain.objects.begin(), domain.objects.end(),
@@ -332,6 +532,7 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   if (root.contains("cook_seconds")) {
     domain.cook_seconds = Number(root["cook_seconds"], file, "cook_seconds");
     if (domain.cook_seconds < 0) Fail(file, "cook_seconds must not be negative");
+    domain.cook_seconds = NumberIn(root["cook_seconds"], 0, kMaxSeconds, file, "cook_seconds", "s");
   }
   return domain;
 }
@@ -344,6 +545,7 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
   info.id = demo_id;
   info.fps = Number(Require(root, "fps", file, ""), file, "fps");
   if (info.fps <= 0) Fail(file, "fps must be positive");
+  info.fps = NumberIn(root["fps"], kMinFps, kMaxFps, file, "fps", "frames a second");
   const json& frames = Require(root, "num_frames", file, "");
   if (!frames.is_number_integer()) Fail(file, "num_frames must be an integer, found " + std::string(TypeName(frames)));
   if (frames.get<int64_t>() <= 0 || frames.get<int64_t>() > 10'000'000) Fail(file, "num_frames must be in 1..10000000");
@@ -372,7 +574,10 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
     if (domain && !domain->FindObject(info.blocking_object))
       Fail(file, "blocking_object " + Quoted(info.blocking_object) + " is not an object of domain.json");
   }
-  if (root.contains("video")) info.video = String(root["video"], file, "video");
+  if (root.contains("video")) {
+    info.video = String(root["video"], file, "video");
+    if (info.video.empty()) Fail(file, "video is empty (name the video in the demo folder, or leave the key out)");
+  }
   return info;
 }
 
@@ -387,10 +592,12 @@ DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, in
     const auto K = Numbers(Require(entry, "cam_K", file, context), 9, file, context, "cam_K");
     camera.K << K[0], K[1], K[2], K[3], K[4], K[5], K[6], K[7], K[8];
     if (K[0] <= 0 || K[4] <= 0) Fail(file, context + ": cam_K must have positive focal lengths");
+    Bounded(K, kMaxPixels, "pixels", file, context, "cam_K");
     if (std::abs(K[6]) > 1e-9 || std::abs(K[7]) > 1e-9 || std::abs(K[8] - 1) > 1e-9)
       Fail(file, context + ": cam_K's last row must be 0 0 1");
     const auto R = Numbers(Require(entry, "cam_R_w2c", file, context), 9, file, context, "cam_R_w2c");
-    const auto t = Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c");
+    const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c"),
+                           kMaxCoordinateMm, "mm", file, context, "cam_t_w2c");
     camera.X_CW = Pose(Rotation(R, file, context, "cam_R_w2c"), t);
     frames[frame] = camera;
   }
@@ -430,6 +637,7 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
       const auto R = Numbers(Require(entry, "cam_R_m2c", file, context), 9, file, context, "cam_R_m2c");
       const auto t = Numbers(Require(entry, "cam_t_m2c", file, context), 3, file, context, "cam_t_m2c");
       if (t[0] == -1 && t[1] == -1 && t[2] == -1) continue;  // BOP: not observed
+      Bounded(t, kMaxCoordinateMm, "mm", file, context, "cam_t_m2c");
       if (poses[static_cast<size_t>(frame)].count(obj_id)) Fail(file, context + ": listed twice in the frame");
       poses[static_cast<size_t>(frame)][obj_id] = Pose(Rotation(R, file, context, "cam_R_m2c"), t);
     }
@@ -459,13 +667,14 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
     }
     if (fields.size() != header.size())
       Fail(file, where + ": " + std::to_string(fields.size()) + " fields, expected 7");
-    double scene = 0, im = 0, obj = 0, score = 0;
-    if (!ParseDouble(fields[0], &scene) || scene != std::floor(scene)) Fail(file, where + ": scene_id is not an integer");
-    if (!ParseDouble(fields[1], &im) || im != std::floor(im)) Fail(file, where + ": im_id is not an integer");
-    if (!ParseDouble(fields[2], &obj) || obj != std::floor(obj)) Fail(file, where + ": obj_id is not an integer");
-    if (!ParseDouble(fields[3], &score) || !std::isfinite(score)) Fail(file, where + ": score is not a finite number");
-    // Compared as doubles: casting an arbitrary number to an integer type is undefined behaviour.
-    if (scene != static_cast<double>(scene_id))
+    long long scene = 0, im = 0, obj = 0;
+    double score = 0;
+    if (auto problem = IntegerProblem(fields[0], &scene); !problem.empty()) Fail(file, where + ": scene_id " + problem);
+    if (auto problem = IntegerProblem(fields[1], &im); !problem.empty()) Fail(file, where + ": im_id " + problem);
+    if (auto problem = IntegerProblem(fields[2], &obj); !problem.empty()) Fail(file, where + ": obj_id " + problem);
+    if (auto problem = DoubleProblem(fields[3], &score); !problem.empty()) Fail(file, where + ": score " + problem);
+    if (!std::isfinite(score)) Fail(file, where + ": score is not a finite number");
+    if (scene != static_cast<long long>(scene_id))
       Fail(file, where + ": scene_id " + fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
     if (im < 0 || im >= num_frames)
       Fail(file, where + ": im_id " + fields[1] + " is outside 0.." + std::to_string(num_frames - 1));
@@ -481,14 +690,14 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
       std::vector<double> values;
       for (const auto& token : tokens) {
         double v = 0;
-        if (!ParseDouble(token, &v)) Fail(file, where + ": " + name + " has \"" + token + "\", not a number");
+        if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + " has " + problem);
         if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
         values.push_back(v);
       }
       return values;
     };
     const auto R = numbers(fields[4], 9, "R");
-    const auto t = numbers(fields[5], 3, "t");
+    const auto t = Bounded(numbers(fields[5], 3, "t"), kMaxCoordinateMm, "mm", file, where, "t");
     const Eigen::Matrix3d rotation = Rotation(R, file, where, "R");
     const size_t frame = static_cast<size_t>(im);
     auto it = best[frame].find(obj_id);
@@ -517,10 +726,16 @@ ObjectSymmetries ParseSymmetries(const json& entry, const std::string& file, con
       const auto axis = Numbers(Require(item, "axis", file, context + ": " + key), 3, file, context, key + ".axis");
       ContinuousSymmetry symmetry;
       symmetry.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
-      if (!(symmetry.axis.norm() > 1e-9)) Fail(file, context + ": " + key + ".axis is zero");
-      symmetry.axis.normalize();
+      // stableNorm: norm() of [0, 0, 1e300] overflows to Inf and would normalize the axis to zero.
+      const double norm = symmetry.axis.stableNorm();
+      if (!(norm > 1e-9)) Fail(file, context + ": " + key + ".axis is zero");
+      if (!std::isfinite(norm)) Fail(file, context + ": " + key + ".axis has no finite length");
+      symmetry.axis /= norm;
+      if (!symmetry.axis.allFinite() || !(std::abs(symmetry.axis.norm() - 1) < 1e-9))
+        Fail(file, context + ": " + key + ".axis does not normalize to a unit vector");
       if (const auto offset = item.find("offset"); offset != item.end()) {
-        const auto mm = Numbers(*offset, 3, file, context, key + ".offset");
+        const auto mm = Bounded(Numbers(*offset, 3, file, context, key + ".offset"), kMaxCoordinateMm, "mm", file,
+                                context, key + ".offset");
         symmetry.offset = Eigen::Vector3d(mm[0], mm[1], mm[2]) * 1e-3;
       }
       symmetries.continuous.push_back(symmetry);
@@ -543,6 +758,7 @@ ObjectSymmetries ParseSymmetries(const json& entry, const std::string& file, con
       }
       const std::vector<double> r = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]};
       const Eigen::Matrix3d R = Rotation(r, file, context, key + " (its 3×3 part)");
+      Bounded({m[3], m[7], m[11]}, kMaxCoordinateMm, "mm", file, context, key + " (its translation)");
       const Eigen::Vector3d t_mm(m[3], m[7], m[11]);
       // The identity is no symmetry worth keeping (some files list it).
       if ((R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t_mm.norm() < 1e-6) continue;
@@ -559,12 +775,12 @@ std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::str
   if (!info.is_object()) Fail(file, "expected an object of obj_id → model info, found " + std::string(TypeName(info)));
   std::map<int, ModelInfo> models;
   for (const auto& [key, entry] : info.items()) {
-    char* end = nullptr;
-    errno = 0;
-    const long id = std::strtol(key.c_str(), &end, 10);
-    if (key.empty() || *end != '\0') Fail(file, "key \"" + key + "\" is not an obj_id");
+    // Canonical only: "05" and "5" would be one object, one entry silently lost.
+    if (!IsCanonicalDecimal(key, 18))
+      Fail(file, "key " + Quoted(key) + " is not an obj_id (decimal digits without sign, spaces or leading zeros)");
+    const long long id = std::strtoll(key.c_str(), nullptr, 10);
     // Checked before narrowing: "4294967298" must not become obj_id 2.
-    if (errno != 0 || id < 1 || id > std::numeric_limits<int>::max()) continue;
+    if (id < 1 || id > std::numeric_limits<int>::max()) continue;
     const int obj_id = static_cast<int>(id);
     if (domain.FindObjectById(obj_id) == nullptr) continue;  // models of other datasets
     const std::string context = "obj_id " + key;
@@ -573,6 +789,7 @@ std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::str
     if (const auto it = entry.find("diameter"); it != entry.end()) {
       const double d = Number(*it, file, context + ": diameter");
       if (d <= 0) Fail(file, context + ": diameter must be positive");
+      NumberIn(*it, 0, kMaxCoordinateMm, file, context + ": diameter", "mm");
       model.diameter = d * 1e-3;
     }
     model.symmetries = ParseSymmetries(entry, file, context);
