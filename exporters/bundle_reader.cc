@@ -390,6 +390,60 @@ fs::path InBundle(const fs::path& root, const std::string& relative) {
   return path;
 }
 
+/// `path` for a message: relative to the bundle's `root` where inside it.
+std::string BundleName(const fs::path& root, const fs::path& path) {
+  const fs::path relative = path.lexically_relative(root);
+  if (relative.empty() || *relative.begin() == "..") return path.string();
+  return relative.string();
+}
+
+/// `body()`, with a std::filesystem error (a link loop, a folder that cannot
+/// be listed) turned into the one-line BundleError naming the file.
+template <class Body>
+auto Guarded(const fs::path& root, Body&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const fs::filesystem_error& e) {
+    Fail(e.path1().empty() ? root.string() : BundleName(root, e.path1()), "cannot be read: " + e.code().message());
+  }
+}
+
+/// camera.json's `key` ("width", "height"): an integer number of pixels in
+/// 1..kMaxImageSide (640.7, -5 and 1e20 are refused; 1e20 cast to int was
+/// undefined behaviour).
+int ImageSide(const json& camera, const char* key) {
+  const double side = Number(Require(camera, key, "camera.json", ""), "camera.json", key);
+  if (!(side >= 1 && side <= kMaxImageSide && side == std::floor(side)))
+    Fail("camera.json", std::string(key) + " is " + FormatNumber(side) + ", expected a whole number of pixels in 1.." +
+                            std::to_string(kMaxImageSide));
+  return static_cast<int>(side);
+}
+
+/// A file of the bundle at a fixed name, checked (InspectFile, InBundle);
+/// nullopt when nothing is there.
+std::optional<fs::path> OptionalFile(const fs::path& root, const std::string& relative) {
+  if (InspectFile(root / relative, relative) == Entry::kAbsent) return std::nullopt;
+  return InBundle(root, relative);
+}
+
+fs::path RequiredFile(const fs::path& root, const std::string& relative) {
+  const auto path = OptionalFile(root, relative);
+  if (!path) Fail(relative, "missing");
+  return *path;
+}
+
+/// Why a demo folder name is no demo id (empty when it is one): letters,
+/// digits, '_', '-' and '.', not starting with '-' (names starting with '.'
+/// are hidden folders, which ListDemos skips).
+std::string DemoIdProblem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  if (name[0] == '-') return "starts with '-'";
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.'))
+      return "has a character other than letters, digits, '_', '-' and '.'";
+  return {};
+}
+
 /// Why `text` is no decimal number (strtod alone takes " 5", "0x3", "inf");
 /// empty when it is one. Underflow (1e-320) is the tiny value it rounds to,
 /// as in JSON; overflow (1e999) is "out of range".
@@ -690,7 +744,7 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
       std::vector<double> values;
       for (const auto& token : tokens) {
         double v = 0;
-        if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + " has " + problem);
+        if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + ": " + problem);
         if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
         values.push_back(v);
       }
@@ -829,19 +883,29 @@ DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* score
 
 // ------------------------------------------------------------------ Bundles
 
+// The readers proper; the public functions wrap them in Guarded.
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root);
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root);
+static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
+                                          PoseSource source);
+
 DomainBundle ReadDomainBundle(const fs::path& root) {
-  if (!fs::is_directory(root)) throw BundleError(root.string() + ": not a dataset folder");
+  return Guarded(root, [&] { return ReadDomainBundleUnguarded(root); });
+}
+
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root) {
+  std::error_code error;
+  if (!fs::is_directory(root, error)) throw BundleError(OneLine(root.string() + ": not a dataset folder", kMaxMessageBytes));
   DomainBundle bundle;
-  bundle.source_json = ReadText(InBundle(root, "domain.json"), "domain.json");
+  bundle.source_json = ReadText(RequiredFile(root, "domain.json"), "domain.json");
   bundle.domain = ParseDomainJson(bundle.source_json, "domain.json");
   Sha256 hash;
   hash.Update(bundle.source_json);
 
   std::map<int, ModelInfo> models;
-  const fs::path info_path = root / "models" / "models_info.json";
-  if (fs::exists(info_path)) {
+  if (const auto info_path = OptionalFile(root, "models/models_info.json")) {
     const std::string file = "models/models_info.json";
-    const std::string text = ReadText(InBundle(root, file), file);
+    const std::string text = ReadText(*info_path, file);
     hash.Update(text);
     models = ParseModelsInfo(text, file, bundle.domain);
   }
@@ -850,15 +914,19 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
     fs::path mesh_path;
     std::string mesh_file;
     if (!object.mesh_file.empty()) {
-      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
       mesh_file = object.mesh_file;
+      // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
+      if (InspectFile(root / mesh_file, mesh_file) == Entry::kAbsent) Fail(mesh_file, "missing (mesh of " + object.name + ")");
+      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
     } else {
       char stem[32];
       std::snprintf(stem, sizeof(stem), "obj_%06d", object.obj_id);
       for (const char* ext : {".ply", ".obj", ".stl", ".off", ".glb", ".gltf", ".dae"}) {
-        if (fs::exists(root / "models" / (std::string(stem) + ext))) {
-          mesh_file = "models/" + std::string(stem) + ext;
-          mesh_path = InBundle(root, mesh_file);
+        // A dangling link or a FIFO under a mesh's name is an error naming it, not "no mesh".
+        const std::string name = "models/" + std::string(stem) + ext;
+        if (const auto path = OptionalFile(root, name)) {
+          mesh_file = name;
+          mesh_path = *path;
           break;
         }
       }
@@ -866,7 +934,6 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
         Fail("models/", "no mesh for " + object.name + " (obj_id " + std::to_string(object.obj_id) + "): expected models/" +
                             stem + ".ply, .obj or .stl");
     }
-    if (!fs::exists(mesh_path)) Fail(mesh_file, "missing (mesh of " + object.name + ")");
     try {
       object.mesh = LoadMesh(mesh_path.string(), 1e-3);
     } catch (const MeshError& e) {
@@ -900,11 +967,27 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
 }
 
 std::vector<std::string> ListDemos(const fs::path& root) {
+  return Guarded(root, [&] { return ListDemosUnguarded(root); });
+}
+
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
   const fs::path demos = root / "demos";
-  if (!fs::is_directory(demos)) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
+  const Entry entry = Inspect(demos, "demos");
+  if (entry == Entry::kAbsent) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
+  if (entry != Entry::kFolder) Fail("demos", "not a folder: a dataset has one folder per demonstration under demos/");
   std::vector<std::string> ids;
-  for (const auto& entry : fs::directory_iterator(demos))
-    if (entry.is_directory()) ids.push_back(entry.path().filename().string());
+  for (const auto& item : fs::directory_iterator(demos)) {
+    const std::string name = item.path().filename().string();
+    // Hidden entries (.ipynb_checkpoints, .DS_Store, .git) are no demos: skipped.
+    if (name.empty() || name[0] == '.') continue;
+    // Files beside the demo folders (a README) are skipped; a dangling link or a loop is an error (Inspect).
+    if (Inspect(item.path(), "demos/" + name) != Entry::kFolder) continue;
+    // The folder name is the demo id (FORMATS.md): it reaches messages, exports and file names.
+    if (const std::string problem = DemoIdProblem(name); !problem.empty())
+      Fail("demos/" + name, "the folder name " + Quoted(name) + " is no demo id: it " + problem +
+                                " (letters, digits, '_', '-' and '.' only, not starting with '-'; rename or remove it)");
+    ids.push_back(name);
+  }
   std::sort(ids.begin(), ids.end());
   // Demo ids are also BOP scene ids (numbers): two folders may not name the same one.
   std::map<long, std::string> by_number;
@@ -919,61 +1002,52 @@ std::vector<std::string> ListDemos(const fs::path& root) {
 }
 
 DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source) {
+  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source); });
+}
+
+static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
+                                          PoseSource source) {
   const fs::path folder = root / "demos" / demo_id;
   const std::string prefix = "demos/" + demo_id + "/";
   DemoBundle bundle;
   Sha256 hash;
 
-  const std::string demo_text = ReadText(InBundle(root, prefix + "demo.json"), prefix + "demo.json");
+  const std::string demo_text = ReadText(RequiredFile(root, prefix + "demo.json"), prefix + "demo.json");
   hash.Update(demo_text);
   DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id, &domain);
 
-  const std::string camera_text = ReadText(InBundle(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
+  const std::string camera_text = ReadText(RequiredFile(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
   hash.Update(camera_text);
   bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames);
 
-  const bool has_gt = fs::exists(folder / "scene_gt.json");
-  const bool has_csv = fs::exists(folder / "poses.csv");
-  bool use_csv = source == PoseSource::kTrackerCsv;
-  if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
-  CameraFramePoses poses;
-  FrameScores scores;
-  if (use_csv) {
-    const std::string text = ReadText(InBundle(root, prefix + "poses.csv"), prefix + "poses.csv");
-    hash.Update("csv");
-    hash.Update(text);
-    char* end = nullptr;
-    const long scene_id = std::strtol(demo_id.c_str(), &end, 10);
-    if (demo_id.empty() || *end != '\0')
-      Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
-    poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
-  } else {
-    const std::string text = ReadText(InBundle(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
-    hash.Update("gt");
-    hash.Update(text);
-    poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
-  }
-  bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
-
+  // The video first: where there is one, its frame count must match num_frames before anything sized
+  // by num_frames is allocated (poses and tracks are dense: a 30-frame demo saying num_frames 1000000
+  // took 10 s and 1.1 GB). Hashed after the poses, in the order of earlier versions.
   // Video: demo.json's "video", else rgb.mp4, else rgb/ frames.
   std::string video_file = info.video;
-  if (video_file.empty() && fs::exists(folder / "rgb.mp4")) video_file = "rgb.mp4";
-  if (video_file.empty() && fs::is_directory(folder / "rgb")) video_file = "rgb";
+  if (video_file.empty() && Inspect(folder / "rgb.mp4", prefix + "rgb.mp4") != Entry::kAbsent) video_file = "rgb.mp4";
+  if (video_file.empty() && Inspect(folder / "rgb", prefix + "rgb") == Entry::kFolder) video_file = "rgb";
   int width = 0, height = 0;
   if (!video_file.empty()) {
-    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
     const std::string file = prefix + video_file;
-    if (!fs::exists(path)) Fail(file, "video is missing");
+    // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
+    std::string kind;
+    const Entry entry = Inspect(folder / video_file, file, &kind);
+    if (entry == Entry::kAbsent) Fail(file, "video is missing");
+    if (entry == Entry::kOther) Fail(file, "not a regular file (" + kind + ")");
+    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
     VideoRecord video;
     video.path = path.string();
-    if (fs::is_directory(path)) {
+    if (entry == Entry::kFolder) {
       // An image sequence rgb/000000.png ...: export and render read its frames in order.
       int count = 0;
-      for (const auto& entry : fs::directory_iterator(path))
-        if (entry.path().extension() == ".png") ++count;  // only PNG frames are read (FORMATS.md)
+      for (const auto& item : fs::directory_iterator(path))
+        if (item.path().extension() == ".png") ++count;  // only PNG frames are read (FORMATS.md)
       video.frame_count = count;
       video.codec = "images";
       video.fps = info.fps;
+      if (InspectFile(path / "000000.png", file + "/000000.png") == Entry::kAbsent)
+        Fail(file, "image sequence does not open (expected 000000.png, 000001.png, ...)");
       cv::Mat first;
       try {
         first = ReadPng((path / "000000.png").string());
@@ -1005,21 +1079,62 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
     if (video.frame_count != info.num_frames)
       Fail(file, "video has " + std::to_string(video.frame_count) + " frames, demo.json says num_frames " +
                      std::to_string(info.num_frames));
-    hash.Update(video.sha256);
     width = video.width;
     height = video.height;
-    info.video = video_file;
     bundle.video = video;
   }
-  if (width == 0 && fs::exists(root / "camera.json")) {
-    const json camera = ParseJson(ReadText(InBundle(root, "camera.json"), "camera.json"), "camera.json");
-    width = static_cast<int>(Number(Require(camera, "width", "camera.json", ""), "camera.json", "width"));
-    height = static_cast<int>(Number(Require(camera, "height", "camera.json", ""), "camera.json", "height"));
+
+  // Present means a regular file (or a link to one): a dangling scene_gt.json link is an error, not a
+  // silent fallback to the tracker's poses.csv.
+  const auto gt_path = OptionalFile(root, prefix + "scene_gt.json");
+  const auto csv_path = OptionalFile(root, prefix + "poses.csv");
+  const bool has_gt = gt_path.has_value();
+  const bool has_csv = csv_path.has_value();
+  bool use_csv = source == PoseSource::kTrackerCsv;
+  if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
+  CameraFramePoses poses;
+  FrameScores scores;
+  if (use_csv) {
+    const std::string text = ReadText(csv_path ? *csv_path : RequiredFile(root, prefix + "poses.csv"), prefix + "poses.csv");
+    hash.Update("csv");
+    hash.Update(text);
+    char* end = nullptr;
+    const long scene_id = std::strtol(demo_id.c_str(), &end, 10);
+    if (demo_id.empty() || *end != '\0')
+      Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
+    poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
+  } else {
+    const std::string text = ReadText(gt_path ? *gt_path : RequiredFile(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
+    hash.Update("gt");
+    hash.Update(text);
+    poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
+  }
+  bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
+  if (bundle.video) {
+    hash.Update(bundle.video->sha256);
+    info.video = video_file;
+  }
+
+  if (width == 0) {
+    if (const auto camera_path = OptionalFile(root, "camera.json")) {
+      const json camera = ParseJson(ReadText(*camera_path, "camera.json"), "camera.json");
+      width = ImageSide(camera, "width");
+      height = ImageSide(camera, "height");
+    }
   }
   if (width == 0) {
+    // FORMATS.md: without a video or camera.json the image is 2·cx × 2·cy.
     const auto& K = bundle.camera.frames.front().K;
-    width = static_cast<int>(std::lround(2 * K(0, 2)));
-    height = static_cast<int>(std::lround(2 * K(1, 2)));
+    const double w = 2 * K(0, 2), h = 2 * K(1, 2);
+    if (!(std::lround(w) >= 1 && std::lround(w) <= kMaxImageSide && std::lround(h) >= 1 &&
+          std::lround(h) <= kMaxImageSide))
+      Fail(prefix + "scene_camera.json",
+           "frame \"0\": cam_K's cx " + FormatNumber(K(0, 2)) + " and cy " + FormatNumber(K(1, 2)) +
+               " make an image of 2·cx × 2·cy = " + FormatNumber(w) + " × " + FormatNumber(h) +
+               " pixels, expected 1.." + std::to_string(kMaxImageSide) +
+               " each (the image size comes from cam_K without a video or camera.json)");
+    width = static_cast<int>(std::lround(w));
+    height = static_cast<int>(std::lround(h));
   }
   bundle.camera.width = width;
   bundle.camera.height = height;
