@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -145,8 +146,9 @@ std::string ReadText(const fs::path& path, const std::string& file) {
 }
 
 /// Refuses a key that appears twice in one object, wherever it is (nlohmann
-/// would keep the last silently: {"fps": -1, "fps": 30}). One set of keys per
-/// open object: linear in the size of the file.
+/// would keep the last silently: {"fps": -1, "fps": 30}). One hash set of
+/// (object, key) for the file: linear in its size, and a million levels of
+/// nesting cost a million small stack entries, not a million sets.
 class DuplicateKeyCheck {
  public:
   explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
@@ -154,11 +156,11 @@ class DuplicateKeyCheck {
     switch (event) {
       case json::parse_event_t::object_start:
         CountElement();
-        frames_.push_back({true, 0, {}, {}});
+        frames_.push_back({true, 0, objects_++, {}});
         break;
       case json::parse_event_t::array_start:
         CountElement();
-        frames_.push_back({false, 0, {}, {}});
+        frames_.push_back({false, 0, 0, {}});
         break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
@@ -167,7 +169,7 @@ class DuplicateKeyCheck {
       case json::parse_event_t::key: {
         if (frames_.empty() || !frames_.back().object) break;
         std::string key = parsed.get<std::string>();
-        if (!frames_.back().keys.insert(key).second) {
+        if (!seen_.insert(std::to_string(frames_.back().serial) + '\0' + key).second) {
           std::string where;
           for (size_t i = 0; i + 1 < frames_.size(); ++i)
             where += frames_[i].object ? (where.empty() ? "" : ".") + frames_[i].key
@@ -191,11 +193,14 @@ class DuplicateKeyCheck {
   struct Frame {
     bool object;
     size_t count;  ///< arrays: elements so far
+    size_t serial;  ///< objects: which object of the file
     std::string key;  ///< objects: the current key
-    std::unordered_set<std::string> keys;
   };
   const std::string& file_;
-  std::vector<Frame> frames_;
+  std::vector<Frame> frames_;  ///< the open objects and arrays, outermost first
+  size_t objects_ = 0;
+  std::unordered_set<std::string> seen_;  ///< "serial\0key" of every key so far: one set, no set per object
+
 };
 
 json ParseJson(const std::string& text, const std::string& file) {
@@ -449,6 +454,12 @@ std::string DemoIdProblem(const std::string& name) {
 /// as in JSON; overflow (1e999) is "out of range".
 std::string DoubleProblem(const std::string& text, double* value) {
   if (text.empty()) return "is empty, not a number";
+  std::string word = text.substr(text[0] == '-' || text[0] == '+' ? 1 : 0);
+  std::transform(word.begin(), word.end(), word.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (word == "nan" || word == "inf" || word == "infinity") {  // the caller says "not finite"
+    *value = std::strtod(text.c_str(), nullptr);
+    return {};
+  }
   if (text.find_first_not_of("0123456789+-.eE") != std::string::npos || text.find_first_of("0123456789") == std::string::npos)
     return Quoted(text) + " is not a decimal number";
   char* end = nullptr;
@@ -517,7 +528,9 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   const json& regions = Require(root, "regions", file, "");
   if (!regions.is_object()) Fail(file, "regions must be an object of name → polygon, found " + std::string(TypeName(regions)));
   for (const auto& [name, polygon_json] : regions.items()) {
-    if (!IsAtomName(name)) Fail(file, "regions: " + Quoted(name) + " is not a region name: " + NameRule("regions"));
+    if (!IsAtomName(name))
+      Fail(file, "regions: " + Quoted(name) +
+                     " is not a region name: letters, digits, '_', '-' and '.' only (as region_predicates name them)");
     const std::string context = "regions." + name;
     if (!polygon_json.is_array()) Fail(file, context + " must be an array of [x, y] points");
     Region region;

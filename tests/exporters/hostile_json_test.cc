@@ -75,7 +75,8 @@ TEST(HostileJson, MegabyteStringsGiveOneShortLine) {
   EXPECT_TRUE(StartsWith(long_key, "domain.json: regions.xxxx")) << long_key.substr(0, 200);
   EXPECT_LE(long_key.size(), 503u);
   EXPECT_EQ(DomainError(domain_with_region("a\\nb")),  // the JSON escape: the key holds a newline
-            "domain.json: regions.a\\x0Ab: a polygon needs at least 3 vertices, found 2");
+            "domain.json: regions: \"a\\nb\" is not a region name: letters, digits, '_', '-' and '.' only (as "
+            "region_predicates name them)");
 }
 
 }  // namespace
