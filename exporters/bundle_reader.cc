@@ -11,12 +11,19 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
+#include <unordered_set>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace motive {
 namespace {
@@ -55,17 +62,150 @@ std::string NameRule(const std::string& named) {
 
 std::string Prefix(const std::string& context) { return context.empty() ? std::string() : context + ": "; }
 
-std::string ReadText(const fs::path& path, const std::string& file) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(file, fs::exists(path) ? "cannot be read" : "missing");
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
+std::string Quoted(const std::string& text);
+
+// Bounds on what a bundle may say. Beyond them a number is no measurement but
+// a typo or an attack (1e300 mm overflows the maths downstream into Inf/NaN
+// that the project file would store and every later command trip over).
+constexpr double kMaxCoordinateM = 1e4;            ///< |table, region, offset, translation| (10 km)
+constexpr double kMaxCoordinateMm = kMaxCoordinateM * 1e3;  ///< the same at the file boundary (BOP: mm)
+constexpr double kMinFps = 1e-3;                   ///< one frame in 1000 s
+constexpr double kMaxFps = 1e4;                    ///< 10000 frames a second
+constexpr double kMaxSeconds = 1e6;                ///< cook_seconds: about 11 days
+constexpr double kMaxPixels = 1e7;                 ///< |cam_K entries|, pixels
+constexpr int kMaxImageSide = 65536;               ///< image width and height, pixels
+
+/// What is at a path of the bundle, without opening it (a FIFO would block).
+enum class Entry { kAbsent, kFile, kFolder, kOther };
+
+/// `path` (named `name` in messages) after following links: kAbsent only when
+/// nothing is there, not even a link. A dangling link, a link loop or an entry
+/// that cannot be examined is an error naming it, not "absent" (a dangling
+/// scene_gt.json must not make the import fall back to poses.csv). kOther
+/// (FIFO, socket, device) comes with what it is in `*kind`.
+Entry Inspect(const fs::path& path, const std::string& name, std::string* kind = nullptr) {
+  std::error_code error;
+  const fs::file_status link = fs::symlink_status(path, error);
+  if (link.type() == fs::file_type::not_found) return Entry::kAbsent;
+  if (error) Fail(name, "cannot be read: " + error.message());
+  const fs::file_status target = fs::status(path, error);
+  if (target.type() == fs::file_type::not_found && link.type() == fs::file_type::symlink) {
+    std::error_code ignored;
+    Fail(name, "is a link to " + Quoted(fs::read_symlink(path, ignored).string()) + ", which does not exist");
+  }
+  if (error) Fail(name, "cannot be read: " + error.message());  // e.g. too many levels of symbolic links
+  switch (target.type()) {
+    case fs::file_type::regular: return Entry::kFile;
+    case fs::file_type::directory: return Entry::kFolder;
+    case fs::file_type::fifo: if (kind) *kind = "a FIFO"; break;
+    case fs::file_type::socket: if (kind) *kind = "a socket"; break;
+    case fs::file_type::block: if (kind) *kind = "a block device"; break;
+    case fs::file_type::character: if (kind) *kind = "a character device"; break;
+    default: if (kind) *kind = "of an unknown kind"; break;
+  }
+  return Entry::kOther;
 }
+
+/// Inspect for what must be a regular file when present: a folder, a FIFO or
+/// a device is an error naming it. (render/mesh_io.cc's CheckMeshFile does
+/// the same for meshes; reasoning/, the one module below both, does no I/O.)
+Entry InspectFile(const fs::path& path, const std::string& name) {
+  std::string kind;
+  const Entry entry = Inspect(path, name, &kind);
+  if (entry == Entry::kFolder) Fail(name, "is a folder, not a file");
+  if (entry == Entry::kOther) Fail(name, "not a regular file (" + kind + ")");
+  return entry;
+}
+
+/// The whole file. Opened without blocking and checked once more on the open
+/// descriptor: a FIFO swapped in after InspectFile must not hang the import.
+std::string ReadText(const fs::path& path, const std::string& file) {
+  if (InspectFile(path, file) == Entry::kAbsent) Fail(file, "missing");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) Fail(file, std::string("cannot be read: ") + std::strerror(errno));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    Fail(file, "not a regular file");
+  }
+  std::string text;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      Fail(file, std::string("cannot be read: ") + std::strerror(saved));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return text;
+}
+
+/// Refuses a key that appears twice in one object, wherever it is (nlohmann
+/// would keep the last silently: {"fps": -1, "fps": 30}). One hash set of
+/// (object, key) for the file: linear in its size, and a million levels of
+/// nesting cost a million small stack entries, not a million sets.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+        CountElement();
+        frames_.push_back({true, 0, objects_++, {}});
+        break;
+      case json::parse_event_t::array_start:
+        CountElement();
+        frames_.push_back({false, 0, 0, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        if (frames_.empty() || !frames_.back().object) break;
+        std::string key = parsed.get<std::string>();
+        if (!seen_.insert(std::to_string(frames_.back().serial) + '\0' + key).second) {
+          std::string where;
+          for (size_t i = 0; i + 1 < frames_.size(); ++i)
+            where += frames_[i].object ? (where.empty() ? "" : ".") + frames_[i].key
+                                       : "[" + std::to_string(frames_[i].count - 1) + "]";
+          Fail(file_, Prefix(where) + "key " + Quoted(key) + " appears twice (a key may be given once)");
+        }
+        frames_.back().key = std::move(key);
+        break;
+      }
+      case json::parse_event_t::value:
+        CountElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  void CountElement() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+  }
+  struct Frame {
+    bool object;
+    size_t count;  ///< arrays: elements so far
+    size_t serial;  ///< objects: which object of the file
+    std::string key;  ///< objects: the current key
+  };
+  const std::string& file_;
+  std::vector<Frame> frames_;  ///< the open objects and arrays, outermost first
+  size_t objects_ = 0;
+  std::unordered_set<std::string> seen_;  ///< "serial\0key" of every key so far: one set, no set per object
+
+};
 
 json ParseJson(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeyCheck(file));
   } catch (const json::exception& e) {
     std::string what = e.what();
     const auto colon = what.find("] ");  // drop nlohmann's "[json.exception.parse_error.101] "
@@ -88,6 +228,20 @@ json ParseJson(const std::string& text, const std::string& file) {
 }
 
 const char* TypeName(const json& value) { return value.type_name(); }
+
+/// A number for a message: 6 significant digits (1e+300, 0.001, 640.7).
+std::string FormatNumber(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+/// Whether `text` is a number in canonical decimal: digits only, no sign, no
+/// leading zero (but "0"), no spaces; at most `max_digits` digits.
+bool IsCanonicalDecimal(const std::string& text, size_t max_digits) {
+  if (text.empty() || text.size() > max_digits || (text[0] == '0' && text.size() > 1)) return false;
+  return std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
 
 /// `text` as a JSON string for a one-line message: quoted, control
 /// characters escaped, cut after 80 bytes.
@@ -134,6 +288,26 @@ std::vector<double> Numbers(const json& value, size_t expected, const std::strin
   return out;
 }
 
+/// `values` (Numbers' result) each within ±`limit` (`unit` for the message).
+const std::vector<double>& Bounded(const std::vector<double>& values, double limit, const char* unit,
+                                   const std::string& file, const std::string& context, const std::string& key) {
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!(std::abs(values[i]) <= limit))
+      Fail(file, Prefix(context) + key + "[" + std::to_string(i) + "] is " + FormatNumber(values[i]) +
+                     ", beyond ±" + FormatNumber(limit) + " " + unit);
+  return values;
+}
+
+/// Number(), also within [low, high].
+double NumberIn(const json& value, double low, double high, const std::string& file, const std::string& what,
+                const std::string& unit) {
+  const double number = Number(value, file, what);
+  if (!(number >= low && number <= high))
+    Fail(file, what + " is " + FormatNumber(number) + ", expected " + FormatNumber(low) + ".." + FormatNumber(high) +
+                   (unit.empty() ? "" : " " + unit));
+  return number;
+}
+
 std::string String(const json& value, const std::string& file, const std::string& what) {
   if (!value.is_string()) Fail(file, what + " must be a string, found " + TypeName(value));
   return value.get<std::string>();
@@ -143,11 +317,17 @@ Eigen::Matrix3d Rotation(const std::vector<double>& r, const std::string& file, 
                          const std::string& key) {
   Eigen::Matrix3d R;
   R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  // A rotation's entries lie in [-1, 1]: refused first, so that RᵀR of 1e300s
+  // cannot overflow into Inf − Inf = NaN, which no comparison would catch.
+  for (size_t i = 0; i < 9; ++i)
+    if (!(std::abs(r[i]) <= 1 + 1e-3))
+      Fail(file, Prefix(context) + key + " is not a rotation: entry " + std::to_string(i) + " is " +
+                     FormatNumber(r[i]) + ", beyond ±1");
   const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (error > 1e-3)
+  if (!(error <= 1e-3))
     Fail(file, Prefix(context) + key + " is not a rotation: |RᵀR − I| = " + std::to_string(error) +
                    " exceeds 1e-3");
-  if (R.determinant() < 0) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
+  if (!(R.determinant() > 0)) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
   // Re-orthonormalize within tolerance so later maths sees an exact rotation.
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
@@ -162,11 +342,10 @@ Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const std::vector<double>& t_mm
 
 /// Parses a frame key "17" of a BOP scene file; must be within [0, num_frames).
 int FrameKey(const std::string& key, int num_frames, const std::string& file) {
-  char* end = nullptr;
-  errno = 0;
-  const long frame = std::strtol(key.c_str(), &end, 10);
-  if (key.empty() || end != key.c_str() + key.size() || errno != 0)
-    Fail(file, "frame key \"" + key + "\" is not a frame index");
+  // Canonical only: "05", " 5" and "+5" would all be frame 5, silently merged.
+  if (!IsCanonicalDecimal(key, 9))
+    Fail(file, "frame key " + Quoted(key) + " is not a frame index (decimal digits without sign, spaces or leading zeros)");
+  const long frame = std::strtol(key.c_str(), nullptr, 10);
   if (frame < 0 || frame >= num_frames)
     Fail(file, "frame \"" + key + "\" is outside 0.." + std::to_string(num_frames - 1) + " (num_frames " +
                    std::to_string(num_frames) + " in demo.json)");
@@ -216,12 +395,91 @@ fs::path InBundle(const fs::path& root, const std::string& relative) {
   return path;
 }
 
-bool ParseDouble(const std::string& text, double* value) {
-  if (text.empty()) return false;
+/// `path` for a message: relative to the bundle's `root` where inside it.
+std::string BundleName(const fs::path& root, const fs::path& path) {
+  const fs::path relative = path.lexically_relative(root);
+  if (relative.empty() || *relative.begin() == "..") return path.string();
+  return relative.string();
+}
+
+/// `body()`, with a std::filesystem error (a link loop, a folder that cannot
+/// be listed) turned into the one-line BundleError naming the file.
+template <class Body>
+auto Guarded(const fs::path& root, Body&& body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const fs::filesystem_error& e) {
+    Fail(e.path1().empty() ? root.string() : BundleName(root, e.path1()), "cannot be read: " + e.code().message());
+  }
+}
+
+/// camera.json's `key` ("width", "height"): an integer number of pixels in
+/// 1..kMaxImageSide (640.7, -5 and 1e20 are refused; 1e20 cast to int was
+/// undefined behaviour).
+int ImageSide(const json& camera, const char* key) {
+  const double side = Number(Require(camera, key, "camera.json", ""), "camera.json", key);
+  if (!(side >= 1 && side <= kMaxImageSide && side == std::floor(side)))
+    Fail("camera.json", std::string(key) + " is " + FormatNumber(side) + ", expected a whole number of pixels in 1.." +
+                            std::to_string(kMaxImageSide));
+  return static_cast<int>(side);
+}
+
+/// A file of the bundle at a fixed name, checked (InspectFile, InBundle);
+/// nullopt when nothing is there.
+std::optional<fs::path> OptionalFile(const fs::path& root, const std::string& relative) {
+  if (InspectFile(root / relative, relative) == Entry::kAbsent) return std::nullopt;
+  return InBundle(root, relative);
+}
+
+fs::path RequiredFile(const fs::path& root, const std::string& relative) {
+  const auto path = OptionalFile(root, relative);
+  if (!path) Fail(relative, "missing");
+  return *path;
+}
+
+/// Why a demo folder name is no demo id (empty when it is one): letters,
+/// digits, '_', '-' and '.', not starting with '-' (names starting with '.'
+/// are hidden folders, which ListDemos skips).
+std::string DemoIdProblem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  if (name[0] == '-') return "starts with '-'";
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.'))
+      return "has a character other than letters, digits, '_', '-' and '.'";
+  return {};
+}
+
+/// Why `text` is no decimal number (strtod alone takes " 5", "0x3", "inf");
+/// empty when it is one. Underflow (1e-320) is the tiny value it rounds to,
+/// as in JSON; overflow (1e999) is "out of range".
+std::string DoubleProblem(const std::string& text, double* value) {
+  if (text.empty()) return "is empty, not a number";
+  std::string word = text.substr(text[0] == '-' || text[0] == '+' ? 1 : 0);
+  std::transform(word.begin(), word.end(), word.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (word == "nan" || word == "inf" || word == "infinity") {  // the caller says "not finite"
+    *value = std::strtod(text.c_str(), nullptr);
+    return {};
+  }
+  if (text.find_first_not_of("0123456789+-.eE") != std::string::npos || text.find_first_of("0123456789") == std::string::npos)
+    return Quoted(text) + " is not a decimal number";
   char* end = nullptr;
   errno = 0;
   *value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno == 0;
+  if (end != text.c_str() + text.size()) return Quoted(text) + " is not a decimal number";
+  if (errno == ERANGE && !std::isfinite(*value)) return Quoted(text) + " is out of range (beyond ±1.8e308)";
+  return {};
+}
+
+/// Why `text` is no decimal integer ("-" and digits only: "0x3", "3.0" and
+/// "1e2" are not); empty when it is one, in `*value`.
+std::string IntegerProblem(const std::string& text, long long* value) {
+  const size_t digits = text.size() - (!text.empty() && text[0] == '-' ? 1 : 0);
+  if (digits == 0 || text.find_first_not_of("0123456789", text.size() - digits) != std::string::npos)
+    return Quoted(text) + " is not a decimal integer";
+  errno = 0;
+  *value = std::strtoll(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return Quoted(text) + " is out of range";
+  return {};
 }
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {
@@ -258,8 +516,10 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   if (root.contains("name")) domain.name = String(root["name"], file, "name");
 
   const json& table = Require(root, "table", file, "");
-  const auto table_min = Numbers(Require(table, "min", file, "table"), 2, file, "table", "min");
-  const auto table_max = Numbers(Require(table, "max", file, "table"), 2, file, "table", "max");
+  const auto table_min =
+      Bounded(Numbers(Require(table, "min", file, "table"), 2, file, "table", "min"), kMaxCoordinateM, "m", file, "table", "min");
+  const auto table_max =
+      Bounded(Numbers(Require(table, "max", file, "table"), 2, file, "table", "max"), kMaxCoordinateM, "m", file, "table", "max");
   domain.table_min = Eigen::Vector2d(table_min[0], table_min[1]);
   domain.table_max = Eigen::Vector2d(table_max[0], table_max[1]);
   if (!(domain.table_max.array() > domain.table_min.array()).all())
@@ -268,12 +528,16 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   const json& regions = Require(root, "regions", file, "");
   if (!regions.is_object()) Fail(file, "regions must be an object of name → polygon, found " + std::string(TypeName(regions)));
   for (const auto& [name, polygon_json] : regions.items()) {
+    if (!IsAtomName(name))
+      Fail(file, "regions: " + Quoted(name) +
+                     " is not a region name: letters, digits, '_', '-' and '.' only (as region_predicates name them)");
     const std::string context = "regions." + name;
     if (!polygon_json.is_array()) Fail(file, context + " must be an array of [x, y] points");
     Region region;
     region.name = name;
     for (size_t i = 0; i < polygon_json.size(); ++i) {
-      const auto xy = Numbers(polygon_json[i], 2, file, context, "vertex " + std::to_string(i));
+      const std::string vertex = "vertex " + std::to_string(i);
+      const auto xy = Bounded(Numbers(polygon_json[i], 2, file, context, vertex), kMaxCoordinateM, "m", file, context, vertex);
       region.polygon.emplace_back(xy[0], xy[1]);
     }
     CheckSimplePolygon(region.polygon, file, context);
@@ -323,7 +587,10 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
       if (!spec[flag].is_boolean()) Fail(file, context + "." + flag + " must be true or false, found " + TypeName(spec[flag]));
       (std::string(flag) == "ingredient" ? object.ingredient : object.container) = spec[flag].get<bool>();
     }
-    if (spec.contains("mesh")) object.mesh_file = String(spec["mesh"], file, context + ".mesh");
+    if (spec.contains("mesh")) {
+      object.mesh_file = String(spec["mesh"], file, context + ".mesh");
+      if (object.mesh_file.empty()) Fail(file, context + ".mesh is empty (name a mesh file, or leave the key out)");
+    }
     domain.objects.push_back(std::move(object));
   }
   std::sort(domain.objects.begin(), domain.objects.end(),
@@ -332,6 +599,7 @@ Domain ParseDomainJson(const std::string& text, const std::string& file) {
   if (root.contains("cook_seconds")) {
     domain.cook_seconds = Number(root["cook_seconds"], file, "cook_seconds");
     if (domain.cook_seconds < 0) Fail(file, "cook_seconds must not be negative");
+    domain.cook_seconds = NumberIn(root["cook_seconds"], 0, kMaxSeconds, file, "cook_seconds", "s");
   }
   return domain;
 }
@@ -344,6 +612,7 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
   info.id = demo_id;
   info.fps = Number(Require(root, "fps", file, ""), file, "fps");
   if (info.fps <= 0) Fail(file, "fps must be positive");
+  info.fps = NumberIn(root["fps"], kMinFps, kMaxFps, file, "fps", "frames a second");
   const json& frames = Require(root, "num_frames", file, "");
   if (!frames.is_number_integer()) Fail(file, "num_frames must be an integer, found " + std::string(TypeName(frames)));
   if (frames.get<int64_t>() <= 0 || frames.get<int64_t>() > 10'000'000) Fail(file, "num_frames must be in 1..10000000");
@@ -372,7 +641,10 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
     if (domain && !domain->FindObject(info.blocking_object))
       Fail(file, "blocking_object " + Quoted(info.blocking_object) + " is not an object of domain.json");
   }
-  if (root.contains("video")) info.video = String(root["video"], file, "video");
+  if (root.contains("video")) {
+    info.video = String(root["video"], file, "video");
+    if (info.video.empty()) Fail(file, "video is empty (name the video in the demo folder, or leave the key out)");
+  }
   return info;
 }
 
@@ -387,10 +659,12 @@ DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, in
     const auto K = Numbers(Require(entry, "cam_K", file, context), 9, file, context, "cam_K");
     camera.K << K[0], K[1], K[2], K[3], K[4], K[5], K[6], K[7], K[8];
     if (K[0] <= 0 || K[4] <= 0) Fail(file, context + ": cam_K must have positive focal lengths");
+    Bounded(K, kMaxPixels, "pixels", file, context, "cam_K");
     if (std::abs(K[6]) > 1e-9 || std::abs(K[7]) > 1e-9 || std::abs(K[8] - 1) > 1e-9)
       Fail(file, context + ": cam_K's last row must be 0 0 1");
     const auto R = Numbers(Require(entry, "cam_R_w2c", file, context), 9, file, context, "cam_R_w2c");
-    const auto t = Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c");
+    const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c"),
+                           kMaxCoordinateMm, "mm", file, context, "cam_t_w2c");
     camera.X_CW = Pose(Rotation(R, file, context, "cam_R_w2c"), t);
     frames[frame] = camera;
   }
@@ -430,6 +704,7 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
       const auto R = Numbers(Require(entry, "cam_R_m2c", file, context), 9, file, context, "cam_R_m2c");
       const auto t = Numbers(Require(entry, "cam_t_m2c", file, context), 3, file, context, "cam_t_m2c");
       if (t[0] == -1 && t[1] == -1 && t[2] == -1) continue;  // BOP: not observed
+      Bounded(t, kMaxCoordinateMm, "mm", file, context, "cam_t_m2c");
       if (poses[static_cast<size_t>(frame)].count(obj_id)) Fail(file, context + ": listed twice in the frame");
       poses[static_cast<size_t>(frame)][obj_id] = Pose(Rotation(R, file, context, "cam_R_m2c"), t);
     }
@@ -459,13 +734,14 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
     }
     if (fields.size() != header.size())
       Fail(file, where + ": " + std::to_string(fields.size()) + " fields, expected 7");
-    double scene = 0, im = 0, obj = 0, score = 0;
-    if (!ParseDouble(fields[0], &scene) || scene != std::floor(scene)) Fail(file, where + ": scene_id is not an integer");
-    if (!ParseDouble(fields[1], &im) || im != std::floor(im)) Fail(file, where + ": im_id is not an integer");
-    if (!ParseDouble(fields[2], &obj) || obj != std::floor(obj)) Fail(file, where + ": obj_id is not an integer");
-    if (!ParseDouble(fields[3], &score) || !std::isfinite(score)) Fail(file, where + ": score is not a finite number");
-    // Compared as doubles: casting an arbitrary number to an integer type is undefined behaviour.
-    if (scene != static_cast<double>(scene_id))
+    long long scene = 0, im = 0, obj = 0;
+    double score = 0;
+    if (auto problem = IntegerProblem(fields[0], &scene); !problem.empty()) Fail(file, where + ": scene_id " + problem);
+    if (auto problem = IntegerProblem(fields[1], &im); !problem.empty()) Fail(file, where + ": im_id " + problem);
+    if (auto problem = IntegerProblem(fields[2], &obj); !problem.empty()) Fail(file, where + ": obj_id " + problem);
+    if (auto problem = DoubleProblem(fields[3], &score); !problem.empty()) Fail(file, where + ": score " + problem);
+    if (!std::isfinite(score)) Fail(file, where + ": score is not a finite number");
+    if (scene != static_cast<long long>(scene_id))
       Fail(file, where + ": scene_id " + fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
     if (im < 0 || im >= num_frames)
       Fail(file, where + ": im_id " + fields[1] + " is outside 0.." + std::to_string(num_frames - 1));
@@ -481,14 +757,14 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
       std::vector<double> values;
       for (const auto& token : tokens) {
         double v = 0;
-        if (!ParseDouble(token, &v)) Fail(file, where + ": " + name + " has \"" + token + "\", not a number");
+        if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + ": " + problem);
         if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
         values.push_back(v);
       }
       return values;
     };
     const auto R = numbers(fields[4], 9, "R");
-    const auto t = numbers(fields[5], 3, "t");
+    const auto t = Bounded(numbers(fields[5], 3, "t"), kMaxCoordinateMm, "mm", file, where, "t");
     const Eigen::Matrix3d rotation = Rotation(R, file, where, "R");
     const size_t frame = static_cast<size_t>(im);
     auto it = best[frame].find(obj_id);
@@ -517,10 +793,16 @@ ObjectSymmetries ParseSymmetries(const json& entry, const std::string& file, con
       const auto axis = Numbers(Require(item, "axis", file, context + ": " + key), 3, file, context, key + ".axis");
       ContinuousSymmetry symmetry;
       symmetry.axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);
-      if (!(symmetry.axis.norm() > 1e-9)) Fail(file, context + ": " + key + ".axis is zero");
-      symmetry.axis.normalize();
+      // stableNorm: norm() of [0, 0, 1e300] overflows to Inf and would normalize the axis to zero.
+      const double norm = symmetry.axis.stableNorm();
+      if (!(norm > 1e-9)) Fail(file, context + ": " + key + ".axis is zero");
+      if (!std::isfinite(norm)) Fail(file, context + ": " + key + ".axis has no finite length");
+      symmetry.axis /= norm;
+      if (!symmetry.axis.allFinite() || !(std::abs(symmetry.axis.norm() - 1) < 1e-9))
+        Fail(file, context + ": " + key + ".axis does not normalize to a unit vector");
       if (const auto offset = item.find("offset"); offset != item.end()) {
-        const auto mm = Numbers(*offset, 3, file, context, key + ".offset");
+        const auto mm = Bounded(Numbers(*offset, 3, file, context, key + ".offset"), kMaxCoordinateMm, "mm", file,
+                                context, key + ".offset");
         symmetry.offset = Eigen::Vector3d(mm[0], mm[1], mm[2]) * 1e-3;
       }
       symmetries.continuous.push_back(symmetry);
@@ -543,6 +825,7 @@ ObjectSymmetries ParseSymmetries(const json& entry, const std::string& file, con
       }
       const std::vector<double> r = {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]};
       const Eigen::Matrix3d R = Rotation(r, file, context, key + " (its 3×3 part)");
+      Bounded({m[3], m[7], m[11]}, kMaxCoordinateMm, "mm", file, context, key + " (its translation)");
       const Eigen::Vector3d t_mm(m[3], m[7], m[11]);
       // The identity is no symmetry worth keeping (some files list it).
       if ((R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 && t_mm.norm() < 1e-6) continue;
@@ -559,12 +842,12 @@ std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::str
   if (!info.is_object()) Fail(file, "expected an object of obj_id → model info, found " + std::string(TypeName(info)));
   std::map<int, ModelInfo> models;
   for (const auto& [key, entry] : info.items()) {
-    char* end = nullptr;
-    errno = 0;
-    const long id = std::strtol(key.c_str(), &end, 10);
-    if (key.empty() || *end != '\0') Fail(file, "key \"" + key + "\" is not an obj_id");
+    // Canonical only: "05" and "5" would be one object, one entry silently lost.
+    if (!IsCanonicalDecimal(key, 18))
+      Fail(file, "key " + Quoted(key) + " is not an obj_id (decimal digits without sign, spaces or leading zeros)");
+    const long long id = std::strtoll(key.c_str(), nullptr, 10);
     // Checked before narrowing: "4294967298" must not become obj_id 2.
-    if (errno != 0 || id < 1 || id > std::numeric_limits<int>::max()) continue;
+    if (id < 1 || id > std::numeric_limits<int>::max()) continue;
     const int obj_id = static_cast<int>(id);
     if (domain.FindObjectById(obj_id) == nullptr) continue;  // models of other datasets
     const std::string context = "obj_id " + key;
@@ -573,6 +856,7 @@ std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::str
     if (const auto it = entry.find("diameter"); it != entry.end()) {
       const double d = Number(*it, file, context + ": diameter");
       if (d <= 0) Fail(file, context + ": diameter must be positive");
+      NumberIn(*it, 0, kMaxCoordinateMm, file, context + ": diameter", "mm");
       model.diameter = d * 1e-3;
     }
     model.symmetries = ParseSymmetries(entry, file, context);
@@ -612,19 +896,29 @@ DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* score
 
 // ------------------------------------------------------------------ Bundles
 
+// The readers proper; the public functions wrap them in Guarded.
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root);
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root);
+static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
+                                          PoseSource source);
+
 DomainBundle ReadDomainBundle(const fs::path& root) {
-  if (!fs::is_directory(root)) throw BundleError(root.string() + ": not a dataset folder");
+  return Guarded(root, [&] { return ReadDomainBundleUnguarded(root); });
+}
+
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root) {
+  std::error_code error;
+  if (!fs::is_directory(root, error)) throw BundleError(OneLine(root.string() + ": not a dataset folder", kMaxMessageBytes));
   DomainBundle bundle;
-  bundle.source_json = ReadText(InBundle(root, "domain.json"), "domain.json");
+  bundle.source_json = ReadText(RequiredFile(root, "domain.json"), "domain.json");
   bundle.domain = ParseDomainJson(bundle.source_json, "domain.json");
   Sha256 hash;
   hash.Update(bundle.source_json);
 
   std::map<int, ModelInfo> models;
-  const fs::path info_path = root / "models" / "models_info.json";
-  if (fs::exists(info_path)) {
+  if (const auto info_path = OptionalFile(root, "models/models_info.json")) {
     const std::string file = "models/models_info.json";
-    const std::string text = ReadText(InBundle(root, file), file);
+    const std::string text = ReadText(*info_path, file);
     hash.Update(text);
     models = ParseModelsInfo(text, file, bundle.domain);
   }
@@ -633,15 +927,19 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
     fs::path mesh_path;
     std::string mesh_file;
     if (!object.mesh_file.empty()) {
-      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
       mesh_file = object.mesh_file;
+      // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
+      if (InspectFile(root / mesh_file, mesh_file) == Entry::kAbsent) Fail(mesh_file, "missing (mesh of " + object.name + ")");
+      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
     } else {
       char stem[32];
       std::snprintf(stem, sizeof(stem), "obj_%06d", object.obj_id);
       for (const char* ext : {".ply", ".obj", ".stl", ".off", ".glb", ".gltf", ".dae"}) {
-        if (fs::exists(root / "models" / (std::string(stem) + ext))) {
-          mesh_file = "models/" + std::string(stem) + ext;
-          mesh_path = InBundle(root, mesh_file);
+        // A dangling link or a FIFO under a mesh's name is an error naming it, not "no mesh".
+        const std::string name = "models/" + std::string(stem) + ext;
+        if (const auto path = OptionalFile(root, name)) {
+          mesh_file = name;
+          mesh_path = *path;
           break;
         }
       }
@@ -649,7 +947,6 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
         Fail("models/", "no mesh for " + object.name + " (obj_id " + std::to_string(object.obj_id) + "): expected models/" +
                             stem + ".ply, .obj or .stl");
     }
-    if (!fs::exists(mesh_path)) Fail(mesh_file, "missing (mesh of " + object.name + ")");
     try {
       object.mesh = LoadMesh(mesh_path.string(), 1e-3);
     } catch (const MeshError& e) {
@@ -684,11 +981,27 @@ DomainBundle ReadDomainBundle(const fs::path& root) {
 }
 
 std::vector<std::string> ListDemos(const fs::path& root) {
+  return Guarded(root, [&] { return ListDemosUnguarded(root); });
+}
+
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
   const fs::path demos = root / "demos";
-  if (!fs::is_directory(demos)) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
+  const Entry entry = Inspect(demos, "demos");
+  if (entry == Entry::kAbsent) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
+  if (entry != Entry::kFolder) Fail("demos", "not a folder: a dataset has one folder per demonstration under demos/");
   std::vector<std::string> ids;
-  for (const auto& entry : fs::directory_iterator(demos))
-    if (entry.is_directory()) ids.push_back(entry.path().filename().string());
+  for (const auto& item : fs::directory_iterator(demos)) {
+    const std::string name = item.path().filename().string();
+    // Hidden entries (.ipynb_checkpoints, .DS_Store, .git) are no demos: skipped.
+    if (name.empty() || name[0] == '.') continue;
+    // Files beside the demo folders (a README) are skipped; a dangling link or a loop is an error (Inspect).
+    if (Inspect(item.path(), "demos/" + name) != Entry::kFolder) continue;
+    // The folder name is the demo id (FORMATS.md): it reaches messages, exports and file names.
+    if (const std::string problem = DemoIdProblem(name); !problem.empty())
+      Fail("demos/" + name, "the folder name " + Quoted(name) + " is no demo id: it " + problem +
+                                " (letters, digits, '_', '-' and '.' only, not starting with '-'; rename or remove it)");
+    ids.push_back(name);
+  }
   std::sort(ids.begin(), ids.end());
   // Demo ids are also BOP scene ids (numbers): two folders may not name the same one.
   std::map<long, std::string> by_number;
@@ -703,61 +1016,52 @@ std::vector<std::string> ListDemos(const fs::path& root) {
 }
 
 DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source) {
+  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source); });
+}
+
+static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
+                                          PoseSource source) {
   const fs::path folder = root / "demos" / demo_id;
   const std::string prefix = "demos/" + demo_id + "/";
   DemoBundle bundle;
   Sha256 hash;
 
-  const std::string demo_text = ReadText(InBundle(root, prefix + "demo.json"), prefix + "demo.json");
+  const std::string demo_text = ReadText(RequiredFile(root, prefix + "demo.json"), prefix + "demo.json");
   hash.Update(demo_text);
   DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id, &domain);
 
-  const std::string camera_text = ReadText(InBundle(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
+  const std::string camera_text = ReadText(RequiredFile(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
   hash.Update(camera_text);
   bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames);
 
-  const bool has_gt = fs::exists(folder / "scene_gt.json");
-  const bool has_csv = fs::exists(folder / "poses.csv");
-  bool use_csv = source == PoseSource::kTrackerCsv;
-  if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
-  CameraFramePoses poses;
-  FrameScores scores;
-  if (use_csv) {
-    const std::string text = ReadText(InBundle(root, prefix + "poses.csv"), prefix + "poses.csv");
-    hash.Update("csv");
-    hash.Update(text);
-    char* end = nullptr;
-    const long scene_id = std::strtol(demo_id.c_str(), &end, 10);
-    if (demo_id.empty() || *end != '\0')
-      Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
-    poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
-  } else {
-    const std::string text = ReadText(InBundle(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
-    hash.Update("gt");
-    hash.Update(text);
-    poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
-  }
-  bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
-
+  // The video first: where there is one, its frame count must match num_frames before anything sized
+  // by num_frames is allocated (poses and tracks are dense: a 30-frame demo saying num_frames 1000000
+  // took 10 s and 1.1 GB). Hashed after the poses, in the order of earlier versions.
   // Video: demo.json's "video", else rgb.mp4, else rgb/ frames.
   std::string video_file = info.video;
-  if (video_file.empty() && fs::exists(folder / "rgb.mp4")) video_file = "rgb.mp4";
-  if (video_file.empty() && fs::is_directory(folder / "rgb")) video_file = "rgb";
+  if (video_file.empty() && Inspect(folder / "rgb.mp4", prefix + "rgb.mp4") != Entry::kAbsent) video_file = "rgb.mp4";
+  if (video_file.empty() && Inspect(folder / "rgb", prefix + "rgb") == Entry::kFolder) video_file = "rgb";
   int width = 0, height = 0;
   if (!video_file.empty()) {
-    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
     const std::string file = prefix + video_file;
-    if (!fs::exists(path)) Fail(file, "video is missing");
+    // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
+    std::string kind;
+    const Entry entry = Inspect(folder / video_file, file, &kind);
+    if (entry == Entry::kAbsent) Fail(file, "video is missing");
+    if (entry == Entry::kOther) Fail(file, "not a regular file (" + kind + ")");
+    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
     VideoRecord video;
     video.path = path.string();
-    if (fs::is_directory(path)) {
+    if (entry == Entry::kFolder) {
       // An image sequence rgb/000000.png ...: export and render read its frames in order.
       int count = 0;
-      for (const auto& entry : fs::directory_iterator(path))
-        if (entry.path().extension() == ".png") ++count;  // only PNG frames are read (FORMATS.md)
+      for (const auto& item : fs::directory_iterator(path))
+        if (item.path().extension() == ".png") ++count;  // only PNG frames are read (FORMATS.md)
       video.frame_count = count;
       video.codec = "images";
       video.fps = info.fps;
+      if (InspectFile(path / "000000.png", file + "/000000.png") == Entry::kAbsent)
+        Fail(file, "image sequence does not open (expected 000000.png, 000001.png, ...)");
       cv::Mat first;
       try {
         first = ReadPng((path / "000000.png").string());
@@ -789,21 +1093,62 @@ DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, cons
     if (video.frame_count != info.num_frames)
       Fail(file, "video has " + std::to_string(video.frame_count) + " frames, demo.json says num_frames " +
                      std::to_string(info.num_frames));
-    hash.Update(video.sha256);
     width = video.width;
     height = video.height;
-    info.video = video_file;
     bundle.video = video;
   }
-  if (width == 0 && fs::exists(root / "camera.json")) {
-    const json camera = ParseJson(ReadText(InBundle(root, "camera.json"), "camera.json"), "camera.json");
-    width = static_cast<int>(Number(Require(camera, "width", "camera.json", ""), "camera.json", "width"));
-    height = static_cast<int>(Number(Require(camera, "height", "camera.json", ""), "camera.json", "height"));
+
+  // Present means a regular file (or a link to one): a dangling scene_gt.json link is an error, not a
+  // silent fallback to the tracker's poses.csv.
+  const auto gt_path = OptionalFile(root, prefix + "scene_gt.json");
+  const auto csv_path = OptionalFile(root, prefix + "poses.csv");
+  const bool has_gt = gt_path.has_value();
+  const bool has_csv = csv_path.has_value();
+  bool use_csv = source == PoseSource::kTrackerCsv;
+  if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
+  CameraFramePoses poses;
+  FrameScores scores;
+  if (use_csv) {
+    const std::string text = ReadText(csv_path ? *csv_path : RequiredFile(root, prefix + "poses.csv"), prefix + "poses.csv");
+    hash.Update("csv");
+    hash.Update(text);
+    char* end = nullptr;
+    const long scene_id = std::strtol(demo_id.c_str(), &end, 10);
+    if (demo_id.empty() || *end != '\0')
+      Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
+    poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
+  } else {
+    const std::string text = ReadText(gt_path ? *gt_path : RequiredFile(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
+    hash.Update("gt");
+    hash.Update(text);
+    poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
+  }
+  bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
+  if (bundle.video) {
+    hash.Update(bundle.video->sha256);
+    info.video = video_file;
+  }
+
+  if (width == 0) {
+    if (const auto camera_path = OptionalFile(root, "camera.json")) {
+      const json camera = ParseJson(ReadText(*camera_path, "camera.json"), "camera.json");
+      width = ImageSide(camera, "width");
+      height = ImageSide(camera, "height");
+    }
   }
   if (width == 0) {
+    // FORMATS.md: without a video or camera.json the image is 2·cx × 2·cy.
     const auto& K = bundle.camera.frames.front().K;
-    width = static_cast<int>(std::lround(2 * K(0, 2)));
-    height = static_cast<int>(std::lround(2 * K(1, 2)));
+    const double w = 2 * K(0, 2), h = 2 * K(1, 2);
+    if (!(std::lround(w) >= 1 && std::lround(w) <= kMaxImageSide && std::lround(h) >= 1 &&
+          std::lround(h) <= kMaxImageSide))
+      Fail(prefix + "scene_camera.json",
+           "frame \"0\": cam_K's cx " + FormatNumber(K(0, 2)) + " and cy " + FormatNumber(K(1, 2)) +
+               " make an image of 2·cx × 2·cy = " + FormatNumber(w) + " × " + FormatNumber(h) +
+               " pixels, expected 1.." + std::to_string(kMaxImageSide) +
+               " each (the image size comes from cam_K without a video or camera.json)");
+    width = static_cast<int>(std::lround(w));
+    height = static_cast<int>(std::lround(h));
   }
   bundle.camera.width = width;
   bundle.camera.height = height;
