@@ -1044,6 +1044,16 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
   int width = 0, height = 0;
   if (!video_file.empty()) {
     const std::string file = prefix + video_file;
+    // A path that leaves the folder by its words is refused as such before anything is looked at there.
+    if (!info.video.empty()) {
+      const fs::path lexical = (folder / info.video).lexically_normal();
+      const fs::path base = folder.lexically_normal();
+      const auto mismatch = std::mismatch(base.begin(), base.end(), lexical.begin(), lexical.end());
+      if (fs::path(info.video).is_absolute())
+        Fail(prefix + "demo.json", "video \"" + info.video + "\" is absolute; it must be relative to its folder");
+      if (mismatch.first != base.end() && !mismatch.first->empty())
+        Fail(prefix + "demo.json", "video \"" + info.video + "\" leaves its folder");
+    }
     // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
     std::string kind;
     const Entry entry = Inspect(folder / video_file, file, &kind);

@@ -460,7 +460,7 @@ void Database::Configure(Mode mode) {
         e.kind() == StoreError::Kind::kDiskFull)
       throw;
     if (e.kind() == StoreError::Kind::kCorrupt)
-      throw StoreError(path_ + ": not a motive project file (not an SQLite database, or its header is damaged)",
+      throw StoreError(path_ + ": the project file is damaged or not an SQLite database (restore it from a copy)",
                        e.kind());
     throw StoreError(path_ + ": not a motive project file (" + e.what() + ")", e.kind());
   }

@@ -152,7 +152,7 @@ std::vector<BundleCase> DomainCases() {
               j["objects"]["cracker box"] = j["objects"]["cracker_box"];
               j["objects"].erase("cracker_box");
             }),
-       {"domain.json: objects.cracker box: an object name may not be empty or contain '(', ')', ',' or spaces"}},
+       {"domain.json: objects: \"cracker box\" is not an object name: letters, digits, '_', '-' and '.' only"}},
       {"object_not_an_object", Edit(f, [](json& j) { j["objects"]["bowl"] = 13; }),
        {"domain.json: objects.bowl: expected an object, found number"}},
       {"object_without_obj_id", Edit(f, [](json& j) { j["objects"]["bowl"].erase("obj_id"); }),
@@ -238,7 +238,8 @@ std::vector<BundleCase> SceneCameraCases() {
       {"frame_key_not_a_number", Edit(kCamera, [](json& j) { j["x"] = j["0"]; }),
        {"demos/000002/scene_camera.json: frame key \"x\" is not a frame index"}},
       {"frame_key_negative", Edit(kCamera, [](json& j) { j["-1"] = j["0"]; }),
-       {"demos/000002/scene_camera.json: frame \"-1\" is outside 0..29 (num_frames 30 in demo.json)"}},
+       {"demos/000002/scene_camera.json: frame key \"-1\" is not a frame index (decimal digits without sign, spaces "
+        "or leading zeros)"}},
       {"frame_not_an_object", Write(kCamera, "{\"0\": 5}"),
        {"demos/000002/scene_camera.json: frame \"0\": expected an object, found number"}},
       {"no_cam_K", frame0([](json& c) { c.erase("cam_K"); }),
@@ -263,8 +264,7 @@ std::vector<BundleCase> SceneCameraCases() {
       {"cam_K_last_row", frame0([](json& c) { c["cam_K"][8] = 2; }),
        {"demos/000002/scene_camera.json: frame \"0\": cam_K's last row must be 0 0 1"}},
       {"cam_R_w2c_not_a_rotation", frame0([](json& c) { c["cam_R_w2c"] = {2, 0, 0, 0, -2, 0, 0, 0, -2}; }),
-       {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is not a rotation: |RᵀR − I| = 3.000000 exceeds "
-        "1e-3"}},
+       {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is not a rotation: entry 0 is 2, beyond ±1"}},
       {"cam_R_w2c_reflection", frame0([](json& c) { c["cam_R_w2c"] = {-1, 0, 0, 0, 1, 0, 0, 0, 1}; }),
        {"demos/000002/scene_camera.json: frame \"0\": cam_R_w2c is a reflection (determinant < 0), not a rotation"}},
       {"cam_t_w2c_two_numbers", frame0([](json& c) { c["cam_t_w2c"] = {1, 2}; }),
@@ -292,7 +292,8 @@ std::vector<BundleCase> SceneGtCases() {
       {"frame_key_not_a_number", Edit(kGt, [](json& j) { j["five"] = j["5"]; }),
        {"demos/000002/scene_gt.json: frame key \"five\" is not a frame index"}},
       {"frame_key_negative", Edit(kGt, [](json& j) { j["-1"] = j["5"]; }),
-       {"demos/000002/scene_gt.json: frame \"-1\" is outside 0..29 (num_frames 30 in demo.json)"}},
+       {"demos/000002/scene_gt.json: frame key \"-1\" is not a frame index (decimal digits without sign, spaces or "
+        "leading zeros)"}},
       {"frame_not_an_array", Edit(kGt, [](json& j) { j["5"] = json::object(); }),
        {"demos/000002/scene_gt.json: frame \"5\" must be an array of poses, found object"}},
       {"entry_not_an_object", Edit(kGt, [](json& j) { j["5"][0] = 7; }),
@@ -333,11 +334,11 @@ std::vector<BundleCase> PosesCsvCases() {
       {"wrong_header", CsvField(1, 0, "scene"),
        {"demos/000002/poses.csv: line 1: expected the header scene_id,im_id,obj_id,score,R,t,time"},
        kCsvPoses},
-      {"scene_id_not_an_integer", CsvField(2, 0, "two"), {"demos/000002/poses.csv: line 2: scene_id is not an integer"},
+      {"scene_id_not_an_integer", CsvField(2, 0, "two"), {"demos/000002/poses.csv: line 2: scene_id \"two\" is not a decimal integer"},
        kCsvPoses},
-      {"im_id_not_an_integer", CsvField(2, 1, "1.5"), {"demos/000002/poses.csv: line 2: im_id is not an integer"},
+      {"im_id_not_an_integer", CsvField(2, 1, "1.5"), {"demos/000002/poses.csv: line 2: im_id \"1.5\" is not a decimal integer"},
        kCsvPoses},
-      {"obj_id_not_an_integer", CsvField(2, 2, "box"), {"demos/000002/poses.csv: line 2: obj_id is not an integer"},
+      {"obj_id_not_an_integer", CsvField(2, 2, "box"), {"demos/000002/poses.csv: line 2: obj_id \"box\" is not a decimal integer"},
        kCsvPoses},
       {"scene_id_of_another_demo", CsvField(2, 0, "9"),
        {"demos/000002/poses.csv: line 2: scene_id 9 does not match the demo (2)"},
@@ -351,12 +352,12 @@ std::vector<BundleCase> PosesCsvCases() {
        {"demos/000002/poses.csv: line 2: R has 8 numbers, expected 9"},
        kCsvPoses},
       {"R_not_a_number", CsvField(2, 4, "1 0 0 0 x 0 0 0 1"),
-       {"demos/000002/poses.csv: line 2: R has \"x\", not a number"},
+       {"demos/000002/poses.csv: line 2: R: \"x\" is not a decimal number"},
        kCsvPoses},
       {"R_not_finite", CsvField(2, 4, "nan 0 0 0 1 0 0 0 1"), {"demos/000002/poses.csv: line 2: R is not finite"},
        kCsvPoses},
       {"R_not_a_rotation", CsvField(2, 4, "5 0 0 0 1 0 0 0 1"),
-       {"demos/000002/poses.csv: line 2: R is not a rotation: |RᵀR − I| = 24.000000 exceeds 1e-3"},
+       {"demos/000002/poses.csv: line 2: R is not a rotation: entry 0 is 5, beyond ±1"},
        kCsvPoses},
       {"R_reflection", CsvField(2, 4, "-1 0 0 0 1 0 0 0 1"),
        {"demos/000002/poses.csv: line 2: R is a reflection (determinant < 0), not a rotation"},
@@ -494,8 +495,17 @@ TEST_F(ProjectFileBadInput, ADamagedFileIsNamedAndSaidToBeDamaged) {
   ASSERT_GT(bytes.size(), 8192u);
   for (size_t i = 4096; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0xA5 ^ (i * 131));
   WriteFile(path, bytes);
-  for (const auto& args : std::vector<std::vector<std::string>>{{"info"}, {"ls", "demos"}, {"reason", "--all"}})
-    ExpectRefused(args, path, "the project file is damaged or not an SQLite database (restore it from a copy)");
+  for (const auto& args : std::vector<std::vector<std::string>>{{"info"}, {"ls", "demos"}, {"reason", "--all"}}) {
+    std::vector<std::string> with_db = args;
+    with_db.insert(with_db.end(), {"--db", path});
+    const CommandResult r = RunInProcess(with_db);
+    EXPECT_EQ(r.code, 1) << args[0] << ": " << r.out << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("error: " + path + ": the project file is damaged or not an SQLite database (restore it from a copy)"),
+              std::string::npos)
+        << args[0] << ": " << r.err;
+    EXPECT_TRUE(ReadFile(path) == bytes) << args[0] << " changed the damaged file";
+  }
 }
 
 TEST_F(ProjectFileBadInput, AnOldSchemaIsNotMigratedByAReader) {

@@ -118,7 +118,8 @@ TEST(ModelsInfo, AnObjIdBeyondIntIsAnotherDatasetsModelNotNarrowed) {
   const json info = {{"4294967298", {{"symmetries_continuous", {{{"axis", {0, 0, 0}}}}}}}};
   const auto models = ParseModelsInfo(info.dump(), kFile, ThreeObjects());
   EXPECT_TRUE(models.empty());
-  EXPECT_TRUE(ParseModelsInfo(json{{"-2", json::object()}}.dump(), kFile, ThreeObjects()).empty());
+  // A key with a sign is no obj_id at all.
+  EXPECT_THROW((void)ParseModelsInfo(json{{"-2", json::object()}}.dump(), kFile, ThreeObjects()), BundleError);
 }
 
 /// Random JSON of every shape, at the places the reader looks.

@@ -219,7 +219,7 @@ namespace {
 
 // Found by fuzz_poses_csv: an obj_id (or scene_id) too large for an int was
 // cast to one (undefined behaviour; UBSan: "outside the range of
-// representable values of type 'int'"). Now it is an unknown obj_id.
+// representable values of type 'int'"). Now it is out of range.
 TEST(FuzzRegressions, PosesCsvWithAnObjIdBeyondIntIsAnUnknownObject) {
   const std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n1,0," + std::string(50, '1') +
                           ",0.9,1 0 0 0 1 0 0 0 1,0 0 1000,-1\n";
@@ -228,7 +228,8 @@ TEST(FuzzRegressions, PosesCsvWithAnObjIdBeyondIntIsAnUnknownObject) {
     (void)ParsePosesCsv(csv, "poses.csv", 4, MiniDomain(), 1, &scores);
     FAIL() << "accepted";
   } catch (const BundleError& e) {
-    EXPECT_NE(std::string(e.what()).find("line 2: unknown obj_id 1111"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 2: obj_id \"1111"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\" is out of range"), std::string::npos) << e.what();
   }
   const std::string huge_scene = "scene_id,im_id,obj_id,score,R,t,time\n1e300,0,2,0.9,1 0 0 0 1 0 0 0 1,0 0 1000,-1\n";
   EXPECT_THROW((void)ParsePosesCsv(huge_scene, "poses.csv", 4, MiniDomain(), 1, &scores), BundleError);
