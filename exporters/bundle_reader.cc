@@ -615,7 +615,10 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
   info.fps = NumberIn(root["fps"], kMinFps, kMaxFps, file, "fps", "frames a second");
   const json& frames = Require(root, "num_frames", file, "");
   if (!frames.is_number_integer()) Fail(file, "num_frames must be an integer, found " + std::string(TypeName(frames)));
-  if (frames.get<int64_t>() <= 0 || frames.get<int64_t>() > 10'000'000) Fail(file, "num_frames must be in 1..10000000");
+  // Tracks are held densely (one pose per object and frame), so the count bounds memory: a million frames
+  // is about ten hours at 30 fps and some hundreds of megabytes of poses a demo.
+  constexpr int64_t kMaxFrames = 1'000'000;
+  if (frames.get<int64_t>() <= 0 || frames.get<int64_t>() > kMaxFrames) Fail(file, "num_frames must be in 1..1000000");
   info.num_frames = frames.get<int>();
   if (root.contains("task")) info.task = String(root["task"], file, "task");
   if (root.contains("goal")) {
