@@ -360,7 +360,8 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
   out << "objects  " << objects.size();
   for (size_t i = 0; i < objects.size(); ++i) out << (i ? ", " : ": ") << objects[i];
   out << "\n";
-  out << "demos    " << demos.size() << " (" << tasks.size() << " tasks, " << frames << " frames)\n";
+  out << "demos    " << demos.size() << " (" << Counted(static_cast<long long>(tasks.size()), "task") << ", "
+      << Counted(frames, "frame") << ")\n";
   out << std::fixed << std::setprecision(2);
   out << "poses    " << observed + interpolated << " stored; missing " << 100.0 * missing << "% of "
       << expected << " (object, frame) pairs of the objects in each scene, "

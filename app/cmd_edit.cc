@@ -346,7 +346,8 @@ std::vector<std::string> RowCells(const SegmentRow& r) {
               (r.uncertain == 1.0 ? "uncertain" : "")};
 }
 
-const std::vector<std::string> kRowHeader = {"demo", "#", "object", "frames", "decision", "margin", "label", ""};
+// The last column flags what a person should know before trusting the row (stale, uncertain).
+const std::vector<std::string> kRowHeader = {"demo", "#", "object", "frames", "decision", "margin", "label", "flags"};
 
 struct FindOptions {
   std::string db;

@@ -12,6 +12,10 @@ size_t Width(const std::string& text) {
 }
 }  // namespace
 
+std::string Counted(long long count, const std::string& singular, const std::string& plural) {
+  return std::to_string(count) + " " + (count == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
+
 void Table::Print(std::ostream& out) const {
   std::vector<size_t> widths(header_.size(), 0);
   for (size_t c = 0; c < header_.size(); ++c) widths[c] = Width(header_[c]);

@@ -7,6 +7,10 @@
 
 namespace motive {
 
+/// "1 task", "24 tasks": a count with its noun in the number the count needs
+/// (`plural` defaults to the singular plus "s").
+std::string Counted(long long count, const std::string& singular, const std::string& plural = "");
+
 class Table {
  public:
   explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}

@@ -162,19 +162,28 @@ std::string EvalPerTaskTable(const EvaluationResult& r) {
   return "success / F1_blk per task (over the splits that tested it)\n" + Aligned(rows);
 }
 
-void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool force) {
-  const int width = 900, height = 520;
-  const int left = 80, right = 30, top = 60, bottom = 90;
+cv::Mat DrawEvalChart(const EvaluationResult& r, std::vector<cv::Rect>* text_boxes) {
+  // The title and the legend have bands of their own above the plot, so that
+  // the values written over the highest bars (1.00) stay clear of the legend.
+  const int width = 900, height = 540;
+  const int left = 80, right = 30, top = 84, bottom = 90;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
   const cv::Scalar colours[2] = {cv::Scalar(180, 119, 31), cv::Scalar(14, 127, 255)};  // BGR: blue, orange
   const int plot_w = width - left - right, plot_h = height - top - bottom;
   const auto y_of = [&](double v) { return top + static_cast<int>(std::lround((1.0 - std::clamp(v, 0.0, 1.0)) * plot_h)); };
   const int font = cv::FONT_HERSHEY_SIMPLEX;
+  // Every text goes through here, so that a test can check that none overlaps another.
+  const auto put = [&](const std::string& text, cv::Point origin, double scale) {
+    cv::putText(image, text, origin, font, scale, black, 1, cv::LINE_AA);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(text, font, scale, 1, &baseline);
+    if (text_boxes != nullptr) text_boxes->emplace_back(origin.x, origin.y - size.height, size.width, size.height + baseline);
+  };
   for (int k = 0; k <= 5; ++k) {
     const double v = k / 5.0;
     cv::line(image, {left, y_of(v)}, {left + plot_w, y_of(v)}, grey, 1);
-    cv::putText(image, Fixed(v, 1), {left - 40, y_of(v) + 5}, font, 0.45, black, 1, cv::LINE_AA);
+    put(Fixed(v, 1), {left - 40, y_of(v) + 5}, 0.45);
   }
   cv::line(image, {left, top}, {left, top + plot_h}, black, 1);
   cv::line(image, {left, top + plot_h}, {left + plot_w, top + plot_h}, black, 1);
@@ -191,28 +200,36 @@ void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool
       cv::rectangle(image, cv::Point(x0 + 2, y_of(values[k])), cv::Point(x0 + bar - 2, y_of(0.0)), colours[k], cv::FILLED);
       const int xm = x0 + bar / 2;
       cv::line(image, {xm, y_of(values[k] - stds[k])}, {xm, y_of(values[k] + stds[k])}, black, 1, cv::LINE_AA);
-      cv::putText(image, Fixed(values[k]), {x0 + 2, y_of(values[k] + stds[k]) - 6}, font, 0.38, black, 1, cv::LINE_AA);
+      put(Fixed(values[k]), {x0 + 2, y_of(values[k] + stds[k]) - 6}, 0.38);
     }
     const std::string label = MethodDisplayName(m.method);
     int baseline = 0;
     const cv::Size size = cv::getTextSize(label, font, 0.5, 1, &baseline);
-    cv::putText(image, label, {centre - size.width / 2, top + plot_h + 22}, font, 0.5, black, 1, cv::LINE_AA);
+    put(label, {centre - size.width / 2, top + plot_h + 22}, 0.5);
   }
-  cv::putText(image, "method", {left + plot_w / 2 - 30, height - 40}, font, 0.55, black, 1, cv::LINE_AA);
+  put("method", {left + plot_w / 2 - 30, height - 40}, 0.55);
   // The y label, drawn horizontally and rotated into place.
   cv::Mat label(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
   cv::putText(label, "score (0-1)", {10, 17}, font, 0.55, black, 1, cv::LINE_AA);
   cv::Mat rotated;
   cv::rotate(label, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-  rotated.copyTo(image(cv::Rect(12, top + plot_h / 2 - 80, rotated.cols, rotated.rows)));
-  cv::putText(image, "Goal recognition: F1_blk and success (mean +/- std over splits)", {left, 30}, font, 0.6, black, 1,
-              cv::LINE_AA);
+  const cv::Rect y_label(12, top + plot_h / 2 - 80, rotated.cols, rotated.rows);
+  rotated.copyTo(image(y_label));
+  if (text_boxes != nullptr) text_boxes->push_back(y_label);
+  put("Goal recognition: F1_blk and success (mean +/- std over splits)", {left, 30}, 0.6);
   const char* names[2] = {"F1_blk", "success"};
   for (int k = 0; k < 2; ++k) {
     const int x = width - right - 220 + k * 110;
-    cv::rectangle(image, cv::Point(x, 42), cv::Point(x + 16, 54), colours[k], cv::FILLED);
-    cv::putText(image, names[k], {x + 22, 54}, font, 0.45, black, 1, cv::LINE_AA);
+    cv::rectangle(image, cv::Point(x, 44), cv::Point(x + 16, 56), colours[k], cv::FILLED);
+    if (text_boxes != nullptr) text_boxes->emplace_back(x, 44, 17, 13);
+    put(names[k], {x + 22, 56}, 0.45);
   }
+  return image;
+}
+
+void WriteEvalChart(const EvaluationResult& r, const std::string& png_path, bool force) {
+  const cv::Mat image = DrawEvalChart(r, nullptr);
+
   std::string png;
   try {
     png = EncodePng(image);

@@ -6,8 +6,10 @@
 #include "reasoning/evaluation.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include <string>
+#include <vector>
 
 namespace motive {
 
@@ -26,6 +28,11 @@ std::string EvalMarkdown(const EvaluationResult& result);
 std::string EvalCsv(const EvaluationResult& result);
 /// Success (and F1_blk) per task and method, averaged over the splits that tested the task.
 std::string EvalPerTaskTable(const EvaluationResult& result);
+
+/// The chart WriteEvalChart writes (900×540, BGR); with `text_boxes`, the box
+/// of every text and legend swatch drawn is appended there (none overlaps
+/// another: tests/exporters/eval_chart_test.cc).
+cv::Mat DrawEvalChart(const EvaluationResult& result, std::vector<cv::Rect>* text_boxes = nullptr);
 
 /// Draws grouped bars of F1_blk and success (mean, with ±1 std whiskers) per
 /// method, labelled axes and a legend, and writes a PNG (an existing file

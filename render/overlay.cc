@@ -8,6 +8,7 @@
 #include "render/overlay_layer.h"
 #include "render/overlay_marks.h"
 #include "render/overlay_strokes.h"
+#include "render/label_placer.h"
 #include "render/overlay_timeline.h"
 #include "render/overlay_trajectories.h"
 #include "render/text_sprites.h"
@@ -99,6 +100,7 @@ struct OverlayPainter::State {
   std::vector<cv::Point> point_scratch;
   OverlayLayer canvas;  ///< scratch for translucent lines
   TextSprites text;
+  LabelPlacer placer{cv::Size(0, 0)};  ///< the frame's labels and reserved areas (DrawOverlay)
 
   /// s and q of segment i (OverlayDemo::evidence).
   const std::optional<Eigen::Isometry3d>& StartPose(int i) const {
@@ -127,7 +129,21 @@ struct OverlayPainter::State {
   void Background(int frame, const std::vector<int>& focus, const cv::Mat* background, cv::Mat& image);
   void DrawOverlay(int frame, const std::vector<int>& focus, int full_segment, bool gl_layer, OverlayLayer& layer);
   void DrawLabels(int frame, const std::vector<int>& focus, OverlayLayer& layer);
-  void DrawNumbers(int segment_index, OverlayLayer& layer);
+  /// The header line (demo, frame, run) of frame `frame`: its three parts and the shaded box behind them.
+  struct Header {
+    std::string prefix, number, suffix;
+    double font = 0;
+    int line = 0;
+    cv::Rect box;
+  };
+  Header HeaderAt(int frame) const;
+  /// Draws `text` (outlined or not) with its baseline preferably at `origin`, moved by `placer` off every
+  /// other label and reserved area; left out when there is no room anywhere.
+  void PlaceText(OverlayLayer& layer, const std::string& text, cv::Point origin, double font, const cv::Scalar& color,
+                 bool outlined);
+  /// The explanation's numbers of segment `segment_index` in a panel beside `picture` (to its right, dark, as
+  /// high as the picture or the text), into `out`: the picture itself is left whole.
+  void PutNumbersBeside(int segment_index, const cv::Mat& picture, cv::Mat& out) const;
   std::vector<int> FocusAt(int frame) const;
 };
 
@@ -336,7 +352,6 @@ void OverlayPainter::State::DrawRejected(int frame, int full_segment, OverlayLay
       DrawStrokes(layer, CrossStrokes(*uv, 0.7 * half), color, alpha, sizes.Thickness(1.5), canvas);
   }
   const double font = sizes.FontScale(0.38);
-  std::vector<cv::Rect> labels;
   for (const RejectedMark* mark : current) {
     const auto uv = DrawablePixel(camera, mark->p_W);
     const auto used = mark->used_W ? DrawablePixel(camera, *mark->used_W) : std::nullopt;
@@ -352,22 +367,13 @@ void OverlayPainter::State::DrawRejected(int frame, int full_segment, OverlayLay
     }
     if (!uv) continue;
     DrawStrokes(layer, CrossStrokes(*uv, half), color, 1.0, std::max(2, sizes.Thickness(2.5)), canvas);
-    // The reason under the ×, kept in the picture and clear of the others.
+    // The reason under the ×, clear of every other label.
     int baseline = 0;
     const cv::Size size = cv::getTextSize(mark->text, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
-    const int x = std::clamp(static_cast<int>(std::lround(uv->x())) - size.width / 2, 1,
-                             std::max(1, width - size.width - 1));
-    const int y = std::clamp(static_cast<int>(std::lround(uv->y() + half + 4 * sizes.scale)) + size.height,
-                             size.height + 1, height - baseline - 1);
-    cv::Rect box(x, y - size.height, size.width, size.height + baseline);
-    for (int tries = 0; tries < 8; ++tries) {
-      const bool overlaps =
-          std::any_of(labels.begin(), labels.end(), [&](const cv::Rect& other) { return (other & box).area() > 0; });
-      if (!overlaps) break;
-      box.y += size.height + baseline + 2;
-    }
-    labels.push_back(box);
-    text.Draw(layer, mark->text, cv::Point(box.x, box.y + size.height), font, cv::Scalar(130, 130, 255), true);
+    PlaceText(layer, mark->text,
+              cv::Point(static_cast<int>(std::lround(uv->x())) - size.width / 2,
+                        static_cast<int>(std::lround(uv->y() + half + 4 * sizes.scale)) + size.height),
+              font, cv::Scalar(130, 130, 255), true);
   }
 }
 
@@ -395,10 +401,9 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
     }
     int baseline = 0;
     const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, thickness, &baseline);
-    const int x = std::clamp(static_cast<int>(std::lround(uv->x())) - size.width / 2, 1,
-                             std::max(1, layer.width() - size.width - 1));
-    const int y = std::clamp(static_cast<int>(std::lround(uv->y())), size.height + 1, layer.height() - 1);
-    this->text.Draw(layer, text, cv::Point(x, y), font, ObjectColor(track.obj_id), true);
+    PlaceText(layer, text, cv::Point(static_cast<int>(std::lround(uv->x())) - size.width / 2,
+                                     static_cast<int>(std::lround(uv->y()))),
+              font, ObjectColor(track.obj_id), true);
   }
 
   // s and q beside their markers.
@@ -408,32 +413,51 @@ void OverlayPainter::State::DrawLabels(int frame, const std::vector<int>& focus,
         const auto& pose = k == 0 ? StartPose(i) : EndPose(i);
         if (!pose) continue;
         if (auto uv = ProjectToPixel(camera, pose->translation()); uv && std::abs(uv->x()) < 1e5 && std::abs(uv->y()) < 1e5)
-          text.Draw(layer, k == 0 ? "s" : "q",
+          PlaceText(layer, k == 0 ? "s" : "q",
                     cv::Point(static_cast<int>(std::lround(uv->x() + 8 * sizes.scale)),
                               static_cast<int>(std::lround(uv->y() + 14 * sizes.scale))),
                     font, cv::Scalar(255, 255, 255), true);
       }
     }
 
-  // The header: which demo, frame and run; only the frame number changes.
-  const std::string prefix = "demo " + demo.demo_id + "  frame ";
-  const std::string number = std::to_string(frame);
-  std::string suffix = "/" + std::to_string(demo.tracks.num_frames - 1);
-  if (!demo.run_text.empty()) suffix += "  " + demo.run_text;
-  const double header_font = sizes.FontScale(0.42);
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(prefix + number + suffix, cv::FONT_HERSHEY_SIMPLEX, header_font, thickness,
-                                        &baseline);
-  const int line = size.height + baseline;
-  layer.Shade(cv::Rect(0, 0, size.width + 8, line + 4), 0.35);
+  // The header: which demo, frame and run (its box is reserved in DrawOverlay); only the frame number changes.
+  const Header header = HeaderAt(frame);
+  layer.Shade(header.box, 0.35);
   const cv::Scalar header_color(235, 235, 235);
-  text.Draw(layer, prefix, cv::Point(4, line), header_font, header_color, false);
-  int x = 4 + cv::getTextSize(prefix, cv::FONT_HERSHEY_SIMPLEX, header_font, 1, &baseline).width - 1;
-  x = text.DrawByCharacter(layer, number, cv::Point(x, line), header_font, header_color);
-  text.Draw(layer, suffix, cv::Point(x, line), header_font, header_color, false);
+  text.Draw(layer, header.prefix, cv::Point(4, header.line), header.font, header_color, false);
+  int baseline = 0;
+  int x = 4 + cv::getTextSize(header.prefix, cv::FONT_HERSHEY_SIMPLEX, header.font, 1, &baseline).width - 1;
+  x = text.DrawByCharacter(layer, header.number, cv::Point(x, header.line), header.font, header_color);
+  text.Draw(layer, header.suffix, cv::Point(x, header.line), header.font, header_color, false);
 }
 
-void OverlayPainter::State::DrawNumbers(int i, OverlayLayer& layer) {
+OverlayPainter::State::Header OverlayPainter::State::HeaderAt(int frame) const {
+  Header h;
+  h.prefix = "demo " + demo.demo_id + "  frame ";
+  h.number = std::to_string(frame);
+  h.suffix = "/" + std::to_string(demo.tracks.num_frames - 1);
+  if (!demo.run_text.empty()) h.suffix += "  " + demo.run_text;
+  h.font = sizes.FontScale(0.42);
+  int baseline = 0;
+  const cv::Size size =
+      cv::getTextSize(h.prefix + h.number + h.suffix, cv::FONT_HERSHEY_SIMPLEX, h.font, 1, &baseline);
+  h.line = size.height + baseline;
+  h.box = cv::Rect(0, 0, size.width + 8, h.line + 4);
+  return h;
+}
+
+void OverlayPainter::State::PlaceText(OverlayLayer& layer, const std::string& label, cv::Point origin, double font,
+                                      const cv::Scalar& color, bool outlined) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
+  const int pad = outlined ? 2 : 1;  // the outline and the antialiasing reach this far
+  const auto box = placer.Place(cv::Size(size.width + 2 * pad, size.height + baseline + 2 * pad),
+                                cv::Point(origin.x - pad, origin.y - size.height - pad));
+  if (!box) return;
+  text.Draw(layer, label, cv::Point(box->x + pad, box->y + pad + size.height), font, color, outlined);
+}
+
+void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::Mat& out) const {
   const Segment& s = demo.segments[static_cast<size_t>(i)];
   const SegmentDecision* d = decision_of[static_cast<size_t>(i)];
   struct Line {
@@ -475,15 +499,16 @@ void OverlayPainter::State::DrawNumbers(int i, OverlayLayer& layer) {
   const int line_height = cv::getTextSize("Ag", cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).height + baseline + 3;
   int widest = 0;
   for (const Line& l : lines) widest = std::max(widest, cv::getTextSize(l.text, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width);
-  const int top = line_height + 6;  // below the header
-  const cv::Rect panel(0, top, widest + 10, line_height * static_cast<int>(lines.size()) + 6);
-  layer.Shade(panel, 0.3);
-  // The strokes stay within the panel but for a pixel of antialiasing.
-  layer.Touch(cv::Rect(panel.x, panel.y - 2, panel.width + 2, panel.height + 4));
-  int y = top + line_height;
+  const int margin = std::max(4, static_cast<int>(std::lround(6 * sizes.scale)));
+  const int panel_width = widest + 2 * margin;
+  const int rows = std::max(picture.rows, line_height * static_cast<int>(lines.size()) + 2 * margin);
+  out.create(rows, picture.cols + panel_width, CV_8UC3);
+  out.setTo(cv::Scalar(38, 38, 38));
+  picture.copyTo(out(cv::Rect(0, 0, picture.cols, picture.rows)));
+  int y = margin + line_height;
   for (const Line& l : lines) {
-    cv::putText(layer.pixels(), l.text, cv::Point(5, y - 2), cv::FONT_HERSHEY_SIMPLEX, font, Opaque(l.color), 1,
-                cv::LINE_AA);
+    cv::putText(out, l.text, cv::Point(picture.cols + margin, y - 3), cv::FONT_HERSHEY_SIMPLEX, font,
+                cv::Scalar(l.color[0], l.color[1], l.color[2]), 1, cv::LINE_AA);
     y += line_height;
   }
 }
@@ -524,6 +549,11 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
                                         OverlayLayer& layer) {
   const OverlayLayers& layers = options.layers;
   layer.Reset(width, height);
+  // Every label of the frame is placed clear of the others, of the header and of the timeline.
+  placer = LabelPlacer(cv::Size(width, height));
+  if (layers.labels) placer.Reserve(HeaderAt(frame).box);
+  if (layers.timeline)
+    for (const cv::Rect& area : timeline.Areas(frame)) placer.Reserve(area);
   if (gl_layer && NeedsGlLayer(focus)) PutGlLayer(frame, focus, layer);
   const CameraFrame& camera = demo.camera.At(frame);
   if (layers.regions) DrawOutlines(frame, layer);
@@ -537,7 +567,7 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
       const double font = sizes.FontScale(0.4);
       int baseline = 0;
       const cv::Size size = cv::getTextSize(outline.name, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
-      text.Draw(layer, outline.name,
+      PlaceText(layer, outline.name,
                 cv::Point(static_cast<int>(std::lround(uv->x())) - size.width / 2,
                           static_cast<int>(std::lround(uv->y())) + size.height / 2),
                 font, RegionColor(outline.name), true);
@@ -665,15 +695,17 @@ void OverlayPainter::DrawExplanation(int segment_index, const cv::Mat* backgroun
                             std::to_string(s.demo.segments.size()) + ")");
   const int frame = KeyFrame(segment_index);
   const std::vector<int> focus = {segment_index};
-  s.Background(frame, focus, background, image_bgr);
+  cv::Mat picture;
+  s.Background(frame, focus, background, picture);
   s.DrawOverlay(frame, focus, segment_index, background != nullptr, s.layer);
-  s.DrawNumbers(segment_index, s.layer);
-  s.layer.CompositeOver(image_bgr);
+  s.layer.CompositeOver(picture);
+  s.PutNumbersBeside(segment_index, picture, image_bgr);
 }
 
 int OverlayPainter::KeyFrame(int segment_index) const {
   return state_->demo.segments.at(static_cast<size_t>(segment_index)).start_frame;
 }
+const LabelPlacer& OverlayPainter::labels() const { return state_->placer; }
 int OverlayPainter::num_frames() const { return state_->demo.tracks.num_frames; }
 int OverlayPainter::width() const { return state_->width; }
 int OverlayPainter::height() const { return state_->height; }

@@ -18,6 +18,7 @@
 #include "reasoning/planning.h"
 #include "reasoning/predicates.h"
 #include "reasoning/types.h"
+#include "render/label_placer.h"
 #include "render/layer_selection.h"
 #include "render/overlay_gl.h"
 #include "render/overlay_layer.h"
@@ -113,9 +114,16 @@ class OverlayPainter {
   /// The explanation picture of segment `segment_index` at its key frame
   /// (KeyFrame): its whole observed trajectory, the hulls it blocked, both
   /// hypotheses' paths, s and q, and its numbers (C(ξ), C*(s→g), C*(q→g),
-  /// log P(ξ|g) of Eq. 2, decision, margin) written on it. Throws
-  /// std::out_of_range for an unknown segment.
+  /// log P(ξ|g) of Eq. 2, decision, margin) in a panel beside it, to its
+  /// right, so that the panel hides nothing of the scene: `image_bgr` is the
+  /// picture's height (or the panel's, when taller) and wider than the
+  /// picture by the panel. Throws std::out_of_range for an unknown segment.
   void DrawExplanation(int segment_index, const cv::Mat* background, cv::Mat& image_bgr);
+
+  /// Where the text of the last frame drawn went, and the areas it was kept
+  /// off (the header, the timeline and its atoms): no label overlaps another
+  /// or a reserved area.
+  const LabelPlacer& labels() const;
 
   /// The frame an explanation is drawn at: the segment's start frame.
   int KeyFrame(int segment_index) const;

@@ -80,6 +80,40 @@ int OverlayTimeline::X(int frame) const {
   return x0_ + static_cast<int>(std::lround(static_cast<double>(x1_ - x0_) * frame / last));
 }
 
+std::vector<const OverlayTimeline::Onset*> OverlayTimeline::Recent(int frame) const {
+  std::vector<const Onset*> recent;
+  for (const Onset& onset : onsets_) {
+    if (onset.frame > frame) break;
+    recent.push_back(&onset);
+  }
+  std::reverse(recent.begin(), recent.end());
+  if (recent.size() > 3) recent.resize(3);
+  return recent;
+}
+
+std::string OverlayTimeline::OnsetText(const Onset& onset) {
+  return "+" + onset.atom + " @" + std::to_string(onset.frame);
+}
+
+double OverlayTimeline::AtomFont() const { return scale_.FontScale(0.4); }
+
+int OverlayTimeline::AtomLine() const {
+  int baseline = 0;
+  return cv::getTextSize("Ag", cv::FONT_HERSHEY_SIMPLEX, AtomFont(), 1, &baseline).height + baseline + 2;
+}
+
+std::vector<cv::Rect> OverlayTimeline::Areas(int frame) const {
+  std::vector<cv::Rect> areas = {cv::Rect(0, height_ - strip_height_, width_, strip_height_)};
+  int y = height_ - strip_height_ - 4;
+  for (const Onset* onset : Recent(frame)) {
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(OnsetText(*onset), cv::FONT_HERSHEY_SIMPLEX, AtomFont(), 1, &baseline);
+    areas.emplace_back(4 - 2, y - size.height - 2, size.width + 4, size.height + baseline + 4);
+    y -= AtomLine();
+  }
+  return areas;
+}
+
 void OverlayTimeline::Draw(int frame, OverlayLayer& layer, TextSprites& text) const {
   const cv::Rect rect(0, height_ - strip_height_, width_, strip_height_);
   cv::Mat roi = layer.pixels()(rect);
@@ -89,27 +123,21 @@ void OverlayTimeline::Draw(int frame, OverlayLayer& layer, TextSprites& text) co
     cv::addWeighted(roi, 0.2, opaque_strip_, 0.8, 0.0, roi);
   layer.Touch(rect);
   // Atoms appear on the strip as they become true.
-  std::vector<const Onset*> recent;
   for (const Onset& onset : onsets_) {
     if (onset.frame > frame) break;
     const int x = X(onset.frame);
     cv::line(roi, cv::Point(x, tick_y0_), cv::Point(x, strip_height_ - 2), cv::Scalar(255, 255, 255, 255), 1);
-    recent.push_back(&onset);
   }
   const int x = X(frame);
   cv::line(roi, cv::Point(x, 0), cv::Point(x, strip_height_ - 1), cv::Scalar(255, 255, 255, 255),
            std::max(1, static_cast<int>(std::lround(2 * scale_.scale))));
   // The newest atoms that became true, just above the strip.
-  const double font = scale_.FontScale(0.4);
-  int baseline = 0;
-  const int line = cv::getTextSize("Ag", cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).height + baseline + 2;
+  const double font = AtomFont();
   int y = height_ - strip_height_ - 4;
-  const size_t shown = std::min<size_t>(recent.size(), 3);
-  for (size_t k = 0; k < shown; ++k, y -= line) {
-    const Onset& onset = *recent[recent.size() - 1 - k];
-    text.Draw(layer, "+" + onset.atom + " @" + std::to_string(onset.frame), cv::Point(4, y), font,
+  const std::vector<const Onset*> shown = Recent(frame);
+  for (size_t k = 0; k < shown.size(); ++k, y -= AtomLine())
+    text.Draw(layer, OnsetText(*shown[k]), cv::Point(4, y), font,
               k == 0 ? cv::Scalar(255, 255, 255) : cv::Scalar(190, 190, 190), true);
-  }
 }
 
 }  // namespace motive

@@ -33,12 +33,22 @@ class OverlayTimeline {
   /// Draws the strip at frame `frame` over `layer`, the newest atoms with `text`.
   void Draw(int frame, OverlayLayer& layer, TextSprites& text) const;
 
+  /// What Draw covers at frame `frame`: the strip and the boxes of the atoms
+  /// written above it (other labels are kept off them).
+  std::vector<cv::Rect> Areas(int frame) const;
+
  private:
   struct Onset {
     int frame;
     std::string atom;
   };
   int X(int frame) const;
+  /// The newest (at most 3) atoms that became true by `frame`, newest first.
+  std::vector<const Onset*> Recent(int frame) const;
+  /// The text of an onset as written above the strip, its font scale and line height.
+  static std::string OnsetText(const Onset& onset);
+  double AtomFont() const;
+  int AtomLine() const;
 
   int width_ = 0, height_ = 0, num_frames_ = 0;
   OverlayScale scale_;

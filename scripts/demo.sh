@@ -2,11 +2,12 @@
 # The README's main command: installs the dependencies, builds motive, and
 # runs the main job end to end on the generated mockup-kitchen sample:
 # generate, import, reason, then show a goal, an explanation and the export.
+# It builds the executable alone (scripts/test.sh builds and runs the tests).
 #   MOTIVE_VIDEO=1 bash scripts/demo.sh   also renders the demos' videos (slower)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+MOTIVE_TARGETS=motive bash scripts/build.sh
 motive=./build/app/motive
 out="${MOTIVE_SAMPLE_DIR:-kitchen}"
 db="${MOTIVE_DB:-kitchen.db}"
@@ -30,4 +31,8 @@ if [ -n "$first" ]; then
 fi
 $motive export decisions --db "$db" --format json -o decisions.json --force
 $motive export goals --db "$db" --format csv -o goals.csv --force
-echo "decisions: decisions.json, goals: goals.csv, project: $db"
+echo "outputs:"
+echo "  project file:  $(realpath "$db")  (motive info --db $db; motive shell --db $db)"
+echo "  sample bundle: $(realpath "$out")"
+echo "  decisions:     $(realpath decisions.json)"
+echo "  goals:         $(realpath goals.csv)"

@@ -536,3 +536,54 @@ TEST(OverlayRejected, TheLayerIsWhatDrawFrameLaysOverTheVideo) {
 
 }  // namespace
 }  // namespace motive
+
+namespace motive {
+namespace {
+
+// Labels never overlap each other, the header or the timeline and its atoms,
+// in any frame (the box reaches storage, under the region's name, at the end).
+TEST(OverlayLabels, NoLabelOverlapsAnotherOrTheTimelineInAnyFrame) {
+  OverlayPainter painter(TinyDemoWithARejection());
+  const cv::Mat background = Background();
+  for (int f = 0; f < painter.num_frames(); ++f) {
+    cv::Mat image;
+    painter.DrawFrame(f, &background, image);
+    const LabelPlacer& labels = painter.labels();
+    ASSERT_GE(labels.reserved().size(), 2u) << "frame " << f << ": the header and the timeline";
+    // Region names and the two objects' names, at least, find a place.
+    EXPECT_GE(labels.placed().size(), 4u) << "frame " << f;
+    const auto& placed = labels.placed();
+    for (size_t i = 0; i < placed.size(); ++i) {
+      for (const cv::Rect& r : labels.reserved())
+        EXPECT_EQ((placed[i] & r).area(), 0) << "frame " << f << ": label " << placed[i] << " over " << r;
+      for (size_t j = i + 1; j < placed.size(); ++j)
+        EXPECT_EQ((placed[i] & placed[j]).area(), 0) << "frame " << f << ": " << placed[i] << " and " << placed[j];
+    }
+  }
+}
+
+// The explanation's numbers are beside the picture: the scene is drawn whole,
+// as wide as the video, and the panel to its right holds the text.
+TEST(OverlayExplanation, TheNumbersAreBesideThePictureNotOverIt) {
+  OverlayPainter painter(TinyDemo());
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawExplanation(0, &background, image);
+  ASSERT_GT(image.cols, kWidth + 100);
+  ASSERT_GE(image.rows, kHeight);
+  cv::Mat panel_grey;
+  cv::cvtColor(image(cv::Rect(kWidth, 0, image.cols - kWidth, image.rows)), panel_grey, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(panel_grey > 120), 200) << "no text in the panel";
+  // Where the panel used to be (top left, under the header) the explanation
+  // now shows what the frame's own overlay shows there, not a text panel.
+  cv::Mat frame;
+  painter.DrawFrame(painter.KeyFrame(0), &background, frame);
+  const cv::Rect under_header(0, 24, 120, 60);
+  cv::Mat a, b;
+  cv::cvtColor(image(under_header), a, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(frame(under_header), b, cv::COLOR_BGR2GRAY);
+  EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / under_header.area(), 40.0);
+}
+
+}  // namespace
+}  // namespace motive
