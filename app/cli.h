@@ -227,15 +227,14 @@ CommandSpec DbCommand(std::string name, std::string summary, std::vector<ArgSpec
 /// Prints `value` on the command's output as indented JSON (two spaces), with a newline.
 void PrintJson(const CommandEnv& env, const nlohmann::json& value);
 
-/// The goal that run `run_id` (0: the newest complete run) recognized for the
-/// demo `demo` of the project `db_path` (empty: the shell's current demo), with
-/// the demo and the run: what `goal` and `export pddl` start from
-/// (app/cmd_reason.cc). Throws CommandError, starting with `command`, where
-/// there is no such demo, run or goal; the error for no demo at all shows
-/// `usage`, and `suggest_reason` adds to the one for no goal how to make it.
+/// The goal that run `run_id` (0: the newest complete run with a goal for the
+/// demo) recognized for the demo `demo` of the project `db_path` (empty: the
+/// shell's current demo), with the demo and the run: what `goal` and `export
+/// pddl` start from (app/cmd_reason.cc). Throws CommandError, starting with
+/// `command`, where there is no such demo, run or goal, saying how to make
+/// the goal; the error for no demo at all shows `usage`.
 std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db_path, const std::string& demo,
                                                            int64_t run_id, const CommandEnv& env,
-                                                           const std::string& command, const std::string& usage,
-                                                           bool suggest_reason);
+                                                           const std::string& command, const std::string& usage);
 
 }  // namespace motive

@@ -1,5 +1,6 @@
 // Dataset commands: import, info, ls.
 #include "app/cli.h"
+#include "app/pipeline.h"
 #include "app/progress.h"
 #include "app/table.h"
 #include "exporters/bundle_reader.h"
@@ -438,17 +439,30 @@ int RunLs(LsOptions options, CommandEnv& env) {
     return 0;
   }
   if (options.what == "runs") {
+    // Each run with the demos it covers (a goal or decisions) and its whole parameters.
     json rows = json::array();
-    Table table({"run", "method", "seed", "status", "started", "params"});
+    Table table({"run", "method", "seed", "status", "started", "demos", "differs from the defaults"});
+    std::ostringstream params;
     for (const auto& run : db->ReadRuns()) {
+      const std::vector<std::string> demos = db->ReadRunDemoNames(run.id);
+      const json parsed = json::parse(run.params_json, nullptr, false);
       rows.push_back({{"id", run.id}, {"method", run.method}, {"seed", run.seed}, {"status", run.status},
                       {"started_at", run.started_at}, {"finished_at", run.finished_at},
-                      {"params", json::parse(run.params_json)}, {"program_version", run.program_version}});
+                      {"params", parsed.is_discarded() ? json(run.params_json) : parsed},
+                      {"program_version", run.program_version}, {"note", run.note},
+                      {"demo_count", demos.size()}, {"demos", demos}});
+      const std::string differs = RunParamsText(run);
       table.AddRow({std::to_string(run.id), run.method, std::to_string(run.seed), run.status, run.started_at,
-                    run.params_json.size() > 60 ? run.params_json.substr(0, 57) + "..." : run.params_json});
+                    std::to_string(demos.size()) + (demos.empty() ? "" : ": " + CompactDemoList(demos)),
+                    differs.empty() ? "-" : differs});
+      params << "run " << run.id << " parameters: " << run.params_json << "\n";
     }
-    if (options.json_output) *env.out << rows.dump(2) << "\n";
-    else table.Print(*env.out);
+    if (options.json_output) {
+      *env.out << rows.dump(2) << "\n";
+    } else {
+      table.Print(*env.out);
+      if (!rows.empty()) *env.out << "\n" << params.str();
+    }
     return 0;
   }
   // segments

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <ostream>
 #include <sstream>
 
@@ -286,16 +287,32 @@ int RunUndoRedo(const UndoOptions& o, CommandEnv& env, bool undo) {
 
 // --------------------------------------------------------------------- find
 
-/// Every segment of the project with its decision in `run` (if any) and its label.
-std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>& run) {
+/// The runs rows read their decisions from, by id, and the demos each is used for.
+struct RowRuns {
+  std::map<int64_t, RunRecord> runs;
+  std::map<int64_t, std::vector<std::string>> demos;
+  std::vector<std::string> without_run;  ///< demos no run has decisions for
+};
+
+/// Every segment of the project with its decision and its label: for each demo, the decision of run `run_id`
+/// (> 0), else of the newest complete run with decisions for the demo (none where no run has any).
+std::vector<SegmentRow> CollectRows(Database& db, const CommandEnv& env, int64_t run_id, const std::string& command,
+                                    RowRuns& used) {
   std::vector<SegmentRow> rows;
+  if (run_id > 0) ReadNamedRun(db, env, run_id, command);  // a run that is not there is an error, domain or not
   if (!db.HasDomain()) return rows;
   const Domain domain = db.ReadDomain();
   for (const auto& demo : db.ReadAllDemos()) {
     const auto segments = db.ReadSegments(demo.id);
+    const auto run = FindDemoRun(db, env, run_id, demo, RunCoverage::kDecisions, command);
     std::map<int64_t, StoredDecision> decisions;
-    if (run)
+    if (run) {
       for (auto& d : db.ReadDecisions(run->id, demo.id)) decisions[d.segment_id] = std::move(d);
+      used.runs[run->id] = *run;
+      used.demos[run->id].push_back(demo.info.id);
+    } else {
+      used.without_run.push_back(demo.info.id);
+    }
     std::map<int64_t, LabelRecord> labels;
     for (auto& l : db.ReadLabels(demo.id)) labels[l.segment_id] = l;
     for (size_t i = 0; i < segments.size(); ++i) {
@@ -308,6 +325,7 @@ std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>
       row.start = s.start_frame;
       row.end = s.end_frame;
       row.origin = s.origin == SegmentOrigin::kEdited ? "edited" : "automatic";
+      row.run = run ? run->id : 0;
       const auto d = decisions.find(s.id);
       if (d != decisions.end()) {
         row.decision = d->second.decision.decision;
@@ -329,8 +347,43 @@ std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>
   return rows;
 }
 
+/// Which runs the decisions come from: "run 1", or "run 1 (000001, 000003) and run 2 (000002)"; `with_config`
+/// adds each run's configuration: "run 2 (ours, seed 5, beta=5: 000002)".
+std::string RowRunsText(const RowRuns& used, bool with_config) {
+  if (used.runs.empty()) return "no run yet";
+  std::string text;
+  for (const auto& [id, run] : used.runs) {
+    if (!text.empty()) text += " and ";
+    text += "run " + std::to_string(id);
+    const std::string config = with_config ? RunConfigText(run) : "";
+    if (used.runs.size() > 1 || !used.without_run.empty())
+      text += " (" + (config.empty() ? "" : config + ": ") + CompactDemoList(used.demos.at(id)) + ")";
+    else if (!config.empty())
+      text += " (" + config + ")";
+  }
+  if (!used.without_run.empty()) text += "; none for " + CompactDemoList(used.without_run);
+  return text;
+}
+
+/// The runs that decided `rows`: those of `all` that rows use, with the demos of the rows.
+RowRuns RunsOfRows(const RowRuns& all, const std::vector<SegmentRow>& rows) {
+  RowRuns used;
+  std::set<std::pair<int64_t, std::string>> seen;
+  for (const auto& r : rows) {
+    if (!seen.insert({r.run, r.demo}).second) continue;
+    if (r.run == 0) {
+      used.without_run.push_back(r.demo);
+    } else {
+      used.runs[r.run] = all.runs.at(r.run);
+      used.demos[r.run].push_back(r.demo);
+    }
+  }
+  return used;
+}
+
 json RowJson(const SegmentRow& r) {
   return {{"demo", r.demo},         {"segment", r.index},        {"segment_id", r.segment_id},
+          {"run", r.run > 0 ? json(r.run) : json(nullptr)},
           {"object", r.object},     {"start_frame", r.start},    {"end_frame", r.end},
           {"origin", r.origin},     {"decision", r.decision == "-" ? json(nullptr) : json(r.decision)},
           {"margin", NumberOrNull(r.margin)},
@@ -359,19 +412,25 @@ int RunFind(const FindOptions& o, CommandEnv& env) {
   std::vector<FindTerm> terms;
   for (const auto& t : o.terms) terms.push_back(ParseFindTerm(t));
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
-  std::optional<RunRecord> run;
-  if (o.run > 0) run = SelectRun(*db, o.run, "find");
-  else run = db->ReadLatestRun();
+  RowRuns all;
   std::vector<SegmentRow> found;
-  for (auto& row : CollectRows(*db, run))
+  for (auto& row : CollectRows(*db, env, o.run, "find", all))
     if (MatchesAll(row, terms)) found.push_back(std::move(row));
   env.found_segments.clear();
   for (const auto& r : found) env.found_segments.emplace_back(r.demo, r.segment_id);
   env.found_next = 0;
+  const RowRuns used = RunsOfRows(all, found);
   if (o.json_output) {
     json rows = json::array();
     for (const auto& r : found) rows.push_back(RowJson(r));
-    *env.out << json{{"run", run ? json(run->id) : json(nullptr)}, {"segments", rows}}.dump(2) << "\n";
+    // `run`: --run's, else the newest the rows read; `runs`: every run they read.
+    json run = nullptr, runs = json::array();
+    if (o.run > 0) run = o.run;
+    for (const auto& [id, r] : used.runs) {
+      runs.push_back(id);
+      if (o.run <= 0) run = id;
+    }
+    *env.out << json{{"run", run}, {"runs", runs}, {"segments", rows}}.dump(2) << "\n";
     return 0;
   }
   if (!found.empty()) {
@@ -379,9 +438,10 @@ int RunFind(const FindOptions& o, CommandEnv& env) {
     for (const auto& r : found) table.AddRow(RowCells(r));
     table.Print(*env.out);
   }
-  *env.out << found.size() << " segment" << (found.size() == 1 ? "" : "s")
-           << (run ? " (decisions of run " + std::to_string(run->id) + ")" : " (no run yet)")
-           << (found.empty() ? "" : "; `next` in the shell steps through them") << "\n";
+  const RowRuns& shown = found.empty() ? all : used;
+  *env.out << found.size() << " segment" << (found.size() == 1 ? "" : "s") << " ("
+           << (shown.runs.empty() ? "no run yet" : "decisions of " + RowRunsText(shown, false)) << ")";
+  *env.out << (found.empty() ? "" : "; `next` in the shell steps through them") << "\n";
   return 0;
 }
 
@@ -395,13 +455,23 @@ struct AgreementOptions {
 
 int RunAgreement(const AgreementOptions& o, CommandEnv& env) {
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
-  const RunRecord run = SelectRun(*db, o.run, "agreement");
   const std::vector<std::string>& labels = AgreementJudgements();
   const std::vector<std::string>& decisions = AgreementDecisions();
   AgreementTally tally;
   std::vector<SegmentRow> disagreements;
-  for (const auto& r : CollectRows(*db, run))
+  RowRuns used;
+  const std::vector<SegmentRow> rows = CollectRows(*db, env, o.run, "agreement", used);
+  if (used.runs.empty() && o.run <= 0)
+    throw CommandError("agreement: no complete run has decisions in " + db->path() + " yet (" +
+                       ReasonHintForUncovered(*db, env, "", RunCoverage::kDecisions) + ")");
+  if (used.runs.empty()) {  // --run, and no demo
+    used.runs[o.run] = ReadNamedRun(*db, env, o.run, "agreement");
+    used.demos[o.run] = {};
+  }
+  for (const auto& r : rows)
     if (const auto agrees = tally.Add(r.label, r.decision); agrees && !*agrees) disagreements.push_back(r);
+  // --run's, else the newest run the rows read.
+  const RunRecord& run = o.run > 0 ? used.runs.at(o.run) : used.runs.rbegin()->second;
   const int labelled = tally.labelled, compared = tally.compared, agreed = tally.agreed;
   if (o.json_output) {
     json table = json::object();
@@ -409,7 +479,10 @@ int RunAgreement(const AgreementOptions& o, CommandEnv& env) {
       for (const auto& d : decisions) table[l][d == "-" ? "undecided" : d] = tally.Count(l, d);
     json rows = json::array();
     for (const auto& r : disagreements) rows.push_back(RowJson(r));
+    json runs = json::array();
+    for (const auto& [id, r] : used.runs) runs.push_back(id);
     PrintJson(env, json{{"run", run.id},
+                        {"runs", runs},
                         {"labelled", labelled},
                         {"compared", compared},
                         {"agreed", agreed},
@@ -419,7 +492,7 @@ int RunAgreement(const AgreementOptions& o, CommandEnv& env) {
     return 0;
   }
   std::ostream& out = *env.out;
-  out << "labels against the decisions of run " << run.id << " (" << run.method << ", seed " << run.seed << ")\n";
+  out << "labels against the decisions of " << RowRunsText(used, true) << "\n";
   if (labelled == 0) {
     out << "no segment is labelled yet (label DEMO SEG intended|unintended|unsure)\n";
     return 0;
@@ -495,14 +568,16 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
       [json_flag, run_option](CLI::App& sub, FindOptions& o) {
         sub.add_option("FILTER", o.terms,
                        "terms KEY OP VALUE, all must hold; OP: = != < > <= >= ~ (substring); keys: " + FindKeyList());
-        run_option(sub, o.run, "the run whose decisions to use (default: the newest complete run)");
+        run_option(sub, o.run,
+                   "the run whose decisions to use (default: for each demo, the newest complete run with decisions "
+                   "for it)");
         json_flag(sub, o.json_output, "print as JSON");
       },
       RunFind));
   table.push_back(DbCommand<AgreementOptions>(
       "agreement", "how the method's decisions agree with the labels: confusion table and disagreements", {},
       [json_flag, run_option](CLI::App& sub, AgreementOptions& o) {
-        run_option(sub, o.run, "the run (default: the newest complete run)");
+        run_option(sub, o.run, "the run (default: for each demo, the newest complete run with decisions for it)");
         json_flag(sub, o.json_output, "print as JSON");
       },
       RunAgreement));

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace motive {
@@ -33,19 +34,51 @@ struct ExportTableOptions {
 };
 
 int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only) {
-  RefuseProjectFileAsOutput(o.output, o.db, goals_only ? "export goals" : "export decisions");
+  const std::string command = goals_only ? "export goals" : "export decisions";
+  RefuseProjectFileAsOutput(o.output, o.db, command);
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
-  const RunRecord run = SelectRun(*db, o.run, goals_only ? "export goals" : "export decisions");
   const auto demos = SelectDemos(*db, o.demo, true, "export");
-  nlohmann::json decisions = DecisionsJson(*db, run, demos);
+  // Each demo from the newest complete run that covers it, unless --run names one.
+  const RunCoverage coverage = goals_only ? RunCoverage::kGoal : RunCoverage::kAny;
+  const std::vector<DemoRun> demo_runs = FindDemoRuns(*db, env, o.run, demos, coverage, command);
+  if (demo_runs.empty() && o.run <= 0) {
+    if (!o.demo.empty()) SelectDemoRun(*db, env, 0, demos.at(0), coverage, command);  // throws, saying what to run
+    throw CommandError(command + ": no complete run " + (goals_only ? "has a goal for" : "covers") +
+                       " any demo of " + db->path() + " (" + ReasonHintForUncovered(*db, env, "", coverage) + ")");
+  }
+  const RunRecord top = o.run > 0 ? ReadNamedRun(*db, env, o.run, command) : NewestRun(demo_runs);
+  std::map<int64_t, RunRecord> runs;
+  std::map<int64_t, std::vector<DemoRecord>> demos_of_run;
+  for (const auto& r : demo_runs) {
+    runs[r.run.id] = r.run;
+    demos_of_run[r.run.id].push_back(r.demo);
+  }
+  // One export per run, its demo entries put back in the order of the demos.
+  nlohmann::json run_list = nlohmann::json::array();
+  std::map<std::string, nlohmann::json> entries;
+  for (const auto& [id, run_demos] : demos_of_run) {
+    nlohmann::json part = DecisionsJson(*db, runs[id], run_demos);
+    run_list.push_back(part["run"]);
+    for (auto& d : part["demos"]) {
+      const std::string name = d["demo"].get<std::string>();
+      entries[name] = std::move(d);
+    }
+  }
+  nlohmann::json decisions = DecisionsJson(*db, top, {});
+  decisions["runs"] = run_list;
+  for (const auto& demo : demos)
+    if (const auto it = entries.find(demo.info.id); it != entries.end()) decisions["demos"].push_back(it->second);
   std::string text;
   if (o.format == "csv") {
     text = goals_only ? GoalsCsv(decisions) : DecisionsCsv(decisions);
   } else {
     if (goals_only) {
-      nlohmann::json goals = {{"format", "motive.goals/1"}, {"run", decisions["run"]}, {"demos", nlohmann::json::array()}};
+      nlohmann::json goals = {{"format", "motive.goals/1"},
+                              {"run", decisions["run"]},
+                              {"runs", decisions["runs"]},
+                              {"demos", nlohmann::json::array()}};
       for (auto& d : decisions["demos"]) {
-        nlohmann::json g = {{"demo", d["demo"]}, {"task", d["task"]}, {"goal", d["goal"]}};
+        nlohmann::json g = {{"demo", d["demo"]}, {"task", d["task"]}, {"goal", d["goal"]}, {"run", d["run"]}};
         if (d.contains("true_goal")) g["true_goal"] = d["true_goal"];
         goals["demos"].push_back(g);
       }
@@ -57,14 +90,18 @@ int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only
     *env.out << text;
   } else {
     WriteOutputFile(o.output, text, o.force);
-    *env.err << "wrote " << o.output << " (run " << run.id << ", " << decisions["demos"].size() << " demos)\n";
+    std::string run_ids;
+    for (const auto& [id, run] : runs) run_ids += (run_ids.empty() ? "" : ", ") + std::to_string(id);
+    if (runs.empty()) run_ids = std::to_string(top.id);
+    *env.err << "wrote " << o.output << " (run" << (runs.size() > 1 ? "s " : " ") << run_ids << ", "
+             << decisions["demos"].size() << " demos)\n";
   }
   return 0;
 }
 
 void AddTableOptions(CLI::App& sub, ExportTableOptions& o, CommandEnv& env) {
   AddDbOption(sub, o.db, env);
-  sub.add_option("--run", o.run, "the run (default: the newest complete run)");
+  sub.add_option("--run", o.run, "the run (default: for each demo, the newest complete run that covers it)");
   sub.add_option("--demo", o.demo, "one demo (default: all)");
   sub.add_option("--format", o.format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
   sub.add_option("-o,--output", o.output, "the output file (default: standard output)");
@@ -81,11 +118,13 @@ struct ExportPddlOptions {
 
 int RunExportPddl(const ExportPddlOptions& o, CommandEnv& env) {
   const auto [demo, run, goal] = ReadDemoGoal(o.db, o.demo, o.run, env, "export pddl",
-                                              "export pddl DEMO --env OTHER/domain.json -o DIR",
-                                              /*suggest_reason=*/true);
-  if (goal.stale)
+                                              "export pddl DEMO --env OTHER/domain.json -o DIR");
+  if (goal.stale) {
+    auto db = Database::Open(o.db, Database::Mode::kReadOnly);
     *env.err << "warning: the goal of demo " << demo.info.id << " in run " << run.id
-             << " is stale (segments were edited since); run `motive reason` to update it\n";
+             << " is stale: segments were edited since (to update it: " << ReasonHintForRun(*db, env, run, demo, o.run > 0)
+             << ")\n";
+  }
   if (goal.atoms.empty()) *env.err << "warning: the recognized goal of demo " << demo.info.id << " is empty\n";
 
   const Domain kitchen = ParseDomainJson(ReadTextFile(o.env_file, "export pddl", "the other kitchen's domain.json"), o.env_file);
@@ -189,7 +228,7 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      p->add_option("--env", pddl->env_file, "the other kitchen's domain.json")->required();
                      p->add_option("--state", pddl->state_file,
                                    "where the other kitchen's objects are (motive.state/1; default: all in its workspace)");
-                     p->add_option("--run", pddl->run, "the run (default: the newest complete run)");
+                     p->add_option("--run", pddl->run, "the run (default: the newest complete run with a goal for the demo)");
                      p->add_option("-o,--output", pddl->output, "the output folder (domain.pddl, problem.pddl)")->required();
                      p->add_flag("--force", pddl->force, "overwrite existing files");
                      CLI::App* b = sub.add_subcommand(

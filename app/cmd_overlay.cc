@@ -35,11 +35,16 @@ DemoRecord FindDemo(Database& db, const std::string& name, const std::string& co
   return *demo;
 }
 
-// The run a picture shows: the one named, else the newest complete one,
-// else none (the picture then shows no decisions).
-std::optional<RunRecord> PictureRun(Database& db, int64_t run_id, const std::string& command) {
-  if (run_id > 0) return SelectRun(db, run_id, command);
-  return db.ReadLatestRun();
+// The run a picture of `demo` shows: the one named, else the newest complete
+// one with decisions for the demo, else none (the picture then shows no decisions).
+std::optional<RunRecord> PictureRun(Database& db, const CommandEnv& env, int64_t run_id, const DemoRecord& demo,
+                                    const std::string& command) {
+  return FindDemoRun(db, env, run_id, demo, RunCoverage::kDecisions, command);
+}
+
+// What a picture's "wrote" line says of its run.
+std::string PictureRunText(const std::optional<RunRecord>& run) {
+  return run ? "run " + std::to_string(run->id) : std::string("no run has decisions for it");
 }
 
 // Library errors (a frame out of range, a missing video) as one line naming the command.
@@ -72,14 +77,14 @@ int RunRender(RenderOptions o, CommandEnv& env) {
   RefuseExistingOutput(o.output, o.force, "render");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, o.demo, "render");
-  const auto run = PictureRun(*db, o.run, "render");
+  const auto run = PictureRun(*db, env, o.run, demo, "render");
   AsCommandError("render", [&] {
     const cv::Mat image = RenderOverlayFrame(*db, demo, run ? &*run : nullptr, o.frame, layers);
     WritePngFile(o.output, image, o.force);
     return 0;
   });
   *env.err << "wrote " << o.output << " (demo " << demo.info.id << ", frame " << o.frame << ", "
-           << (run ? "run " + std::to_string(run->id) : std::string("no run yet: no decisions")) << ")\n";
+           << PictureRunText(run) << ")\n";
   return 0;
 }
 
@@ -114,7 +119,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
     RefuseProjectFileAsOutput(path, o.db, "export video");
     RefuseExistingOutput(path, o.force, "export video");
   }
-  const auto run = PictureRun(*db, o.run, "export video");
+  if (o.run > 0) ReadNamedRun(*db, env, o.run, "export video");  // before any video is written
   if (o.all) fs::create_directories(o.out_dir);
 
   OverlayVideoOptions options;
@@ -125,6 +130,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   const bool progress = env.progress;
   for (size_t i = 0; i < demos.size(); ++i) {
     const DemoRecord& demo = demos[i];
+    const auto run = PictureRun(*db, env, o.run, demo, "export video");
     ProgressBar bar("video " + demo.info.id, demo.info.num_frames, progress);
     options.on_frame = [&bar] { bar.Advance(); };
     const OverlayVideoResult result = AsCommandError("export video", [&] {
@@ -133,7 +139,8 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
     bar.Finish();
     *env.err << "wrote " << result.path << ": " << result.frames << " frames at " << result.fps << " fps, "
              << result.width << "x" << result.height << ", " << result.codec << ", over "
-             << (result.video_background ? "the video" : "the rendered scene (no video)") << "\n";
+             << (result.video_background ? "the video" : "the rendered scene (no video)") << "; "
+             << PictureRunText(run) << "\n";
   }
   return 0;
 }
@@ -144,7 +151,8 @@ void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
   sub.add_option("--frame", o.frame, "the frame (default: the shell's current one)")
       ->check(NonNegativeInteger());
   sub.add_option("-o,--output", o.output, "the picture (.png)")->required();
-  sub.add_option("--run", o.run, "the run whose decisions are drawn (default: the newest complete run)");
+  sub.add_option("--run", o.run,
+                 "the run whose decisions are drawn (default: the newest complete run with decisions for the demo)");
   sub.add_option("--layers", o.layers,
                  "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
       ->capture_default_str();
@@ -168,7 +176,9 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
   v->add_flag("--all", o->all, "every demo, as DIR/ID.mp4");
   v->add_option("-o,--output", o->output, "the video (.mp4)");
   v->add_option("--out-dir", o->out_dir, "with --all: the folder");
-  v->add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
+  v->add_option("--run", o->run,
+                "the run whose decisions are drawn (default: for each demo, the newest complete run with decisions "
+                "for it)");
   v->add_option("--layers", o->layers,
                 "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
       ->capture_default_str();
@@ -188,13 +198,13 @@ void WriteExplanationPng(const std::string& db_path, const std::string& demo_nam
   RefuseExistingOutput(png, force, "explain");
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, demo_name, "explain");
-  const RunRecord run = SelectRun(*db, run_id, "explain");
+  const RunRecord run = SelectDemoRun(*db, env, run_id, demo, RunCoverage::kDecisions, "explain");
   AsCommandError("explain", [&] {
     WritePngFile(png, RenderExplanationPicture(*db, demo, &run, segment, OverlayLayers{}), force);
     return 0;
   });
   *env.err << "wrote " << png << " (demo " << demo.info.id << ", segment " << segment << " at frame "
-           << db->ReadSegments(demo.id).at(static_cast<size_t>(segment)).start_frame << ")\n";
+           << db->ReadSegments(demo.id).at(static_cast<size_t>(segment)).start_frame << ", run " << run.id << ")\n";
 }
 
 }  // namespace motive

@@ -128,8 +128,10 @@ struct ExplainOptions {
   bool force = false;
 };
 
+/// `stale_hint`: empty for a current decision, else how to recompute it (ReasonHintForRun).
 void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector<Segment>& segments,
-                    const SegmentDecision& d, const Domain& domain, const RunRecord& run, bool stale) {
+                    const SegmentDecision& d, const Domain& domain, const RunRecord& run,
+                    const std::string& stale_hint) {
   const Segment& s = segments.at(static_cast<size_t>(d.segment_index));
   const std::string object = domain.ObjectName(s.obj_id);
   const double fps = demo.info.fps > 0 ? demo.info.fps : 30.0;
@@ -180,8 +182,8 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     out << (d.uncertain ? "Uncertain: " : "Certain: ") << d.uncertainty << "\n";
   else
     out << "Uncertainty: not estimated for this decision" << (d.uncertain ? " (marked uncertain)" : "") << ".\n";
-  out << "Run " << run.id << " (" << run.method << ", seed " << run.seed << ")"
-      << (stale ? "; STALE: the segments changed since, run `motive reason` to recompute" : "") << ".\n";
+  out << "Run " << run.id << " (" << RunConfigText(run) << ")"
+      << (stale_hint.empty() ? "" : "; STALE: the segments changed since (" + stale_hint + ")") << ".\n";
 }
 
 int RunExplain(ExplainOptions options, CommandEnv& env) {
@@ -192,33 +194,40 @@ int RunExplain(ExplainOptions options, CommandEnv& env) {
   const auto demo = db->ReadDemo(options.demo);
   if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);
   const auto segments = db->ReadSegments(demo->id);
-  if (segments.empty())
-    throw CommandError("explain: demo " + options.demo + " has no segments yet (run `motive reason --demo " +
-                       options.demo + "`)");
+  if (segments.empty()) {
+    // Reasoning segments a demo that has none; where a run covers it, segmentation found no motion.
+    if (const auto run = db->ReadLatestRunCovering(demo->id, RunCoverage::kAny))
+      throw CommandError("explain: demo " + options.demo + " has no segments: segmentation found no object moving "
+                         "in it (run " + std::to_string(run->id) + "; `motive segment add` adds one by hand)");
+    throw CommandError("explain: demo " + options.demo + " has no segments yet (" +
+                       ReasonHintForUncovered(*db, env, options.demo, RunCoverage::kDecisions) + ")");
+  }
   if (options.segment >= static_cast<int>(segments.size()))
     throw CommandError("explain: demo " + options.demo + " has " + std::to_string(segments.size()) +
                        " segments (0.." + std::to_string(static_cast<int>(segments.size()) - 1) + "), not " +
                        std::to_string(options.segment));
-  const RunRecord run = SelectRun(*db, options.run, "explain");
+  const RunRecord run = SelectDemoRun(*db, env, options.run, *demo, RunCoverage::kDecisions, "explain");
   const auto decisions = db->ReadDecisions(run.id, demo->id);
   const StoredDecision* found = nullptr;
   for (const auto& d : decisions)
     if (d.decision.segment_index == options.segment) found = &d;
   if (found == nullptr)
-    throw CommandError("explain: run " + std::to_string(run.id) + " has no decision for segment " +
-                       std::to_string(options.segment) + " of demo " + options.demo + " (run `motive reason --demo " +
-                       options.demo + "`)");
+    throw CommandError("explain: run " + std::to_string(run.id) + " (" + RunConfigText(run) +
+                       ") has no decision for segment " + std::to_string(options.segment) + " of demo " +
+                       options.demo + " (" + ReasonHintForRun(*db, env, run, *demo, options.run > 0) + ")");
   const Domain domain = db->ReadDomain();
   if (!options.png.empty())
     WriteExplanationPng(options.db, options.demo, options.segment, run.id, options.png, options.force, env);
+  const bool stale = found->stale || found->segment_revision != segments[static_cast<size_t>(options.segment)].revision;
   if (options.json_output) {
     json j = SegmentDecisionJson(found->decision, segments[static_cast<size_t>(options.segment)], domain);
     j["demo"] = demo->info.id;
     j["run"] = run.id;
-    j["stale"] = found->stale;
+    j["stale"] = stale;
     *env.out << j.dump(2) << "\n";
   } else {
-    ExplainInWords(*env.out, *demo, segments, found->decision, domain, run, found->stale);
+    ExplainInWords(*env.out, *demo, segments, found->decision, domain, run,
+                   stale ? ReasonHintForRun(*db, env, run, *demo, options.run > 0) : std::string());
   }
   return 0;
 }
@@ -232,8 +241,7 @@ struct GoalOptions {
 };
 
 int RunGoal(const GoalOptions& options, CommandEnv& env) {
-  const auto [demo, run, goal] =
-      ReadDemoGoal(options.db, options.demo, options.run, env, "goal", "goal DEMO", /*suggest_reason=*/false);
+  const auto [demo, run, goal] = ReadDemoGoal(options.db, options.demo, options.run, env, "goal", "goal DEMO");
   const auto& truth = demo.info.goal;
   if (options.json_output) {
     json j = {{"demo", demo.info.id}, {"run", run.id}, {"method", run.method}, {"goal", goal.atoms},
@@ -249,7 +257,7 @@ int RunGoal(const GoalOptions& options, CommandEnv& env) {
   }
   std::ostream& out = *env.out;
   out << "demo " << demo.info.id << (demo.info.task.empty() ? "" : " (" + demo.info.task + ")") << ", run "
-      << run.id << " (" << run.method << ")" << (goal.stale ? " [stale]" : "") << "\n";
+      << run.id << " (" << RunConfigText(run) << ")" << (goal.stale ? " [stale]" : "") << "\n";
   std::vector<std::string> all = SetUnion(goal.atoms, demo.info.has_goal ? truth : std::vector<std::string>{});
   size_t width = 10;
   for (const auto& a : all) width = std::max(width, a.size());
@@ -269,18 +277,18 @@ int RunGoal(const GoalOptions& options, CommandEnv& env) {
 
 std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db_path, const std::string& demo,
                                                            int64_t run_id, const CommandEnv& env,
-                                                           const std::string& command, const std::string& usage,
-                                                           bool suggest_reason) {
+                                                           const std::string& command, const std::string& usage) {
   const std::string name = demo.empty() ? env.current_demo : demo;
   if (name.empty()) throw CommandError(command + ": name a demo (" + usage + ")");
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const auto record = db->ReadDemo(name);
   if (!record) throw CommandError(command + ": no demo \"" + name + "\" in " + db_path);
-  const RunRecord run = SelectRun(*db, run_id, command);
+  const RunRecord run = SelectDemoRun(*db, env, run_id, *record, RunCoverage::kGoal, command);
   const auto goal = db->ReadGoal(run.id, record->id);
   if (!goal)
-    throw CommandError(command + ": run " + std::to_string(run.id) + " has no goal for demo " + name +
-                       (suggest_reason ? " (run `motive reason --demo " + name + "`)" : ""));
+    throw CommandError(command + ": run " + std::to_string(run.id) + " (" + RunConfigText(run) +
+                       ") has no goal for demo " + name + " (" + ReasonHintForRun(*db, env, run, *record, run_id > 0) +
+                       ")");
   return {*record, run, *goal};
 }
 
@@ -325,7 +333,7 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
       [](CLI::App& sub, ExplainOptions& o) {
         sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
         sub.add_option("SEGMENT", o.segment, "the segment index")->check(NonNegativeInteger());
-        sub.add_option("--run", o.run, "the run (default: the newest complete run)");
+        sub.add_option("--run", o.run, "the run (default: the newest complete run with decisions for the demo)");
         sub.add_flag("--json", o.json_output, "print the segment object of the decisions export");
         sub.add_option("--png", o.png, "also draw the segment's evidence and numbers at its start frame (PNG)");
         sub.add_flag("--force", o.force, "overwrite an existing --png picture");
@@ -335,7 +343,7 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
       "goal", "the recognized goal of a demo beside the true one", {{"DEMO", ArgKind::kDemo}},
       [](CLI::App& sub, GoalOptions& o) {
         sub.add_option("DEMO", o.demo, "the demo");
-        sub.add_option("--run", o.run, "the run (default: the newest complete run)");
+        sub.add_option("--run", o.run, "the run (default: the newest complete run with a goal for the demo)");
         sub.add_flag("--json", o.json_output, "print as JSON");
       },
       RunGoal));

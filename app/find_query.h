@@ -19,6 +19,7 @@ struct SegmentRow {
   std::string object;
   int start = 0, end = 0;
   std::string origin;
+  int64_t run = 0;             ///< the run its decision is read from (0: no run covers its demo)
   std::string decision = "-";  ///< "-" when the run has no decision for it
   double margin = std::numeric_limits<double>::quiet_NaN();
   bool stale = false;  ///< marked stale, for an older revision, or missing

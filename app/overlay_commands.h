@@ -20,7 +20,8 @@ struct VideoExportHook {
 VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env);
 
 /// Writes the explanation picture of a segment (explain --png); `run_id` 0:
-/// the newest complete run. Throws CommandError for a bad request.
+/// the newest complete run with decisions for the demo. Throws CommandError
+/// for a bad request.
 void WriteExplanationPng(const std::string& db_path, const std::string& demo, int segment, int64_t run_id,
                          const std::string& png, bool force, CommandEnv& env);
 

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <set>
@@ -19,6 +21,17 @@ namespace motive {
 namespace {
 
 using nlohmann::json;
+
+/// One word of a command line a message suggests, quoted for the shell (and the motive shell) where it needs it.
+std::string CommandWord(const std::string& word) {
+  bool plain = !word.empty();
+  for (char c : word)
+    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_-./=,:+@%", c) != nullptr);
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
 
 bool Overlaps(const Segment& a, const Segment& b) {
   return a.obj_id == b.obj_id && a.start_frame <= b.end_frame && b.start_frame <= a.end_frame;
@@ -218,15 +231,188 @@ std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool 
   return demos;
 }
 
-RunRecord SelectRun(Database& db, int64_t run_id, const std::string& command) {
-  if (run_id > 0) {
-    auto run = db.ReadRun(run_id);
-    if (!run) throw CommandError(command + ": no run " + std::to_string(run_id) + " in " + db.path());
-    return *run;
-  }
-  auto run = db.ReadLatestRun();
-  if (!run) throw CommandError(command + ": " + db.path() + " has no complete run yet (run `motive reason` first)");
+std::string DbOptionText(const std::string& db_path, const CommandEnv& env) {
+  return db_path == env.default_db ? "" : " --db " + CommandWord(db_path);
+}
+
+RunRecord ReadNamedRun(Database& db, const CommandEnv& env, int64_t run_id, const std::string& command) {
+  auto run = db.ReadRun(run_id);
+  if (!run)
+    throw CommandError(command + ": no run " + std::to_string(run_id) + " in " + db.path() + " (`motive ls runs" +
+                       DbOptionText(db.path(), env) + "` lists them)");
   return *run;
+}
+
+std::optional<RunRecord> FindDemoRun(Database& db, const CommandEnv& env, int64_t run_id, const DemoRecord& demo,
+                                     RunCoverage coverage, const std::string& command) {
+  if (run_id > 0) return ReadNamedRun(db, env, run_id, command);
+  return db.ReadLatestRunCovering(demo.id, coverage);
+}
+
+namespace {
+
+std::string CoverageText(RunCoverage coverage) {
+  switch (coverage) {
+    case RunCoverage::kDecisions: return "has decisions for";
+    case RunCoverage::kGoal: return "has a goal for";
+    case RunCoverage::kAny: break;
+  }
+  return "covers";
+}
+
+}  // namespace
+
+RunRecord SelectDemoRun(Database& db, const CommandEnv& env, int64_t run_id, const DemoRecord& demo,
+                        RunCoverage coverage, const std::string& command) {
+  if (auto run = FindDemoRun(db, env, run_id, demo, coverage, command)) return *run;
+  throw CommandError(command + ": no complete run " + CoverageText(coverage) + " demo " + demo.info.id + " (" +
+                     ReasonHintForUncovered(db, env, demo.info.id, coverage) + ")");
+}
+
+std::vector<DemoRun> FindDemoRuns(Database& db, const CommandEnv& env, int64_t run_id,
+                                  const std::vector<DemoRecord>& demos, RunCoverage coverage,
+                                  const std::string& command) {
+  std::vector<DemoRun> out;
+  std::optional<RunRecord> named;
+  if (run_id > 0) named = ReadNamedRun(db, env, run_id, command);
+  for (const auto& demo : demos) {
+    if (named) out.push_back({demo, *named});
+    else if (auto run = db.ReadLatestRunCovering(demo.id, coverage)) out.push_back({demo, *run});
+  }
+  return out;
+}
+
+const RunRecord& NewestRun(const std::vector<DemoRun>& runs) {
+  const DemoRun* newest = &runs.at(0);
+  for (const auto& r : runs)
+    if (r.run.id > newest->run.id) newest = &r;
+  return newest->run;
+}
+
+namespace {
+
+/// A parameter's value as `--set` takes it back unchanged: "5" for 5.0, else the shortest text that reads back.
+std::string ParamValueText(double value) {
+  std::string text = json(value).dump();
+  if (text.size() > 2 && text.compare(text.size() - 2, 2, ".0") == 0) text.resize(text.size() - 2);
+  return text;
+}
+
+/// What `motive reason` is given to reproduce `run`'s configuration: its method, seed, parameters and training
+/// tasks, each option only where it differs from the defaults; `config` receives the configuration.
+std::vector<std::string> RunConfigArgs(const RunRecord& run, MethodConfig* config) {
+  std::vector<std::string> args;
+  MethodConfig c = MethodConfig::Defaults(run.method);
+  c.seed = run.seed;
+  if (run.method != "ours") args.insert(args.end(), {"--method", run.method});
+  if (run.seed != 1) args.insert(args.end(), {"--seed", std::to_string(run.seed)});
+  const json params = json::parse(run.params_json, nullptr, false);
+  if (params.is_object()) {
+    const MethodConfig defaults = MethodConfig::Defaults(run.method);
+    for (const auto& spec : defaults.params.List()) {
+      const auto it = params.find(spec.name);
+      if (it == params.end() || !it->is_number() || it->get<double>() == spec.value) continue;
+      const std::string assignment = spec.name + "=" + ParamValueText(it->get<double>());
+      try {
+        c.Apply({assignment});
+      } catch (const CommandError&) {
+        continue;  // out of today's range: reason would refuse it
+      }
+      args.insert(args.end(), {"--set", assignment});
+    }
+    const auto tasks = params.find("train_tasks");
+    if (tasks != params.end() && tasks->is_array()) {
+      std::string list;
+      for (const auto& t : *tasks)
+        if (t.is_string()) {
+          list += (list.empty() ? "" : ",") + t.get<std::string>();
+          c.train_tasks.push_back(t.get<std::string>());
+        }
+      if (!list.empty()) args.insert(args.end(), {"--train-tasks", list});
+    }
+  }
+  if (config) *config = c;
+  return args;
+}
+
+bool DecidesIncrementally(const std::string& method) {
+  if (method == "rnn" || !IsMethodName(method)) return false;  // the rnn is loaded only to run it
+  try {
+    return MakeMethod(method, ReasoningParams())->DecidesSegmentsIncrementally();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+RunRecord FindReusableRun(Database& db, const MethodConfig& config, const std::string& params_json);
+
+}  // namespace
+
+std::string ReasonCommandFor(const RunRecord* run, const std::string& demo, const std::string& db_option) {
+  std::string text = demo.empty() ? "motive reason --all" : "motive reason --demo " + CommandWord(demo);
+  if (run)
+    for (const auto& word : RunConfigArgs(*run, nullptr)) text += " " + CommandWord(word);
+  return text + db_option;
+}
+
+bool ReasonContinuesRun(Database& db, const RunRecord& run, const DemoRecord& demo) {
+  if (run.status != "complete" || !DecidesIncrementally(run.method)) return false;
+  MethodConfig config;
+  RunConfigArgs(run, &config);
+  config.track_filter_json = DemosTrackFilterJson({demo});
+  const std::string params_json = config.ParamsJson();
+  return params_json == run.params_json && FindReusableRun(db, config, params_json).id == run.id;
+}
+
+std::string ReasonHintForUncovered(Database& db, const CommandEnv& env, const std::string& demo,
+                                   RunCoverage coverage) {
+  const auto newest = db.ReadLatestRunCovering(0, coverage);
+  const std::string command = ReasonCommandFor(newest ? &*newest : nullptr, demo, DbOptionText(db.path(), env));
+  if (!newest) return "run `" + command + "`";
+  return "run `" + command + "`, run " + std::to_string(newest->id) + "'s configuration";
+}
+
+std::string ReasonHintForRun(Database& db, const CommandEnv& env, const RunRecord& run, const DemoRecord& demo,
+                             bool run_named) {
+  const std::string command = ReasonCommandFor(&run, demo.info.id, DbOptionText(db.path(), env));
+  if (!run_named || ReasonContinuesRun(db, run, demo)) return "run `" + command + "`";
+  return "`" + command + "` computes it in a new run; leave out --run to see that one";
+}
+
+std::string RunParamsText(const RunRecord& run) {
+  std::string text;
+  const std::vector<std::string> args = RunConfigArgs(run, nullptr);
+  for (size_t i = 0; i + 1 < args.size(); i += 2) {
+    if (args[i] == "--set") text += (text.empty() ? "" : ", ") + args[i + 1];
+    else if (args[i] == "--train-tasks") text += (text.empty() ? "" : ", ") + ("trained on " + args[i + 1]);
+  }
+  return text;
+}
+
+std::string RunConfigText(const RunRecord& run) {
+  const std::string params = RunParamsText(run);
+  return run.method + ", seed " + std::to_string(run.seed) + (params.empty() ? "" : ", " + params);
+}
+
+std::string CompactDemoList(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  const auto numeric = [](const std::string& name) {
+    return !name.empty() && name.size() <= 18 &&
+           std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  std::string text;
+  size_t i = 0;
+  while (i < names.size()) {
+    size_t j = i;
+    // Extend while the next name is the next number of the same width.
+    while (j + 1 < names.size() && numeric(names[j]) && numeric(names[j + 1]) &&
+           names[j].size() == names[j + 1].size() && std::stoll(names[j + 1]) == std::stoll(names[j]) + 1)
+      ++j;
+    text += (text.empty() ? "" : ", ") + names[i];
+    if (j > i) text += (j == i + 1 ? ", " : "–") + names[j];
+    i = j + 1;
+  }
+  return text;
 }
 
 std::unique_ptr<GoalMethod> MakeGoalMethod(const std::string& name, const ReasoningParams& params) {

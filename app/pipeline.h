@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -101,7 +102,83 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
 /// The demos a command names: `demo` alone, or all of them.
 std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool all, const std::string& command);
 
-/// The run a command names (`run_id` > 0), else the newest complete run.
-RunRecord SelectRun(Database& db, int64_t run_id, const std::string& command);
+// ------------------------------------------------------------------ runs
+// Which run a command that reads decisions or goals shows: for each demo, the
+// newest complete run that covers that demo (RunCoverage), unless --run names
+// one. Their messages suggest commands that work when followed.
+
+struct CommandEnv;
+
+/// How the commands a message suggests name the project file: "" for the
+/// default one (env.default_db: in the shell, the shell's), else " --db PATH".
+std::string DbOptionText(const std::string& db_path, const CommandEnv& env);
+
+/// Run `run_id` (> 0); a CommandError "COMMAND: no run R in P (`motive ls
+/// runs` lists them)" when there is none.
+RunRecord ReadNamedRun(Database& db, const CommandEnv& env, int64_t run_id, const std::string& command);
+
+/// The run a command reads for `demo`: run `run_id` when > 0, else the newest
+/// complete run that holds what `coverage` says of the demo; nullopt when no
+/// run does.
+std::optional<RunRecord> FindDemoRun(Database& db, const CommandEnv& env, int64_t run_id, const DemoRecord& demo,
+                                     RunCoverage coverage, const std::string& command);
+
+/// FindDemoRun; where no run covers the demo, a CommandError "COMMAND: no
+/// complete run has decisions for demo D (run `motive reason --demo D ...`)".
+RunRecord SelectDemoRun(Database& db, const CommandEnv& env, int64_t run_id, const DemoRecord& demo,
+                        RunCoverage coverage, const std::string& command);
+
+/// One demo and the run a command reads for it.
+struct DemoRun {
+  DemoRecord demo;
+  RunRecord run;
+};
+
+/// FindDemoRun for each of `demos`, in their order; demos no run covers are
+/// left out.
+std::vector<DemoRun> FindDemoRuns(Database& db, const CommandEnv& env, int64_t run_id,
+                                  const std::vector<DemoRecord>& demos, RunCoverage coverage,
+                                  const std::string& command);
+
+/// The run among `runs` with the highest id (the newest); `runs` not empty.
+const RunRecord& NewestRun(const std::vector<DemoRun>& runs);
+
+/// What covers nothing yet says to do: "run `motive reason --demo D ...`"
+/// (`demo` empty: `--all`), with the configuration of the newest complete run
+/// holding what `coverage` says of any demo (it continues that run, or makes
+/// one like it), or the defaults when there is none.
+std::string ReasonHintForUncovered(Database& db, const CommandEnv& env, const std::string& demo, RunCoverage coverage);
+
+/// What to run so that `run` gets a decision or goal of `demo` it lacks, or
+/// recomputes a stale one: "run `motive reason --demo D` with the run's
+/// configuration". Where that makes a new run instead of continuing `run`
+/// (a method that does not decide segment by segment, another track filter)
+/// and `run_named` (the command has --run), it says so: "`motive reason ...`
+/// computes it in a new run; leave out --run to see that one".
+std::string ReasonHintForRun(Database& db, const CommandEnv& env, const RunRecord& run, const DemoRecord& demo,
+                             bool run_named);
+
+/// `motive reason --demo DEMO` (`demo` empty: `--all`) with the method,
+/// seed, parameters and training tasks of `run` where they differ from the
+/// defaults (null: the defaults), and `db_option` (DbOptionText).
+std::string ReasonCommandFor(const RunRecord* run, const std::string& demo, const std::string& db_option);
+
+/// Whether `motive reason` with `run`'s configuration over `demo` continues
+/// `run` itself: a complete run of a method that decides segment by segment,
+/// whose parameters (track filter included) it reproduces, and the newest
+/// such run. Else it makes a new run.
+bool ReasonContinuesRun(Database& db, const RunRecord& run, const DemoRecord& demo);
+
+/// The parameters of a run that differ from its method's defaults, and the
+/// tasks it trained on where --train-tasks named them: "beta=5,
+/// planner_iterations=300"; empty when none do.
+std::string RunParamsText(const RunRecord& run);
+
+/// A run's method, seed and RunParamsText: "ours, seed 5, beta=5".
+std::string RunConfigText(const RunRecord& run);
+
+/// Demo names as a short text: consecutive numeric names of one width as a
+/// range ("000001–000004, 000007"); "none" when empty.
+std::string CompactDemoList(const std::vector<std::string>& names);
 
 }  // namespace motive

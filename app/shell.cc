@@ -119,7 +119,7 @@ void PrintSegment(Database& db, const DemoRecord& demo, int index, std::ostream&
   out << "demo " << demo.info.id << " segment " << index << ": " << (object ? object->name : std::to_string(s.obj_id))
       << ", frames " << s.start_frame << "–" << s.end_frame << " ("
       << (s.origin == SegmentOrigin::kEdited ? "edited" : "automatic") << ")";
-  if (const auto run = db.ReadLatestRun()) {
+  if (const auto run = db.ReadLatestRunCovering(demo.id, RunCoverage::kDecisions)) {
     for (const auto& d : db.ReadDecisions(run->id, demo.id))
       if (d.segment_id == s.id) {
         const bool stale = d.stale || d.segment_revision != s.revision;
@@ -340,7 +340,9 @@ bool Shell::Execute(const std::string& line, bool& ok, std::ostream& err) {
   env_.err = &err;
   int code = 0;
   try {
-    const std::vector<std::string> words = SplitCommandLine(line);
+    std::vector<std::string> words = SplitCommandLine(line);
+    // A command as messages suggest it, `motive reason ...`, runs as `reason ...`.
+    if (words.size() > 1 && words[0] == "motive") words.erase(words.begin());
     if (!words.empty()) {
       const CommandSpec* spec = FindCommand(words[0]);
       if (spec && spec->shell_only) code = spec->shell_run(words, env_);

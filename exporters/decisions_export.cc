@@ -44,6 +44,14 @@ std::string Join(const json& list, const char* separator) {
   return out;
 }
 
+/// The run object of a demo entry: the one of `runs` its `run` names, else the export's `run`.
+const json& RunOfDemo(const json& decisions, const json& demo) {
+  if (demo.contains("run") && decisions.contains("runs"))
+    for (const auto& run : decisions["runs"])
+      if (run["id"] == demo["run"]) return run;
+  return decisions["run"];
+}
+
 }  // namespace
 
 json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment, const Domain& domain) {
@@ -91,6 +99,7 @@ json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRec
       segment_list.push_back(std::move(entry));
     }
     json demo_json = {{"demo", demo.info.id},
+                      {"run", run.id},
                       {"task", demo.info.task},
                       {"goal", goal ? json(goal->atoms) : json::array()},
                       {"segments", segment_list}};
@@ -106,10 +115,11 @@ std::string DecisionsCsv(const json& decisions) {
   csv << "run,method,demo,task,goal,index,start_frame,end_frame,object,task_predicates,blocked,unblocks,"
          "observed_cost,task_atom,task_cost_from_start,task_cost_from_end,task_log_likelihood,"
          "motion_cost_from_start,motion_cost_from_end,motion_log_likelihood,decision,intended,margin,uncertain\n";
-  const std::string run = std::to_string(decisions["run"]["id"].get<int64_t>());
-  const std::string method = decisions["run"]["method"].get<std::string>();
   for (const auto& demo : decisions["demos"]) {
-    const std::string prefix = run + "," + CsvField(method) + "," + CsvField(demo["demo"].get<std::string>()) + "," +
+    const json& run = RunOfDemo(decisions, demo);
+    const std::string prefix = std::to_string(run["id"].get<int64_t>()) + "," +
+                               CsvField(run["method"].get<std::string>()) + "," +
+                               CsvField(demo["demo"].get<std::string>()) + "," +
                                CsvField(demo["task"].get<std::string>()) + "," + CsvField(Join(demo["goal"], ";"));
     if (demo["segments"].empty()) {
       csv << prefix << std::string(19, ',') << "\n";
@@ -141,8 +151,9 @@ std::string GoalsCsv(const json& decisions) {
   std::ostringstream csv;
   csv << "run,method,demo,task,goal,true_goal\n";
   for (const auto& demo : decisions["demos"]) {
-    csv << decisions["run"]["id"].get<int64_t>() << "," << CsvField(decisions["run"]["method"].get<std::string>())
-        << "," << CsvField(demo["demo"].get<std::string>()) << "," << CsvField(demo["task"].get<std::string>()) << ","
+    const json& run = RunOfDemo(decisions, demo);
+    csv << run["id"].get<int64_t>() << "," << CsvField(run["method"].get<std::string>()) << ","
+        << CsvField(demo["demo"].get<std::string>()) << "," << CsvField(demo["task"].get<std::string>()) << ","
         << CsvField(Join(demo["goal"], ";")) << ","
         << CsvField(demo.contains("true_goal") ? Join(demo["true_goal"], ";") : std::string()) << "\n";
   }

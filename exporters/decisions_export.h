@@ -18,12 +18,14 @@ namespace motive {
 /// decision) and uncertainty (the sentence saying why or why not).
 nlohmann::json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment, const Domain& domain);
 
-/// The whole export for `run` over `demos` (all demos with a goal or a
-/// decision in the run when empty).
+/// The whole export for `run` over those of `demos` the run has a goal or a
+/// decision for; each demo entry names the run (`run`, its id).
 nlohmann::json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRecord>& demos);
 
 /// The CSV form: a header and one row per segment (demos without segments
-/// get one row with the goal only).
+/// get one row with the goal only). The run and method columns are each
+/// demo's run: the entry of the export's `runs` its `run` names, else the
+/// export's `run`.
 std::string DecisionsCsv(const nlohmann::json& decisions_json);
 
 /// The goals of a run as CSV: demo, task, atoms (';'-separated), true goal.

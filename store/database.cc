@@ -1040,6 +1040,32 @@ std::optional<RunRecord> Database::ReadLatestRun(const std::string& method) {
   return ReadRunRow(s);
 }
 
+std::optional<RunRecord> Database::ReadLatestRunCovering(int64_t demo_id, RunCoverage coverage,
+                                                        const std::string& method) {
+  // ?3: 0 a goal or a decision, 1 a decision, 2 a goal.
+  auto& s = Prepared(
+      "runs.latest_covering",
+      std::string("SELECT ") + kRunColumns +
+          " FROM runs WHERE status = 'complete' AND (?2 = '' OR method = ?2) AND ("
+          "(?3 IN (0, 2) AND EXISTS (SELECT 1 FROM goals g WHERE g.run_id = runs.id AND (?1 = 0 OR g.demo_id = ?1)))"
+          " OR (?3 IN (0, 1) AND EXISTS (SELECT 1 FROM decisions dec JOIN segments s ON s.id = dec.segment_id "
+          "WHERE dec.run_id = runs.id AND (?1 = 0 OR s.demo_id = ?1)))) ORDER BY id DESC LIMIT 1");
+  const int wanted = coverage == RunCoverage::kAny ? 0 : coverage == RunCoverage::kDecisions ? 1 : 2;
+  s.Bind(1, demo_id).Bind(2, method).Bind(3, wanted);
+  if (!s.Step()) return std::nullopt;
+  return ReadRunRow(s);
+}
+
+std::vector<std::string> Database::ReadRunDemoNames(int64_t run_id) {
+  auto& s = Prepared("runs.demo_names",
+                     "SELECT d.name FROM demos d WHERE "
+                     "EXISTS (SELECT 1 FROM goals g WHERE g.run_id = ?1 AND g.demo_id = d.id) OR "
+                     "EXISTS (SELECT 1 FROM decisions dec JOIN segments s ON s.id = dec.segment_id "
+                     "WHERE dec.run_id = ?1 AND s.demo_id = d.id) ORDER BY d.name");
+  s.Bind(1, run_id);
+  return AllRows(s, [](const Statement& row) { return row.ColumnText(0); });
+}
+
 int64_t Database::NumRuns() { return QueryInt(db_, "SELECT COUNT(*) FROM runs"); }
 
 // ----------------------------------------------------------------- Decisions

@@ -74,6 +74,13 @@ struct RunRecord {
   std::string note;
 };
 
+/// What a run holds of a demo, for the queries that look for the run covering it.
+enum class RunCoverage {
+  kAny,        ///< a goal or a decision of one of its segments
+  kDecisions,  ///< a decision of one of its segments
+  kGoal,       ///< a goal
+};
+
 struct StoredDecision {
   int64_t run_id = 0;
   int64_t segment_id = 0;
@@ -231,6 +238,13 @@ class Database {
   std::optional<RunRecord> ReadRun(int64_t run_id);
   /// The newest complete run of `method` (any method when empty).
   std::optional<RunRecord> ReadLatestRun(const std::string& method = "");
+  /// The newest (highest id) complete run of `method` (any method when
+  /// empty) that holds what `coverage` says of the demo `demo_id`, or of any
+  /// demo when `demo_id` is 0.
+  std::optional<RunRecord> ReadLatestRunCovering(int64_t demo_id, RunCoverage coverage,
+                                                 const std::string& method = "");
+  /// The names of the demos the run covers (a goal or a decision), sorted.
+  std::vector<std::string> ReadRunDemoNames(int64_t run_id);
   int64_t NumRuns();
 
   // Decisions and goals of a run.

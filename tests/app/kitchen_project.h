@@ -39,16 +39,23 @@ inline std::vector<std::string> ReasonArgs(const std::string& db) {
   return args;
 }
 
-/// A path to a fresh copy (in `dir`) of the reasoned two-demo kitchen project.
-inline std::string KitchenProjectCopy(const std::filesystem::path& dir) {
+/// The folder of the cached kitchen project: `kitchen/` (the generated
+/// bundle, its domain.json included) and `kitchen.db` (imported and reasoned).
+inline std::filesystem::path KitchenProjectCache() {
   namespace fs = std::filesystem;
-  const fs::path cache = CachedCommands("kitchen3", "the kitchen project", [](const fs::path& folder) {
+  return CachedCommands("kitchen3", "the kitchen project", [](const fs::path& folder) {
     const std::string data = (folder / "kitchen").string(), db = (folder / "kitchen.db").string();
     return std::vector<std::vector<std::string>>{
         {"samples", "kitchen", "--out", data, "--no-video", "--demos-per-task", "1", "--max-demos", "3"},
         {"import", data, "--db", db},
         ReasonArgs(db)};
   });
+}
+
+/// A path to a fresh copy (in `dir`) of the reasoned three-demo kitchen project.
+inline std::string KitchenProjectCopy(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const fs::path cache = KitchenProjectCache();
   const fs::path copy = dir / "kitchen.db";
   fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
   return copy.string();
