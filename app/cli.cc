@@ -152,6 +152,7 @@ const std::vector<CommandSpec>& CommandTable() {
     AddSamplesCommands(t);
     AddDatasetCommands(t);
     AddReasonCommands(t);
+    AddAtomsCommands(t);
     AddExportCommands(t);
     AddOverlayCommands(t);
     AddEvalCommands(t);

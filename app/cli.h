@@ -163,6 +163,7 @@ int RunCommandLine(int argc, char** argv);
 void AddDatasetCommands(std::vector<CommandSpec>& table);
 void AddSamplesCommands(std::vector<CommandSpec>& table);
 void AddReasonCommands(std::vector<CommandSpec>& table);
+void AddAtomsCommands(std::vector<CommandSpec>& table);  // app/cmd_atoms.cc: atoms
 void AddExportCommands(std::vector<CommandSpec>& table);
 void AddOverlayCommands(std::vector<CommandSpec>& table);  // app/cmd_overlay.cc: render
 void AddEvalCommands(std::vector<CommandSpec>& table);

@@ -1,5 +1,6 @@
 // export: decisions and goals of a run, the goal as PDDL for another
 // kitchen, and poses back to BOP.
+#include "app/atoms_commands.h"
 #include "app/cli.h"
 #include "app/overlay_commands.h"
 #include "app/pipeline.h"
@@ -200,15 +201,18 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      b->add_option("-o,--output", bop->output, "the output folder")->required();
                      b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
                      b->add_flag("--force", bop->force, "overwrite existing files");
-                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, &env]() -> int {
+                     const AtomsExportHook atoms = AddAtomsExport(sub, env);  // app/cmd_atoms.cc
+                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, atoms, &env]() -> int {
                        if (sub.got_subcommand(video.sub)) return video.run();
+                       if (sub.got_subcommand(atoms.sub)) return atoms.run();
                        if (sub.got_subcommand(d)) return RunExportTable(*decisions, env, false);
                        if (sub.got_subcommand(g)) return RunExportTable(*goals, env, true);
                        if (sub.got_subcommand(p)) return RunExportPddl(*pddl, env);
                        if (sub.got_subcommand(b)) return RunExportBop(*bop, env);
-                       throw CommandError("export: name what to export (decisions, goals, pddl, bop)");
+                       throw CommandError("export: name what to export (decisions, goals, pddl, bop, video, atoms)");
                      };
                    }});
+  table.back().verb_args["atoms"] = AtomsExportArgs();
 }
 
 }  // namespace motive
