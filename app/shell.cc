@@ -588,7 +588,7 @@ std::optional<std::string> ReadTerminalLine(const std::string& prompt) {
   return g_line;
 }
 
-int RunShellCommand(const std::string& db, CommandEnv& env) {
+int RunShellCommand(const std::string& db, bool echo, CommandEnv& env) {
   if (g_in_shell) throw CommandError("shell: already in the shell");
   g_in_shell = true;
   struct Reset {
@@ -597,7 +597,7 @@ int RunShellCommand(const std::string& db, CommandEnv& env) {
   if (isatty(STDIN_FILENO)) return RunInteractiveShell(db, env);
   CommandEnv script_env = env;
   script_env.progress = false;
-  return RunShellScript(std::cin, db, script_env);
+  return RunShellScript(std::cin, db, script_env, echo);
 }
 
 }  // namespace
@@ -647,13 +647,17 @@ std::string HistoryPath() {
   return "";
 }
 
-int RunShellScript(std::istream& in, const std::string& db, CommandEnv& env) {
+int RunShellScript(std::istream& in, const std::string& db, CommandEnv& env, bool echo) {
   Shell shell(db, env);
   bool all_ok = true;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (echo && line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t\r")] != '#') {
+      *env.out << shell.Prompt() << line << "\n";
+      env.out->flush();
+    }
     std::ostringstream err;
     const bool go_on = shell.Execute(line, all_ok, err);
     // Messages name the script line they belong to.
@@ -752,8 +756,12 @@ void AddShellCommands(std::vector<CommandSpec>& table) {
                    "commands; reads a script when standard input is not a terminal",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      auto db = std::make_shared<std::string>();
+                     auto echo = std::make_shared<bool>(false);
                      AddDbOption(sub, *db, env);
-                     return [db, &env] { return RunShellCommand(*db, env); };
+                     sub.add_flag("--echo", *echo,
+                                  "reading a script: print each command after its prompt before its output, "
+                                  "as a session on a terminal reads (for transcripts)");
+                     return [db, echo, &env] { return RunShellCommand(*db, *echo, env); };
                    }});
   // The shell's own verbs, in the order its help lists them.
   const auto verb = [&table](std::string name, std::string usage, std::string summary, std::vector<ArgSpec> args,

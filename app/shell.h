@@ -21,8 +21,10 @@ std::vector<std::string> SplitCommandLine(const std::string& line);
 
 /// Runs a script line by line against the project file `db` (blank lines and
 /// # comments skipped; an error is reported as "line N: ..." on env.err and
-/// the script goes on). Returns 0 when every command succeeded, else 1.
-int RunShellScript(std::istream& in, const std::string& db, CommandEnv& env);
+/// the script goes on). With `echo` each command line is printed after the
+/// prompt before its output, as on a terminal. Returns 0 when every command
+/// succeeded, else 1.
+int RunShellScript(std::istream& in, const std::string& db, CommandEnv& env, bool echo = false);
 
 /// The interactive session on the terminal. Returns 0.
 int RunInteractiveShell(const std::string& db, CommandEnv& env);
