@@ -170,7 +170,7 @@ AtomsExportHook AddAtomsExport(CLI::App& export_cmd, CommandEnv& env) {
   CLI::App* sub = export_cmd.add_subcommand(
       "atoms", "every change of an atom's truth, frame by frame, as CSV (demo,frame,atom,value)");
   AddDbOption(*sub, o->db, env);
-  auto* demo = sub->add_option("demo", o->demo, "one demo (default: the shell's current one)");
+  auto* demo = sub->add_option("DEMO", o->demo, "one demo (default: the shell's current one)");
   sub->add_flag("--all", o->all, "every demo")->excludes(demo);
   sub->add_option("-o,--output", o->output, "the output file (.csv; default: standard output)");
   sub->add_flag("--force", o->force, "overwrite an existing output file");

@@ -80,7 +80,8 @@ class AtomsTest : public ::testing::Test {
 
   std::vector<Change> Changes(const std::string& demo) {
     std::vector<Change> changes;
-    for (const json& c : Json({"atoms", demo, "--json"}).at("changes"))
+    const json listed = Json({"atoms", demo, "--json"});
+    for (const json& c : listed.at("changes"))
       changes.push_back({c.at("frame").get<int>(), c.at("atom").get<std::string>(), c.at("value").get<bool>()});
     return changes;
   }
@@ -128,17 +129,19 @@ TEST_F(AtomsTest, TheJsonIsFormatsShapeWithChangesInFrameOrderStartingAtFrameZer
       previous = frame;
       const std::string atom = c.at("atom").get<std::string>();
       // A change changes: an atom becomes true only when false, false only when true.
-      if (c.at("value").get<bool>())
+      if (c.at("value").get<bool>()) {
         EXPECT_TRUE(true_now.insert(atom).second) << atom << " at " << frame;
-      else
+      } else {
         EXPECT_EQ(true_now.erase(atom), 1u) << atom << " at " << frame;
-      if (frame == 0) EXPECT_TRUE(c.at("value").get<bool>()) << "at frame 0 atoms only become true";
+      }
+      if (frame == 0) {
+        EXPECT_TRUE(c.at("value").get<bool>()) << "at frame 0 atoms only become true";
+      }
     }
     // What holds at frame 0 is listed at frame 0.
     std::vector<std::string> at_zero;
     for (const json& c : changes)
       if (c.at("frame") == 0) at_zero.push_back(c.at("atom"));
-    EXPECT_FALSE(at_zero.empty()) << "the kitchen's objects rest in regions at frame 0";
     EXPECT_EQ(at_zero, AtomsAt(demo.info.id, 0));
   }
 }
@@ -360,7 +363,38 @@ TEST_F(AtomsUnsegmentedTest, ADemoWithoutSegmentsIsReadAsRestingThroughoutWithAW
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "warning: demo " + demo + " has no segments (run `motive segment --demo " + demo +
                        "`): every object is read as resting throughout\n");
-  for (const json& c : json::parse(r.out).at("changes")) EXPECT_EQ(c.at("frame"), 0) << c.dump();
+  // The box's one robust pose over the whole demo lies in storage, where it spends most frames.
+  const json listed = json::parse(r.out);
+  EXPECT_EQ(listed.at("changes"), json::parse(R"json([
+      {"frame": 0, "atom": "in_storage(cracker_box)", "value": true},
+      {"frame": 0, "atom": "in_workspace(bowl)", "value": true},
+      {"frame": 0, "atom": "in_workspace(tomato_soup_can)", "value": true}])json"));
+}
+
+TEST_F(AtomsUnsegmentedTest, WhatRestsInARegionAtFrameZeroIsListedThereAndTheSlideChangesItsAtoms) {
+  ASSERT_EQ(Import().code, 0);
+  auto db = Database::Open(db_, Database::Mode::kReadOnly);
+  const DemoRecord demo = db->ReadAllDemos().at(0);
+  // The box slides over frames 5..15 (too short for segmentation to find: marked by hand).
+  const CommandResult added = testing::RunInProcessOnDb(
+      {"segment", "add", demo.info.id, "--object", "cracker_box", "--start", "5", "--end", "15"}, db_);
+  ASSERT_EQ(added.code, 0) << added.err;
+  const std::vector<Segment> segments = db->ReadSegments(demo.id);
+  ASSERT_EQ(segments.size(), 1u) << "the box's slide";
+  const CommandResult r = testing::RunInProcessOnDb({"atoms", demo.info.id, "--json"}, db_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const json expected = {{"demo", demo.info.id},
+                         {"changes",
+                          {{{"frame", 0}, {"atom", "in_workspace(bowl)"}, {"value", true}},
+                           {{"frame", 0}, {"atom", "in_workspace(cracker_box)"}, {"value", true}},
+                           {{"frame", 0}, {"atom", "in_workspace(tomato_soup_can)"}, {"value", true}},
+                           {{"frame", segments[0].start_frame}, {"atom", "in_workspace(cracker_box)"}, {"value", false}},
+                           {{"frame", segments[0].end_frame + 1}, {"atom", "in_storage(cracker_box)"}, {"value", true}}}}};
+  EXPECT_EQ(json::parse(r.out), expected);
+  // The demo id and frame first, as FORMATS.md writes them.
+  EXPECT_EQ(r.out.rfind("{\n  \"demo\": \"" + demo.info.id + "\",\n  \"changes\": [\n    {\n      \"frame\": 0,", 0), 0u)
+      << r.out;
 }
 
 }  // namespace

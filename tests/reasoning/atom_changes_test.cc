@@ -4,6 +4,7 @@
 // timeline the decisions read (PrepareDemo) and the overlays draw.
 #include "reasoning/atom_changes.h"
 
+#include "reasoning/atoms.h"
 #include "reasoning/inverse_planning.h"
 #include "reasoning/overlay_evidence.h"
 #include "tests/reasoning/scene_builders.h"
