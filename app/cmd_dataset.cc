@@ -228,7 +228,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
                     .dump(2)
              << "\n";
   } else {
-    *env.out << "imported " << root_name << " into " << options.db << ": " << added << " demos added, " << replaced
+    *env.out << "imported " << root_name << " into " << options.db << ": " << Counted(added, "demo") << " added, " << replaced
              << " replaced, " << unchanged << " unchanged; " << poses << " poses written (" << interpolated
              << " interpolated); " << rejected << " observation" << (rejected == 1 ? "" : "s")
              << " rejected as gross errors\n";

@@ -2,6 +2,7 @@
 // kitchen, and poses back to BOP.
 #include "app/atoms_commands.h"
 #include "app/cli.h"
+#include "app/table.h"
 #include "app/overlay_commands.h"
 #include "app/pipeline.h"
 #include "exporters/bop_export.h"
@@ -95,7 +96,7 @@ int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only
     for (const auto& [id, run] : runs) run_ids += (run_ids.empty() ? "" : ", ") + std::to_string(id);
     if (runs.empty()) run_ids = std::to_string(top.id);
     *env.err << "wrote " << o.output << " (run" << (runs.size() > 1 ? "s " : " ") << run_ids << ", "
-             << decisions["demos"].size() << " demos)\n";
+             << Counted(static_cast<long long>(decisions["demos"].size()), "demo") << ")\n";
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 // The method's commands: segment, reason, explain, goal.
 #include "app/cli.h"
+#include "app/table.h"
 #include "app/overlay_commands.h"
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
@@ -108,8 +109,8 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
              << "\n";
   } else {
     *env.out << "run " << report.run_id << " (" << config.method << ", seed " << config.seed << "): "
-             << report.demos << " demos, " << report.segments_recomputed << " segment decisions computed, "
-             << report.segments_kept << " kept, " << report.planner_queries << " planner queries";
+             << Counted(report.demos, "demo") << ", " << Counted(report.segments_recomputed, "segment decision")
+             << " computed, " << report.segments_kept << " kept, " << Counted(report.planner_queries, "planner query", "planner queries");
     if (report.segments_written_by_segmentation > 0)
       *env.out << "; " << report.segments_written_by_segmentation << " segments found by segmentation";
     *env.out << "\n";

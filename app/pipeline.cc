@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include "app/cli.h"
+#include "app/table.h"
 #include "app/rnn_module.h"
 #include "motive/version.h"
 #include "reasoning/parallel.h"
@@ -500,7 +501,7 @@ std::string TrainMethod(GoalMethod& method, const MethodConfig& config, const st
   if (!train_cases.empty()) {
     method.Train(train_cases, config.seed);
     training_demos = static_cast<int>(train_cases.size());
-    return name + ": trained on " + std::to_string(train_cases.size()) + " demos with a ground-truth goal (" +
+    return name + ": trained on " + Counted(static_cast<long long>(train_cases.size()), "demo") + " with a ground-truth goal (" +
            std::to_string(tasks.size()) + " tasks" +
            (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
   }

@@ -127,7 +127,7 @@ TEST_F(EvalTest, ReasonRunsABaselineAndExportsItsDecisions) {
   db.reset();
   const auto rnn = RunInProcess(Args({"reason", "--demo", "000001", "--method", "rnn", "--train-tasks", task, "--json"}));
   ASSERT_EQ(rnn.code, 0) << rnn.err;
-  EXPECT_NE(rnn.err.find("rnn: trained on 1 demos"), std::string::npos) << rnn.err;
+  EXPECT_NE(rnn.err.find("rnn: trained on 1 demo"), std::string::npos) << rnn.err;
   EXPECT_NE(rnn.err.find("--train-tasks"), std::string::npos) << rnn.err;
   const auto rnn_export = RunInProcess({"export", "goals", "--db", db_, "--run",
                                         std::to_string(nlohmann::json::parse(rnn.out)["run"].get<int64_t>())});

@@ -86,7 +86,7 @@ TEST_F(ImportTest, ReimportChangesNothingAndNewDemosAreAdded) {
   testing::WriteMiniBundle(dir_ / "bigger", 3);
   const CommandResult more = RunInProcess({"import", (dir_ / "bigger").string(), "--db", db_});
   ASSERT_EQ(more.code, 0) << more.err;
-  EXPECT_NE(more.out.find("1 demos added, 0 replaced, 2 unchanged"), std::string::npos) << more.out;
+  EXPECT_NE(more.out.find("1 demo added, 0 replaced, 2 unchanged"), std::string::npos) << more.out;
 }
 
 TEST_F(ImportTest, ChangedDemoIsRefusedUnlessReplace) {

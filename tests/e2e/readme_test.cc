@@ -78,8 +78,7 @@ TEST(Readme, TheShellWalkthroughPrintsWhatItShows) {
   fs::current_path(dir);  // the walkthrough writes seg.png, 000005.json, 000005.mp4 where it runs
   const CommandResult r = testing::RunExecutable({"shell", "--db", "kitchen.db", "--echo"}, script, dir);
   fs::current_path(cwd);
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err.find("line "), std::string::npos) << "a walkthrough command failed:\n" << r.err;
+  ASSERT_EQ(r.code, 0) << "a walkthrough command failed (the shell exits 1 then):\n" << r.err;
   const std::vector<std::string> actual = Lines(r.out);
 
   // Every shown line in order. The output shown under a command may leave
