@@ -315,6 +315,7 @@ std::vector<SegmentRow> CollectRows(Database& db, const std::optional<RunRecord>
         row.stale = d->second.stale || d->second.segment_revision != s.revision;
         row.task_predicates = d->second.decision.task_predicates;
         row.uncertain = d->second.decision.uncertain ? 1.0 : 0.0;
+        row.unreliable = d->second.decision.unreliable ? 1.0 : 0.0;
       } else {
         row.stale = true;
       }
@@ -336,6 +337,7 @@ json RowJson(const SegmentRow& r) {
           {"margin", NumberOrNull(r.margin)},
           {"stale", r.stale},       {"task_predicates", r.task_predicates},
           {"uncertain", std::isnan(r.uncertain) ? json(nullptr) : json(r.uncertain != 0.0)},
+          {"unreliable", std::isnan(r.unreliable) ? json(nullptr) : json(r.unreliable != 0.0)},
           {"label", r.label == "-" ? json(nullptr) : json(r.label)}, {"note", r.note}};
 }
 
@@ -343,7 +345,9 @@ std::vector<std::string> RowCells(const SegmentRow& r) {
   return {r.demo,     std::to_string(r.index), r.object, std::to_string(r.start) + "–" + std::to_string(r.end),
           r.decision, Fixed(r.margin),         r.label,
           std::string(r.stale ? "stale" : "") + (r.stale && r.uncertain == 1.0 ? ", " : "") +
-              (r.uncertain == 1.0 ? "uncertain" : "")};
+              (r.uncertain == 1.0 ? "uncertain" : "") +
+              ((r.stale || r.uncertain == 1.0) && r.unreliable == 1.0 ? ", " : "") +
+              (r.unreliable == 1.0 ? "unreliable" : "")};
 }
 
 const std::vector<std::string> kRowHeader = {"demo", "#", "object", "frames", "decision", "margin", "label", ""};
@@ -490,7 +494,8 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
   table.push_back(DbCommand<FindOptions>(
       "find",
       "list segments matching KEY=VALUE terms (e.g. decision=motion margin<0.1 object=cracker_box; "
-      "uncertain=1: decisions the measured tracking noise could flip)",
+      "uncertain=1: decisions the measured tracking noise could flip; unreliable=1: decisions resting on a failed "
+      "planner query)",
       {{"FILTER", ArgKind::kFindTerm, false, {}, true}},
       [json_flag, run_option](CLI::App& sub, FindOptions& o) {
         sub.add_option("FILTER", o.terms,

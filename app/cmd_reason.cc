@@ -91,6 +91,19 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
   if (report.attempts > 1)
     *env.err << "reason: other commands changed what it had read meanwhile; that was read and computed again ("
              << report.attempts << " attempts)\n";
+  if (report.failed_queries > 0) {
+    const auto plural = [](int n, const char* one, const char* many) {
+      return std::to_string(n) + " " + (n == 1 ? one : many);
+    };
+    const int iterations = config.Reasoning().planner.iterations;
+    const int suggested = std::max(PlannerOptions().iterations, 2 * iterations);
+    *env.err << "reason: warning: " << plural(report.failed_queries, "planner query", "planner queries")
+             << " failed (the planner did not reach the goal region) in "
+             << plural(report.failed_segments, "segment", "segments") << " of "
+             << plural(report.failed_demos, "demo", "demos")
+             << "; their decisions are marked unreliable (motive find unreliable=1): raise planner_iterations (now "
+             << iterations << "), e.g. --set planner_iterations=" << suggested << ", and reason again\n";
+  }
   if (options.json_output) {
     *env.out << json{{"run", report.run_id},
                      {"reused_run", report.reused_run},
@@ -100,6 +113,9 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
                      {"segments_kept", report.segments_kept},
                      {"segments_written", report.segments_written_by_segmentation},
                      {"planner_queries", report.planner_queries},
+                     {"planner_queries_failed", report.failed_queries},
+                     {"unreliable_segments", report.failed_segments},
+                     {"unreliable_demos", report.failed_demos},
                      {"method", config.method},
                      {"training_demos", report.training_demos},
                      {"note", report.note},
@@ -127,6 +143,24 @@ struct ExplainOptions {
   std::string png;
   bool force = false;
 };
+
+// The exact planar optimum beside a planned hypothesis's C*(s→g), and how far
+// the planner's estimate is from it.
+std::string ExactBeside(const Hypothesis& h) {
+  if (!WasPlanned(h)) return "";
+  const double exact = h.exact_cost_from_start, planned = h.cost_from_start;
+  if (!std::isfinite(exact)) return " (exact planar optimum: none, the query is not planar or has no exact planar path)";
+  std::string text = " (exact planar optimum " + Fixed(exact) + " m";
+  if (std::isfinite(planned)) {
+    if (exact > 0.0) {
+      const double percent = 100.0 * (planned - exact) / exact;
+      text += ", planner " + std::string(percent < 0 ? "−" : "+") + Fixed(std::abs(percent), 1) + " %";
+    } else {
+      text += ", planner +" + Fixed(planned) + " m";
+    }
+  }
+  return text + ")";
+}
 
 void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector<Segment>& segments,
                     const SegmentDecision& d, const Domain& domain, const RunRecord& run, bool stale) {
@@ -158,12 +192,17 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
   for (size_t i = 0; i < d.hypotheses.size(); ++i) {
     const auto& h = d.hypotheses[i];
     out << "Hypothesis " << (h.kind == HypothesisKind::kTask ? "task " + h.atom : std::string("motion (clear the way)"))
-        << ": C*(s→g) = " << Fixed(h.cost_from_start) << " m, C*(q→g) = " << Fixed(h.cost_from_end)
-        << " m, log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood) << ", log P(g) = "
-        << Fixed(h.log_prior);
-    if (std::isfinite(scores[i]) && normalizer > 0)
+        << ": C*(s→g) = " << Fixed(h.cost_from_start) << " m" << ExactBeside(h) << ", C*(q→g) = "
+        << Fixed(h.cost_from_end) << " m, log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood)
+        << ", log P(g) = " << Fixed(h.log_prior);
+    // A posterior from a failed query's estimate would read as certainty.
+    if (std::isfinite(scores[i]) && normalizer > 0 && !d.unreliable)
       out << ", posterior " << Fixed(std::exp(scores[i] - best) / normalizer);
-    out << " [" << h.planner_status << "].\n";
+    out << " [" << h.planner_status << "]";
+    if (h.failed_queries > 0)
+      out << " — the planner did not solve " << (h.failed_queries == 1 ? "one of its queries" : "its two queries")
+          << ": these costs are estimates, not C*";
+    out << ".\n";
   }
   out << "Decision: " << d.decision;
   if (d.decision == "motion")
@@ -173,8 +212,14 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     out << " — intended: " << List(d.intended);
   else
     out << " — the segment achieved nothing the goal could contain";
-  out << " (margin " << Fixed(d.margin) << ").\n";
+  if (d.unreliable)
+    out << " (no margin: it rests on a failed planner query).\n";
+  else
+    out << " (margin " << Fixed(d.margin) << ").\n";
   if (!d.reason.empty()) out << "Why: " << d.reason << "\n";
+  if (d.unreliable)
+    out << "Unreliable: the decision rests on a planner query that failed, not on evidence; raise "
+           "planner_iterations (--set planner_iterations=N) and reason again.\n";
   // The measured tracking noise: could it flip the decision?
   if (!d.uncertainty.empty())
     out << (d.uncertain ? "Uncertain: " : "Certain: ") << d.uncertainty << "\n";

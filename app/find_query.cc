@@ -30,7 +30,7 @@ bool Compare(double value, const FindTerm& t) {
 }  // namespace
 
 const std::vector<std::string>& FindNumericKeys() {
-  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale", "uncertain"};
+  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale", "uncertain", "unreliable"};
   return keys;
 }
 
@@ -76,7 +76,7 @@ FindTerm ParseFindTerm(const std::string& text) {
     if (term.op == FindOp::kContains)
       throw CommandError("find: " + term.key + " is a number; compare it with = != < > <= >=, not ~");
     std::string value = term.text;
-    const bool flag = term.key == "stale" || term.key == "uncertain";
+    const bool flag = term.key == "stale" || term.key == "uncertain" || term.key == "unreliable";
     if (flag && (value == "yes" || value == "true")) value = "1";
     if (flag && (value == "no" || value == "false")) value = "0";
     if (value == "inf" || value == "∞") {
@@ -104,6 +104,7 @@ bool Matches(const SegmentRow& row, const FindTerm& t) {
   if (t.key == "length") return Compare(row.end - row.start + 1, t);
   if (t.key == "stale") return Compare(row.stale ? 1.0 : 0.0, t);
   if (t.key == "uncertain") return Compare(row.uncertain, t);
+  if (t.key == "unreliable") return Compare(row.unreliable, t);
   // Absent decisions and labels read as "-" (find label=- lists unlabelled segments).
   const std::string wanted = t.text.empty() ? "-" : t.text;
   if (t.key == "task") {

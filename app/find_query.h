@@ -26,6 +26,10 @@ struct SegmentRow {
   /// when not (and for decisions made before motive measured it); NaN
   /// without a decision.
   double uncertain = std::numeric_limits<double>::quiet_NaN();
+  /// 1 when the decision rests on a planner query that failed, 0 when not
+  /// (and for decisions made before motive recorded it); NaN without a
+  /// decision.
+  double unreliable = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> task_predicates;
   std::string label = "-";
   std::string note;

@@ -112,6 +112,26 @@ int StoreComputedSegments(Database& db, DemoJob& job) {
   return static_cast<int>(stored.size());
 }
 
+/// Adds the planner queries that failed in the run's decisions of `job`'s demo
+/// (computed now, or kept) to `report`.
+void CountPlannerFailures(const DemoJob& job, ReasonReport& report) {
+  std::vector<const SegmentDecision*> decisions;
+  for (const SegmentDecision& d : job.computed) decisions.push_back(&d);
+  for (size_t i = 0; i < job.kept.size(); ++i)
+    if (job.kept[i].segment_id != 0 &&
+        std::find(job.to_compute.begin(), job.to_compute.end(), static_cast<int>(i)) == job.to_compute.end())
+      decisions.push_back(&job.kept[i].decision);
+  int segments = 0;
+  for (const SegmentDecision* d : decisions) {
+    int failed = 0;
+    for (const Hypothesis& h : d->hypotheses) failed += h.failed_queries;
+    report.failed_queries += failed;
+    segments += failed > 0 ? 1 : 0;
+  }
+  report.failed_segments += segments;
+  report.failed_demos += segments > 0 ? 1 : 0;
+}
+
 /// Prepares the cases of `work` (DemoCase) in parallel: for a demo with no
 /// segments the automatic ones (kept in its job, to be stored with the
 /// results), and with `plan` every planner cost ours and ours-no-motion need.
@@ -505,6 +525,7 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
       for (const auto& job : work) {
         if (!job.selected) continue;
         report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
+        CountPlannerFailures(job, report);
         if (!job.goal_needed) continue;
         std::vector<int64_t> ids;
         for (const auto& s : job.input.segments) ids.push_back(s.id);

@@ -58,6 +58,12 @@ struct ReasonReport {
   int segments_recomputed = 0;
   int segments_kept = 0;
   int planner_queries = 0;
+  /// Planner queries that failed (Hypothesis::failed_queries) in the run's
+  /// decisions of the demos reasoned about, computed now or kept, and the
+  /// segments (their decisions are unreliable) and demos they are in.
+  int failed_queries = 0;
+  int failed_segments = 0;
+  int failed_demos = 0;
   int segments_written_by_segmentation = 0;
   int training_demos = 0;  ///< methods that learn or tune
   std::string note;        ///< what the run trained on, or why it did not

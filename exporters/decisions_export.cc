@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace motive {
 namespace {
@@ -64,7 +66,8 @@ json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment
           {"margin", JsonNumberOrNull(decision.margin)},
           {"reason", decision.reason},
           {"uncertain", decision.uncertain},
-          {"uncertainty", decision.uncertainty}};
+          {"uncertainty", decision.uncertainty},
+          {"unreliable", decision.unreliable}};
 }
 
 json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRecord>& demos) {
@@ -102,36 +105,52 @@ json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRec
 }
 
 std::string DecisionsCsv(const json& decisions) {
+  // The segment's fields, then one hypothesis's: one row per hypothesis.
+  static const std::vector<std::string> kSegmentColumns = {
+      "run",         "method",   "demo",   "task",            "goal",    "index",    "start_frame",
+      "end_frame",   "object",   "origin", "task_predicates", "blocked", "unblocks", "observed_cost",
+      "decision",    "intended", "margin", "uncertain",       "unreliable"};
+  static const std::vector<std::string> kHypothesisColumns = {
+      "hypothesis",    "hypothesis_kind", "hypothesis_atom", "cost_from_start", "exact_cost_from_start",
+      "cost_from_end", "log_likelihood",  "log_prior",       "planner_status",  "planner_failed_queries"};
   std::ostringstream csv;
-  csv << "run,method,demo,task,goal,index,start_frame,end_frame,object,task_predicates,blocked,unblocks,"
-         "observed_cost,task_atom,task_cost_from_start,task_cost_from_end,task_log_likelihood,"
-         "motion_cost_from_start,motion_cost_from_end,motion_log_likelihood,decision,intended,margin,uncertain\n";
+  std::string header;
+  for (const auto* columns : {&kSegmentColumns, &kHypothesisColumns})
+    for (const auto& c : *columns) header += (header.empty() ? "" : ",") + c;
+  csv << header << "\n";
   const std::string run = std::to_string(decisions["run"]["id"].get<int64_t>());
   const std::string method = decisions["run"]["method"].get<std::string>();
+  const std::string no_hypothesis(kHypothesisColumns.size(), ',');  // a comma before each empty field
+  const auto flag = [](const json& s, const char* key) { return s.value(key, false) ? "true" : "false"; };
   for (const auto& demo : decisions["demos"]) {
     const std::string prefix = run + "," + CsvField(method) + "," + CsvField(demo["demo"].get<std::string>()) + "," +
                                CsvField(demo["task"].get<std::string>()) + "," + CsvField(Join(demo["goal"], ";"));
     if (demo["segments"].empty()) {
-      csv << prefix << std::string(19, ',') << "\n";
+      csv << prefix << std::string(kSegmentColumns.size() - 5, ',') << no_hypothesis << "\n";
       continue;
     }
     for (const auto& s : demo["segments"]) {
-      json task = nullptr, motion = nullptr;
-      for (const auto& h : s["hypotheses"]) {
-        if (h["kind"] == "task" && task.is_null()) task = h;
-        if (h["kind"] == "motion" && motion.is_null()) motion = h;
+      std::ostringstream segment;
+      segment << prefix << "," << s["index"].get<int>() << "," << s["start_frame"].get<int>() << ","
+              << s["end_frame"].get<int>() << "," << CsvField(s["object"].get<std::string>()) << ","
+              << CsvField(s.value("origin", "")) << "," << CsvField(Join(s["task_predicates"], ";")) << ","
+              << CsvField(Join(s["blocked"], ";")) << "," << CsvField(Join(s["unblocks"], ";")) << ","
+              << CsvNumber(s["observed_cost"]) << "," << s["decision"].get<std::string>() << ","
+              << CsvField(Join(s["intended"], ";")) << "," << CsvNumber(s["margin"]) << "," << flag(s, "uncertain")
+              << "," << flag(s, "unreliable");
+      if (s["hypotheses"].empty()) {
+        csv << segment.str() << no_hypothesis << "\n";
+        continue;
       }
-      auto field = [](const json& h, const char* key) { return h.is_null() ? std::string() : CsvNumber(h[key]); };
-      csv << prefix << "," << s["index"].get<int>() << "," << s["start_frame"].get<int>() << ","
-          << s["end_frame"].get<int>() << "," << CsvField(s["object"].get<std::string>()) << ","
-          << CsvField(Join(s["task_predicates"], ";")) << "," << CsvField(Join(s["blocked"], ";")) << ","
-          << CsvField(Join(s["unblocks"], ";")) << "," << CsvNumber(s["observed_cost"]) << ","
-          << CsvField(task.is_null() || !task["atom"].is_string() ? std::string() : task["atom"].get<std::string>())
-          << "," << field(task, "cost_from_start") << "," << field(task, "cost_from_end") << ","
-          << field(task, "log_likelihood") << "," << field(motion, "cost_from_start") << ","
-          << field(motion, "cost_from_end") << "," << field(motion, "log_likelihood") << ","
-          << s["decision"].get<std::string>() << "," << CsvField(Join(s["intended"], ";")) << ","
-          << CsvNumber(s["margin"]) << "," << (s.value("uncertain", false) ? "true" : "false") << "\n";
+      int k = 0;
+      for (const auto& h : s["hypotheses"]) {
+        csv << segment.str() << "," << k++ << "," << h["kind"].get<std::string>() << ","
+            << CsvField(h["atom"].is_string() ? h["atom"].get<std::string>() : std::string()) << ","
+            << CsvNumber(h["cost_from_start"]) << "," << CsvNumber(h.value("exact_cost_from_start", json(nullptr)))
+            << "," << CsvNumber(h["cost_from_end"]) << "," << CsvNumber(h["log_likelihood"]) << ","
+            << CsvNumber(h.value("log_prior", json(nullptr))) << "," << CsvField(h.value("planner_status", ""))
+            << "," << h.value("planner_failed_queries", 0) << "\n";
+      }
     }
   }
   return csv.str();

@@ -182,30 +182,77 @@ void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, 
                     const CostOracle& plan) {
   query.goal = goal;
   PlannerOptions options = params.planner;
-  const auto solve = [&](const PlanningQuery& q, const PlannerOptions& o) -> PlanResult {
-    if (!params.exact_costs || !q.planar) return plan(q, o);
-    const ExactPlanarPath exact = ExactShortestPath(q);
+  // One query answered: its result, its status in words, and whether the
+  // planner failed it. The exact planar optimum proves what it says (an
+  // unreachable goal included), so it never fails.
+  struct Answer {
     PlanResult result;
+    std::string status;
+    bool failed = false;
+  };
+  const auto solve = [&](const PlanningQuery& q, const PlannerOptions& o) -> Answer {
+    Answer answer;
+    if (!params.exact_costs || !q.planar) {
+      answer.result = plan(q, o);
+      answer.status = ToString(answer.result.status);
+      answer.failed = PlanFailed(answer.result.status);
+      return answer;
+    }
+    const ExactPlanarPath exact = ExactShortestPath(q);
+    PlanResult& result = answer.result;
     result.status = !exact.reachable ? PlanStatus::kNoSolution
                     : exact.length == 0.0 ? PlanStatus::kAlreadySatisfied
                                           : PlanStatus::kExactSolution;
     result.cost = exact.length;
     for (const Eigen::Vector2d& p : exact.path)
       result.path.emplace_back(p.x(), p.y(), q.X_WO_start.translation().z());
-    return result;
+    answer.status = !exact.reachable ? "unreachable in the exact planar model"
+                    : exact.length == 0.0 ? ToString(PlanStatus::kAlreadySatisfied)
+                                          : "exact planar optimum";
+    return answer;
   };
   query.X_WO_start = X_WO_start;
   options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, false);
-  const PlanResult from_start = solve(query, options);
+  const Answer from_start = solve(query, options);
+  // The exact planar optimum of the same query, beside the planner's estimate
+  // (a visibility graph: cheap). Infinite (stored as null) where the exact
+  // planar model has no path.
+  const bool has_mesh = query.moved_mesh != nullptr && !query.moved_mesh->empty();
+  h.exact_cost_from_start = !query.planar || !has_mesh ? kNaN
+                            : params.exact_costs        ? from_start.result.cost
+                                                        : ExactShortestPath(query).length;
   query.X_WO_start = X_WO_end;
   options.seed = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, true);
-  const PlanResult from_end = solve(query, options);
-  h.cost_from_start = from_start.cost;
-  h.cost_from_end = from_end.cost;
-  h.path_from_start = from_start.path;
-  h.path_from_end = from_end.path;
-  h.planner_status = "from start: " + ToString(from_start.status) + "; from end: " + ToString(from_end.status);
+  const Answer from_end = solve(query, options);
+  h.cost_from_start = from_start.result.cost;
+  h.cost_from_end = from_end.result.cost;
+  h.path_from_start = from_start.result.path;
+  h.path_from_end = from_end.result.path;
+  h.planner_status = "from start: " + from_start.status + "; from end: " + from_end.status;
+  h.failed_queries = (from_start.failed ? 1 : 0) + (from_end.failed ? 1 : 0);
   h.log_likelihood = LogLikelihood(params.beta, h.cost_from_start, observed_cost, h.cost_from_end);
+}
+
+bool WasPlanned(const Hypothesis& h) { return !h.planner_status.empty() && h.planner_status.rfind("not planned", 0) != 0; }
+
+void DecideOnFailedPlanning(SegmentDecision& decision) {
+  int planned = 0, failed = 0;
+  std::string which;
+  for (const Hypothesis& h : decision.hypotheses) {
+    if (!WasPlanned(h)) continue;
+    planned += 2;
+    failed += h.failed_queries;
+    if (h.failed_queries > 0)
+      which += (which.empty() ? "" : "; ") + (h.kind == HypothesisKind::kTask ? h.atom : std::string("clearing the way")) +
+               " (" + h.planner_status + ")";
+  }
+  decision.decision = "task";
+  decision.intended = SortedUnique(decision.task_predicates);
+  decision.margin = kNaN;
+  decision.unreliable = true;
+  decision.reason = "The planner did not solve " + std::to_string(failed) + " of the " + std::to_string(planned) +
+                    " queries Eq. 2 compares (" + which +
+                    "), so Eq. 2 cannot judge the segment and its achieved task predicates stand.";
 }
 
 namespace {
@@ -453,6 +500,14 @@ SegmentDecision DecideSegmentByEq2(const DemoEvidence& evidence, int index, cons
   const double motion_score = motion.log_likelihood + motion.log_prior;
   const double motion_log_likelihood = motion.log_likelihood;
   decision.hypotheses.push_back(std::move(motion));
+
+  // A failed query leaves Eq. 2 without evidence: no decision, however large
+  // the difference its estimate or its infinity makes.
+  if (std::any_of(decision.hypotheses.begin(), decision.hypotheses.end(),
+                  [](const Hypothesis& h) { return h.failed_queries > 0; })) {
+    DecideOnFailedPlanning(decision);
+    return decision;
+  }
 
   const auto best = std::max_element(task_scores.begin(), task_scores.end());
   const double best_task_score = *best;

@@ -99,11 +99,23 @@ GoalRegion TaskGoalRegion(const Domain& domain, const std::string& atom);
 /// Plans C*(s→g) and C*(q→g) of Eq. 2 for `h` towards `goal` from the
 /// segment's start and end poses, seeded by QuerySeed(run_seed, demo_id,
 /// segment_index, hypothesis_index, from_end), and fills its costs, paths,
-/// planner status and log-likelihood.
+/// planner status, failed queries, log-likelihood, and (planar queries) the
+/// exact planar optimum of the query from the start.
 void PlanHypothesis(Hypothesis& h, PlanningQuery query, const GoalRegion& goal, const Eigen::Isometry3d& X_WO_start,
                     const Eigen::Isometry3d& X_WO_end, double observed_cost, const ReasoningParams& params,
                     uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
                     const CostOracle& plan);
+
+/// Whether `h` was planned (its planner status is neither empty nor "not planned (...)").
+bool WasPlanned(const Hypothesis& h);
+
+/// The decision of a segment whose compared hypotheses include one that
+/// rests on a failed planner query (Hypothesis::failed_queries > 0): Eq. 2
+/// cannot judge it, so, as without motion reasoning, every achieved task
+/// predicate stands: "task", `intended` the task predicates, `margin` NaN,
+/// `unreliable`, and a reason naming the failed queries. The rule of
+/// DecideSegment and RedecideSegment alike.
+void DecideOnFailedPlanning(SegmentDecision& decision);
 
 /// Whether the tracking noise measured in the demo could flip `decision`
 /// (FORMATS.md `uncertain`), by propagating it: s and q are robust rest
@@ -122,7 +134,8 @@ void AssessUncertainty(const DemoEvidence& evidence, int index, const ReasoningP
 /// predicate but unblocks → "motion". Otherwise each region task predicate
 /// and the motion predicate are planned and compared; in(X,C) and cooked(X)
 /// have no spatial goal and are intended whenever achieved. `margin` is the
-/// winner's score minus the loser's (+infinity in an easy case). The
+/// winner's score minus the loser's (+infinity in an easy case). When a
+/// planned query failed, the decision is DecideOnFailedPlanning's. The
 /// decision's uncertainty is assessed (AssessUncertainty).
 SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const ReasoningParams& params,
                               uint64_t run_seed, std::string_view demo_id,

@@ -23,8 +23,6 @@ using nlohmann::json;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-bool WasPlanned(const Hypothesis& h) { return h.planner_status.rfind("not planned", 0) != 0; }
-
 std::string RegionAt(const Domain& domain, const Eigen::Vector3d& position) {
   for (const Region& region : domain.regions)
     if (PointInPolygon(region.polygon, position.head<2>())) return region.name;
@@ -41,8 +39,7 @@ std::string Number(double value) {
 /// (as `motive reason` reports them).
 int CountQueries(const SegmentDecision& d) {
   int n = 0;
-  for (const auto& h : d.hypotheses)
-    n += (h.planner_status.find("not planned") == std::string::npos && !h.planner_status.empty()) ? 1 : 0;
+  for (const auto& h : d.hypotheses) n += WasPlanned(h) ? 2 : 0;  // from s and from q
   return n;
 }
 
@@ -159,6 +156,10 @@ SegmentDecision RedecideSegment(const SegmentDecision& planned, const ReasoningP
     else latched.push_back(h.atom);
   }
   if (!motion || region.empty()) return d;
+  if (std::any_of(d.hypotheses.begin(), d.hypotheses.end(), [](const Hypothesis& h) { return h.failed_queries > 0; })) {
+    DecideOnFailedPlanning(d);
+    return d;
+  }
   const double motion_score = motion->log_likelihood + motion->log_prior;
   double best_task_score = -kInfinity;
   const Hypothesis* best = region.front();
@@ -439,17 +440,22 @@ class OursNoMotionMethod : public PlannedMethod {
           h.log_prior = 0.0;
           h.log_likelihood = LogLikelihood(params_.beta, h.cost_from_start, d.observed_cost, h.cost_from_end);
           // Without evidence (planning failed) the achieved predicate stands.
-          const bool keep = !std::isfinite(h.cost_from_start) || h.log_likelihood >= threshold_;
+          const bool failed = h.failed_queries > 0;
+          const bool keep = failed || !std::isfinite(h.cost_from_start) || h.log_likelihood >= threshold_;
           if (keep) intended.push_back(atom);
-          reason += (reason.empty() ? "" : " ") + std::string("log P(ξ|") + atom + ") = " +
-                    Number(h.log_likelihood) + (keep ? " ≥ " : " < ") + "threshold " + Number(threshold_) + ".";
+          d.unreliable = d.unreliable || failed;
+          reason += (reason.empty() ? "" : " ") +
+                    (failed ? "Unreliable: the planner did not solve a query of " + atom + " (" + h.planner_status +
+                                  "), so it stands."
+                            : std::string("log P(ξ|") + atom + ") = " + Number(h.log_likelihood) +
+                                  (keep ? " ≥ " : " < ") + "threshold " + Number(threshold_) + ".");
           d.hypotheses.push_back(std::move(h));
         }
       }
       d.intended = SortedUnique(intended);
       d.decision = d.intended.empty() ? "none" : "task";
       d.reason = reason.empty() ? "No region task predicate to weigh." : reason;
-      d.margin = 0.0;
+      d.margin = d.unreliable ? std::numeric_limits<double>::quiet_NaN() : 0.0;
       decisions.push_back(std::move(d));
     }
     return Pooled(demo, std::move(decisions));

@@ -197,14 +197,19 @@ PlanResult Plan(const PlanningQuery& query, const PlannerOptions& options, const
 
 std::string ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kAlreadySatisfied: return "already satisfied";
-    case PlanStatus::kExactSolution: return "exact solution";
-    case PlanStatus::kApproximateSolution: return "approximate solution";
-    case PlanStatus::kInvalidStart: return "invalid start";
-    case PlanStatus::kNoSolution: return "no solution";
-    case PlanStatus::kInvalidGoal: return "invalid goal";
+    case PlanStatus::kAlreadySatisfied: return "starts in the goal region";
+    case PlanStatus::kExactSolution: return "reached the goal region";
+    case PlanStatus::kApproximateSolution: return "approximate: nearest the goal region, not in it";
+    case PlanStatus::kInvalidStart: return "reached the goal region ignoring the obstacles its start collides with";
+    case PlanStatus::kNoSolution: return "no path found";
+    case PlanStatus::kInvalidGoal: return "no free goal position found";
   }
   return "unknown";
+}
+
+bool PlanFailed(PlanStatus status) {
+  return status == PlanStatus::kApproximateSolution || status == PlanStatus::kNoSolution ||
+         status == PlanStatus::kInvalidGoal;
 }
 
 bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO) {

@@ -61,17 +61,31 @@ struct PlannerOptions {
   double start_tolerance = 0.005;
 };
 
+/// How a query ended. "Exact" is OMPL's word for a path that ends in the goal
+/// region; it says nothing about optimality (RRT* estimates C*).
 enum class PlanStatus {
-  kAlreadySatisfied,  ///< g holds at the start: cost 0
-  kExactSolution,
-  kApproximateSolution,  ///< goal not reached within the iterations
+  kAlreadySatisfied,     ///< g holds at the start: cost 0
+  kExactSolution,        ///< a path reached the goal region
+  kApproximateSolution,  ///< goal not reached within the iterations: the path ends nearest the goal region
   kInvalidStart,         ///< the start collides beyond start_tolerance; cost and path are then
-                         ///< planned without the obstacles it collides with
-  kNoSolution,
+                         ///< planned without the obstacles it collides with (and reached the goal region)
+  kNoSolution,           ///< no path at all (not even an approximate one)
   kInvalidGoal,          ///< the goal region is empty or cannot be sampled
 };
 
+/// What the status means, in words: "starts in the goal region", "reached
+/// the goal region", "approximate: nearest the goal region, not in it",
+/// "reached the goal region ignoring the obstacles its start collides with",
+/// "no path found", "no free goal position found".
 std::string ToString(PlanStatus status);
+
+/// Whether the planner failed to answer the query: it stopped short of the
+/// goal region (kApproximateSolution), found no path (kNoSolution) or no free
+/// goal position to aim for (kInvalidGoal). The cost of such a result is an
+/// estimate or infinite, not C*(x→g): a decision resting on it is not judged
+/// (SegmentDecision::unreliable). kInvalidStart reached the goal region and
+/// counts as answered.
+bool PlanFailed(PlanStatus status);
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoSolution;

@@ -196,7 +196,16 @@ struct Hypothesis {
   double cost_from_end = std::numeric_limits<double>::quiet_NaN();    ///< C*(q→g)
   double log_likelihood = std::numeric_limits<double>::quiet_NaN();   ///< log P(ξ|g)
   double log_prior = 0.0;                                             ///< log P(g)
-  std::string planner_status;  ///< e.g. "exact solution", "not planned (easy case)"
+  /// e.g. "from start: reached the goal region; from end: starts in the goal region", "not planned (easy case)"
+  std::string planner_status;
+  /// Of its two planner queries (C*(s→g), C*(q→g)), how many the planner did
+  /// not solve (planning.h PlanFailed): their costs are estimates or infinite,
+  /// not C*. 0 when not planned.
+  int failed_queries = 0;
+  /// The exact planar optimum of the C*(s→g) query (reasoning/visibility.h),
+  /// metres, beside the planner's cost_from_start: NaN where the query is not
+  /// planar, was not planned, or has no path in the exact planar model.
+  double exact_cost_from_start = std::numeric_limits<double>::quiet_NaN();
   Path3 path_from_start;
   Path3 path_from_end;
 };
@@ -217,6 +226,11 @@ struct SegmentDecision {
   /// (FORMATS.md `uncertain`), and one sentence saying why or why not.
   bool uncertain = false;
   std::string uncertainty;
+  /// Whether the decision rests on a planner query that failed (a compared
+  /// hypothesis has failed_queries > 0; FORMATS.md `unreliable`): Eq. 2
+  /// cannot judge it, so the achieved task predicates stand and `margin` is
+  /// NaN (not the ±infinity of a certain decision).
+  bool unreliable = false;
 };
 
 }  // namespace motive

@@ -1069,7 +1069,8 @@ void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_rev
                          {"intended", decision.intended},
                          {"reason", decision.reason},
                          {"uncertain", decision.uncertain},
-                         {"uncertainty", decision.uncertainty}};
+                         {"uncertainty", decision.uncertainty},
+                         {"unreliable", decision.unreliable}};
   const auto path_bytes = ToBytes(paths);
   Prepared("decisions.upsert",
            "INSERT OR REPLACE INTO decisions(run_id, segment_id, segment_revision, decision, margin, "
@@ -1121,6 +1122,7 @@ std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo
     d.uncertain = !s.ColumnIsNull(8) && s.ColumnInt(8) != 0;
     const auto uncertainty = evidence.find("uncertainty");
     d.uncertainty = uncertainty != evidence.end() && uncertainty->is_string() ? uncertainty->get<std::string>() : "";
+    d.unreliable = evidence.value("unreliable", false);  // absent before planner failures were recorded
     const auto paths = FromBytes<double>(s.ColumnBlob(6));
     size_t cursor = 0;
     auto take = [&](size_t points) {
@@ -1138,6 +1140,8 @@ std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo
       hypothesis.log_likelihood = NumberOrNaN(h.at("log_likelihood"));
       hypothesis.log_prior = NumberOrNaN(h.value("log_prior", json(0.0)));
       hypothesis.planner_status = h.value("planner_status", "");
+      hypothesis.failed_queries = h.value("planner_failed_queries", 0);
+      hypothesis.exact_cost_from_start = NumberOrNaN(h.value("exact_cost_from_start", json(nullptr)));
       hypothesis.path_from_start = take(h.value("path_from_start_points", size_t{0}));
       hypothesis.path_from_end = take(h.value("path_from_end_points", size_t{0}));
       d.hypotheses.push_back(std::move(hypothesis));

@@ -14,8 +14,10 @@ namespace motive {
 nlohmann::json JsonNumberOrNull(double value);
 
 /// A hypothesis as JSON: kind ("task" or "motion"), atom (null when empty),
-/// cost_from_start, cost_from_end, log_likelihood, log_prior (each null when
-/// not finite) and planner_status. Its paths are left out.
+/// cost_from_start, exact_cost_from_start, cost_from_end, log_likelihood,
+/// log_prior (each null when not finite), planner_status (in words) and
+/// planner_failed_queries (0, 1 or 2: its queries the planner did not
+/// solve). Its paths are left out.
 nlohmann::json HypothesisJson(const Hypothesis& hypothesis);
 
 }  // namespace motive

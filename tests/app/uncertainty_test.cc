@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <set>
+#include <sstream>
 
 namespace motive {
 namespace {
@@ -125,12 +127,34 @@ TEST_F(UncertaintyTest, TheDecisionsExportCarriesUncertainInJsonAndCsv) {
       if (s["uncertain"].get<bool>()) from_json.emplace(demo["demo"].get<std::string>(), s["index"].get<int>());
     }
   EXPECT_EQ(from_json, uncertain_);
+  // The CSV has one row per hypothesis; `uncertain` is a column of the segment's fields, before
+  // `unreliable` and the hypothesis's fields.
   const std::string csv = testing::ReadFile(csv_file);
-  const std::string header = csv.substr(0, csv.find('\n'));
-  EXPECT_EQ(header.substr(header.rfind(',') + 1), "uncertain");
-  size_t trues = 0, at = 0;
-  while ((at = csv.find(",true\n", at)) != std::string::npos) ++trues, ++at;
-  EXPECT_EQ(trues, uncertain_.size());
+  const auto fields = [](const std::string& text) {  // RFC 4180: quoted fields may hold commas
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '"' && quoted && i + 1 < text.size() && text[i + 1] == '"') out.back() += '"', ++i;
+      else if (text[i] == '"') quoted = !quoted;
+      else if (text[i] == ',' && !quoted) out.emplace_back();
+      else out.back() += text[i];
+    }
+    return out;
+  };
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  const std::vector<std::string> header = fields(line);
+  const size_t column = std::find(header.begin(), header.end(), "uncertain") - header.begin();
+  ASSERT_LT(column + 1, header.size()) << line;
+  EXPECT_EQ(header[column + 1], "unreliable");
+  std::set<std::pair<std::string, int>> from_csv;
+  while (std::getline(lines, line)) {
+    const std::vector<std::string> row = fields(line);
+    ASSERT_EQ(row.size(), header.size()) << line;
+    if (row[column] == "true") from_csv.emplace(row[2], std::stoi(row[5]));
+  }
+  EXPECT_EQ(from_csv, uncertain_);
 }
 
 }  // namespace

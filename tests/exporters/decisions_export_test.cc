@@ -1,7 +1,7 @@
 // The decisions export (FORMATS.md "motive.decisions/1") carries each
-// decision's `uncertain` flag (and the sentence behind it), in JSON and as
-// the CSV's last column; decisions written before schema version 3 export as
-// not uncertain.
+// decision's `uncertain` flag (and the sentence behind it) and `unreliable`,
+// in JSON and in the CSV's columns (one row per hypothesis); decisions
+// written before schema version 3 export as not uncertain.
 #include "exporters/decisions_export.h"
 
 #include "common/mini_bundle.h"
@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <limits>
 #include <sstream>
 
 namespace motive {
@@ -70,17 +72,80 @@ TEST_F(DecisionsExport, JsonCarriesUncertainAndTheSentence) {
   EXPECT_EQ(segments[1]["uncertain"], false);
 }
 
-TEST_F(DecisionsExport, CsvEndsEachRowWithUncertain) {
+TEST_F(DecisionsExport, CsvCarriesUncertainInItsColumn) {
   std::istringstream csv(DecisionsCsv(Export()));
   std::string header, first, second;
   std::getline(csv, header);
   std::getline(csv, first);
   std::getline(csv, second);
-  EXPECT_EQ(header.substr(header.rfind(',') + 1), "uncertain");
-  const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
-  EXPECT_EQ(fields(first), fields(header));
-  EXPECT_EQ(first.substr(first.rfind(',') + 1), "true");
-  EXPECT_EQ(second.substr(second.rfind(',') + 1), "false");
+  const auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string field;
+    std::istringstream in(line);
+    while (std::getline(in, field, ',')) out.push_back(field);
+    if (!line.empty() && line.back() == ',') out.push_back("");
+    return out;
+  };
+  const auto names = fields(header);
+  const size_t column = std::find(names.begin(), names.end(), "uncertain") - names.begin();
+  ASSERT_LT(column, names.size()) << header;
+  // Segments without hypotheses: one row each, the hypothesis fields empty.
+  ASSERT_EQ(fields(first).size(), names.size()) << first;
+  ASSERT_EQ(fields(second).size(), names.size()) << second;
+  EXPECT_EQ(fields(first)[column], "true");
+  EXPECT_EQ(fields(second)[column], "false");
+  EXPECT_EQ(fields(first).back(), "");
+}
+
+TEST_F(DecisionsExport, CsvHasOneRowPerHypothesisAndTheUnreliableColumn) {
+  {
+    Transaction tx(*db_);
+    SegmentDecision d;
+    d.decision = "task";
+    d.margin = std::numeric_limits<double>::quiet_NaN();
+    d.observed_cost = 0.3;
+    d.task_predicates = {"cooked(tomato_soup_can)", "on_stove(bowl)"};
+    d.intended = d.task_predicates;
+    d.unreliable = true;
+    Hypothesis stove;
+    stove.atom = "on_stove(bowl)";
+    stove.cost_from_start = 0.42;
+    stove.exact_cost_from_start = 0.4;
+    stove.cost_from_end = 0.0;
+    stove.log_likelihood = -1.2;
+    stove.planner_status = "from start: reached the goal region; from end: starts in the goal region";
+    Hypothesis cooked;
+    cooked.atom = "cooked(tomato_soup_can)";
+    cooked.planner_status = "not planned (no spatial goal)";
+    Hypothesis motion;
+    motion.kind = HypothesisKind::kMotion;
+    motion.cost_from_start = std::numeric_limits<double>::infinity();
+    motion.cost_from_end = 0.0;
+    motion.planner_status = "from start: no path found; from end: starts in the goal region";
+    motion.failed_queries = 1;
+    d.hypotheses = {stove, cooked, motion};
+    db_->WriteDecision(run_.id, ids_[0], 1, d, ids_);
+    tx.Commit();
+  }
+  const std::string csv = DecisionsCsv(Export());
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",margin,uncertain,unreliable,hypothesis,hypothesis_kind,hypothesis_atom,cost_from_start,"
+                        "exact_cost_from_start,cost_from_end,log_likelihood,log_prior,planner_status,"
+                        "planner_failed_queries"),
+            std::string::npos)
+      << header;
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u) << csv;  // three hypotheses of segment 0, segment 1 without any
+  const std::string segment = "1,ours,000001,,,0,10,20,cracker_box,automatic,cooked(tomato_soup_can);on_stove(bowl),"
+                              ",,0.3,task,cooked(tomato_soup_can);on_stove(bowl),,false,true,";
+  EXPECT_EQ(rows[0], segment + "0,task,on_stove(bowl),0.42,0.4,0,-1.2,0,"
+                               "from start: reached the goal region; from end: starts in the goal region,0");
+  EXPECT_EQ(rows[1], segment + "1,task,cooked(tomato_soup_can),,,,,0,not planned (no spatial goal),0");
+  EXPECT_EQ(rows[2], segment + "2,motion,,,,0,,0,from start: no path found; from end: starts in the goal region,1");
+  EXPECT_EQ(std::count(rows[3].begin(), rows[3].end(), ','), std::count(header.begin(), header.end(), ','));
 }
 
 TEST_F(DecisionsExport, ADemoWithoutSegmentsHasAsManyFieldsAsTheHeader) {

@@ -97,7 +97,18 @@ TEST(PlanStatus, EveryStatusHasItsOwnName) {
     names.insert(ToString(status));
   }
   EXPECT_EQ(names.size(), 6u);
-  EXPECT_EQ(ToString(PlanStatus::kExactSolution), "exact solution");
+  // OMPL's "exact solution" reached the goal region; it is not the exact optimum.
+  EXPECT_EQ(ToString(PlanStatus::kExactSolution), "reached the goal region");
+  EXPECT_EQ(ToString(PlanStatus::kApproximateSolution), "approximate: nearest the goal region, not in it");
+}
+
+TEST(PlanStatus, FailedAreThoseThatDidNotReachTheGoalRegion) {
+  EXPECT_FALSE(PlanFailed(PlanStatus::kAlreadySatisfied));
+  EXPECT_FALSE(PlanFailed(PlanStatus::kExactSolution));
+  EXPECT_FALSE(PlanFailed(PlanStatus::kInvalidStart));
+  EXPECT_TRUE(PlanFailed(PlanStatus::kApproximateSolution));
+  EXPECT_TRUE(PlanFailed(PlanStatus::kNoSolution));
+  EXPECT_TRUE(PlanFailed(PlanStatus::kInvalidGoal));
 }
 
 TEST(PlanOptimalPath, AlreadySatisfiedCostsNothing) {
