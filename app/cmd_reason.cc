@@ -144,6 +144,9 @@ struct ExplainOptions {
   bool force = false;
 };
 
+// A cost: "0.130 m", or "none" (no path, or not planned).
+std::string Metres(double value) { return std::isfinite(value) ? Fixed(value) + " m" : "none"; }
+
 // The exact planar optimum beside a planned hypothesis's C*(s→g), and how far
 // the planner's estimate is from it.
 std::string ExactBeside(const Hypothesis& h) {
@@ -153,8 +156,8 @@ std::string ExactBeside(const Hypothesis& h) {
   std::string text = " (exact planar optimum " + Fixed(exact) + " m";
   if (std::isfinite(planned)) {
     if (exact > 0.0) {
-      const double percent = 100.0 * (planned - exact) / exact;
-      text += ", planner " + std::string(percent < 0 ? "−" : "+") + Fixed(std::abs(percent), 1) + " %";
+      const double percent = 100.0 * (planned - exact) / exact;  // below only by corner cutting (planning.h)
+      text += ", planner " + std::string(percent <= -0.05 ? "−" : "+") + Fixed(std::abs(percent), 1) + " %";
     } else {
       text += ", planner +" + Fixed(planned) + " m";
     }
@@ -192,8 +195,8 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
   for (size_t i = 0; i < d.hypotheses.size(); ++i) {
     const auto& h = d.hypotheses[i];
     out << "Hypothesis " << (h.kind == HypothesisKind::kTask ? "task " + h.atom : std::string("motion (clear the way)"))
-        << ": C*(s→g) = " << Fixed(h.cost_from_start) << " m" << ExactBeside(h) << ", C*(q→g) = "
-        << Fixed(h.cost_from_end) << " m, log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood)
+        << ": C*(s→g) = " << Metres(h.cost_from_start) << ExactBeside(h) << ", C*(q→g) = "
+        << Metres(h.cost_from_end) << ", log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood)
         << ", log P(g) = " << Fixed(h.log_prior);
     // A posterior from a failed query's estimate would read as certainty.
     if (std::isfinite(scores[i]) && normalizer > 0 && !d.unreliable)

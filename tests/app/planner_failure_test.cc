@@ -78,7 +78,8 @@ class PlannerFailureTest : public ::testing::Test {
     const CommandResult r = Run({"export", "decisions", "--run", std::to_string(run)});
     EXPECT_EQ(r.code, 0) << r.err;
     std::map<std::pair<std::string, int>, json> segments;
-    for (const auto& demo : json::parse(r.out)["demos"])
+    const json exported = json::parse(r.out);
+    for (const auto& demo : exported["demos"])
       for (const auto& s : demo["segments"]) segments[{demo["demo"].get<std::string>(), s["index"].get<int>()}] = s;
     return segments;
   }
@@ -165,7 +166,7 @@ TEST_F(PlannerFailureTest, AllQueriesSolvedMeansNoWarningAndNothingUnreliable) {
   if (any_failed) GTEST_SKIP() << "300 iterations left a query unsolved in this sample";
   EXPECT_TRUE(testing::FoundSegments(db_, {"unreliable=1"}).empty());
   EXPECT_EQ(testing::FoundSegments(db_, {"unreliable=0"}).size(), segments.size());
-  const CommandResult again = Run(testing::ReasonArgs(db_));  // the same run, every decision kept
+  const CommandResult again = testing::RunInProcess(testing::ReasonArgs(db_));  // the same run, every decision kept
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(again.err.find("warning"), std::string::npos) << again.err;
 }
@@ -188,7 +189,7 @@ TEST_F(PlannerFailureTest, ExplainPrintsTheExactPlanarOptimumBesideEachPlannerCo
   const double percent = 100.0 * (rrt - exact) / exact;
   expected << std::fixed;
   expected.precision(3);
-  expected << " m (exact planar optimum " << exact << " m, planner " << (percent < 0 ? "−" : "+");
+  expected << " m (exact planar optimum " << exact << " m, planner " << (percent <= -0.05 ? "−" : "+");
   expected.precision(1);
   expected << std::abs(percent) << " %)";
   EXPECT_NE(words.out.find(expected.str()), std::string::npos) << expected.str() << "\n" << words.out;
