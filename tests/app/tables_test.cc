@@ -103,7 +103,8 @@ TEST_F(TablesOnTheKitchen, AgreementDisagreementsAlignLabelAndNote) {
   const CommandResult decisions = Run({"find", "--json"});
   ASSERT_EQ(decisions.code, 0) << decisions.err;
   int labelled = 0;
-  for (const auto& s : nlohmann::json::parse(decisions.out).at("segments")) {
+  const nlohmann::json listed = nlohmann::json::parse(decisions.out);
+  for (const auto& s : listed.at("segments")) {
     const std::string decision = s.at("decision").is_string() ? s.at("decision").get<std::string>() : "";
     if (decision != "task" && decision != "motion") continue;
     const std::string wrong = decision == "task" ? "unintended" : "intended";
@@ -113,7 +114,7 @@ TEST_F(TablesOnTheKitchen, AgreementDisagreementsAlignLabelAndNote) {
     ASSERT_EQ(Run(args).code, 0);
     if (++labelled == 2) break;
   }
-  ASSERT_EQ(labelled, 2);
+  ASSERT_EQ(labelled, 2) << decisions.out.substr(0, 2000);
   const CommandResult r = Run({"agreement"});
   ASSERT_EQ(r.code, 0) << r.err;
   const auto lines = Lines(r.out);
