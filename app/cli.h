@@ -32,6 +32,14 @@ struct CommandError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A usage error found after parsing: an argument missing, or one the command
+/// does not take, whatever the project holds (exit code 2). RunCommand prints
+/// it as the parser's own errors: "motive: MESSAGE" and, outside the shell,
+/// the line that points to the command's --help.
+struct UsageError : CommandError {
+  using CommandError::CommandError;
+};
+
 /// A write to the project file that failed (a full disk, an I/O error) as
 /// the one line a user acts on: "disk full while DOING (No space left on
 /// device): CONSEQUENCE", e.g. DOING "importing demo 000023 into k.db" and
@@ -62,6 +70,10 @@ struct CommandEnv {
   std::optional<std::pair<std::string, int>> edit_focus;
   /// Set by the shell's `quit`.
   bool quit = false;
+  /// Inside `motive shell`: its verbs are commands too (an unknown command is
+  /// matched against them), and a usage error is its one line, without the
+  /// pointer to --help.
+  bool in_shell = false;
 };
 
 /// What a positional argument names; completion offers the candidates of its kind.
@@ -120,6 +132,7 @@ struct CommandShape {
   std::vector<std::string> options;
   std::set<std::string> value_options;  ///< options that take a value
   std::map<std::string, CommandShape> subcommands;
+  bool requires_subcommand = false;     ///< runs only with one of `subcommands` (export, samples)
 };
 
 /// The shape of the command `name`; null for a shell verb or an unknown name.
@@ -144,6 +157,13 @@ CommandWords ReadCommandWords(const std::vector<std::string>& words);
 /// CommandError when the context does not have them either.
 std::vector<std::string> WithContextDefaults(const std::vector<std::string>& words, const CommandEnv& env);
 
+/// The message for a line whose command, or subcommand, the table does not
+/// have ("unknown command 'explan' (did you mean 'explain'?)", "unknown
+/// command 'export decsions' (did you mean 'export decisions'?)"); empty when
+/// it has both. The nearest names by edit distance are suggested, among the
+/// shell's verbs too where `in_shell`.
+std::string UnknownCommandMessage(const std::vector<std::string>& words, bool in_shell);
+
 /// Runs one command line (without the program name): 0 success, 1 failure,
 /// 2 usage error. Never exits the process.
 int RunCommand(const std::vector<std::string>& args, CommandEnv& env);
@@ -151,8 +171,8 @@ int RunCommand(const std::vector<std::string>& args, CommandEnv& env);
 /// Reads one command line as RunCommand does and runs nothing: its options
 /// parsed, then what it leaves out filled in from the shell's context. 0 when
 /// RunCommand would run it (or would print help or the version instead), 2 on
-/// a usage error (a verb of the shell alone is one: it is not a command line),
-/// 1 when the shell's context cannot fill what it leaves out; the messages go
+/// a usage error (a verb of the shell alone is one: it is not a command line;
+/// so is an argument the shell's context cannot fill either); the messages go
 /// to env.err as RunCommand writes them. Never throws for what the line holds.
 int CheckCommandLine(const std::vector<std::string>& args, CommandEnv& env);
 
@@ -183,6 +203,15 @@ void AddDbOption(CLI::App& sub, std::string& db, const CommandEnv& env);
 /// The check of a frame number or a segment index: a whole number ≥ 0
 /// ("--frame: must be 0 or more, not -1").
 CLI::Validator NonNegativeInteger();
+
+/// The check of a number option in [min, max], with readable bounds in its
+/// message ("--jobs: must be from 1 to 256, not 0"; "--dropout: \"lots\" is
+/// not a number") and in the help ("--jobs 1..256"). Use it, not CLI::Range,
+/// whose message prints the bounds as std::to_string does.
+CLI::Validator InRange(double min, double max);
+
+/// The check of a number option ≥ min ("--max-expansions: must be 1 or more, not 0").
+CLI::Validator AtLeast(double min);
 
 /// Refuses (a CommandError starting with `command`) an output path that is
 /// the project file `db` itself or one of its SQLite journals (-wal, -shm):

@@ -38,8 +38,8 @@ struct ImportOptions {
 };
 
 /// The track filter's parameters from --set filter_NAME=VALUE assignments.
-/// An unknown name or a malformed assignment is a usage error (exit 2), a
-/// value out of range a failure (exit 1); both name the assignment.
+/// An unknown name, a malformed assignment or a value out of range is a usage
+/// error (exit 2) that names the assignment.
 ParamSet FilterParamsFrom(const std::vector<std::string>& assignments) {
   ParamSet params = TrackFilterParams().ToParamSet();
   std::string names;
@@ -55,7 +55,7 @@ ParamSet FilterParamsFrom(const std::vector<std::string>& assignments) {
     try {
       params.SetFromString(name, assignment.substr(eq + 1));
     } catch (const std::exception& e) {
-      throw CommandError("--set " + assignment + ": " + e.what());
+      throw UsageError("--set " + assignment + ": " + e.what());
     }
   }
   return params;
@@ -453,7 +453,7 @@ int RunLs(LsOptions options, CommandEnv& env) {
   }
   // segments
   if (options.demo.empty()) options.demo = env.current_demo;
-  if (options.demo.empty()) throw CommandError("ls segments: name a demo (ls segments DEMO)");
+  if (options.demo.empty()) throw UsageError("ls segments: name a demo (ls segments DEMO)");
   const auto demo = db->ReadDemo(options.demo);
   if (!demo) throw CommandError("ls segments: no demo \"" + options.demo + "\" in " + options.db);
   const Domain domain = db->ReadDomain();
@@ -488,10 +488,10 @@ void AddDatasetCommands(std::vector<CommandSpec>& table) {
             ->capture_default_str();
         sub.add_flag("--replace", o.replace, "re-import demos (and the domain) whose files changed");
         sub.add_option("--max-gap", o.max_gap, "interpolate missing poses over gaps up to this many frames")
-            ->check(CLI::Range(0, 1000))
+            ->check(InRange(0, 1000))
             ->capture_default_str();
         std::string filter_help =
-            "track filter parameter NAME=VALUE, repeatable (filter_enabled=0 keeps every observation):";
+            "a track filter parameter, repeatable (filter_enabled=0 keeps every observation):";
         const ParamSet filter_defaults = TrackFilterParams().ToParamSet();
         for (const auto& spec : filter_defaults.List()) {
           std::ostringstream line;

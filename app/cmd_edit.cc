@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -37,7 +38,7 @@ int ParseIndex(const std::string& text, const std::string& command) {
     used = 0;
   }
   if (used != text.size() || value < 0 || text.empty())
-    throw CommandError(command + ": a segment index is a whole number ≥ 0, not \"" + text + "\"");
+    throw UsageError(command + ": a segment index is a whole number ≥ 0, not \"" + text + "\"");
   return value;
 }
 
@@ -51,7 +52,7 @@ int ParseDelta(const std::string& text, const std::string& option, const std::st
     used = 0;
   }
   if (text.empty() || used != text.size())
-    throw CommandError(command + ": " + option + " takes a number of frames such as +5 or -3, not \"" + text + "\"");
+    throw UsageError(command + ": " + option + " takes a number of frames such as +5 or -3, not \"" + text + "\"");
   return value;
 }
 
@@ -65,9 +66,9 @@ struct Target {
 Target ResolveTarget(const std::vector<std::string>& positionals, const std::string& command, bool needs_segment) {
   const std::string usage = command + (needs_segment ? " DEMO SEG" : " DEMO");
   const size_t wanted = needs_segment ? 2 : 1;
-  if (positionals.size() > wanted) throw CommandError(command + ": too many arguments (" + usage + ")");
+  if (positionals.size() > wanted) throw UsageError(command + ": too many arguments (" + usage + ")");
   // Fewer only where no dispatcher ran (WithContextDefaults names what is missing).
-  if (positionals.size() < wanted) throw CommandError(command + ": too few arguments (" + usage + ")");
+  if (positionals.size() < wanted) throw UsageError(command + ": too few arguments (" + usage + ")");
   return {positionals[0], needs_segment ? ParseIndex(positionals[1], command) : -1};
 }
 
@@ -132,6 +133,8 @@ struct EditVerb {
   bool needs_segment = true;  ///< DEMO SEG; else DEMO
   std::function<void(CLI::App&, EditArgs&)> options;
   std::function<EditOutcome(const EditArgs&, Database&, const Target&, const std::string& command)> edit;
+  /// Refuses (UsageError) options the edit cannot run with, before the project is opened.
+  std::function<void(const EditArgs&, const std::string& command)> check = [](const EditArgs&, const std::string&) {};
 };
 
 const std::vector<EditVerb>& EditVerbs() {
@@ -145,6 +148,10 @@ const std::vector<EditVerb>& EditVerbs() {
          return SetSegmentFrames(db, t.demo, t.segment,
                                  a.start_option->count() ? std::optional<int>(a.start) : std::nullopt,
                                  a.end_option->count() ? std::optional<int>(a.end) : std::nullopt);
+       },
+       [](const EditArgs& a, const std::string& command) {
+         if (!a.start_option->count() && !a.end_option->count())
+           throw UsageError(command + ": give --start and/or --end");
        }},
       {"nudge", "move a segment's boundaries by some frames (--end +5, --start -3)", true,
        [](CLI::App& v, EditArgs& a) {
@@ -155,6 +162,11 @@ const std::vector<EditVerb>& EditVerbs() {
          const int start = a.start_delta.empty() ? 0 : ParseDelta(a.start_delta, "--start", command);
          const int end = a.end_delta.empty() ? 0 : ParseDelta(a.end_delta, "--end", command);
          return NudgeSegment(db, t.demo, t.segment, start, end);
+       },
+       [](const EditArgs& a, const std::string& command) {
+         const int start = a.start_delta.empty() ? 0 : ParseDelta(a.start_delta, "--start", command);
+         const int end = a.end_delta.empty() ? 0 : ParseDelta(a.end_delta, "--end", command);
+         if (start == 0 && end == 0) throw UsageError(command + ": give --start ±N and/or --end ±N");
        }},
       {"split", "split a segment in two: [start, F-1] and [F, end]", true,
        [](CLI::App& v, EditArgs& a) { v.add_option("--at", a.at, "the first frame of the second part")->required(); },
@@ -190,7 +202,8 @@ std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segmen
   auto chosen = std::make_shared<std::function<int()>>();
   for (const EditVerb& spec : EditVerbs()) {
     CLI::App* verb = segment.add_subcommand(spec.name, spec.summary);
-    verb->fallthrough();  // --db before or after the verb
+    verb->fallthrough();  // --db before the verb is segment's
+    AddDbOption(*verb, *db, env);  // and after it the verb's own (both are the same file name)
     auto args = std::make_shared<EditArgs>();
     verb->add_option("TARGET", args->targets,
                      spec.needs_segment ? "DEMO SEG: the demo and the segment index (in the shell: the current ones)"
@@ -201,8 +214,9 @@ std::shared_ptr<std::function<int()>> AddSegmentEditSubcommands(CLI::App& segmen
     verb->callback([chosen, args, db, &env, &spec] {
       *chosen = [args, db, &env, &spec] {
         const std::string command = "segment " + spec.name;
-        auto database = Database::Open(*db, Database::Mode::kReadWrite);
         const Target target = ResolveTarget(args->targets, command, spec.needs_segment);
+        spec.check(*args, command);
+        auto database = Database::Open(*db, Database::Mode::kReadWrite);
         return ReportEdit(spec.edit(*args, *database, target, command), *database, env, args->json_output);
       };
     });
@@ -222,8 +236,11 @@ struct LabelOptions {
 
 int RunLabel(const LabelOptions& o, CommandEnv& env) {
   if (o.positionals.empty())
-    throw CommandError("label: give the judgement: label DEMO SEG intended|unintended|unsure");
+    throw UsageError("label: give the judgement: label DEMO SEG intended|unintended|unsure");
   const std::string judgement = o.positionals.back();
+  const std::vector<std::string>& judgements = AgreementJudgements();
+  if (std::find(judgements.begin(), judgements.end(), judgement) == judgements.end())
+    throw UsageError("label: the judgement is intended, unintended or unsure, not \"" + judgement + "\"");
   std::vector<std::string> targets(o.positionals.begin(), o.positionals.end() - 1);
   const Target t = ResolveTarget(targets, "label", true);
   auto db = Database::Open(o.db, Database::Mode::kReadWrite);
@@ -471,7 +488,7 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
                        "DEMO SEG JUDGEMENT: the demo, the segment and intended|unintended|unsure (in the shell "
                        "DEMO and SEG may be left out)")
             ->expected(1, 3);
-        sub.add_option("--note", o.note, "why");
+        sub.add_option("--note", o.note, "why, kept with the label (history and agreement show it)");
         json_flag(sub, o.json_output, "print what was done as JSON");
       },
       RunLabel));

@@ -48,11 +48,11 @@ std::vector<std::string> ParseMethods(const std::string& text) {
     if (!IsMethodName(name)) {
       std::string known;
       for (const auto& m : MethodNames()) known += (known.empty() ? "" : ", ") + m;
-      throw CommandError("eval: unknown method \"" + name + "\" (known: " + known + ", or all)");
+      throw UsageError("eval: unknown method \"" + name + "\" (known: " + known + ", or all)");
     }
     if (std::find(methods.begin(), methods.end(), name) == methods.end()) methods.push_back(name);
   }
-  if (methods.empty()) throw CommandError("eval: --methods names no method");
+  if (methods.empty()) throw UsageError("eval: --methods names no method");
   // The paper's order, whatever order they were named in.
   std::vector<std::string> ordered;
   for (const auto& m : MethodNames())
@@ -180,14 +180,14 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
 /// Declares the options of `eval` (but --db) on `sub`.
 void DeclareEvalOptions(CLI::App& sub, EvalOptions& o) {
   sub.add_option("--splits", o.splits, "random splits of the tasks (half train, half test)")
-      ->check(CLI::Range(1, 1000))
+      ->check(InRange(1, 1000))
       ->capture_default_str();
   sub.add_option("--seed", o.seed, "seed of the splits, the planner queries and the RNN")->capture_default_str();
   sub.add_option("--methods", o.methods,
                  "all, or a comma-separated list of final-state, task-predicates, rnn, dgm, "
                  "ours-no-motion, ours")
       ->capture_default_str();
-  sub.add_option("--format", o.format, "table, markdown, json or csv")
+  sub.add_option("--format", o.format, "the output's format")
       ->check(CLI::IsMember({"table", "markdown", "json", "csv"}))
       ->capture_default_str();
   sub.add_option("-o,--output", o.output, "the output file (default: standard output)");
@@ -196,10 +196,10 @@ void DeclareEvalOptions(CLI::App& sub, EvalOptions& o) {
   sub.add_flag("--by-task", o.by_task, "table and markdown: add success and F1_blk per task");
   sub.add_option("--max-missing", o.max_missing,
                  "leave out demos with more than this fraction of poses missing after interpolation")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(InRange(0, 1))
       ->capture_default_str();
-  sub.add_option("--set", o.set, "reasoning parameter NAME=VALUE, repeatable (e.g. planner_iterations=300)");
-  sub.add_option("--jobs", o.jobs, "threads (default: all cores)")->check(CLI::Range(1, 256));
+  sub.add_option("--set", o.set, "a reasoning parameter, repeatable (e.g. planner_iterations=300)");
+  sub.add_option("--jobs", o.jobs, "threads (default: all cores)")->check(InRange(1, 256));
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ void AddTableOptions(CLI::App& sub, ExportTableOptions& o, CommandEnv& env) {
   AddDbOption(sub, o.db, env);
   sub.add_option("--run", o.run, "the run (default: the newest complete run)");
   sub.add_option("--demo", o.demo, "one demo (default: all)");
-  sub.add_option("--format", o.format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+  sub.add_option("--format", o.format, "the output's format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
   sub.add_option("-o,--output", o.output, "the output file (default: standard output)");
   sub.add_flag("--force", o.force, "overwrite an existing output file");
 }
@@ -123,7 +123,8 @@ struct ExportBopOptions {
 
 int RunExportBop(ExportBopOptions o, CommandEnv& env) {
   if (o.demo.empty() && !o.all) o.demo = env.current_demo;
-  if (o.output.empty()) throw CommandError("export bop: no output folder given (-o DIR)");
+  if (o.output.empty()) throw UsageError("export bop: no output folder given (-o DIR)");
+  if (o.demo.empty() && !o.all) throw UsageError("export bop: name a demo (export bop DEMO) or use --all");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const auto demos = SelectDemos(*db, o.demo, o.all, "export bop");
   const fs::path root(o.output);
@@ -170,10 +171,11 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
 }  // namespace
 
 void AddExportCommands(std::vector<CommandSpec>& table) {
-  table.push_back({"export", "export a run's decisions or goals (JSON, CSV), a goal as PDDL, poses as BOP files",
+  table.push_back({"export",
+                   "export a run's decisions or goals (JSON, CSV), a goal as PDDL, poses as BOP files, the "
+                   "reasoning drawn over a demo's video (MP4)",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      sub.require_subcommand(1);
-                     const VideoExportHook video = AddVideoExport(sub, env);  // app/cmd_overlay.cc
                      auto decisions = std::make_shared<ExportTableOptions>();
                      auto goals = std::make_shared<ExportTableOptions>();
                      auto pddl = std::make_shared<ExportPddlOptions>();
@@ -185,7 +187,7 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      CLI::App* p = sub.add_subcommand(
                          "pddl", "a demo's recognized goal as a PDDL domain and problem for another kitchen");
                      AddDbOption(*p, pddl->db, env);
-                     p->add_option("demo", pddl->demo, "the demo");
+                     p->add_option("demo", pddl->demo, "the demo (in the shell: the current one)");
                      p->add_option("--env", pddl->env_file, "the other kitchen's domain.json")->required();
                      p->add_option("--state", pddl->state_file,
                                    "where the other kitchen's objects are (motive.state/1; default: all in its workspace)");
@@ -195,20 +197,25 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      CLI::App* b = sub.add_subcommand(
                          "bop", "poses (interpolated ones included) as BOP scene_gt.json, scene_camera.json and results CSV");
                      AddDbOption(*b, bop->db, env);
-                     b->add_option("demo", bop->demo, "one demo");
+                     b->add_option("demo", bop->demo, "the demo (or --all)");
                      b->add_flag("--all", bop->all, "every demo");
                      b->add_option("-o,--output", bop->output, "the output folder")->required();
                      b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
                      b->add_flag("--force", bop->force, "overwrite existing files");
+                     const VideoExportHook video = AddVideoExport(sub, env);  // app/cmd_overlay.cc
                      return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, &env]() -> int {
                        if (sub.got_subcommand(video.sub)) return video.run();
                        if (sub.got_subcommand(d)) return RunExportTable(*decisions, env, false);
                        if (sub.got_subcommand(g)) return RunExportTable(*goals, env, true);
                        if (sub.got_subcommand(p)) return RunExportPddl(*pddl, env);
                        if (sub.got_subcommand(b)) return RunExportBop(*bop, env);
-                       throw CommandError("export: name what to export (decisions, goals, pddl, bop)");
+                       throw UsageError("export: name what to export (decisions, goals, pddl, bop, video)");
                      };
                    }});
+  // The demo the verbs name (completion offers the project's; the shell's context fills pddl's).
+  table.back().verb_args = {{"pddl", {{"DEMO", ArgKind::kDemo, true}}},
+                            {"bop", {{"DEMO", ArgKind::kDemo}}},
+                            {"video", {{"DEMO", ArgKind::kDemo}}}};
 }
 
 }  // namespace motive

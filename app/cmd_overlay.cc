@@ -5,6 +5,7 @@
 #include "app/progress.h"
 #include "exporters/overlay_video.h"
 
+#include <cctype>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -20,7 +21,7 @@ OverlayLayers ParseLayers(const std::string& text, const std::string& command) {
   try {
     return OverlayLayers::Parse(text);
   } catch (const std::invalid_argument& e) {
-    throw CommandError(command + ": " + e.what());
+    throw UsageError(command + ": " + e.what());
   }
 }
 
@@ -29,7 +30,7 @@ void RefuseExistingOutput(const std::string& path, bool force, const std::string
 }
 
 DemoRecord FindDemo(Database& db, const std::string& name, const std::string& command) {
-  if (name.empty()) throw CommandError(command + ": name a demo");
+  if (name.empty()) throw UsageError(command + ": name a demo");
   const auto demo = db.ReadDemo(name);
   if (!demo) throw CommandError(command + ": no demo \"" + name + "\" in " + db.path());
   return *demo;
@@ -66,8 +67,12 @@ struct RenderOptions {
 int RunRender(RenderOptions o, CommandEnv& env) {
   if (o.demo.empty()) o.demo = env.current_demo;
   if (o.frame < 0) o.frame = env.current_frame;
-  if (o.frame < 0) throw CommandError("render: name a frame (--frame N)");
+  if (o.frame < 0) throw UsageError("render: name a frame (--frame N)");
   const OverlayLayers layers = ParseLayers(o.layers, "render");
+  std::string extension = fs::path(o.output).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".png")
+    throw UsageError("render: " + o.output + ": the picture's name must end in .png");
   RefuseProjectFileAsOutput(o.output, o.db, "render");
   RefuseExistingOutput(o.output, o.force, "render");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
@@ -95,10 +100,10 @@ struct VideoOptions {
 
 int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   const OverlayLayers layers = ParseLayers(o.layers, "export video");
-  if (o.all == !o.demo.empty()) throw CommandError("export video: name one demo or --all");
-  if (!o.all && o.output.empty()) throw CommandError("export video: name the output (-o out.mp4)");
-  if (o.all && o.out_dir.empty()) throw CommandError("export video: --all needs --out-dir DIR");
-  if (o.all && !o.output.empty()) throw CommandError("export video: with --all name --out-dir, not -o");
+  if (o.all == !o.demo.empty()) throw UsageError("export video: name one demo or --all");
+  if (!o.all && o.output.empty()) throw UsageError("export video: name the output (-o out.mp4)");
+  if (o.all && o.out_dir.empty()) throw UsageError("export video: --all needs --out-dir DIR");
+  if (o.all && !o.output.empty()) throw UsageError("export video: with --all name --out-dir, not -o");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   std::vector<DemoRecord> demos;
   if (o.all) {
@@ -140,13 +145,14 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
 
 /// Declares the options of `render` (but --db) on `sub`.
 void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
-  sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
-  sub.add_option("--frame", o.frame, "the frame (default: the shell's current one)")
+  sub.add_option("DEMO", o.demo, "the demo (in the shell: the current one)");
+  sub.add_option("--frame", o.frame, "the frame (in the shell: the current one)")
       ->check(NonNegativeInteger());
   sub.add_option("-o,--output", o.output, "the picture (.png)")->required();
   sub.add_option("--run", o.run, "the run whose decisions are drawn (default: the newest complete run)");
   sub.add_option("--layers", o.layers,
-                 "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
+                 "what to draw, comma-separated: regions, trajectories, hulls, paths, poses, rejected, labels, "
+                 "timeline; or all, or none")
       ->capture_default_str();
   sub.add_flag("--force", o.force, "overwrite an existing picture");
 }
@@ -155,7 +161,7 @@ void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
 
 void AddOverlayCommands(std::vector<CommandSpec>& table) {
   table.push_back(DbCommand<RenderOptions>(
-      "render", "one frame of a demo with the reasoning drawn over it, as PNG", {},
+      "render", "one frame of a demo with the reasoning drawn over it, as PNG", {{"DEMO", ArgKind::kDemo, true}},
       DeclareRenderOptions, RunRender));
 }
 
@@ -164,19 +170,20 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
   CLI::App* v = export_cmd.add_subcommand(
       "video", "every frame of a demo's video with the reasoning drawn over it, as MP4 (H.264 or MPEG-4)");
   AddDbOption(*v, o->db, env);
-  v->add_option("demo", o->demo, "the demo");
+  v->add_option("demo", o->demo, "the demo (or --all)");
   v->add_flag("--all", o->all, "every demo, as DIR/ID.mp4");
   v->add_option("-o,--output", o->output, "the video (.mp4)");
   v->add_option("--out-dir", o->out_dir, "with --all: the folder");
   v->add_option("--run", o->run, "the run whose decisions are drawn (default: the newest complete run)");
   v->add_option("--layers", o->layers,
-                "comma-separated: regions,trajectories,hulls,paths,poses,rejected,labels,timeline (or all, none)")
+                "what to draw, comma-separated: regions, trajectories, hulls, paths, poses, rejected, labels, "
+                 "timeline; or all, or none")
       ->capture_default_str();
   v->add_option("--codec", o->codec, "avc1 (H.264), mp4v (MPEG-4), or auto: avc1 where available")
       ->check(CLI::IsMember({"auto", "avc1", "mp4v"}))
       ->capture_default_str();
-  v->add_option("--crf", o->crf, "H.264's quality: 0 (lossless) to 51, lower is better and bigger (ffmpeg's default)")
-      ->check(CLI::Range(0, 51))
+  v->add_option("--crf", o->crf, "H.264's quality: lower is better and bigger, 0 is lossless, 23 ffmpeg's default")
+      ->check(InRange(0, 51))
       ->capture_default_str();
   v->add_flag("--force", o->force, "overwrite existing videos");
   return {v, [o, &env] { return RunExportVideo(*o, env); }};

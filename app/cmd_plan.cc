@@ -32,7 +32,6 @@ std::string ReadPddlFile(const fs::path& path) {
 }
 
 int RunPlan(const PlanOptions& o, CommandEnv& env) {
-  if (o.max_expansions <= 0) throw CommandError("plan: --max-expansions must be positive");
   const fs::path domain_path = fs::path(o.dir) / "domain.pddl";
   const fs::path problem_path = fs::path(o.dir) / "problem.pddl";
   const StripsDomain domain = ParsePddlDomain(ReadPddlFile(domain_path), domain_path.string());
@@ -74,6 +73,7 @@ void DeclarePlanOptions(CLI::App& sub, PlanOptions& o, const CommandEnv&) {
   sub.add_option("dir", o.dir, "the folder `motive export pddl` wrote")->required();
   sub.add_flag("--json", o.json_output, "print the plan as JSON");
   sub.add_option("--max-expansions", o.max_expansions, "states the search may expand before it gives up")
+      ->check(AtLeast(1))
       ->capture_default_str();
 }
 

@@ -187,7 +187,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
 int RunExplain(ExplainOptions options, CommandEnv& env) {
   if (options.demo.empty()) options.demo = env.current_demo;
   if (options.segment < 0) options.segment = env.current_segment;
-  if (options.demo.empty() || options.segment < 0) throw CommandError("explain: name a demo and a segment (explain DEMO SEGMENT)");
+  if (options.demo.empty() || options.segment < 0) throw UsageError("explain: name a demo and a segment (explain DEMO SEGMENT)");
   auto db = Database::Open(options.db, Database::Mode::kReadOnly);
   const auto demo = db->ReadDemo(options.demo);
   if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);
@@ -272,7 +272,7 @@ std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db
                                                            const std::string& command, const std::string& usage,
                                                            bool suggest_reason) {
   const std::string name = demo.empty() ? env.current_demo : demo;
-  if (name.empty()) throw CommandError(command + ": name a demo (" + usage + ")");
+  if (name.empty()) throw UsageError(command + ": name a demo (" + usage + ")");
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const auto record = db->ReadDemo(name);
   if (!record) throw CommandError(command + ": no demo \"" + name + "\" in " + db_path);
@@ -286,14 +286,14 @@ std::tuple<DemoRecord, RunRecord, StoredGoal> ReadDemoGoal(const std::string& db
 
 void AddReasonCommands(std::vector<CommandSpec>& table) {
   table.push_back({"segment",
-                   "segment demos into single-object manipulation segments (edited segments are kept); "
-                   "set|nudge|split|merge|delete|add edit one segment",
+                   "segment demos into single-object manipulation segments (edited segments are kept), "
+                   "or edit one segment (set, nudge, split, merge, delete, add)",
                    [](CLI::App& sub, CommandEnv& env) -> std::function<int()> {
                      auto o = std::make_shared<SegmentOptions>();
                      AddDbOption(sub, o->db, env);
                      auto* demo = sub.add_option("--demo", o->demo, "the demo to segment");
                      sub.add_flag("--all", o->all, "segment every demo")->excludes(demo);
-                     sub.add_option("--set", o->set, "segmentation parameter NAME=VALUE (seg_*), repeatable");
+                     sub.add_option("--set", o->set, "a segmentation parameter (seg_*), repeatable");
                      sub.add_flag("--json", o->json_output, "print the summary as JSON");
                      // The edit verbs (app/cmd_edit.cc) share this command's --db.
                      auto edit = AddSegmentEditSubcommands(sub, std::shared_ptr<std::string>(o, &o->db), env);
@@ -303,28 +303,29 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
       "reason", "decide for each segment whether its task predicate was intended, and pool the goals", {},
       [](CLI::App& sub, ReasonOptions& o) {
         auto* demo = sub.add_option("--demo", o.demo, "the demo to reason about");
-        sub.add_flag("--all", o.all, "every demo")->excludes(demo);
+        sub.add_flag("--all", o.all, "reason about every demo")->excludes(demo);
         sub.add_option("--method", o.method,
                        "the method: ours or a baseline (final-state, task-predicates, rnn, dgm, ours-no-motion)")
             ->check(CLI::IsMember(MethodNames()))
             ->capture_default_str();
         sub.add_option("--train-tasks", o.train_tasks,
-                       "methods that learn or tune train on these tasks' demos (default: every demo with a "
-                       "ground-truth goal)")
+                       "comma-separated tasks: the methods that learn or tune train on their demos (default: "
+                       "every demo with a ground-truth goal)")
             ->delimiter(',');
         sub.add_option("--seed", o.seed, "the run's seed (every planner query derives its own from it)")
             ->capture_default_str();
-        sub.add_option("--set", o.set, "parameter NAME=VALUE, repeatable (e.g. beta=10)");
-        sub.add_option("--jobs", o.jobs, "demos reasoned in parallel (default: all cores)")->check(CLI::Range(1, 256));
+        sub.add_option("--set", o.set, "a reasoning parameter, repeatable (e.g. beta=10)");
+        sub.add_option("--jobs", o.jobs, "demos reasoned in parallel (default: all cores)")->check(InRange(1, 256));
         sub.add_flag("--json", o.json_output, "print the summary as JSON");
       },
       RunReason));
   table.push_back(DbCommand<ExplainOptions>(
       "explain", "why a segment was judged as it was: predicates, blocked motions, costs, likelihoods",
-      {{"DEMO", ArgKind::kDemo}, {"SEGMENT", ArgKind::kSegment}},
+      {{"DEMO", ArgKind::kDemo, true}, {"SEGMENT", ArgKind::kSegment, true}},
       [](CLI::App& sub, ExplainOptions& o) {
-        sub.add_option("DEMO", o.demo, "the demo (default: the shell's current one)");
-        sub.add_option("SEGMENT", o.segment, "the segment index")->check(NonNegativeInteger());
+        sub.add_option("DEMO", o.demo, "the demo (in the shell: the current one)");
+        sub.add_option("SEGMENT", o.segment, "the segment's index in the demo (in the shell: the current one)")
+            ->check(NonNegativeInteger());
         sub.add_option("--run", o.run, "the run (default: the newest complete run)");
         sub.add_flag("--json", o.json_output, "print the segment object of the decisions export");
         sub.add_option("--png", o.png, "also draw the segment's evidence and numbers at its start frame (PNG)");
@@ -332,9 +333,9 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
       },
       RunExplain));
   table.push_back(DbCommand<GoalOptions>(
-      "goal", "the recognized goal of a demo beside the true one", {{"DEMO", ArgKind::kDemo}},
+      "goal", "the recognized goal of a demo beside the true one", {{"DEMO", ArgKind::kDemo, true}},
       [](CLI::App& sub, GoalOptions& o) {
-        sub.add_option("DEMO", o.demo, "the demo");
+        sub.add_option("DEMO", o.demo, "the demo (in the shell: the current one)");
         sub.add_option("--run", o.run, "the run (default: the newest complete run)");
         sub.add_flag("--json", o.json_output, "print as JSON");
       },

@@ -43,35 +43,38 @@ void DeclareKitchenOptions(CLI::App& sub, KitchenCommandOptions& o, const Comman
   k->add_option("--out", o.kitchen.out_dir, "the output folder")->required();
   k->add_option("--seed", o.kitchen.seed, "the generator's seed")->capture_default_str();
   k->add_option("--demos-per-task", o.kitchen.demos_per_task, "demos per task")
-      ->check(CLI::Range(1, 100))->capture_default_str();
+      ->check(InRange(1, 100))->capture_default_str();
   k->add_option("--max-demos", o.kitchen.max_demos, "write only the first N demos (0: all)")
-      ->check(CLI::Range(0, 10000));
+      ->check(InRange(0, 10000));
   k->add_option("--noise-mm", o.kitchen.noise_mm, "poses.csv position noise (mm, per axis)")
-      ->check(CLI::Range(0.0, 100.0))->capture_default_str();
+      ->check(InRange(0, 100))->capture_default_str();
   k->add_option("--dropout", o.kitchen.dropout, "poses.csv fraction of missing poses")
-      ->check(CLI::Range(0.0, 0.9))->capture_default_str();
-  // The trackers' failure modes: ranges are checked by GenerateKitchen, whose
-  // error (exit 1) names the option.
+      ->check(InRange(0, 0.5))->capture_default_str();
+  // The trackers' failure modes (GenerateKitchen checks the same ranges).
   k->add_option("--outliers", o.kitchen.outliers,
                 "poses.csv fraction of rows with a gross error (5-30 cm, a quarter also "
-                "30-180 deg), in bursts of 1-3 frames; in [0, 0.2]")
+                "30-180 deg), in bursts of 1-3 frames")
+      ->check(InRange(0, 0.2))
       ->capture_default_str();
   k->add_flag("--symmetric-spin", o.kitchen.symmetric_spin,
               "poses.csv: objects with a continuous symmetry turned about its axis by a random "
               "angle at every frame");
   k->add_option("--carried-dropout-factor", o.kitchen.carried_dropout_factor,
                 "poses.csv dropouts K times as frequent while an object is carried as at rest, "
-                "--dropout on average; in [1, 20]")
+                "--dropout on average")
+      ->check(InRange(1, 20))
       ->capture_default_str();
   k->add_option("--noise-correlation", o.kitchen.noise_correlation,
-                "poses.csv noise correlation from frame to frame (AR(1) coefficient); in [0, 0.99]")
+                "poses.csv noise correlation from frame to frame (AR(1) coefficient)")
+      ->check(InRange(0, 0.99))
       ->capture_default_str();
   k->add_option_function<double>(
       "--rotation-noise-deg", [&o](const double& degrees) { o.kitchen.rotation_noise_deg = degrees; },
-      "poses.csv rotation noise (deg, per axis; default 0.2 per mm of --noise-mm); in [0, 30]");
+      "poses.csv rotation noise (deg, per axis; default 0.2 per mm of --noise-mm)")
+      ->check(InRange(0, 30));
   k->add_flag("--no-video", o.kitchen.no_video, "skip rendering rgb.mp4");
-  k->add_option("--width", o.kitchen.width, "video width")->check(CLI::Range(32, 4096))->capture_default_str();
-  k->add_option("--height", o.kitchen.height, "video height")->check(CLI::Range(32, 4096))->capture_default_str();
+  k->add_option("--width", o.kitchen.width, "video width")->check(InRange(32, 4096))->capture_default_str();
+  k->add_option("--height", o.kitchen.height, "video height")->check(InRange(32, 4096))->capture_default_str();
   k->add_flag("--force", o.force, "overwrite an existing dataset in --out");
 }
 

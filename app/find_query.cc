@@ -49,7 +49,7 @@ std::string FindKeyList() {
 FindTerm ParseFindTerm(const std::string& text) {
   const size_t at = text.find_first_of("=!<>~");
   if (at == std::string::npos || at == 0)
-    throw CommandError("find: \"" + text + "\" is not KEY OP VALUE (OP: = != < > <= >= ~; keys: " + FindKeyList() +
+    throw UsageError("find: \"" + text + "\" is not KEY OP VALUE (OP: = != < > <= >= ~; keys: " + FindKeyList() +
                        ")");
   FindTerm term;
   term.key = text.substr(0, at);
@@ -66,15 +66,15 @@ FindTerm ParseFindTerm(const std::string& text) {
     }
   if (op_text.empty() ||
       (rest.size() > op_text.size() && std::string("=!<>~").find(rest[op_text.size()]) != std::string::npos))
-    throw CommandError("find: unknown operator in \"" + text + "\" (use = != < > <= >= ~)");
+    throw UsageError("find: unknown operator in \"" + text + "\" (use = != < > <= >= ~)");
   term.text = rest.substr(op_text.size());
   const bool known = IsNumericKey(term.key) ||
                      std::find(FindTextKeys().begin(), FindTextKeys().end(), term.key) != FindTextKeys().end();
   if (!known)
-    throw CommandError("find: unknown key \"" + term.key + "\" in \"" + text + "\" (keys: " + FindKeyList() + ")");
+    throw UsageError("find: unknown key \"" + term.key + "\" in \"" + text + "\" (keys: " + FindKeyList() + ")");
   if (IsNumericKey(term.key)) {
     if (term.op == FindOp::kContains)
-      throw CommandError("find: " + term.key + " is a number; compare it with = != < > <= >=, not ~");
+      throw UsageError("find: " + term.key + " is a number; compare it with = != < > <= >=, not ~");
     std::string value = term.text;
     const bool flag = term.key == "stale" || term.key == "uncertain";
     if (flag && (value == "yes" || value == "true")) value = "1";
@@ -89,10 +89,10 @@ FindTerm ParseFindTerm(const std::string& text) {
         used = 0;
       }
       if (value.empty() || used != value.size())
-        throw CommandError("find: " + term.key + " is a number, not \"" + term.text + "\" (in \"" + text + "\")");
+        throw UsageError("find: " + term.key + " is a number, not \"" + term.text + "\" (in \"" + text + "\")");
     }
   } else if (term.op != FindOp::kEq && term.op != FindOp::kNe && term.op != FindOp::kContains) {
-    throw CommandError("find: " + term.key + " is text; compare it with =, != or ~ (substring), not " + op_text);
+    throw UsageError("find: " + term.key + " is text; compare it with =, != or ~ (substring), not " + op_text);
   }
   return term;
 }

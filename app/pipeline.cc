@@ -154,12 +154,12 @@ void MethodConfig::Apply(const std::vector<std::string>& assignments) {
   for (const auto& assignment : assignments) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw CommandError("--set " + assignment + ": expected NAME=VALUE");
+      throw UsageError("--set " + assignment + ": expected NAME=VALUE");
     const std::string name = assignment.substr(0, eq);
     try {
       params.SetFromString(name, assignment.substr(eq + 1));
     } catch (const std::exception& e) {
-      throw CommandError("--set " + assignment + ": " + e.what());
+      throw UsageError("--set " + assignment + ": " + e.what());
     }
   }
 }
@@ -212,7 +212,7 @@ std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool 
     if (!record) throw CommandError(command + ": no demo \"" + demo + "\" in " + db.path());
     return {*record};
   }
-  if (!all) throw CommandError(command + ": name a demo (--demo ID) or use --all");
+  if (!all) throw UsageError(command + ": name a demo (--demo ID) or use --all");
   auto demos = db.ReadAllDemos();
   if (demos.empty()) throw CommandError(command + ": " + db.path() + " has no demos (run `motive import` first)");
   return demos;

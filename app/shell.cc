@@ -312,6 +312,7 @@ class Shell {
     env_ = outer;
     env_.default_db = db;
     env_.quit = false;
+    env_.in_shell = true;  // an unknown command is matched against the shell's verbs too
   }
 
   /// Runs one line; false when the session should end. `ok` turns false on failure.
