@@ -97,7 +97,6 @@ std::string JoinOr(const std::vector<std::string>& words, const std::string& las
   return text;
 }
 
-
 /// The columns `text` takes on a terminal: its UTF-8 characters ("±N" is two).
 size_t DisplayWidth(const std::string& text) {
   size_t width = 0;
@@ -275,7 +274,8 @@ class HelpFormatter : public CLI::Formatter {
                                                                                  : OptionDescription(option));
     }
     if (help) options.emplace_back("-h, --help", "print this help and exit");
-    const std::vector<const CLI::App*> subs = app->get_subcommands([](const CLI::App* sub) { return !sub->get_name().empty(); });
+    const std::vector<const CLI::App*> subs =
+        app->get_subcommands([](const CLI::App* sub) { return !sub->get_name().empty(); });
     for (const CLI::App* sub : subs) subcommands.emplace_back(sub->get_name(), sub->get_description());
 
     size_t column = 0;
@@ -390,6 +390,13 @@ std::string ArgumentsSynopsis(const std::vector<std::string>& args) {
   return synopsis;
 }
 
+/// "export: name the subcommand: bop, decisions, goals, pddl or video".
+std::string NameTheSubcommand(const std::string& command, const CommandShape& shape) {
+  std::vector<std::string> verbs;
+  for (const auto& [name, child] : shape.subcommands) verbs.push_back(name);
+  return command + ": name the subcommand: " + JoinOr(verbs);
+}
+
 /// CLI11's message for a parse error, in motive's words where CLI11's read badly.
 std::string ParseErrorMessage(const CLI::ParseError& error, const std::vector<std::string>& args) {
   const std::string what = error.what();
@@ -399,7 +406,8 @@ std::string ParseErrorMessage(const CLI::ParseError& error, const std::vector<st
       (IsOption(word) && word.size() > 1 && !std::isdigit(static_cast<unsigned char>(word[1])) ? options : arguments)
           .push_back(word);
     std::vector<std::string> parts;
-    if (!options.empty()) parts.push_back((options.size() == 1 ? "unknown option " : "unknown options ") + JoinOr(options, " and "));
+    if (!options.empty())
+      parts.push_back((options.size() == 1 ? "unknown option " : "unknown options ") + JoinOr(options, " and "));
     if (!arguments.empty()) {
       std::vector<std::string> quoted;
       for (const auto& word : arguments) quoted.push_back("'" + word + "'");
@@ -416,7 +424,12 @@ std::string ParseErrorMessage(const CLI::ParseError& error, const std::vector<st
     const std::string command = CommandPath(args);
     if (!synopsis.empty()) return command + ": too many arguments (" + synopsis + ")";
   }
-  if (what == "A subcommand is required") return "name a command first (motive COMMAND [OPTIONS] [ARGUMENTS])";
+  if (what == "A subcommand is required") {
+    const CommandWords line = ReadCommandWords(args);
+    if (line.spec && line.shape && !line.shape->subcommands.empty() && line.verb.empty())
+      return NameTheSubcommand(line.spec->name, *line.shape);
+    return "name a command first (motive COMMAND [OPTIONS] [ARGUMENTS])";
+  }
   return what;
 }
 
@@ -434,11 +447,13 @@ std::string ProblemBeforeParsing(const std::vector<std::string>& args, const Com
   const bool asks_for_help = std::any_of(args.begin(), args.end(), [](const std::string& word) {
     return word == "--help" || word == "-h";
   });
-  if (line.shape && line.shape->requires_subcommand && line.verb.empty() && !asks_for_help) {
-    std::vector<std::string> verbs;
-    for (const auto& [name, shape] : line.shape->subcommands) verbs.push_back(name);
-    return spec->name + ": name the subcommand: " + JoinOr(verbs);
-  }
+  // Only where the line holds nothing else CLI11 would name first (`export --db P`: --db is not export's).
+  const bool only_known_options = line.shape && std::all_of(args.begin() + 1, args.end(), [&](const std::string& w) {
+    const auto& known = line.shape->options;
+    return IsOption(w) && std::find(known.begin(), known.end(), w.substr(0, w.find('='))) != known.end();
+  });
+  if (only_known_options && line.shape->requires_subcommand && line.verb.empty() && !asks_for_help)
+    return NameTheSubcommand(spec->name, *line.shape);
   return "";
 }
 
@@ -447,6 +462,12 @@ std::string ProblemBeforeParsing(const std::vector<std::string>& args, const Com
 /// reads the options of `holder`, which must outlive the call of `run`.
 int Parse(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr<CLI::App>& holder,
           std::function<int()>& run) {
+  // `motive help [COMMAND]` is `motive [COMMAND] --help`, as in the shell.
+  if (!env.in_shell && !args.empty() && args[0] == "help") {
+    std::vector<std::string> asked(args.begin() + 1, args.end());
+    asked.push_back("--help");
+    return Parse(asked, env, holder, run);
+  }
   holder = std::make_unique<CLI::App>(
       "motive finds the motive behind each motion in video demonstrations of manipulation tasks.", "motive");
   CLI::App& app = *holder;
@@ -534,7 +555,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
     for (size_t j = 1; j <= b.size(); ++j) {
       const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -769,7 +791,8 @@ CLI::Validator NumberBetween(double min, double max, const std::string& descript
         if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || std::isnan(value))
           return "\"" + text + "\" is not a number";
         if (value >= min && value <= max) return "";
-        if (max == std::numeric_limits<double>::infinity()) return "must be " + NumberText(min) + " or more, not " + text;
+        if (max == std::numeric_limits<double>::infinity())
+          return "must be " + NumberText(min) + " or more, not " + text;
         return "must be from " + NumberText(min) + " to " + NumberText(max) + ", not " + text;
       },
       description, "range");

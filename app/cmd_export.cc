@@ -66,7 +66,9 @@ void AddTableOptions(CLI::App& sub, ExportTableOptions& o, CommandEnv& env) {
   AddDbOption(sub, o.db, env);
   sub.add_option("--run", o.run, "the run (default: the newest complete run)");
   sub.add_option("--demo", o.demo, "one demo (default: all)");
-  sub.add_option("--format", o.format, "the output's format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+  sub.add_option("--format", o.format, "the output's format")
+      ->check(CLI::IsMember({"json", "csv"}))
+      ->capture_default_str();
   sub.add_option("-o,--output", o.output, "the output file (default: standard output)");
   sub.add_flag("--force", o.force, "overwrite an existing output file");
 }

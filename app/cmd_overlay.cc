@@ -25,6 +25,14 @@ OverlayLayers ParseLayers(const std::string& text, const std::string& command) {
   }
 }
 
+/// Refuses (a usage error) an output whose name does not end in `extension` (".png"); `what` is "picture" or "video".
+void RequireExtension(const std::string& path, const std::string& extension, const std::string& what,
+                      const std::string& command) {
+  std::string end = fs::path(path).extension().string();
+  for (char& c : end) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (end != extension) throw UsageError(command + ": " + path + ": the " + what + "'s name must end in " + extension);
+}
+
 void RefuseExistingOutput(const std::string& path, bool force, const std::string& command) {
   if (!force && fs::exists(path)) throw CommandError(command + ": " + path + " exists (use --force to overwrite it)");
 }
@@ -69,11 +77,8 @@ int RunRender(RenderOptions o, CommandEnv& env) {
   if (o.frame < 0) o.frame = env.current_frame;
   if (o.frame < 0) throw UsageError("render: name a frame (--frame N)");
   const OverlayLayers layers = ParseLayers(o.layers, "render");
-  std::string extension = fs::path(o.output).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (extension != ".png")
-    throw UsageError("render: " + o.output + ": the picture's name must end in .png");
-  RefuseProjectFileAsOutput(o.output, o.db, "render");
+  RefuseProjectFileAsOutput(o.output, o.db, "render");  // even one named *.png
+  RequireExtension(o.output, ".png", "picture", "render");
   RefuseExistingOutput(o.output, o.force, "render");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, o.demo, "render");
@@ -104,6 +109,10 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   if (!o.all && o.output.empty()) throw UsageError("export video: name the output (-o out.mp4)");
   if (o.all && o.out_dir.empty()) throw UsageError("export video: --all needs --out-dir DIR");
   if (o.all && !o.output.empty()) throw UsageError("export video: with --all name --out-dir, not -o");
+  if (!o.all) {
+    RefuseProjectFileAsOutput(o.output, o.db, "export video");
+    RequireExtension(o.output, ".mp4", "video", "export video");
+  }
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   std::vector<DemoRecord> demos;
   if (o.all) {
@@ -192,6 +201,7 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
 void WriteExplanationPng(const std::string& db_path, const std::string& demo_name, int segment, int64_t run_id,
                          const std::string& png, bool force, CommandEnv& env) {
   RefuseProjectFileAsOutput(png, db_path, "explain");
+  RequireExtension(png, ".png", "picture", "explain");
   RefuseExistingOutput(png, force, "explain");
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   const DemoRecord demo = FindDemo(*db, demo_name, "explain");

@@ -187,7 +187,8 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
 int RunExplain(ExplainOptions options, CommandEnv& env) {
   if (options.demo.empty()) options.demo = env.current_demo;
   if (options.segment < 0) options.segment = env.current_segment;
-  if (options.demo.empty() || options.segment < 0) throw UsageError("explain: name a demo and a segment (explain DEMO SEGMENT)");
+  if (options.demo.empty() || options.segment < 0)
+    throw UsageError("explain: name a demo and a segment (explain DEMO SEGMENT)");
   auto db = Database::Open(options.db, Database::Mode::kReadOnly);
   const auto demo = db->ReadDemo(options.demo);
   if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);

@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
     }
     if (word.size() > 1 && word[0] == '-') return UsageError("unknown option " + word);
     const char* name = positionals == 0 ? "SCENES" : "ITERATIONS";
-    if (positionals >= 2) return UsageError("unexpected argument '" + word + "' (bench_planning [SCENES] [ITERATIONS])");
+    if (positionals >= 2)
+      return UsageError("unexpected argument '" + word + "' (bench_planning [SCENES] [ITERATIONS])");
     int& value = positionals == 0 ? scenes : options.iterations;
     if (!ParseCount(argv[i], value))
       return UsageError(std::string(name) + " must be a whole number from 1 to 1000000000, not \"" + word + "\"");

@@ -542,11 +542,16 @@ class CommandBadInput : public testing::SuiteProject<CommandBadInput> {
     EXPECT_NE(r.err.find(words), std::string::npos) << "want \"" << words << "\" in: " << r.err;
     EXPECT_TRUE(ReadFile(*db_) == before_) << "the project changed after " << args[0];
   }
-  /// Exit 2 (a usage error): "motive: WORDS" and the line that points to --help.
-  void ExpectUsageError(const std::vector<std::string>& args, const std::string& words) {
-    const CommandResult r = Run(args);
+  /// Exit 2 (a usage error): "motive: WORDS" and the line that points to the
+  /// help of `command` (args[0] when empty; none: to the list of commands).
+  void ExpectUsageError(const std::vector<std::string>& args, const std::string& words, std::string command = "") {
+    const bool has_db = args[0] != "plan" && args[0] != "samples";
+    const CommandResult r = has_db ? Run(args) : RunInProcess(args);
+    if (command.empty()) command = args[0];
+    const std::string help = command == "none" ? "Run 'motive --help' for the list of commands.\n"
+                                               : "Run 'motive " + command + " --help' for usage.\n";
     EXPECT_EQ(r.code, 2) << args[0] << ": " << r.out << r.err;
-    EXPECT_EQ(r.err, "motive: " + words + "\nRun 'motive --help' or 'motive COMMAND --help' for usage.\n");
+    EXPECT_EQ(r.err, "motive: " + words + "\n" + help);
     EXPECT_TRUE(ReadFile(*db_) == before_) << "the project changed after " << args[0];
   }
   std::string before_;
@@ -554,11 +559,8 @@ class CommandBadInput : public testing::SuiteProject<CommandBadInput> {
 
 TEST_F(CommandBadInput, UnknownDemosRunsAndMissingNamesAreNamed) {
   ExpectRefused({"ls", "segments", "999999"}, "ls segments: no demo \"999999\" in " + *db_);
-  ExpectRefused({"ls", "segments"}, "ls segments: name a demo (ls segments DEMO)");
   ExpectRefused({"history", "999999"}, "history: no demo \"999999\" in " + *db_);
-  ExpectRefused({"explain"}, "explain: name a demo and a segment (explain DEMO SEGMENT)");
   ExpectRefused({"explain", "000001", "0", "--run", "99"}, "explain: no run 99 in " + *db_);
-  ExpectRefused({"goal"}, "goal: name a demo (goal DEMO)");
   ExpectRefused({"goal", "999999"}, "goal: no demo \"999999\" in " + *db_);
   ExpectRefused({"goal", "000001", "--run", "99"}, "goal: no run 99 in " + *db_);
   ExpectRefused({"export", "decisions", "--run", "99"}, "export decisions: no run 99 in " + *db_);
@@ -566,25 +568,45 @@ TEST_F(CommandBadInput, UnknownDemosRunsAndMissingNamesAreNamed) {
   ExpectRefused({"export", "decisions", "--demo", "999999"}, "export: no demo \"999999\" in " + *db_);
   ExpectRefused({"find", "--run", "99"}, "find: no run 99 in " + *db_);
   ExpectRefused({"agreement", "--run", "99"}, "agreement: no run 99 in " + *db_);
-  ExpectRefused({"segment"}, "segment: name a demo (--demo ID) or use --all");
   ExpectRefused({"segment", "--demo", "999999"}, "segment: no demo \"999999\" in " + *db_);
 }
 
-TEST_F(CommandBadInput, BadParameterAssignmentsNameTheAssignment) {
-  ExpectRefused({"reason", "--all", "--set", "beta"}, "--set beta: expected NAME=VALUE");
-  ExpectRefused({"reason", "--all", "--set", "beta=big"}, "--set beta=big: parameter beta: 'big' is not a number");
-  ExpectRefused({"reason", "--all", "--set", "beta=nan"},
-                "--set beta=nan: parameter beta = nan is outside its range [0, 10000]");
-  ExpectRefused({"reason", "--all", "--set", "planner_iterations=2.5"},
-                "--set planner_iterations=2.5: parameter planner_iterations takes whole numbers, not 2.5");
-  ExpectRefused({"segment", "--all", "--set", "seg_bogus=1"},
-                "--set seg_bogus=1: unknown parameter seg_bogus (known: ");
-  ExpectRefused({"eval", "--set", "beta=-1"}, "--set beta=-1: parameter beta = -1 is outside its range [0, 10000]");
+// A missing argument is a usage error (exit 2), not a failure: nothing about the project is wrong.
+TEST_F(CommandBadInput, MissingArgumentsAreUsageErrors) {
+  ExpectUsageError({"ls", "segments"}, "ls segments: name a demo (ls segments DEMO)", "ls");
+  ExpectUsageError({"explain"},
+                   "explain: name the demo and segment (explain DEMO SEGMENT), or choose them with `open` and `seg` "
+                   "in the shell");
+  ExpectUsageError({"goal"}, "goal: name the demo (goal DEMO), or `open` one in the shell");
+  ExpectUsageError({"segment"}, "segment: name a demo (--demo ID) or use --all");
+  ExpectUsageError({"reason"}, "reason: name a demo (--demo ID) or use --all");
+  ExpectUsageError({"label", "000001", "0", "maybe"},
+                   "label: the judgement is intended, unintended or unsure, not \"maybe\"");
+  ExpectUsageError({"segment", "nudge", "000001"},
+                   "segment nudge: name the demo and segment (segment nudge DEMO SEG), or choose them with `open` and "
+                   "`seg` in the shell",
+                   "segment nudge");
+  ExpectUsageError({"export"}, "export: name the subcommand: bop, decisions, goals, pddl or video");
+  ExpectUsageError({"samples"}, "samples: name the subcommand: kitchen");
+}
+
+TEST_F(CommandBadInput, BadParameterAssignmentsAreUsageErrorsNamingTheAssignment) {
+  ExpectUsageError({"reason", "--all", "--set", "beta"}, "--set beta: expected NAME=VALUE");
+  ExpectUsageError({"reason", "--all", "--set", "beta=big"}, "--set beta=big: parameter beta: 'big' is not a number");
+  ExpectUsageError({"reason", "--all", "--set", "beta=nan"},
+                   "--set beta=nan: parameter beta = nan is outside its range [0, 10000]");
+  ExpectUsageError({"reason", "--all", "--set", "planner_iterations=2.5"},
+                   "--set planner_iterations=2.5: parameter planner_iterations takes whole numbers, not 2.5");
+  const CommandResult unknown = Run({"segment", "--all", "--set", "seg_bogus=1"});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_EQ(unknown.err.rfind("motive: --set seg_bogus=1: unknown parameter seg_bogus (known: ", 0), 0u) << unknown.err;
+  ExpectUsageError({"eval", "--set", "beta=-1"}, "--set beta=-1: parameter beta = -1 is outside its range [0, 10000]");
 }
 
 TEST_F(CommandBadInput, ExportAndPictureRequestsNameWhatIsMissing) {
   const std::string out = (*dir_ / "out").string();
-  ExpectRefused({"export", "bop", "-o", out}, "export bop: name a demo (--demo ID) or use --all");
+  ExpectUsageError({"export", "bop", "-o", out}, "export bop: name a demo (export bop DEMO) or use --all",
+                   "export bop");
   ExpectRefused({"export", "bop", "999999", "-o", out}, "export bop: no demo \"999999\" in " + *db_);
   WriteFile(*dir_ / "a_file", "x");
   ExpectRefused({"export", "bop", "000001", "-o", (*dir_ / "a_file").string()},
@@ -595,25 +617,27 @@ TEST_F(CommandBadInput, ExportAndPictureRequestsNameWhatIsMissing) {
   ExpectRefused({"export", "pddl", "000001", "--env", (*dir_ / "kitchen.json").string(), "--state",
                  (*dir_ / "none.json").string(), "-o", out},
                 "export pddl: " + (*dir_ / "none.json").string() + ": missing (the state file)");
-  ExpectRefused({"export", "video", "-o", out + ".mp4"}, "export video: name one demo or --all");
-  ExpectRefused({"export", "video", "--all"}, "export video: --all needs --out-dir DIR");
-  ExpectRefused({"export", "video", "--all", "--out-dir", out, "-o", out + ".mp4"},
-                "export video: with --all name --out-dir, not -o");
-  ExpectRefused({"render", "000001", "-o", out + ".png"}, "render: name a frame (--frame N)");
-  ExpectRefused({"render", "000001", "--frame", "1", "-o", out + ".jpg"},
-                "render: " + out + ".jpg: the picture's name must end in .png");
-  ExpectRefused({"eval", "--methods", ","}, "eval: --methods names no method");
+  ExpectUsageError({"export", "video", "-o", out + ".mp4"}, "export video: name one demo or --all", "export video");
+  ExpectUsageError({"export", "video", "--all"}, "export video: --all needs --out-dir DIR", "export video");
+  ExpectUsageError({"export", "video", "--all", "--out-dir", out, "-o", out + ".mp4"},
+                   "export video: with --all name --out-dir, not -o", "export video");
+  ExpectUsageError({"render", "000001", "-o", out + ".png"}, "render: name a frame (--frame N)");
+  ExpectUsageError({"render", "000001", "--frame", "1", "-o", out + ".jpg"},
+                   "render: " + out + ".jpg: the picture's name must end in .png");
+  ExpectUsageError({"eval", "--methods", ","}, "eval: --methods names no method");
+  ExpectUsageError({"eval", "--methods", "oracle"},
+                   "eval: unknown method \"oracle\" (known: final-state, task-predicates, rnn, dgm, ours-no-motion, "
+                   "ours, or all)");
   ExpectRefused({"eval", "--methods", "final-state"},
                 "eval: " + *db_ + " has 1 task(s) with usable demos; the splits need at least two");
   ExpectRefused({"plan", out},
                 "plan: " + (fs::path(out) / "domain.pddl").string() + ": missing (write it with `motive export pddl`)");
-  ExpectRefused({"plan", out, "--max-expansions", "0"}, "plan: --max-expansions must be positive");
+  ExpectUsageError({"plan", out, "--max-expansions", "0"}, "--max-expansions: must be 1 or more, not 0");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(out + ".png"));
   EXPECT_FALSE(fs::exists(out + ".jpg"));
-  const CommandResult samples = RunInProcess({"samples", "kitchen", "--out", out, "--outliers", "0.5", "--no-video"});
-  EXPECT_EQ(samples.code, 1);
-  EXPECT_EQ(samples.err, "error: samples kitchen: kitchen: --outliers must lie in [0, 0.2] (got 0.5)\n");
+  ExpectUsageError({"samples", "kitchen", "--out", out, "--outliers", "0.5", "--no-video"},
+                   "--outliers: must be from 0 to 0.2, not 0.5", "samples kitchen");
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -674,18 +698,19 @@ TEST_F(CommandBadInput, IntegerOptionsAreDecimal) {
 }
 
 TEST_F(CommandBadInput, UsageErrorsSayWhatIsWrong) {
-  ExpectUsageError({"frobnicate"}, "unknown command \"frobnicate\"");
-  ExpectUsageError({"open", "000001"}, "\"open\" works only inside the shell (motive shell)");
-  ExpectUsageError({"info", "--bogus"}, "The following argument was not expected: --bogus");
+  ExpectUsageError({"frobnicate"}, "unknown command 'frobnicate'", "none");
+  ExpectUsageError({"open", "000001"}, "'open' works only inside the shell (motive shell)", "none");
+  ExpectUsageError({"info", "--bogus"}, "unknown option --bogus");
+  ExpectUsageError({"info", "extra"}, "unexpected argument 'extra'");
+  ExpectUsageError({"goal", "000001", "extra"}, "unexpected argument 'extra' (goal DEMO)");
   ExpectUsageError({"import"}, "DATASET is required");
-  ExpectUsageError({"ls", "things"}, "WHAT: things not in {demos,runs,segments}");
   ExpectUsageError({"reason", "--all", "--demo", "000001"}, "--demo excludes --all");
   ExpectUsageError({"reason", "--all", "--method", "oracle"},
                    "--method: oracle not in {final-state,task-predicates,rnn,dgm,ours-no-motion,ours}");
-  ExpectUsageError({"reason", "--all", "--jobs", "0"}, "--jobs: Value 0 not in range 1 to 256");
-  ExpectUsageError({"export", "decisions", "--format", "xml"}, "--format: xml not in {json,csv}");
-  ExpectUsageError({"export", "pddl", "000001", "-o", "x"}, "--env is required");
-  ExpectUsageError({"segment", "set", "000001", "0", "1", "--end", "3"}, "TARGET: At Most 2 required but received 3");
+  ExpectUsageError({"export", "decisions", "--format", "xml"}, "--format: xml not in {json,csv}", "export decisions");
+  ExpectUsageError({"export", "pddl", "000001", "-o", "x"}, "--env is required", "export pddl");
+  ExpectUsageError({"segment", "set", "000001", "0", "1", "--end", "3"},
+                   "segment set: too many arguments (segment set DEMO SEG)", "segment set");
   // An empty --db opened a temporary SQLite database: the import "succeeded" and kept nothing.
   const CommandResult empty = RunInProcess({"import", (*dir_ / "mini").string(), "--db", ""});
   EXPECT_EQ(empty.code, 2) << empty.out << empty.err;

@@ -59,15 +59,15 @@ TEST(CheckCommandLine, UsageErrorsAreTwoWithRunCommandsMessage) {
   }
 }
 
-TEST(CheckCommandLine, WhatTheShellsContextCannotFillIsOne) {
+TEST(CheckCommandLine, WhatTheShellsContextCannotFillIsAUsageError) {
   const Checked none = Check({"label", "intended"});
-  EXPECT_EQ(none.code, 1);
+  EXPECT_EQ(none.code, 2);
   EXPECT_EQ(none.err,
-            "error: label: name the demo and segment (label DEMO SEG), or choose them with `open` and `seg` in the "
-            "shell\n");
+            "motive: label: name the demo and segment (label DEMO SEG), or choose them with `open` and `seg` in the "
+            "shell\nRun 'motive label --help' for usage.\n");
   CommandEnv shell;
   shell.current_demo = "000001";
-  EXPECT_EQ(Check({"label", "intended"}, shell).code, 1) << "a demo, but no segment";
+  EXPECT_EQ(Check({"label", "intended"}, shell).code, 2) << "a demo, but no segment";
   shell.current_segment = 2;
   const Checked filled = Check({"label", "intended"}, shell);
   EXPECT_EQ(filled.code, 0) << filled.err;

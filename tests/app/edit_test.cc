@@ -81,6 +81,16 @@ class EditTest : public ::testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(Fingerprint(db_), before) << "the project changed after a refused " << args[0];
   }
+  /// A usage error: exit 2, "motive: " and the message, the pointer to `command`'s --help.
+  void ExpectUsageError(const std::vector<std::string>& args, const std::string& message, const std::string& command) {
+    const std::string before = Fingerprint(db_);
+    const CommandResult r = Run(args);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(r.err.rfind("motive: " + command + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << "stderr: " << r.err;
+    EXPECT_NE(r.err.find("\nRun 'motive " + command + " --help' for usage.\n"), std::string::npos) << r.err;
+    EXPECT_EQ(Fingerprint(db_), before) << "the project changed after a refused " << args[0];
+  }
   std::string Demo() const { return demo_.info.id; }
 
   fs::path dir_;
@@ -178,8 +188,13 @@ TEST_F(EditTest, EveryBadEditIsRefusedWithItsReasonAndChangesNothing) {
                 "frame " + std::to_string(demo_.info.num_frames) + " is outside demo " + Demo() + " (frames 0–" +
                     last_frame + ")");
   ExpectRefused({"segment", "nudge", Demo(), "0", "--start", std::to_string(-s.start_frame - 1)}, "frame -1 is outside demo");
-  ExpectRefused({"segment", "nudge", Demo(), "0", "--end", "five"}, "--end takes a number of frames such as +5 or -3");
-  ExpectRefused({"segment", "nudge", Demo(), "0"}, "give --start ±N and/or --end ±N");
+  ExpectUsageError({"segment", "nudge", Demo(), "0", "--end", "five"},
+                   "--end takes a number of frames such as +5 or -3", "segment nudge");
+  ExpectUsageError({"segment", "nudge", Demo(), "0"}, "give --start ±N and/or --end ±N", "segment nudge");
+  ExpectUsageError({"segment", "nudge", Demo(), "0", "--end", "0"}, "give --start ±N and/or --end ±N", "segment nudge");
+  ExpectUsageError({"segment", "set", Demo(), "0"}, "give --start and/or --end", "segment set");
+  ExpectUsageError({"segment", "nudge", Demo(), "first", "--end", "1"},
+                   "a segment index is a whole number ≥ 0, not \"first\"", "segment nudge");
   ExpectRefused({"segment", "set", Demo(), "0", "--end", std::to_string(s.end_frame)}, "already spans frames");
   ExpectRefused({"segment", "set", Demo(), "99", "--end", "10"},
                 "demo " + Demo() + " has " + std::to_string(segments_.size()) + " segments (0.." +
@@ -191,8 +206,11 @@ TEST_F(EditTest, EveryBadEditIsRefusedWithItsReasonAndChangesNothing) {
                  "--end", std::to_string(s.start_frame + 1)},
                 "overlap segment 0 (frames " + std::to_string(s.start_frame) + "–" + std::to_string(s.end_frame) +
                     ") of the same object");
-  ExpectRefused({"segment", "set", Demo()}, "name the demo and segment");
-  ExpectRefused({"label", Demo(), "0", "maybe"}, "the judgement is intended, unintended or unsure, not \"maybe\"");
+  ExpectUsageError({"segment", "set", Demo()}, "name the demo and segment", "segment set");
+  ExpectUsageError({"segment", "nudge", Demo()}, "name the demo and segment", "segment nudge");
+  ExpectUsageError({"label", Demo(), "0", "maybe"}, "the judgement is intended, unintended or unsure, not \"maybe\"",
+                   "label");
+  ExpectUsageError({"label"}, "give the judgement", "label");
   ExpectRefused({"undo"}, "nothing to undo");
   ExpectRefused({"redo"}, "nothing to redo");
   // The last segment of each object has nothing to merge with.

@@ -101,7 +101,7 @@ TEST_F(EvalTest, JsonFollowsTheFormat) {
 
 TEST_F(EvalTest, RefusesUnknownMethods) {
   const auto r = RunInProcess(Args({"eval", "--methods", "ours,oracle"}));
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2) << "a usage error";
   EXPECT_NE(r.err.find("oracle"), std::string::npos) << r.err;
 }
 

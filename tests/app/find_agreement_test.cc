@@ -104,7 +104,7 @@ TEST_F(FindTest, BadTermsAreRefusedClearly) {
   };
   for (const auto& [term, message] : cases) {
     const CommandResult r = Run({"find", term});
-    EXPECT_EQ(r.code, 1) << term;
+    EXPECT_EQ(r.code, 2) << term << ": a usage error";
     EXPECT_NE(r.err.find("find: " + message), std::string::npos) << term << ": " << r.err;
   }
   EXPECT_EQ(Run({"find", "--run", "7"}).code, 1);

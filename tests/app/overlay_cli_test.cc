@@ -140,16 +140,33 @@ TEST_F(OverlayCli, BadRequestsFailWithOneLineAndWriteNothing) {
   } cases[] = {
       {{"render", "999999", "--frame", "1", "-o", png.string()}, "no demo \"999999\""},
       {{"render", "000001", "--frame", "100000", "-o", png.string()}, "frame 100000 is outside demo 000001"},
-      {{"render", "000001", "--frame", "1", "--layers", "paths,hull", "-o", png.string()}, "unknown overlay layer"},
       {{"explain", "000001", "999", "--png", png.string()}, "segments"},
       {{"export", "video", "999999", "-o", (dir_ / "out.mp4").string()}, "no demo \"999999\""},
-      {{"export", "video", "000001", "-o", (dir_ / "out.avi").string()}, "must end in .mp4"},
   };
   for (const auto& c : cases) {
     const CommandResult r = Run(c.args);
     EXPECT_EQ(r.code, 1) << c.args[0] << " " << c.args[1];
     EXPECT_THAT(r.err, HasSubstr(c.says));
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // What the request itself gets wrong is a usage error (exit 2), found before the project is read.
+  const struct {
+    std::vector<std::string> args;
+    std::string says;
+  } usage_errors[] = {
+      {{"render", "000001", "--frame", "1", "--layers", "paths,hull", "-o", png.string()},
+       "render: unknown overlay layer \"hull\""},
+      {{"render", "000001", "--frame", "1", "-o", (dir_ / "out.jpg").string()},
+       "render: " + (dir_ / "out.jpg").string() + ": the picture's name must end in .png"},
+      {{"explain", "000001", "0", "--png", (dir_ / "out.jpg").string()},
+       "explain: " + (dir_ / "out.jpg").string() + ": the picture's name must end in .png"},
+      {{"export", "video", "000001", "-o", (dir_ / "out.avi").string()},
+       "export video: " + (dir_ / "out.avi").string() + ": the video's name must end in .mp4"},
+  };
+  for (const auto& c : usage_errors) {
+    const CommandResult r = Run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args[0] << " " << c.args[1];
+    EXPECT_EQ(r.err.rfind("motive: " + c.says, 0), 0u) << r.err;
   }
   EXPECT_TRUE(Outputs().empty());
 

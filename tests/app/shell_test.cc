@@ -75,7 +75,7 @@ TEST_F(ShellTest, AnErrorIsReportedWithItsLineAndTheScriptGoesOn) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("line 3: motive: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("line 4: error: segment set: name the segment"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 4: motive: segment set: name the segment"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("line 6: error: unterminated ' quote"), std::string::npos) << r.err;
   auto db = Database::Open(db_, Database::Mode::kReadOnly);
   EXPECT_EQ(db->ReadLabel(segments_[0].id)->judgement, "intended") << "line 5 ran after the errors";

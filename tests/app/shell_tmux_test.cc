@@ -140,5 +140,32 @@ TEST(ShellTmux, TabCompletesAndHistoryCarriesOverToTheNextSession) {
   ASSERT_TRUE(Tmux::WaitFor([&] { return !tmux.Alive(); })) << "Ctrl-D did not end the shell";
 }
 
+// An unknown command on a terminal: the one line naming it and the nearest
+// command, and the shell goes on at its prompt.
+TEST(ShellTmux, AnUnknownCommandIsOneLineAndThePromptComesBack) {
+  if (std::system("command -v tmux > /dev/null 2>&1") != 0) GTEST_SKIP() << "tmux is not installed";
+  const fs::path dir = testing::MakeTempDir("tmux_unknown");
+  const std::string shell = "env HOME=" + ShellQuote(dir.string()) + " INPUTRC=/dev/null MOTIVE_HISTORY=" +
+                            ShellQuote((dir / "history").string()) + " " + ShellQuote(MOTIVE_EXE) + " shell --db " +
+                            ShellQuote((dir / "none.db").string());
+  Tmux tmux(dir);
+  tmux.Start(shell);
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive>"; })) << tmux.Screen();
+  tmux.Keys("'explan 000001 0' Enter");
+  const std::string line = "motive: unknown command 'explan' (did you mean 'explain'?)";
+  ASSERT_TRUE(tmux.WaitForText(line)) << tmux.Screen();
+  ASSERT_TRUE(Tmux::WaitFor([&] { return tmux.LastLine() == "motive>"; })) << tmux.Screen();
+  // Exactly that line between the command and the new prompt.
+  const std::string screen = tmux.Screen();
+  const size_t typed = screen.find("motive> explan 000001 0\n");
+  ASSERT_NE(typed, std::string::npos) << screen;
+  EXPECT_EQ(screen.substr(typed, screen.find("motive>", typed + 7) - typed),
+            "motive> explan 000001 0\n" + line + "\n")
+      << screen;
+  EXPECT_TRUE(tmux.Alive());
+  tmux.Keys("quit Enter");
+  ASSERT_TRUE(Tmux::WaitFor([&] { return !tmux.Alive(); })) << "the shell did not quit";
+}
+
 }  // namespace
 }  // namespace motive

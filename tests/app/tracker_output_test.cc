@@ -282,9 +282,9 @@ TEST_F(TrackerOutput, BadFilterAssignmentsNameTheAssignmentAndChangeNothing) {
       {"filter_bogus=1", 2, "unknown track filter parameter \"filter_bogus\""},
       {"beta=10", 2, "unknown track filter parameter \"beta\""},
       {"filter_max_speed", 2, "expected NAME=VALUE"},
-      {"filter_outlier_sigmas=0", 1, "--set filter_outlier_sigmas=0"},
-      {"filter_fit_half_window=2.5", 1, "--set filter_fit_half_window=2.5"},
-      {"filter_max_speed=fast", 1, "--set filter_max_speed=fast"},
+      {"filter_outlier_sigmas=0", 2, "--set filter_outlier_sigmas=0"},
+      {"filter_fit_half_window=2.5", 2, "--set filter_fit_half_window=2.5"},
+      {"filter_max_speed=fast", 2, "--set filter_max_speed=fast"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.assignment);
@@ -292,9 +292,9 @@ TEST_F(TrackerOutput, BadFilterAssignmentsNameTheAssignmentAndChangeNothing) {
     EXPECT_EQ(r.code, c.code) << r.err;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("--set " + c.assignment), std::string::npos) << r.err;
-    if (c.code == 1) {
-      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    }
+    // A usage error: its line, and the one that points to import's help.
+    EXPECT_EQ(r.err.rfind("motive: --set " + c.assignment, 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("\nRun 'motive import --help' for usage.\n"), std::string::npos) << r.err;
     EXPECT_EQ(Fingerprint(db_), before);
     const std::string fresh = (dir_ / "fresh.db").string();
     EXPECT_NE(RunInProcess({"import", bundle_.string(), "--db", fresh, "--set", c.assignment}).code, 0);

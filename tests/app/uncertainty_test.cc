@@ -84,7 +84,7 @@ TEST_F(UncertaintyTest, FindSelectsSegmentsByUncertainAndReadsOldRowsAsCertain) 
   ASSERT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("uncertain"), std::string::npos) << text.out;
   const CommandResult bad = Run({"find", "uncertain~1"});
-  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("uncertain is a number"), std::string::npos) << bad.err;
   const CommandResult help = Run({"find", "--help"});
   EXPECT_NE(help.out.find("uncertain"), std::string::npos) << help.out;

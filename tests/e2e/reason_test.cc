@@ -135,14 +135,15 @@ TEST_F(ReasonE2E, BadRequestsFailCleanlyAndChangeNothing) {
   r = RunInProcess({"reason", "--demo", "999999", "--db", db});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("no demo \"999999\""), std::string::npos) << r.err;
+  // Usage errors (exit 2): a parameter out of its range or unknown, no demo named.
   r = RunInProcess({"reason", "--all", "--db", db, "--set", "beta=-3"});
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("beta"), std::string::npos) << r.err;
   r = RunInProcess({"reason", "--all", "--db", db, "--set", "no_such_param=1"});
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no_such_param"), std::string::npos) << r.err;
   r = RunInProcess({"reason", "--db", db});
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--all"), std::string::npos) << r.err;
   r = RunInProcess({"reason", "--all", "--demo", "000001", "--db", db});
   EXPECT_EQ(r.code, 2) << r.err;

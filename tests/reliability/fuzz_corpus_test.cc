@@ -198,7 +198,8 @@ TEST(FuzzCorpus, SeedsOfTheBundleReadersParse) {
 TEST(FuzzCorpus, SeedsOfTheCommandLineReadersAreAccepted) {
   // Realistic lines, so that the fuzzers start deep in the parsers: every
   // find term and every assignment is accepted, and every shell line would
-  // run but the one that leaves out a segment its context does not have.
+  // run but the one that leaves out a segment its context does not have (a
+  // usage error).
   const fs::path root = fs::path(MOTIVE_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
   for (const auto& entry : fs::directory_iterator(root / "find_query"))
     for (const std::string& line : LinesOf(testing::ReadFile(entry.path())))
@@ -207,7 +208,7 @@ TEST(FuzzCorpus, SeedsOfTheCommandLineReadersAreAccepted) {
     EXPECT_NO_THROW(ApplyAssignments(testing::ReadFile(entry.path()))) << entry.path();
   for (const auto& entry : fs::directory_iterator(root / "shell_line")) {
     const bool short_of_a_segment = entry.path().filename() == "split_without_segment.bin";
-    EXPECT_EQ(CheckShellLine(testing::ReadFile(entry.path())), short_of_a_segment ? 1 : 0) << entry.path();
+    EXPECT_EQ(CheckShellLine(testing::ReadFile(entry.path())), short_of_a_segment ? 2 : 0) << entry.path();
   }
 }
 

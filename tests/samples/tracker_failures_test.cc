@@ -591,9 +591,10 @@ TEST(TrackerFailureModes, RejectsOutOfRangeValuesNamingTheOption) {
   EXPECT_FALSE(fs::exists(never));
 }
 
-// The command line, as a user runs it: one line on standard error that names
-// the option, exit code 1. Needs the built motive binary (the samples suite
-// does not build it: skipped where it is missing).
+// The command line, as a user runs it: a usage error (exit code 2) whose
+// first line names the option and its range, the second pointing to the
+// help. Needs the built motive binary (the samples suite does not build it:
+// skipped where it is missing).
 TEST(TrackerFailureModes, TheCommandRejectsOutOfRangeValuesInOneLine) {
   if (!fs::exists(MOTIVE_EXE)) GTEST_SKIP() << "no " << MOTIVE_EXE;
   TempFolder folder("command");
@@ -610,10 +611,11 @@ TEST(TrackerFailureModes, TheCommandRejectsOutOfRangeValuesInOneLine) {
                                 out + "' " + option + " " + value + " > /dev/null 2> '" + err.string() + "'";
     const int status = std::system(command.c_str());
     ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_EQ(WEXITSTATUS(status), 2);
     const std::string message = ReadFile(err);
-    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
-    EXPECT_NE(message.find(option), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("motive: " + option + ": must be from ", 0), 0u) << message;
+    EXPECT_NE(message.find(", not " + value + "\nRun 'motive samples kitchen --help' for usage.\n"), std::string::npos)
+        << message;
     EXPECT_FALSE(fs::exists(fs::path(out) / "domain.json"));
   }
   // In range, the options are taken.
