@@ -59,7 +59,7 @@ struct AtomsOptions {
 };
 
 int RunAtoms(const AtomsOptions& o, CommandEnv& env) {
-  if (o.demo.empty()) throw CommandError("atoms: name a demo (atoms DEMO [--frame N])");
+  if (o.demo.empty()) throw UsageError("atoms: name a demo (atoms DEMO [--frame N])");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   DemoSnapshotOptions options;
   options.domain = true;
@@ -119,7 +119,7 @@ struct ExportAtomsOptions {
 int RunExportAtoms(ExportAtomsOptions o, CommandEnv& env) {
   if (o.demo.empty() && !o.all) o.demo = env.current_demo;
   if (o.demo.empty() && !o.all)
-    throw CommandError("export atoms: name a demo or --all (export atoms DEMO|--all -o FILE.csv)");
+    throw UsageError("export atoms: name a demo or --all (export atoms DEMO|--all -o FILE.csv)");
   RefuseProjectFileAsOutput(o.output, o.db, "export atoms");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
   // Read in one snapshot, so that every demo's segments and poses agree; computed after it.

@@ -294,8 +294,9 @@ TEST_F(AtomsTest, TheCsvExportRefusesToOverwriteWithoutForceAndNeverWritesThePro
   const CommandResult both = Run({"export", "atoms", demos_[0].info.id, "--all"});
   EXPECT_EQ(both.code, 2) << both.err;
   const CommandResult neither = Run({"export", "atoms"});
-  EXPECT_EQ(neither.code, 1);
-  EXPECT_EQ(neither.err, "error: export atoms: name a demo or --all (export atoms DEMO|--all -o FILE.csv)\n");
+  EXPECT_EQ(neither.code, 2);
+  EXPECT_EQ(neither.err.rfind("motive: export atoms: name a demo or --all (export atoms DEMO|--all -o FILE.csv)\n", 0), 0u)
+      << neither.err;
 }
 
 TEST_F(AtomsTest, BadRequestsSayWhatIsWrong) {
