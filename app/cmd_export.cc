@@ -93,8 +93,10 @@ int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only
     std::string run_ids;
     for (const auto& [id, run] : runs) run_ids += (run_ids.empty() ? "" : ", ") + std::to_string(id);
     if (runs.empty()) run_ids = std::to_string(top.id);
-    *env.err << "wrote " << o.output << " (run" << (runs.size() > 1 ? "s " : " ") << run_ids << ", "
-             << decisions["demos"].size() << " demos)\n";
+    if (runs.size() > 1)
+      *env.err << "wrote " << o.output << " (" << decisions["demos"].size() << " demos, from runs " << run_ids << ")\n";
+    else
+      *env.err << "wrote " << o.output << " (run " << run_ids << ", " << decisions["demos"].size() << " demos)\n";
   }
   return 0;
 }

@@ -212,7 +212,7 @@ TEST_F(RunSelection, ExportsNameTheRunOfEachDemo) {
 
   r = Run({"export", "decisions", "-o", (dir_ / "decisions.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("(runs 1, 2, 3 demos)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(3 demos, from runs 1, 2)"), std::string::npos) << r.err;
   const std::string other_kitchen = (testing::KitchenProjectCache() / "kitchen" / "domain.json").string();
   r = Run({"export", "pddl", "000002", "--env", other_kitchen, "-o", (dir_ / "pddl").string()});
   ASSERT_EQ(r.code, 0) << r.err;
