@@ -3,6 +3,7 @@
 // settings leaves the other demos on their run), --run overriding; `ls runs`
 // with the demos each run covers and its parameters; the exports naming the
 // run of each demo; and every command an error message suggests, followed.
+#include "app/pipeline.h"
 #include "app/shell.h"
 #include "kitchen_project.h"
 
@@ -218,6 +219,23 @@ TEST_F(RunSelection, ExportsNameTheRunOfEachDemo) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("(demo 000002, run 2, "), std::string::npos) << r.err;
   EXPECT_NE(testing::ReadFile(dir_ / "pddl" / "problem.pddl").find("run 2"), std::string::npos);
+}
+
+TEST_F(RunSelection, PicturesDrawTheDecisionsOfEachDemosRun) {
+  ASSERT_EQ(Reason({"--demo", "000002", "--seed", "5"}).code, 0);
+  const auto render = [this](const std::string& demo, std::vector<std::string> extra) {
+    const CommandResult r = Run(testing::Cat(
+        {"render", demo, "--frame", "40", "--force", "-o", (dir_ / (demo + ".png")).string()}, extra));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.err;
+  };
+  EXPECT_NE(render("000001", {}).find("(demo 000001, frame 40, run 1)"), std::string::npos);
+  EXPECT_NE(render("000002", {}).find("(demo 000002, frame 40, run 2)"), std::string::npos);
+  EXPECT_NE(render("000002", {"--run", "1"}).find("(demo 000002, frame 40, run 1)"), std::string::npos);
+  const CommandResult r = Run({"explain", "000002", "0", "--png", (dir_ / "explain.png").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find(", run 2)"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "explain.png"));
 }
 
 TEST_F(RunSelection, LsRunsShowsTheDemosEachRunCoversAndItsParameters) {
@@ -458,6 +476,26 @@ TEST_F(UncoveredDemos, WithoutAnyRunTheExportsSayHowToMakeOne) {
   r = Run({"export", "decisions"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(RunOfEachDemo(json::parse(r.out)), (std::map<std::string, int64_t>{{"000001", 1}, {"000002", 1}}));
+}
+
+TEST(RunTexts, DemoListsAreCompactAndSuggestedCommandsReproduceTheRun) {
+  EXPECT_EQ(CompactDemoList({}), "none");
+  EXPECT_EQ(CompactDemoList({"000001", "000002", "000003", "000007", "000009", "000010", "kitchen_a"}),
+            "000001–000003, 000007, 000009, 000010, kitchen_a");
+  EXPECT_EQ(CompactDemoList({"9", "10", "0010", "0011", "0012"}), "9, 10, 0010–0012") << "one width per range";
+
+  RunRecord run;
+  run.method = "dgm";
+  run.seed = 3;
+  run.params_json = R"({"beta": 5.0, "planner_iterations": 2000.5, "train_tasks": ["a/b", "c"], "learned": {}})";
+  EXPECT_EQ(ReasonCommandFor(&run, "000001", " --db 'my file.db'"),
+            "motive reason --demo 000001 --method dgm --seed 3 --set beta=5 --train-tasks a/b,c --db 'my file.db'")
+      << "a value reason would refuse (not whole) is left out";
+  EXPECT_EQ(RunConfigText(run), "dgm, seed 3, beta=5, trained on a/b,c");
+  run.params_json = R"({"beta": 0.1})";
+  EXPECT_EQ(ReasonCommandFor(&run, "", ""), "motive reason --all --method dgm --seed 3 --set beta=0.1");
+  EXPECT_EQ(ReasonCommandFor(nullptr, "it's", ""), "motive reason --demo 'it'\\''s'");
+  EXPECT_EQ(SplitCommandLine(ReasonCommandFor(nullptr, "it's", "")).back(), "it's");
 }
 
 }  // namespace
