@@ -195,10 +195,12 @@ int RunExplain(ExplainOptions options, CommandEnv& env) {
   if (!demo) throw CommandError("explain: no demo \"" + options.demo + "\" in " + options.db);
   const auto segments = db->ReadSegments(demo->id);
   if (segments.empty()) {
-    // Reasoning segments a demo that has none; where a run covers it, segmentation found no motion.
+    // Reasoning segments a demo that has none; one a run covers has been reasoned without segments (segmentation
+    // found none, or they were deleted since).
     if (const auto run = db->ReadLatestRunCovering(demo->id, RunCoverage::kAny))
-      throw CommandError("explain: demo " + options.demo + " has no segments: segmentation found no object moving "
-                         "in it (run " + std::to_string(run->id) + "; `motive segment add` adds one by hand)");
+      throw CommandError("explain: demo " + options.demo + " has no segments; run " + std::to_string(run->id) +
+                         " reasoned about it (`motive segment add --help" + DbOptionText(options.db, env) +
+                         "` says how to add one by hand)");
     throw CommandError("explain: demo " + options.demo + " has no segments yet (" +
                        ReasonHintForUncovered(*db, env, options.demo, RunCoverage::kDecisions) + ")");
   }

@@ -344,6 +344,22 @@ TEST_F(RunSelection, WhatTheMessagesSuggestWorksWhenFollowed) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("Run 1 ("), std::string::npos) << r.out;
 
+  // A reasoned demo whose segments were all deleted.
+  const size_t third = [this] {
+    auto db = Database::Open(db_, Database::Mode::kReadOnly);
+    return db->ReadSegments(db->ReadDemo("000003")->id).size();
+  }();
+  for (size_t i = 0; i < third; ++i) ASSERT_EQ(Run({"segment", "delete", "000003", "0"}).code, 0);
+  r = Run({"explain", "000003", "0"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("explain: demo 000003 has no segments; run 1 reasoned about it (`motive segment add --help" +
+                       DbOption() + "` says how to add one by hand)"),
+            std::string::npos)
+      << r.err;
+  const CommandResult help = RunInProcess(Suggested(r.err));
+  EXPECT_EQ(help.code, 0) << help.err;
+  EXPECT_NE(help.out.find("--object"), std::string::npos) << help.out;
+
   // --run naming a run of a method that does not continue its runs: the suggestion makes a new run.
   r = Reason({"--demo", "000001", "--method", "task-predicates"});
   ASSERT_EQ(r.code, 0) << r.err;
