@@ -228,7 +228,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
                     .dump(2)
              << "\n";
   } else {
-    *env.out << "imported " << root_name << " into " << options.db << ": " << added << " demos added, " << replaced
+    *env.out << "imported " << root_name << " into " << options.db << ": " << Counted(added, "demo") << " added, " << replaced
              << " replaced, " << unchanged << " unchanged; " << poses << " poses written (" << interpolated
              << " interpolated); " << rejected << " observation" << (rejected == 1 ? "" : "s")
              << " rejected as gross errors\n";
@@ -361,7 +361,8 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
   out << "objects  " << objects.size();
   for (size_t i = 0; i < objects.size(); ++i) out << (i ? ", " : ": ") << objects[i];
   out << "\n";
-  out << "demos    " << demos.size() << " (" << tasks.size() << " tasks, " << frames << " frames)\n";
+  out << "demos    " << demos.size() << " (" << Counted(static_cast<long long>(tasks.size()), "task") << ", "
+      << Counted(frames, "frame") << ")\n";
   out << std::fixed << std::setprecision(2);
   out << "poses    " << observed + interpolated << " stored; missing " << 100.0 * missing << "% of "
       << expected << " (object, frame) pairs of the objects in each scene, "

@@ -1,6 +1,8 @@
 // export: decisions and goals of a run, the goal as PDDL for another
 // kitchen, and poses back to BOP.
+#include "app/atoms_commands.h"
 #include "app/cli.h"
+#include "app/table.h"
 #include "app/overlay_commands.h"
 #include "app/pipeline.h"
 #include "exporters/bop_export.h"
@@ -93,10 +95,11 @@ int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only
     std::string run_ids;
     for (const auto& [id, run] : runs) run_ids += (run_ids.empty() ? "" : ", ") + std::to_string(id);
     if (runs.empty()) run_ids = std::to_string(top.id);
+    const std::string demos_written = Counted(static_cast<long long>(decisions["demos"].size()), "demo");
     if (runs.size() > 1)
-      *env.err << "wrote " << o.output << " (" << decisions["demos"].size() << " demos, from runs " << run_ids << ")\n";
+      *env.err << "wrote " << o.output << " (" << demos_written << ", from runs " << run_ids << ")\n";
     else
-      *env.err << "wrote " << o.output << " (run " << run_ids << ", " << decisions["demos"].size() << " demos)\n";
+      *env.err << "wrote " << o.output << " (run " << run_ids << ", " << demos_written << ")\n";
   }
   return 0;
 }
@@ -241,15 +244,18 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      b->add_option("-o,--output", bop->output, "the output folder")->required();
                      b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
                      b->add_flag("--force", bop->force, "overwrite existing files");
-                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, &env]() -> int {
+                     const AtomsExportHook atoms = AddAtomsExport(sub, env);  // app/cmd_atoms.cc
+                     return [&sub, d, g, p, b, decisions, goals, pddl, bop, video, atoms, &env]() -> int {
                        if (sub.got_subcommand(video.sub)) return video.run();
+                       if (sub.got_subcommand(atoms.sub)) return atoms.run();
                        if (sub.got_subcommand(d)) return RunExportTable(*decisions, env, false);
                        if (sub.got_subcommand(g)) return RunExportTable(*goals, env, true);
                        if (sub.got_subcommand(p)) return RunExportPddl(*pddl, env);
                        if (sub.got_subcommand(b)) return RunExportBop(*bop, env);
-                       throw CommandError("export: name what to export (decisions, goals, pddl, bop)");
+                       throw CommandError("export: name what to export (decisions, goals, pddl, bop, video, atoms)");
                      };
                    }});
+  table.back().verb_args["atoms"] = AtomsExportArgs();
 }
 
 }  // namespace motive

@@ -1,6 +1,7 @@
 #include "app/pipeline.h"
 
 #include "app/cli.h"
+#include "app/table.h"
 #include "app/rnn_module.h"
 #include "motive/version.h"
 #include "reasoning/parallel.h"
@@ -123,6 +124,26 @@ int StoreComputedSegments(Database& db, DemoJob& job) {
   job.input.segments = stored;
   job.segment_here = false;
   return static_cast<int>(stored.size());
+}
+
+/// Adds the planner queries that failed in the run's decisions of `job`'s demo
+/// (computed now, or kept) to `report`.
+void CountPlannerFailures(const DemoJob& job, ReasonReport& report) {
+  std::vector<const SegmentDecision*> decisions;
+  for (const SegmentDecision& d : job.computed) decisions.push_back(&d);
+  for (size_t i = 0; i < job.kept.size(); ++i)
+    if (job.kept[i].segment_id != 0 &&
+        std::find(job.to_compute.begin(), job.to_compute.end(), static_cast<int>(i)) == job.to_compute.end())
+      decisions.push_back(&job.kept[i].decision);
+  int segments = 0;
+  for (const SegmentDecision* d : decisions) {
+    int failed = 0;
+    for (const Hypothesis& h : d->hypotheses) failed += h.failed_queries;
+    report.failed_queries += failed;
+    segments += failed > 0 ? 1 : 0;
+  }
+  report.failed_segments += segments;
+  report.failed_demos += segments > 0 ? 1 : 0;
 }
 
 /// Prepares the cases of `work` (DemoCase) in parallel: for a demo with no
@@ -500,7 +521,7 @@ std::string TrainMethod(GoalMethod& method, const MethodConfig& config, const st
   if (!train_cases.empty()) {
     method.Train(train_cases, config.seed);
     training_demos = static_cast<int>(train_cases.size());
-    return name + ": trained on " + std::to_string(train_cases.size()) + " demos with a ground-truth goal (" +
+    return name + ": trained on " + Counted(static_cast<long long>(train_cases.size()), "demo") + " with a ground-truth goal (" +
            std::to_string(tasks.size()) + " tasks" +
            (config.train_tasks.empty() ? ", every demo with a goal" : ", --train-tasks") + ")";
   }
@@ -691,6 +712,7 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
       for (const auto& job : work) {
         if (!job.selected) continue;
         report.segments_kept += static_cast<int>(job.input.segments.size() - job.to_compute.size());
+        CountPlannerFailures(job, report);
         if (!job.goal_needed) continue;
         std::vector<int64_t> ids;
         for (const auto& s : job.input.segments) ids.push_back(s.id);
