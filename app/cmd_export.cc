@@ -95,8 +95,11 @@ int RunExportTable(const ExportTableOptions& o, CommandEnv& env, bool goals_only
     std::string run_ids;
     for (const auto& [id, run] : runs) run_ids += (run_ids.empty() ? "" : ", ") + std::to_string(id);
     if (runs.empty()) run_ids = std::to_string(top.id);
-    *env.err << "wrote " << o.output << " (run" << (runs.size() > 1 ? "s " : " ") << run_ids << ", "
-             << Counted(static_cast<long long>(decisions["demos"].size()), "demo") << ")\n";
+    const std::string demos_written = Counted(static_cast<long long>(decisions["demos"].size()), "demo");
+    if (runs.size() > 1)
+      *env.err << "wrote " << o.output << " (" << demos_written << ", from runs " << run_ids << ")\n";
+    else
+      *env.err << "wrote " << o.output << " (run " << run_ids << ", " << demos_written << ")\n";
   }
   return 0;
 }
