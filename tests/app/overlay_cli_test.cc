@@ -190,10 +190,7 @@ TEST_F(OverlayCli, BadRequestsFailWithOneLineAndWriteNothing) {
   EXPECT_EQ(Outputs(), (std::vector<fs::path>{"out.mp4", "out.png"}));
   const CommandResult forced = Run({"render", "000001", "--frame", "1", "-o", png.string(), "--force"});
   EXPECT_EQ(forced.code, 0) << forced.err;
-  // The sample's 160×120 picture, with the numbers in a panel beside it.
-  const cv::Mat picture = cv::imread(png.string());
-  EXPECT_GT(picture.cols, 160 + 100);
-  EXPECT_GE(picture.rows, 120);
+  EXPECT_EQ(cv::imread(png.string()).cols, 160);
 }
 
 }  // namespace
