@@ -319,8 +319,9 @@ TEST_F(AtomsTest, BadRequestsSayWhatIsWrong) {
   EXPECT_EQ(unknown_export.code, 1);
   EXPECT_EQ(unknown_export.err, "error: export atoms: no demo \"nosuch\" in " + db_ + "\n");
   const CommandResult none = Run({"atoms"});
-  EXPECT_EQ(none.code, 1);
-  EXPECT_EQ(none.err, "error: atoms: name the demo (atoms DEMO), or `open` one in the shell\n");
+  EXPECT_EQ(none.code, 2);  // a usage error
+  EXPECT_EQ(none.err, "motive: atoms: name the demo (atoms DEMO), or `open` one in the shell\n"
+                      "Run 'motive atoms --help' for usage.\n");
 }
 
 TEST_F(AtomsTest, TheShellRunsItOnTheCurrentDemoAndCompletesIt) {

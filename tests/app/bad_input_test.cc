@@ -586,7 +586,7 @@ TEST_F(CommandBadInput, MissingArgumentsAreUsageErrors) {
                    "segment nudge: name the demo and segment (segment nudge DEMO SEG), or choose them with `open` and "
                    "`seg` in the shell",
                    "segment nudge");
-  ExpectUsageError({"export"}, "export: name the subcommand: bop, decisions, goals, pddl or video");
+  ExpectUsageError({"export"}, "export: name the subcommand: atoms, bop, decisions, goals, pddl or video");
   ExpectUsageError({"samples"}, "samples: name the subcommand: kitchen");
 }
 

@@ -86,7 +86,7 @@ TEST(UnknownCommand, AnUnknownSubcommandIsNamedWithItsCommand) {
       {{"ls", "--json", "demso"}, "unknown command 'ls demso' (did you mean 'ls demos'?)", "ls"},
       {{"samples", "kichen"}, "unknown command 'samples kichen' (did you mean 'samples kitchen'?)", "samples"},
       {{"export", "everything"},
-       "unknown command 'export everything' (export takes bop, decisions, goals, pddl or video)", "export"},
+       "unknown command 'export everything' (export takes atoms, bop, decisions, goals, pddl or video)", "export"},
       {{"ls", "things"}, "unknown command 'ls things' (ls takes demos, runs or segments)", "ls"},
   };
   for (const auto& c : cases) {
@@ -244,8 +244,8 @@ TEST(UsageErrors, TheParsersOwnReadAsMotiveWritesThem) {
       {{"info", "one", "two"}, "unexpected arguments 'one' and 'two'", "info"},
       {{"segment", "set", "000001", "0", "1", "--end", "3"}, "segment set: too many arguments (segment set DEMO SEG)",
        "segment set"},
-      {{"export"}, "export: name the subcommand: bop, decisions, goals, pddl or video", "export"},
-      {{"export", "--db", "p.db"}, "export: name the subcommand: bop, decisions, goals, pddl or video", "export"},
+      {{"export"}, "export: name the subcommand: atoms, bop, decisions, goals, pddl or video", "export"},
+      {{"export", "--db", "p.db"}, "export: name the subcommand: atoms, bop, decisions, goals, pddl or video", "export"},
       {{"export", "--db", "p.db", "goals"}, "unknown option --db; unexpected argument 'p.db'", "export"},
       {{"--json"}, "name a command first (motive COMMAND [OPTIONS] [ARGUMENTS])", ""},
   };
