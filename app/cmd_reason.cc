@@ -188,7 +188,9 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
           << "intersects it; at its end it " << (cleared ? "no longer does" : "still does") << ".\n";
     }
   }
-  out << "Observed path length C(ξ) = " << Fixed(d.observed_cost) << " m.\n";
+  out << "Observed path length C(ξ) = "
+      << (std::isfinite(d.observed_cost) ? Fixed(d.observed_cost) + " m" : std::string("not known (no observed path)"))
+      << ".\n";
   double best = -std::numeric_limits<double>::infinity();
   std::vector<double> scores;
   for (const auto& h : d.hypotheses) scores.push_back(h.log_likelihood + h.log_prior);
