@@ -37,7 +37,12 @@ inline nlohmann::json ExportDecisions(const std::string& db, const std::string& 
                                "--force"});
   EXPECT_EQ(r.code, 0) << r.err;
   nlohmann::json decisions = nlohmann::json::parse(ReadFile(file));
+  // Run ids depend on which of two concurrent commands began its run first:
+  // the export's run, each demo's and the runs list's ids are left out.
   decisions["run"].erase("id");
+  for (auto& demo : decisions["demos"]) demo.erase("run");
+  if (decisions.contains("runs"))
+    for (auto& run : decisions["runs"]) run.erase("id");
   return decisions;
 }
 
