@@ -1,0 +1,232 @@
+#include "reasoning/recognition.h"
+
+#include "reasoning/motion_predicate.h"
+#include "reasoning/planning.h"
+#include "reasoning/tracks.h"
+#include "reasoning/visibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace motive {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+const ParamTable<RecognitionParams>& RecognitionParamsTable() {
+  static const ParamTable<RecognitionParams> table = [] {
+    ParamTable<RecognitionParams> t;
+    t.Add("recognition_stride", &RecognitionParams::stride, 1, 10000,
+          "recognition: evaluate Eq. 2 on every k-th prefix of a segment (its end always)");
+    return t;
+  }();
+  return table;
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// The posteriors of one frame from each curve's log-likelihood and prior:
+// normalized with log-sum-exp; a hypothesis with log P = −∞ gets 0. Without
+// any finite score (every goal unreachable) the priors stand.
+std::vector<double> Posteriors(const std::vector<double>& log_likelihood, const std::vector<double>& log_prior) {
+  std::vector<double> score(log_likelihood.size());
+  bool any_finite = false;
+  for (size_t i = 0; i < score.size(); ++i) {
+    score[i] = log_likelihood[i] + log_prior[i];
+    any_finite = any_finite || std::isfinite(score[i]);
+  }
+  if (!any_finite) score = log_prior;
+  double top = -kInfinity;
+  for (double s : score) top = std::max(top, s);
+  std::vector<double> posterior(score.size(), 0.0);
+  if (!std::isfinite(top)) return posterior;
+  double sum = 0.0;
+  for (size_t i = 0; i < score.size(); ++i) sum += posterior[i] = std::exp(score[i] - top);
+  for (double& p : posterior) p /= sum;
+  return posterior;
+}
+
+}  // namespace
+
+ParamSet RecognitionParams::ToParamSet() const { return RecognitionParamsTable().ToParamSet(*this); }
+
+RecognitionParams RecognitionParams::FromParamSet(const ParamSet& p) {
+  return RecognitionParamsTable().FromParamSet(p);
+}
+
+void RecognitionParams::Set(std::string_view name, double value) {
+  RecognitionParamsTable().Set(*this, name, value);
+}
+
+std::vector<double> Recognition::KindPosterior(HypothesisKind kind) const {
+  std::vector<double> sum(frames.size(), 0.0);
+  for (const RecognitionCurve& curve : curves)
+    if (curve.kind == kind)
+      for (size_t k = 0; k < sum.size() && k < curve.posterior.size(); ++k) sum[k] += curve.posterior[k];
+  return sum;
+}
+
+uint64_t RecognitionQuerySeed(uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
+                              int frame) {
+  const uint64_t base = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, true);
+  return SplitMix64(base ^ SplitMix64(static_cast<uint64_t>(static_cast<int64_t>(frame))));
+}
+
+std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int index, const SegmentDecision& decision,
+                                            const ReasoningParams& params, const RecognitionParams& recognition,
+                                            uint64_t run_seed, std::string_view demo_id, const CostOracle& plan) {
+  if (!evidence.domain || !evidence.tracks || !evidence.segments)
+    throw std::invalid_argument("RecognizeSegment: evidence not prepared");
+  const Domain& domain = *evidence.domain;
+  const DemoTracks& tracks = *evidence.tracks;
+  const std::vector<Segment>& segments = *evidence.segments;
+  if (index < 0 || index >= static_cast<int>(segments.size()))
+    throw std::out_of_range("RecognizeSegment: no segment " + std::to_string(index));
+  if (recognition.stride < 1) throw std::invalid_argument("RecognizeSegment: recognition_stride must be at least 1");
+  if (decision.unreliable || (decision.decision != "task" && decision.decision != "motion")) return std::nullopt;
+  const Segment& segment = segments[static_cast<size_t>(index)];
+
+  // The hypotheses Eq. 2 compared, numbered as the decision numbered their
+  // queries (region task predicates first, then the motion predicate).
+  struct Planned {
+    int hypothesis;        // index in decision.hypotheses
+    int query_index;       // the decision's hypothesis_index for QuerySeed
+  };
+  std::vector<Planned> planned;
+  bool has_task = false, has_motion = false;
+  for (size_t k = 0; k < decision.hypotheses.size(); ++k) {
+    const Hypothesis& h = decision.hypotheses[k];
+    if (!WasPlanned(h)) continue;
+    planned.push_back({static_cast<int>(k), static_cast<int>(planned.size())});
+    (h.kind == HypothesisKind::kTask ? has_task : has_motion) = true;
+  }
+  if (!has_task || !has_motion) return std::nullopt;
+
+  Recognition result;
+  result.start_frame = segment.start_frame;
+  result.end_frame = segment.end_frame;
+  for (int f = segment.start_frame; f < segment.end_frame; f += recognition.stride) result.frames.push_back(f);
+  result.frames.push_back(segment.end_frame);
+
+  const PlanningQuery base_query = SegmentPlanningQuery(domain, tracks, segment, params);
+  const bool exact = params.exact_costs && base_query.planar;
+  result.cost_source = exact ? "exact planar optimum" : "RRT*";
+  const Eigen::Isometry3d X_WO_start = SegmentStartPose(tracks, segment);
+  const ObjectTrack* track = tracks.Find(segment.obj_id);
+  if (!track) throw std::invalid_argument("RecognizeSegment: no track of object " + std::to_string(segment.obj_id));
+  const SmoothedTrack smoothed = SmoothTrack(*track, tracks.fps, params.smoothing_half_window);
+
+  // ξ(t): the smoothed position (as C(ξ) measures it), at the start height
+  // when planar; the orientation of the nearest known sample.
+  const auto pose_at = [&](int frame) {
+    Eigen::Isometry3d X_WO = X_WO_start;
+    if (const PoseSample* sample = NearestKnownSample(*track, frame)) {
+      X_WO = sample->X_WO;
+      if (frame >= 0 && frame < smoothed.size() && smoothed.known[static_cast<size_t>(frame)])
+        X_WO.translation() = smoothed.position[static_cast<size_t>(frame)];
+    }
+    if (base_query.planar) X_WO.translation().z() = X_WO_start.translation().z();
+    return X_WO;
+  };
+
+  std::vector<PlanningQuery> queries;
+  for (const Planned& p : planned) {
+    const Hypothesis& h = decision.hypotheses[static_cast<size_t>(p.hypothesis)];
+    PlanningQuery query = base_query;
+    if (h.kind == HypothesisKind::kTask) {
+      query.goal = TaskGoalRegion(domain, h.atom);
+    } else {
+      query.goal.kind = GoalRegion::Kind::kClearOfHulls;
+      for (int j : decision.blocked) query.goal.hulls.push_back(evidence.swept_hulls[static_cast<size_t>(j)]);
+    }
+    queries.push_back(std::move(query));
+    RecognitionCurve curve;
+    curve.hypothesis = p.hypothesis;
+    curve.kind = h.kind;
+    curve.atom = h.atom;
+    result.curves.push_back(std::move(curve));
+  }
+
+  std::vector<double> log_prior;
+  for (const Planned& p : planned) log_prior.push_back(decision.hypotheses[static_cast<size_t>(p.hypothesis)].log_prior);
+
+  for (int frame : result.frames) {
+    const bool at_end = frame == segment.end_frame;
+    const bool at_start = !at_end && frame == segment.start_frame;
+    const double observed = at_end     ? decision.observed_cost
+                            : at_start ? 0.0
+                                       : SmoothedPathLength(smoothed, segment.start_frame, frame, params.planar);
+    result.observed_cost.push_back(observed);
+    const Eigen::Isometry3d X_WO = pose_at(frame);
+    std::vector<double> log_likelihood;
+    for (size_t i = 0; i < planned.size(); ++i) {
+      const Hypothesis& h = decision.hypotheses[static_cast<size_t>(planned[i].hypothesis)];
+      RecognitionCurve& curve = result.curves[i];
+      double cost_to_go = 0.0;
+      double ll = 0.0;
+      if (at_end) {
+        // The decision's own Eq. 2.
+        cost_to_go = h.cost_from_end;
+        ll = h.log_likelihood;
+      } else if (at_start) {
+        cost_to_go = h.cost_from_start;
+        ll = LogLikelihood(params.beta, h.cost_from_start, 0.0, h.cost_from_start);
+      } else {
+        PlanningQuery& query = queries[i];
+        query.X_WO_start = X_WO;
+        if (GoalSatisfied(query, X_WO)) {
+          ++result.satisfied_queries;
+        } else if (exact) {
+          ++result.planner_queries;
+          cost_to_go = ExactShortestPath(query).length;
+        } else {
+          ++result.planner_queries;
+          PlannerOptions options = params.planner;
+          options.seed = RecognitionQuerySeed(run_seed, demo_id, index, planned[i].query_index, frame);
+          const PlanResult answer = plan(query, options);
+          if (PlanFailed(answer.status)) ++result.failed_queries;
+          cost_to_go = answer.cost;
+        }
+        ll = LogLikelihood(params.beta, h.cost_from_start, observed, cost_to_go);
+      }
+      curve.cost_to_go.push_back(cost_to_go);
+      curve.log_likelihood.push_back(ll);
+      log_likelihood.push_back(ll);
+    }
+    const std::vector<double> posterior = Posteriors(log_likelihood, log_prior);
+    for (size_t i = 0; i < planned.size(); ++i) result.curves[i].posterior.push_back(posterior[i]);
+  }
+
+  // Whether the decision's kind is the most probable at frame k: the best
+  // task predicate against the motion predicate, a tie to the task.
+  const bool task_decided = decision.decision == "task";
+  const auto decided_leads = [&](size_t k) {
+    double best_task = -1.0, motion = -1.0;
+    for (const RecognitionCurve& curve : result.curves)
+      (curve.kind == HypothesisKind::kTask ? best_task : motion) =
+          std::max(curve.kind == HypothesisKind::kTask ? best_task : motion, curve.posterior[k]);
+    return task_decided ? best_task >= motion : motion > best_task;
+  };
+  std::optional<size_t> first;
+  for (size_t k = result.frames.size(); k-- > 0;) {
+    if (!decided_leads(k)) break;
+    first = k;
+  }
+  if (first) {
+    result.recognized_frame = result.frames[*first];
+    const int length = segment.end_frame - segment.start_frame;
+    result.recognized_fraction =
+        length > 0 ? static_cast<double>(*result.recognized_frame - segment.start_frame) / length : 0.0;
+  }
+  return result;
+}
+
+}  // namespace motive
