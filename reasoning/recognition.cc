@@ -2,12 +2,15 @@
 
 #include "reasoning/motion_predicate.h"
 #include "reasoning/planning.h"
+#include "reasoning/polygon2.h"
 #include "reasoning/tracks.h"
 #include "reasoning/visibility.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <queue>
 #include <stdexcept>
 
 namespace motive {
@@ -55,6 +58,152 @@ std::vector<double> Posteriors(const std::vector<double>& log_likelihood, const 
 }
 
 }  // namespace
+
+// The exact planar optimum C*(p→g) (visibility.h) for many starts p of one
+// planar scene: the visibility graph is searched once from the goal
+// backwards (Dijkstra with every C-obstacle vertex starting at its straight
+// distance to the nearest visible goal point), after which a start costs one
+// pass over the vertices it sees. The same graph, candidates and tests as
+// ExactShortestPath, summed from the other end (equal to it up to rounding).
+// The scene's bounds must not depend on p: p inside them.
+class ExactPlanarCostToGo::Field {
+ public:
+  explicit Field(PlanarScene scene) : scene_(std::move(scene)) {
+    for (const Polygon2& polygon : scene_.goal_polygons)
+      for (size_t i = 0; i < polygon.size(); ++i) goal_edges_.push_back({polygon[i], polygon[(i + 1) % polygon.size()]});
+    std::vector<Edge> other_edges;
+    for (const Polygon2& obstacle : scene_.obstacles)
+      for (size_t i = 0; i < obstacle.size(); ++i) other_edges.push_back({obstacle[i], obstacle[(i + 1) % obstacle.size()]});
+    const Polygon2 bounds = {scene_.bounds_min,
+                             {scene_.bounds_max.x(), scene_.bounds_min.y()},
+                             scene_.bounds_max,
+                             {scene_.bounds_min.x(), scene_.bounds_max.y()}};
+    for (size_t i = 0; i < bounds.size(); ++i) other_edges.push_back({bounds[i], bounds[(i + 1) % bounds.size()]});
+    std::vector<Eigen::Vector2d> candidates;
+    for (const Edge& edge : goal_edges_) candidates.push_back(edge.a);
+    Eigen::Vector2d at;
+    for (size_t i = 0; i < goal_edges_.size(); ++i) {
+      for (size_t j = i + 1; j < goal_edges_.size(); ++j)
+        if (planar::SegmentsIntersect(goal_edges_[i].a, goal_edges_[i].b, goal_edges_[j].a, goal_edges_[j].b, &at))
+          candidates.push_back(at);
+      for (const Edge& other : other_edges)
+        if (planar::SegmentsIntersect(goal_edges_[i].a, goal_edges_[i].b, other.a, other.b, &at))
+          candidates.push_back(at);
+    }
+    for (const Eigen::Vector2d& c : candidates)
+      if (InGoal(c) && InBounds(c) && Free(c)) fixed_goal_points_.push_back(c);
+
+    for (const Polygon2& obstacle : scene_.obstacles)
+      for (const auto& v : obstacle)
+        if (InBounds(v) && Free(v)) nodes_.push_back(v);
+    to_goal_.assign(nodes_.size(), kInfinity);
+    std::vector<bool> done(nodes_.size(), false);
+    using Entry = std::pair<double, size_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> frontier;
+    for (size_t v = 0; v < nodes_.size(); ++v) {
+      to_goal_[v] = Direct(nodes_[v]);
+      if (std::isfinite(to_goal_[v])) frontier.push({to_goal_[v], v});
+    }
+    while (!frontier.empty()) {
+      const auto [d, u] = frontier.top();
+      frontier.pop();
+      if (done[u]) continue;
+      done[u] = true;
+      for (size_t v = 0; v < nodes_.size(); ++v) {
+        if (done[v]) continue;
+        const double through_u = d + (nodes_[v] - nodes_[u]).norm();
+        if (through_u < to_goal_[v] && Visible(nodes_[v], nodes_[u])) {
+          to_goal_[v] = through_u;
+          frontier.push({through_u, v});
+        }
+      }
+    }
+  }
+
+  /// C*(p→g); infinity when the goal is unreachable from p.
+  double Cost(const Eigen::Vector2d& p) const {
+    if (InGoal(p) && Free(p)) return 0.0;
+    double best = Direct(p);
+    for (size_t v = 0; v < nodes_.size(); ++v) {
+      if (!std::isfinite(to_goal_[v])) continue;
+      const double through_v = (nodes_[v] - p).norm() + to_goal_[v];
+      if (through_v < best && Visible(p, nodes_[v])) best = through_v;
+    }
+    return best;
+  }
+
+ private:
+  struct Edge {
+    Eigen::Vector2d a;
+    Eigen::Vector2d b;
+  };
+  static constexpr double kEpsilon = 1e-9;  // visibility.cc's slack
+
+  // The straight distance from u to the nearest goal point it sees.
+  double Direct(const Eigen::Vector2d& u) const {
+    double best = kInfinity;
+    const auto consider = [&](const Eigen::Vector2d& c, bool checked) {
+      const double d = (c - u).norm();
+      if (d < best && (checked || (InGoal(c) && InBounds(c) && Free(c))) && Visible(u, c)) best = d;
+    };
+    for (const Eigen::Vector2d& c : fixed_goal_points_) consider(c, true);
+    if (InGoal(u)) consider(u, false);
+    for (const Edge& edge : goal_edges_) consider(planar::ClosestPointOnSegment(edge.a, edge.b, u), false);
+    return best;
+  }
+
+  bool InBounds(const Eigen::Vector2d& p) const {
+    return (p.array() >= scene_.bounds_min.array() - kEpsilon).all() &&
+           (p.array() <= scene_.bounds_max.array() + kEpsilon).all();
+  }
+  bool Free(const Eigen::Vector2d& p) const {
+    for (const Polygon2& obstacle : scene_.obstacles)
+      if (planar::ConvexContainsStrictly(obstacle, p, kEpsilon)) return false;
+    return true;
+  }
+  bool InGoal(const Eigen::Vector2d& p) const {
+    if (scene_.goal_kind == GoalRegion::Kind::kInsidePolygons) {
+      for (const Polygon2& polygon : scene_.goal_polygons)
+        if (planar::Contains(polygon, p, kEpsilon)) return true;
+      return false;
+    }
+    for (const Polygon2& forbidden : scene_.goal_polygons)
+      if (planar::ConvexContainsStrictly(forbidden, p, kEpsilon)) return false;
+    return true;
+  }
+  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    double t_low = 0.0, t_high = 0.0;
+    for (const Polygon2& obstacle : scene_.obstacles)
+      if (planar::ClipSegmentToConvex(a, b, obstacle, kEpsilon, &t_low, &t_high) && t_high - t_low > 1e-12)
+        return false;
+    return true;
+  }
+
+  PlanarScene scene_;
+  std::vector<Edge> goal_edges_;
+  std::vector<Eigen::Vector2d> fixed_goal_points_;  // candidates in the goal, in bounds and free
+  std::vector<Eigen::Vector2d> nodes_;
+  std::vector<double> to_goal_;  // C* from each node
+};
+
+ExactPlanarCostToGo::ExactPlanarCostToGo(PlanningQuery query) : query_(std::move(query)) {
+  if (!query_.planar) throw std::invalid_argument("ExactPlanarCostToGo: the query is not planar");
+}
+
+double ExactPlanarCostToGo::Cost(const Eigen::Isometry3d& X_WO) {
+  PlanningQuery at = query_;
+  at.X_WO_start = X_WO;
+  const Eigen::Vector2d p = X_WO.translation().head<2>();
+  const bool on_table = (p.array() >= query_.bounds_min.array()).all() && (p.array() <= query_.bounds_max.array()).all();
+  // Off the table the bounds grow to include the start: that scene is its own.
+  if (!on_table) return ExactShortestPath(at).length;
+  if (!field_ || !(rotation_ == X_WO.linear())) {
+    field_ = std::make_shared<const Field>(PlanarSceneOf(at));
+    rotation_ = X_WO.linear();
+    ++fields_built_;
+  }
+  return field_->Cost(p);
+}
 
 ParamSet RecognitionParams::ToParamSet() const { return RecognitionParamsTable().ToParamSet(*this); }
 
@@ -138,6 +287,7 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
   };
 
   std::vector<PlanningQuery> queries;
+  std::vector<ExactPlanarCostToGo> fields;  // per hypothesis, with planner_exact
   for (const Planned& p : planned) {
     const Hypothesis& h = decision.hypotheses[static_cast<size_t>(p.hypothesis)];
     PlanningQuery query = base_query;
@@ -147,6 +297,7 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
       query.goal.kind = GoalRegion::Kind::kClearOfHulls;
       for (int j : decision.blocked) query.goal.hulls.push_back(evidence.swept_hulls[static_cast<size_t>(j)]);
     }
+    if (exact) fields.emplace_back(query);
     queries.push_back(std::move(query));
     RecognitionCurve curve;
     curve.hypothesis = p.hypothesis;
@@ -182,11 +333,14 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
       } else {
         PlanningQuery& query = queries[i];
         query.X_WO_start = X_WO;
-        if (GoalSatisfied(query, X_WO)) {
-          ++result.satisfied_queries;
-        } else if (exact) {
+        if (exact) {
+          // The exact planar optimum decides for itself whether the start is
+          // in the goal (under its prism model).
           ++result.planner_queries;
-          cost_to_go = ExactShortestPath(query).length;
+          cost_to_go = fields[i].Cost(X_WO);
+        } else if (GoalSatisfied(query, X_WO)) {
+          // PlanOptimalPath's own first test: cost 0 without a planner.
+          ++result.satisfied_queries;
         } else {
           ++result.planner_queries;
           PlannerOptions options = params.planner;
@@ -205,14 +359,17 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
     for (size_t i = 0; i < planned.size(); ++i) result.curves[i].posterior.push_back(posterior[i]);
   }
 
+  for (const ExactPlanarCostToGo& field : fields) result.exact_searches += field.searches();
+
   // Whether the decision's kind is the most probable at frame k: the best
   // task predicate against the motion predicate, a tie to the task.
   const bool task_decided = decision.decision == "task";
   const auto decided_leads = [&](size_t k) {
     double best_task = -1.0, motion = -1.0;
-    for (const RecognitionCurve& curve : result.curves)
-      (curve.kind == HypothesisKind::kTask ? best_task : motion) =
-          std::max(curve.kind == HypothesisKind::kTask ? best_task : motion, curve.posterior[k]);
+    for (const RecognitionCurve& curve : result.curves) {
+      double& best = curve.kind == HypothesisKind::kTask ? best_task : motion;
+      best = std::max(best, curve.posterior[k]);
+    }
     return task_decided ? best_task >= motion : motion > best_task;
   };
   std::optional<size_t> first;

@@ -12,6 +12,7 @@
 #include "reasoning/types.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -57,6 +58,10 @@ struct Recognition {
   int planner_queries = 0;
   int satisfied_queries = 0;
   int failed_queries = 0;
+  /// With the exact planar optimum: the backward searches of the visibility
+  /// graph those queries took (ExactPlanarCostToGo; one per hypothesis while
+  /// the object's orientation holds).
+  int exact_searches = 0;
   /// The first frame from which the decision's hypothesis (the best task
   /// predicate for "task", the motion predicate for "motion"; a tie goes to
   /// the task, as in the decision) stays the most probable to the end;
@@ -71,6 +76,30 @@ struct Recognition {
   std::vector<double> KindPosterior(HypothesisKind kind) const;
 };
 
+/// C*(x→g) of one planar query for many starts x: ExactShortestPath's
+/// optimum (visibility.h), with the visibility graph searched once from the
+/// goal backwards and reused while the moved object's orientation stays the
+/// same (a new search for each new orientation), so that another start costs
+/// one pass over the vertices it sees. Equal to ExactShortestPath of the
+/// query from X_WO up to rounding.
+class ExactPlanarCostToGo {
+ public:
+  /// `query`'s obstacles, bounds and goal; its start is ignored. Throws
+  /// std::invalid_argument for a query that is not planar.
+  explicit ExactPlanarCostToGo(PlanningQuery query);
+  /// C*(X_WO→g), metres; infinity when the goal is unreachable.
+  double Cost(const Eigen::Isometry3d& X_WO);
+  /// Backward searches made so far (one per orientation met in a row).
+  int searches() const { return fields_built_; }
+
+ private:
+  class Field;
+  PlanningQuery query_;
+  std::shared_ptr<const Field> field_;
+  Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();
+  int fields_built_ = 0;
+};
+
 /// The seed of the prefix query ending at `frame`: QuerySeed's, with the
 /// frame in the query's identity (stable, independent of the stride and of
 /// the order queries are made in).
@@ -83,9 +112,11 @@ uint64_t RecognitionQuerySeed(uint64_t run_seed, std::string_view demo_id, int s
 /// position at t (the one C(ξ) is measured on; at the start height when
 /// planar) with its orientation at t, towards the hypothesis's goal (the
 /// task region, or clear of the hulls of the decision's blocked segments),
-/// by `plan`, or by the exact planar optimum when params.exact_costs and the
-/// query is planar, seeded by RecognitionQuerySeed. Positions already in the
-/// goal cost 0 without a query. nullopt when the decision compared no
+/// by `plan` seeded by RecognitionQuerySeed, or, when params.exact_costs
+/// and the query is planar, by the exact planar optimum (one backward search
+/// per hypothesis, ExactPlanarCostToGo). For the planner,
+/// positions already in the goal (GoalSatisfied, PlanOptimalPath's own first
+/// test) cost 0 without a query. nullopt when the decision compared no
 /// hypotheses by Eq. 2 (an easy case, "none", or an unreliable decision).
 std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int index, const SegmentDecision& decision,
                                             const ReasoningParams& params, const RecognitionParams& recognition,

@@ -2,6 +2,7 @@
 // blocker's move, with exact costs, the exact planar optimum and RRT*.
 #include "reasoning/recognition.h"
 
+#include "reasoning/visibility.h"
 #include "tests/reasoning/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -178,6 +179,52 @@ TEST(RecognitionTest, WithRrtStarTheCurveIsDeterministicForASeed) {
   // The query's identity includes the frame: a different frame, a different seed.
   EXPECT_NE(RecognitionQuerySeed(7, "000001", 0, 0, 40), RecognitionQuerySeed(7, "000001", 0, 0, 41));
   EXPECT_NE(RecognitionQuerySeed(7, "000001", 0, 0, 40), QuerySeed(7, "000001", 0, 0, true));
+}
+
+}  // namespace
+}  // namespace motive
+
+namespace motive {
+namespace {
+
+TEST(RecognitionTest, OneBackwardSearchGivesTheExactOptimumFromEveryStart) {
+  // The box behind the bowl: the way to storage or out of a hull in front
+  // of it bends around the bowl's C-obstacle.
+  const Domain domain = test::KitchenDomain();
+  PlanningQuery query;
+  query.moved_mesh = &domain.FindObjectById(test::kCrackerBox)->mesh;
+  query.bounds_min = domain.table_min;
+  query.bounds_max = domain.table_max;
+  query.obstacles.push_back({test::kBowl, &domain.FindObjectById(test::kBowl)->mesh, test::PoseAt(0.60, 0.48)});
+  query.obstacles.push_back({test::kSoupCan, &domain.FindObjectById(test::kSoupCan)->mesh, test::PoseAt(0.35, 0.47)});
+  std::vector<GoalRegion> goals(2);
+  goals[0].polygons = {test::Rectangle(0.3, 0.55, 0.9, 0.8)};
+  goals[1].kind = GoalRegion::Kind::kClearOfHulls;
+  goals[1].hulls = {test::BoxHull(Eigen::AlignedBox3d(Eigen::Vector3d(0.45, 0.2, 0.0), Eigen::Vector3d(0.75, 0.4, 0.2)))};
+  for (const GoalRegion& goal : goals) {
+    query.goal = goal;
+    ExactPlanarCostToGo field(query);
+    int bent = 0;
+    for (double x = 0.02; x < 1.2; x += 0.07) {
+      for (double y = 0.02; y < 0.8; y += 0.05) {
+        PlanningQuery from = query;
+        from.X_WO_start = test::PoseAt(x, y);
+        const ExactPlanarPath exact = ExactShortestPath(from);
+        const double cost = field.Cost(from.X_WO_start);
+        if (std::isinf(exact.length)) {
+          EXPECT_TRUE(std::isinf(cost)) << x << ", " << y;
+        } else {
+          EXPECT_NEAR(cost, exact.length, 1e-9) << x << ", " << y;
+        }
+        bent += exact.path.size() > 2 ? 1 : 0;
+      }
+    }
+    EXPECT_GT(bent, 0);  // some optima bend around an obstacle
+    EXPECT_EQ(field.searches(), 1);  // one orientation, one search
+    // Another orientation is another scene.
+    field.Cost(test::PoseAt(0.6, 0.2, 0.0, 0.0, M_PI / 2));
+    EXPECT_EQ(field.searches(), 2);
+  }
 }
 
 }  // namespace
