@@ -41,12 +41,6 @@ using planning::SilenceOmplInformation;
 using planning::Space;
 using planning::ToPositions;
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // Independent streams of one query's seed: each random component (RRT*'s
 // goal-bias coin, the uniform sampler, the goal sampler, the simplifier)
@@ -286,6 +280,13 @@ PlanResult PlanOptimalPath(const PlanningQuery& query, const PlannerOptions& opt
     return Plan(query, options, colliding, /*exempt_start=*/false, PlanStatus::kInvalidStart);
   }
   return Plan(query, options, none_ignored, /*exempt_start=*/false, PlanStatus::kExactSolution);
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
 }
 
 uint64_t QuerySeed(uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,

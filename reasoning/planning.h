@@ -124,6 +124,10 @@ PlanResult PlanOptimalPath(const PlanningQuery& query, const PlannerOptions& opt
 /// polygon; kClearOfHulls: the object's solid overlaps none of the hulls.
 bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO);
 
+/// splitmix64's finalizer: a well-mixed 64-bit value from any 64-bit value
+/// (the seeds of queries and of their random streams).
+uint64_t SplitMix64(uint64_t x);
+
 /// A seed for one query from the run's seed and the query's identity
 /// (demo, segment, hypothesis, from start or end): stable across runs,
 /// platforms and the order queries are made in (splitmix64 over FNV-1a).

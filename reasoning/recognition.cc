@@ -29,13 +29,6 @@ const ParamTable<RecognitionParams>& RecognitionParamsTable() {
   return table;
 }
 
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // The posteriors of one frame from each curve's log-likelihood and prior:
 // normalized with log-sum-exp; a hypothesis with log P = −∞ gets 0. Without
 // any finite score (every goal unreachable) the priors stand.
@@ -137,7 +130,6 @@ class ExactPlanarCostToGo::Field {
     Eigen::Vector2d a;
     Eigen::Vector2d b;
   };
-  static constexpr double kEpsilon = 1e-9;  // visibility.cc's slack
 
   // The straight distance from u to the nearest goal point it sees.
   double Direct(const Eigen::Vector2d& u) const {
@@ -152,32 +144,10 @@ class ExactPlanarCostToGo::Field {
     return best;
   }
 
-  bool InBounds(const Eigen::Vector2d& p) const {
-    return (p.array() >= scene_.bounds_min.array() - kEpsilon).all() &&
-           (p.array() <= scene_.bounds_max.array() + kEpsilon).all();
-  }
-  bool Free(const Eigen::Vector2d& p) const {
-    for (const Polygon2& obstacle : scene_.obstacles)
-      if (planar::ConvexContainsStrictly(obstacle, p, kEpsilon)) return false;
-    return true;
-  }
-  bool InGoal(const Eigen::Vector2d& p) const {
-    if (scene_.goal_kind == GoalRegion::Kind::kInsidePolygons) {
-      for (const Polygon2& polygon : scene_.goal_polygons)
-        if (planar::Contains(polygon, p, kEpsilon)) return true;
-      return false;
-    }
-    for (const Polygon2& forbidden : scene_.goal_polygons)
-      if (planar::ConvexContainsStrictly(forbidden, p, kEpsilon)) return false;
-    return true;
-  }
-  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
-    double t_low = 0.0, t_high = 0.0;
-    for (const Polygon2& obstacle : scene_.obstacles)
-      if (planar::ClipSegmentToConvex(a, b, obstacle, kEpsilon, &t_low, &t_high) && t_high - t_low > 1e-12)
-        return false;
-    return true;
-  }
+  bool InBounds(const Eigen::Vector2d& p) const { return PlanarInBounds(scene_, p); }
+  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(scene_, p); }
+  bool InGoal(const Eigen::Vector2d& p) const { return PlanarInGoal(scene_, p); }
+  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(scene_, a, b); }
 
   PlanarScene scene_;
   std::vector<Edge> goal_edges_;

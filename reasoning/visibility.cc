@@ -110,37 +110,10 @@ class Solver {
   }
 
  private:
-  bool InBounds(const Eigen::Vector2d& p) const {
-    return (p.array() >= scene_.bounds_min.array() - kEpsilon).all() &&
-           (p.array() <= scene_.bounds_max.array() + kEpsilon).all();
-  }
-
-  bool Free(const Eigen::Vector2d& p) const {
-    for (const Polygon2& obstacle : scene_.obstacles) {
-      if (planar::ConvexContainsStrictly(obstacle, p, kEpsilon)) return false;
-    }
-    return true;
-  }
-
-  bool InGoal(const Eigen::Vector2d& p) const {
-    if (scene_.goal_kind == GoalRegion::Kind::kInsidePolygons) {
-      for (const Polygon2& polygon : scene_.goal_polygons) {
-        if (planar::Contains(polygon, p, kEpsilon)) return true;
-      }
-      return false;
-    }
-    for (const Polygon2& forbidden : scene_.goal_polygons) {
-      if (planar::ConvexContainsStrictly(forbidden, p, kEpsilon)) return false;
-    }
-    return true;
-  }
-
-  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
-    for (const Polygon2& obstacle : scene_.obstacles) {
-      if (CrossesInterior(a, b, obstacle)) return false;
-    }
-    return true;
-  }
+  bool InBounds(const Eigen::Vector2d& p) const { return PlanarInBounds(scene_, p); }
+  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(scene_, p); }
+  bool InGoal(const Eigen::Vector2d& p) const { return PlanarInGoal(scene_, p); }
+  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(scene_, a, b); }
 
   // The goal region's boundary vertices that do not depend on where the
   // path comes from: the goal polygons' own vertices and the points where
@@ -183,6 +156,34 @@ class Solver {
 };
 
 }  // namespace
+
+bool PlanarInBounds(const PlanarScene& scene, const Eigen::Vector2d& p) {
+  return (p.array() >= scene.bounds_min.array() - kEpsilon).all() &&
+         (p.array() <= scene.bounds_max.array() + kEpsilon).all();
+}
+
+bool PlanarFree(const PlanarScene& scene, const Eigen::Vector2d& p) {
+  for (const Polygon2& obstacle : scene.obstacles)
+    if (planar::ConvexContainsStrictly(obstacle, p, kEpsilon)) return false;
+  return true;
+}
+
+bool PlanarInGoal(const PlanarScene& scene, const Eigen::Vector2d& p) {
+  if (scene.goal_kind == GoalRegion::Kind::kInsidePolygons) {
+    for (const Polygon2& polygon : scene.goal_polygons)
+      if (planar::Contains(polygon, p, kEpsilon)) return true;
+    return false;
+  }
+  for (const Polygon2& forbidden : scene.goal_polygons)
+    if (planar::ConvexContainsStrictly(forbidden, p, kEpsilon)) return false;
+  return true;
+}
+
+bool PlanarVisible(const PlanarScene& scene, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  for (const Polygon2& obstacle : scene.obstacles)
+    if (CrossesInterior(a, b, obstacle)) return false;
+  return true;
+}
 
 PlanarScene PlanarSceneOf(const PlanningQuery& query) {
   if (!query.moved_mesh || query.moved_mesh->empty()) {

@@ -45,6 +45,15 @@ struct ExactPlanarPath {
 /// start orientation relative to the object's origin.
 PlanarScene PlanarSceneOf(const PlanningQuery& query);
 
+/// The tests the exact planner makes of a planar scene, with its geometric
+/// slack (1e-9 m): `p` within the bounds; outside the interior of every
+/// C-obstacle; in the goal region; the segment a→b clear of the interior of
+/// every C-obstacle (grazing a vertex or running along an edge is clear).
+bool PlanarInBounds(const PlanarScene& scene, const Eigen::Vector2d& p);
+bool PlanarFree(const PlanarScene& scene, const Eigen::Vector2d& p);
+bool PlanarInGoal(const PlanarScene& scene, const Eigen::Vector2d& p);
+bool PlanarVisible(const PlanarScene& scene, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
 /// The exact shortest path from the scene's start to its goal region.
 ExactPlanarPath ExactShortestPath(const PlanarScene& scene);
 
