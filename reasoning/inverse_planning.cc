@@ -1,5 +1,7 @@
 #include "reasoning/inverse_planning.h"
 
+#include "reasoning/recognition.h"
+
 #include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
 #include "reasoning/rest_poses.h"
@@ -57,6 +59,8 @@ const ParamTable<ReasoningParams>& ReasoningParamsTable() {
           "poses of a trajectory used for its swept hull");
     t.Add("planner_exact", &ReasoningParams::exact_costs, 0, 1,
           "1: planar queries take the exact planar optimum (visibility graph) instead of RRT*");
+    t.Add("recognition_stride", &ReasoningParams::recognition_stride, 0, 10000,
+          "online recognition: Eq. 2 on every k-th prefix of a decided segment (0: none)");
     return t;
   }();
   return table;
@@ -401,6 +405,7 @@ SegmentDecision DecideSegment(const DemoEvidence& evidence, int index, const Rea
                               const MotionGeometry& geometry, const CostOracle& plan) {
   SegmentDecision decision = DecideSegmentByEq2(evidence, index, params, run_seed, demo_id, geometry, plan);
   AssessUncertainty(evidence, index, params, geometry, decision);
+  decision.recognition = RecognizeSegment(evidence, index, decision, params, run_seed, demo_id, plan);
   return decision;
 }
 

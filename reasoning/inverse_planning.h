@@ -36,6 +36,10 @@ struct ReasoningParams {
   /// instead of RRT*: the reference C* of the method, for measuring what the
   /// planner's estimates cost.
   bool exact_costs = false;
+  /// Online recognition (SegmentDecision::recognition): Eq. 2 on every k-th
+  /// prefix of a decided segment (its end always); 0 computes none. It
+  /// changes no decision.
+  int recognition_stride = 1;
 
   /// log P(task) and log P(motion) from task_log_odds.
   double LogPriorTask() const;

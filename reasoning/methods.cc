@@ -3,6 +3,7 @@
 #include "reasoning/atoms.h"
 #include "reasoning/pooling.h"
 #include "reasoning/reason_demo.h"
+#include "reasoning/recognition.h"
 #include "reasoning/tracks.h"
 
 #include <nlohmann/json.hpp>
@@ -137,7 +138,25 @@ void PlanCosts(DemoCase& demo, const ReasoningParams& params, uint64_t run_seed,
   demo.planned = true;
 }
 
+namespace {
+
+SegmentDecision RedecideByEq2(const SegmentDecision& planned, const ReasoningParams& params);
+
+}  // namespace
+
 SegmentDecision RedecideSegment(const SegmentDecision& planned, const ReasoningParams& params) {
+  SegmentDecision d = RedecideByEq2(planned, params);
+  // The prefixes' costs stand; their scores follow the new β and prior.
+  if (d.recognition) {
+    if (d.unreliable || (d.decision != "task" && d.decision != "motion")) d.recognition.reset();
+    else ScoreRecognition(*d.recognition, d, params);
+  }
+  return d;
+}
+
+namespace {
+
+SegmentDecision RedecideByEq2(const SegmentDecision& planned, const ReasoningParams& params) {
   SegmentDecision d = planned;
   for (Hypothesis& h : d.hypotheses) {
     h.log_prior = h.kind == HypothesisKind::kTask ? params.LogPriorTask() : params.LogPriorMotion();
@@ -192,6 +211,8 @@ SegmentDecision RedecideSegment(const SegmentDecision& planned, const ReasoningP
                               best->atom + " (log P = " + Number(best->log_likelihood) + ").");
   return d;
 }
+
+}  // namespace
 
 GoalScores ScoreMethod(const GoalMethod& method, const std::vector<const DemoCase*>& demos) {
   std::vector<GoalScores> scores;

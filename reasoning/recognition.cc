@@ -19,16 +19,6 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-const ParamTable<RecognitionParams>& RecognitionParamsTable() {
-  static const ParamTable<RecognitionParams> table = [] {
-    ParamTable<RecognitionParams> t;
-    t.Add("recognition_stride", &RecognitionParams::stride, 1, 10000,
-          "recognition: evaluate Eq. 2 on every k-th prefix of a segment (its end always)");
-    return t;
-  }();
-  return table;
-}
-
 // The posteriors of one frame from each curve's log-likelihood and prior:
 // normalized with log-sum-exp; a hypothesis with log P = −∞ gets 0. Without
 // any finite score (every goal unreachable) the priors stand.
@@ -175,24 +165,6 @@ double ExactPlanarCostToGo::Cost(const Eigen::Isometry3d& X_WO) {
   return field_->Cost(p);
 }
 
-ParamSet RecognitionParams::ToParamSet() const { return RecognitionParamsTable().ToParamSet(*this); }
-
-RecognitionParams RecognitionParams::FromParamSet(const ParamSet& p) {
-  return RecognitionParamsTable().FromParamSet(p);
-}
-
-void RecognitionParams::Set(std::string_view name, double value) {
-  RecognitionParamsTable().Set(*this, name, value);
-}
-
-std::vector<double> Recognition::KindPosterior(HypothesisKind kind) const {
-  std::vector<double> sum(frames.size(), 0.0);
-  for (const RecognitionCurve& curve : curves)
-    if (curve.kind == kind)
-      for (size_t k = 0; k < sum.size() && k < curve.posterior.size(); ++k) sum[k] += curve.posterior[k];
-  return sum;
-}
-
 uint64_t RecognitionQuerySeed(uint64_t run_seed, std::string_view demo_id, int segment_index, int hypothesis_index,
                               int frame) {
   const uint64_t base = QuerySeed(run_seed, demo_id, segment_index, hypothesis_index, true);
@@ -200,8 +172,8 @@ uint64_t RecognitionQuerySeed(uint64_t run_seed, std::string_view demo_id, int s
 }
 
 std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int index, const SegmentDecision& decision,
-                                            const ReasoningParams& params, const RecognitionParams& recognition,
-                                            uint64_t run_seed, std::string_view demo_id, const CostOracle& plan) {
+                                            const ReasoningParams& params, uint64_t run_seed,
+                                            std::string_view demo_id, const CostOracle& plan) {
   if (!evidence.domain || !evidence.tracks || !evidence.segments)
     throw std::invalid_argument("RecognizeSegment: evidence not prepared");
   const Domain& domain = *evidence.domain;
@@ -209,15 +181,17 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
   const std::vector<Segment>& segments = *evidence.segments;
   if (index < 0 || index >= static_cast<int>(segments.size()))
     throw std::out_of_range("RecognizeSegment: no segment " + std::to_string(index));
-  if (recognition.stride < 1) throw std::invalid_argument("RecognizeSegment: recognition_stride must be at least 1");
+  if (params.recognition_stride < 0)
+    throw std::invalid_argument("RecognizeSegment: recognition_stride must be 0 or more");
+  if (params.recognition_stride == 0) return std::nullopt;
   if (decision.unreliable || (decision.decision != "task" && decision.decision != "motion")) return std::nullopt;
   const Segment& segment = segments[static_cast<size_t>(index)];
 
   // The hypotheses Eq. 2 compared, numbered as the decision numbered their
   // queries (region task predicates first, then the motion predicate).
   struct Planned {
-    int hypothesis;        // index in decision.hypotheses
-    int query_index;       // the decision's hypothesis_index for QuerySeed
+    int hypothesis;   // index in decision.hypotheses
+    int query_index;  // the decision's hypothesis_index for QuerySeed
   };
   std::vector<Planned> planned;
   bool has_task = false, has_motion = false;
@@ -232,11 +206,11 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
   Recognition result;
   result.start_frame = segment.start_frame;
   result.end_frame = segment.end_frame;
-  for (int f = segment.start_frame; f < segment.end_frame; f += recognition.stride) result.frames.push_back(f);
+  for (int f = segment.start_frame; f < segment.end_frame; f += params.recognition_stride) result.frames.push_back(f);
   result.frames.push_back(segment.end_frame);
 
   const PlanningQuery base_query = SegmentPlanningQuery(domain, tracks, segment, params);
-  const bool exact = params.exact_costs && base_query.planar;
+  const bool exact = base_query.planar;
   result.cost_source = exact ? "exact planar optimum" : "RRT*";
   const Eigen::Isometry3d X_WO_start = SegmentStartPose(tracks, segment);
   const ObjectTrack* track = tracks.Find(segment.obj_id);
@@ -257,7 +231,7 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
   };
 
   std::vector<PlanningQuery> queries;
-  std::vector<ExactPlanarCostToGo> fields;  // per hypothesis, with planner_exact
+  std::vector<ExactPlanarCostToGo> fields;  // per hypothesis, planar queries
   for (const Planned& p : planned) {
     const Hypothesis& h = decision.hypotheses[static_cast<size_t>(p.hypothesis)];
     PlanningQuery query = base_query;
@@ -273,11 +247,12 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
     curve.hypothesis = p.hypothesis;
     curve.kind = h.kind;
     curve.atom = h.atom;
+    // One model per curve: with exact prefix costs, C*(s→g) is the exact
+    // planar optimum too (the decision's RRT* estimate where it has none).
+    curve.cost_from_start =
+        exact && std::isfinite(h.exact_cost_from_start) ? h.exact_cost_from_start : h.cost_from_start;
     result.curves.push_back(std::move(curve));
   }
-
-  std::vector<double> log_prior;
-  for (const Planned& p : planned) log_prior.push_back(decision.hypotheses[static_cast<size_t>(p.hypothesis)].log_prior);
 
   for (int frame : result.frames) {
     const bool at_end = frame == segment.end_frame;
@@ -287,19 +262,14 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
                                        : SmoothedPathLength(smoothed, segment.start_frame, frame, params.planar);
     result.observed_cost.push_back(observed);
     const Eigen::Isometry3d X_WO = pose_at(frame);
-    std::vector<double> log_likelihood;
     for (size_t i = 0; i < planned.size(); ++i) {
       const Hypothesis& h = decision.hypotheses[static_cast<size_t>(planned[i].hypothesis)];
       RecognitionCurve& curve = result.curves[i];
       double cost_to_go = 0.0;
-      double ll = 0.0;
       if (at_end) {
-        // The decision's own Eq. 2.
-        cost_to_go = h.cost_from_end;
-        ll = h.log_likelihood;
+        cost_to_go = h.cost_from_end;  // the decision's own Eq. 2
       } else if (at_start) {
-        cost_to_go = h.cost_from_start;
-        ll = LogLikelihood(params.beta, h.cost_from_start, 0.0, h.cost_from_start);
+        cost_to_go = curve.cost_from_start;
       } else {
         PlanningQuery& query = queries[i];
         query.X_WO_start = X_WO;
@@ -319,41 +289,66 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
           if (PlanFailed(answer.status)) ++result.failed_queries;
           cost_to_go = answer.cost;
         }
-        ll = LogLikelihood(params.beta, h.cost_from_start, observed, cost_to_go);
       }
       curve.cost_to_go.push_back(cost_to_go);
-      curve.log_likelihood.push_back(ll);
-      log_likelihood.push_back(ll);
     }
-    const std::vector<double> posterior = Posteriors(log_likelihood, log_prior);
-    for (size_t i = 0; i < planned.size(); ++i) result.curves[i].posterior.push_back(posterior[i]);
+  }
+  for (const ExactPlanarCostToGo& field : fields) result.exact_searches += field.searches();
+  ScoreRecognition(result, decision, params);
+  return result;
+}
+
+void ScoreRecognition(Recognition& recognition, const SegmentDecision& decision, const ReasoningParams& params) {
+  const size_t n = recognition.frames.size();
+  std::vector<double> log_prior;
+  for (RecognitionCurve& curve : recognition.curves) {
+    if (curve.hypothesis < 0 || curve.hypothesis >= static_cast<int>(decision.hypotheses.size()) ||
+        curve.cost_to_go.size() != n || recognition.observed_cost.size() != n)
+      throw std::invalid_argument("ScoreRecognition: the recognition does not fit the decision");
+    const Hypothesis& h = decision.hypotheses[static_cast<size_t>(curve.hypothesis)];
+    log_prior.push_back(h.log_prior);
+    curve.log_likelihood.assign(n, 0.0);
+    curve.posterior.assign(n, 0.0);
+    for (size_t k = 0; k < n; ++k) {
+      const int frame = recognition.frames[k];
+      curve.log_likelihood[k] =
+          frame == recognition.end_frame
+              ? LogLikelihood(params.beta, h.cost_from_start, decision.observed_cost, h.cost_from_end)
+          : frame == recognition.start_frame
+              ? LogLikelihood(params.beta, curve.cost_from_start, 0.0, curve.cost_from_start)
+              : LogLikelihood(params.beta, curve.cost_from_start, recognition.observed_cost[k], curve.cost_to_go[k]);
+    }
+  }
+  for (size_t k = 0; k < n; ++k) {
+    std::vector<double> ll;
+    for (const RecognitionCurve& curve : recognition.curves) ll.push_back(curve.log_likelihood[k]);
+    const std::vector<double> posterior = Posteriors(ll, log_prior);
+    for (size_t i = 0; i < recognition.curves.size(); ++i) recognition.curves[i].posterior[k] = posterior[i];
   }
 
-  for (const ExactPlanarCostToGo& field : fields) result.exact_searches += field.searches();
-
-  // Whether the decision's kind is the most probable at frame k: the best
-  // task predicate against the motion predicate, a tie to the task.
-  const bool task_decided = decision.decision == "task";
-  const auto decided_leads = [&](size_t k) {
-    double best_task = -1.0, motion = -1.0;
-    for (const RecognitionCurve& curve : result.curves) {
-      double& best = curve.kind == HypothesisKind::kTask ? best_task : motion;
-      best = std::max(best, curve.posterior[k]);
-    }
-    return task_decided ? best_task >= motion : motion > best_task;
-  };
+  // The first frame from which the decision's kind leads to the end.
+  const HypothesisKind decided = decision.decision == "task" ? HypothesisKind::kTask : HypothesisKind::kMotion;
+  recognition.recognized_frame.reset();
+  recognition.recognized_fraction.reset();
   std::optional<size_t> first;
-  for (size_t k = result.frames.size(); k-- > 0;) {
-    if (!decided_leads(k)) break;
+  for (size_t k = n; k-- > 0;) {
+    if (recognition.LeadingKind(k) != decided) break;
     first = k;
   }
   if (first) {
-    result.recognized_frame = result.frames[*first];
-    const int length = segment.end_frame - segment.start_frame;
-    result.recognized_fraction =
-        length > 0 ? static_cast<double>(*result.recognized_frame - segment.start_frame) / length : 0.0;
+    recognition.recognized_frame = recognition.frames[*first];
+    const int length = recognition.end_frame - recognition.start_frame;
+    recognition.recognized_fraction =
+        length > 0 ? static_cast<double>(*recognition.recognized_frame - recognition.start_frame) / length : 0.0;
   }
-  return result;
+}
+
+HypothesisKind KindAtFraction(const Recognition& recognition, double fraction) {
+  if (recognition.frames.empty()) throw std::invalid_argument("KindAtFraction: an empty recognition");
+  const double f = std::clamp(fraction, 0.0, 1.0);
+  const int cut = recognition.start_frame +
+                  static_cast<int>(std::lround(f * (recognition.end_frame - recognition.start_frame)));
+  return recognition.LeadingKind(recognition.FrameIndexAtOrBefore(cut));
 }
 
 }  // namespace motive

@@ -1,5 +1,6 @@
 #include "reasoning/types.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace motive {
@@ -69,6 +70,30 @@ const CameraFrame& DemoCamera::At(int frame) const {
   if (frame < 0) frame = 0;
   if (frame >= static_cast<int>(frames.size())) frame = static_cast<int>(frames.size()) - 1;
   return frames[static_cast<size_t>(frame)];
+}
+
+std::vector<double> Recognition::KindPosterior(HypothesisKind kind) const {
+  std::vector<double> sum(frames.size(), 0.0);
+  for (const RecognitionCurve& curve : curves)
+    if (curve.kind == kind)
+      for (size_t k = 0; k < sum.size() && k < curve.posterior.size(); ++k) sum[k] += curve.posterior[k];
+  return sum;
+}
+
+size_t Recognition::FrameIndexAtOrBefore(int frame) const {
+  size_t k = 0;
+  while (k + 1 < frames.size() && frames[k + 1] <= frame) ++k;
+  return k;
+}
+
+HypothesisKind Recognition::LeadingKind(size_t k) const {
+  double best_task = -1.0, motion = -1.0;
+  for (const RecognitionCurve& curve : curves) {
+    if (k >= curve.posterior.size()) continue;
+    double& best = curve.kind == HypothesisKind::kTask ? best_task : motion;
+    best = std::max(best, curve.posterior[k]);
+  }
+  return best_task >= motion ? HypothesisKind::kTask : HypothesisKind::kMotion;
 }
 
 }  // namespace motive

@@ -210,6 +210,68 @@ struct Hypothesis {
   Path3 path_from_end;
 };
 
+/// One compared hypothesis's curve over a segment's prefixes (Recognition).
+struct RecognitionCurve {
+  int hypothesis = 0;  ///< index into SegmentDecision::hypotheses
+  HypothesisKind kind = HypothesisKind::kTask;
+  std::string atom;  ///< empty for the motion predicate
+  /// C*(s→g) of the prefixes between the first and the last frame: the
+  /// decision's, or the exact planar optimum when the prefix costs are exact
+  /// (so that a curve compares costs of one model).
+  double cost_from_start = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> cost_to_go;      ///< C*(ξ(t)→g) per frame, metres
+  std::vector<double> log_likelihood;  ///< log P(ξ_{s→t} | g) per frame
+  std::vector<double> posterior;       ///< P(g | ξ_{s→t}) per frame, over the curves with the prior
+};
+
+/// How a segment's decision unfolds over its motion (FORMATS.md
+/// `recognition`): paper Eq. 2 on every prefix ξ_{s→t},
+///   log P(ξ_{s→t} | g) = β · (C*(s→g) − C(ξ_{s→t}) − C*(ξ(t)→g)),
+/// with the prior, normalized over the hypotheses the decision compared.
+/// The costs (frames, observed_cost, cost_to_go) are measured once; the
+/// scores (log_likelihood, posterior, recognized_*) follow from them for any
+/// β and prior (ScoreRecognition, reasoning/recognition.h).
+struct Recognition {
+  int start_frame = 0;
+  int end_frame = 0;
+  std::vector<int> frames;               ///< start, start + stride, ..., end (the end always)
+  std::vector<double> observed_cost;     ///< C(ξ_{s→t}) per frame, metres
+  std::vector<RecognitionCurve> curves;  ///< the compared hypotheses, in the decision's order
+  /// Where C*(ξ(t)→g) came from: "exact planar optimum" (planar queries:
+  /// the visibility graph, searched once per hypothesis) or "RRT*" (3-D
+  /// queries: the decision's planner, seeded per prefix query).
+  std::string cost_source;
+  /// Of the prefix queries (neither the first nor the last frame, which
+  /// reuse the decision's costs): how many were answered (planner or exact
+  /// model), how many started in the goal (cost 0, no planning), and how
+  /// many the planner failed (their costs are estimates, kept as such).
+  int planner_queries = 0;
+  int satisfied_queries = 0;
+  int failed_queries = 0;
+  /// With the exact planar optimum: the backward searches of the visibility
+  /// graph those queries took (one per hypothesis while the object's
+  /// orientation holds).
+  int exact_searches = 0;
+  /// The first frame from which the decision's hypothesis (the best task
+  /// predicate for "task", the motion predicate for "motion"; a tie goes to
+  /// the task, as in the decision) stays the most probable to the end;
+  /// nullopt when it never does.
+  std::optional<int> recognized_frame;
+  /// (recognized_frame − start_frame) / (end_frame − start_frame); 0 for a
+  /// one-frame segment; nullopt with recognized_frame.
+  std::optional<double> recognized_fraction;
+
+  /// The posterior of a kind per frame, summed over its curves (FORMATS.md's
+  /// "task" and "motion" series).
+  std::vector<double> KindPosterior(HypothesisKind kind) const;
+  /// The index into `frames` of the last frame at or before `frame`
+  /// (0 before the start).
+  size_t FrameIndexAtOrBefore(int frame) const;
+  /// Which kind is the most probable at frames[k]: the best task predicate
+  /// against the motion predicate, a tie to the task.
+  HypothesisKind LeadingKind(size_t k) const;
+};
+
 /// The judgement of one segment and everything it rests on.
 struct SegmentDecision {
   int segment_index = 0;
@@ -231,6 +293,10 @@ struct SegmentDecision {
   /// cannot judge it, so the achieved task predicates stand and `margin` is
   /// NaN (not the ±infinity of a certain decision).
   bool unreliable = false;
+  /// Eq. 2 on every prefix of the segment's motion (FORMATS.md
+  /// `recognition`): for a decision that compared hypotheses by Eq. 2 and
+  /// rests on no failed query, when recognition_stride > 0; else none.
+  std::optional<Recognition> recognition;
 };
 
 }  // namespace motive

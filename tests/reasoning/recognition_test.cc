@@ -2,6 +2,8 @@
 // blocker's move, with exact costs, the exact planar optimum and RRT*.
 #include "reasoning/recognition.h"
 
+#include "reasoning/methods.h"
+
 #include "reasoning/visibility.h"
 #include "tests/reasoning/scene_builders.h"
 
@@ -31,11 +33,18 @@ std::unique_ptr<Recognized> Recognize(const test::FigureOneScene& scene, const R
       axis_aligned ? test::AxisAlignedGeometry() : MotionGeometry::Default(params.swept_hull_max_poses);
   const CostOracle oracle =
       rrt_star ? CostOracle(PlanOptimalPath) : CostOracle(test::ExactCostOracle{&r->planner_calls});
-  r->evidence = PrepareDemo(r->domain, r->scene.tracks, r->scene.segments, params, geometry);
-  r->decision = DecideSegment(r->evidence, index, params, run_seed, "000001", geometry, oracle);
-  RecognitionParams recognition;
-  recognition.stride = stride;
-  r->recognition = RecognizeSegment(r->evidence, index, r->decision, params, recognition, run_seed, "000001", oracle);
+  ReasoningParams with_stride = params;
+  with_stride.recognition_stride = stride;
+  r->evidence = PrepareDemo(r->domain, r->scene.tracks, r->scene.segments, with_stride, geometry);
+  // The decision carries its recognition; RecognizeSegment on its own says the same.
+  r->decision = DecideSegment(r->evidence, index, with_stride, run_seed, "000001", geometry, oracle);
+  r->recognition = r->decision.recognition;
+  const std::optional<Recognition> again =
+      RecognizeSegment(r->evidence, index, r->decision, with_stride, run_seed, "000001", oracle);
+  EXPECT_EQ(again.has_value(), r->recognition.has_value());
+  if (again && r->recognition) {
+    EXPECT_EQ(again->curves.back().posterior, r->recognition->curves.back().posterior);
+  }
   return r;
 }
 
@@ -63,7 +72,7 @@ TEST(RecognitionTest, CarriedPastTheClearPlaceIntoStorageIsRecognizedAsTaskBefor
   EXPECT_EQ(recognition.frames.front(), 30);
   EXPECT_EQ(recognition.frames.back(), 80);
   EXPECT_EQ(recognition.frames.size(), 51u);
-  EXPECT_EQ(recognition.cost_source, "RRT*");  // the decision's oracle (here the injected exact one)
+  EXPECT_EQ(recognition.cost_source, "exact planar optimum");  // planar: the visibility graph
   const int enters_storage = FrameReaching(test::FigureOneTask(0.0), 0.55);
   ASSERT_GT(enters_storage, 30);
   ASSERT_TRUE(recognition.recognized_frame.has_value());
@@ -108,7 +117,7 @@ TEST(RecognitionTest, TheFullPrefixIsTheDecisionsEquationTwo) {
       const auto r = Recognize(scene, params, 7);
       ASSERT_TRUE(r->recognition.has_value());
       const Recognition& recognition = *r->recognition;
-      EXPECT_EQ(recognition.cost_source, exact_planar ? "exact planar optimum" : "RRT*");
+      EXPECT_EQ(recognition.cost_source, "exact planar optimum");
       // Stride 7 over [30, 80]: 30, 37, ..., 79, and the end.
       EXPECT_EQ(recognition.frames, (std::vector<int>{30, 37, 44, 51, 58, 65, 72, 79, 80}));
       EXPECT_DOUBLE_EQ(recognition.observed_cost.back(), r->decision.observed_cost);
@@ -133,8 +142,34 @@ TEST(RecognitionTest, TheFullPrefixIsTheDecisionsEquationTwo) {
       // Every prefix query in between was answered (or started in the goal).
       EXPECT_EQ(recognition.planner_queries + recognition.satisfied_queries, 2 * 7);
       EXPECT_EQ(recognition.failed_queries, 0);
+      // Watching the whole segment is the decision.
+      EXPECT_EQ(KindAtFraction(recognition, 1.0) == HypothesisKind::kTask ? "task" : "motion", r->decision.decision);
     }
   }
+}
+
+TEST(RecognitionTest, AnotherBetaAndPriorRescoreTheSameCosts) {
+  const auto r = Recognize(test::FigureOneTask(), ReasoningParams(), 5);
+  ASSERT_TRUE(r->recognition.has_value());
+  ReasoningParams other;
+  other.beta = 3.0;
+  other.task_log_odds = -1.0;
+  const SegmentDecision redecided = RedecideSegment(r->decision, other);
+  ASSERT_TRUE(redecided.recognition.has_value());
+  const Recognition& a = *r->recognition;
+  const Recognition& b = *redecided.recognition;
+  ASSERT_EQ(a.curves.size(), b.curves.size());
+  for (size_t i = 0; i < a.curves.size(); ++i) EXPECT_EQ(a.curves[i].cost_to_go, b.curves[i].cost_to_go);
+  EXPECT_NE(a.curves[0].posterior, b.curves[0].posterior);
+  // The end is the redecided decision's Eq. 2, whatever it decided.
+  const double task = CurveOf(b, HypothesisKind::kTask).posterior.back();
+  const double motion = CurveOf(b, HypothesisKind::kMotion).posterior.back();
+  EXPECT_NEAR(std::abs(std::log(task / motion)), redecided.margin, 1e-9);
+  EXPECT_EQ(KindAtFraction(b, 1.0) == HypothesisKind::kTask ? "task" : "motion", redecided.decision);
+  // At the start nothing is known but the prior.
+  EXPECT_NEAR(std::log(CurveOf(b, HypothesisKind::kTask).posterior.front() /
+                       CurveOf(b, HypothesisKind::kMotion).posterior.front()),
+              other.task_log_odds, 1e-9);
 }
 
 TEST(RecognitionTest, AnEasyCaseHasNoCurve) {
@@ -144,24 +179,31 @@ TEST(RecognitionTest, AnEasyCaseHasNoCurve) {
   EXPECT_FALSE(r->recognition.has_value());
 }
 
-TEST(RecognitionTest, TheStrideIsANamedParameter) {
-  RecognitionParams params;
+TEST(RecognitionTest, TheStrideIsANamedParameterAndZeroComputesNone) {
+  ReasoningParams params;
   params.Set("recognition_stride", 5);
-  EXPECT_EQ(params.stride, 5);
-  EXPECT_EQ(RecognitionParams::FromParamSet(params.ToParamSet()).stride, 5);
-  EXPECT_THROW(params.Set("recognition_stride", 0), std::invalid_argument);
+  EXPECT_EQ(params.recognition_stride, 5);
+  EXPECT_EQ(ReasoningParams::FromParamSet(params.ToParamSet()).recognition_stride, 5);
+  EXPECT_THROW(params.Set("recognition_stride", -1), std::invalid_argument);
+  const auto r = Recognize(test::FigureOneTask(), ReasoningParams(), 0);
+  EXPECT_EQ(r->decision.decision, "task");
+  EXPECT_FALSE(r->recognition.has_value());
 }
 
 TEST(RecognitionTest, WithRrtStarTheCurveIsDeterministicForASeed) {
-  // The real machinery (Qhull hulls, FCL, RRT*), every 10th frame.
+  // The real machinery (Qhull hulls, FCL, RRT*), every 10th frame, in 3-D:
+  // the prefix queries are RRT*'s, seeded per query.
   const test::FigureOneScene scene = test::FigureOneTask();
-  const auto first = Recognize(scene, ReasoningParams(), 10, true, false, 7);
-  const auto again = Recognize(scene, ReasoningParams(), 10, true, false, 7);
+  ReasoningParams params;
+  params.planar = false;
+  const auto first = Recognize(scene, params, 10, true, false, 7);
+  const auto again = Recognize(scene, params, 10, true, false, 7);
   ASSERT_EQ(first->decision.decision, "task") << first->decision.reason;
   ASSERT_TRUE(first->recognition.has_value());
   ASSERT_TRUE(again->recognition.has_value());
   const Recognition& a = *first->recognition;
   const Recognition& b = *again->recognition;
+  EXPECT_EQ(a.cost_source, "RRT*");
   EXPECT_EQ(a.frames, (std::vector<int>{30, 40, 50, 60, 70, 80}));
   EXPECT_EQ(a.frames, b.frames);
   EXPECT_EQ(a.observed_cost, b.observed_cost);
