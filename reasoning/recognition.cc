@@ -351,4 +351,34 @@ HypothesisKind KindAtFraction(const Recognition& recognition, double fraction) {
   return recognition.LeadingKind(recognition.FrameIndexAtOrBefore(cut));
 }
 
+SegmentDecision DecideAtFraction(const SegmentDecision& decision, double fraction) {
+  if (!decision.recognition || decision.recognition->frames.empty()) return decision;
+  const Recognition& recognition = *decision.recognition;
+  const double f = std::clamp(fraction, 0.0, 1.0);
+  const int cut = recognition.start_frame +
+                  static_cast<int>(std::lround(f * (recognition.end_frame - recognition.start_frame)));
+  const size_t k = recognition.FrameIndexAtOrBefore(cut);
+  SegmentDecision d = decision;
+  double motion_score = -kInfinity, best_task_score = -kInfinity;
+  for (const RecognitionCurve& curve : recognition.curves) {
+    const double score = curve.log_likelihood[k] + decision.hypotheses[static_cast<size_t>(curve.hypothesis)].log_prior;
+    if (curve.kind == HypothesisKind::kMotion) motion_score = std::max(motion_score, score);
+    else best_task_score = std::max(best_task_score, score);
+  }
+  std::vector<std::string> intended;
+  for (const RecognitionCurve& curve : recognition.curves)
+    if (curve.kind == HypothesisKind::kTask &&
+        curve.log_likelihood[k] + decision.hypotheses[static_cast<size_t>(curve.hypothesis)].log_prior >= motion_score)
+      intended.push_back(curve.atom);
+  for (const Hypothesis& h : decision.hypotheses)
+    if (h.kind == HypothesisKind::kTask && !WasPlanned(h)) intended.push_back(h.atom);
+  std::sort(intended.begin(), intended.end());
+  intended.erase(std::unique(intended.begin(), intended.end()), intended.end());
+  const bool task_wins = recognition.LeadingKind(k) == HypothesisKind::kTask;
+  d.intended = intended;
+  d.decision = task_wins ? "task" : "motion";
+  d.margin = task_wins ? best_task_score - motion_score : motion_score - best_task_score;
+  return d;
+}
+
 }  // namespace motive

@@ -79,4 +79,14 @@ void ScoreRecognition(Recognition& recognition, const SegmentDecision& decision,
 /// at or before start + fraction · (end − start), rounded to a frame.
 HypothesisKind KindAtFraction(const Recognition& recognition, double fraction);
 
+/// What the decision would have been had the video stopped after
+/// `fraction` (0 to 1) of its segment's frames: Eq. 2 at that prefix
+/// (KindAtFraction's frame), with the rule of the decision itself — the
+/// region task predicates whose prefix score (log P + log prior) is at least
+/// the motion predicate's are intended, with those that have no spatial goal;
+/// `decision` the leading kind, `margin` the winner's score minus the
+/// loser's. A decision without a recognition (an easy case, "none", an
+/// unreliable one) does not rest on the motion and is returned as it is.
+SegmentDecision DecideAtFraction(const SegmentDecision& decision, double fraction);
+
 }  // namespace motive

@@ -172,6 +172,32 @@ TEST(RecognitionTest, AnotherBetaAndPriorRescoreTheSameCosts) {
               other.task_log_odds, 1e-9);
 }
 
+TEST(RecognitionTest, TheDecisionAtAFractionIsEquationTwoOnThatPrefix) {
+  for (const test::FigureOneScene& scene : {test::FigureOneTask(), test::FigureOneMotion()}) {
+    const auto r = Recognize(scene, ReasoningParams(), 1);
+    ASSERT_TRUE(r->recognition.has_value());
+    // The whole segment: the decision itself.
+    const SegmentDecision whole = DecideAtFraction(r->decision, 1.0);
+    EXPECT_EQ(whole.decision, r->decision.decision);
+    EXPECT_EQ(whole.intended, r->decision.intended);
+    EXPECT_NEAR(whole.margin, r->decision.margin, 1e-9);
+    // Nothing watched: the prior, a tie, goes to the task.
+    const SegmentDecision none = DecideAtFraction(r->decision, 0.0);
+    EXPECT_EQ(none.decision, "task");
+    EXPECT_EQ(none.intended, r->decision.task_predicates);
+    EXPECT_NEAR(none.margin, 0.0, 1e-12);
+    // In between, what the curve says at that frame.
+    for (const double f : {0.25, 0.5, 0.75}) {
+      const SegmentDecision at = DecideAtFraction(r->decision, f);
+      EXPECT_EQ(at.decision == "task", KindAtFraction(*r->recognition, f) == HypothesisKind::kTask) << f;
+      EXPECT_EQ(at.intended.empty(), at.decision == "motion") << f;
+    }
+  }
+  // A decision that does not rest on the motion stands at every fraction.
+  const auto easy = Recognize(test::FigureOneTask(), ReasoningParams(), 1, false, true, 1, 1);
+  EXPECT_EQ(DecideAtFraction(easy->decision, 0.1).intended, easy->decision.intended);
+}
+
 TEST(RecognitionTest, AnEasyCaseHasNoCurve) {
   // The bowl's move unblocks nothing: nothing was compared by Eq. 2.
   const auto r = Recognize(test::FigureOneTask(), ReasoningParams(), 1, false, true, 1, 1);
