@@ -351,6 +351,8 @@ std::vector<SegmentRow> CollectRows(Database& db, const CommandEnv& env, int64_t
         row.task_predicates = d->second.decision.task_predicates;
         row.uncertain = d->second.decision.uncertain ? 1.0 : 0.0;
         row.unreliable = d->second.decision.unreliable ? 1.0 : 0.0;
+        if (const auto& r = d->second.decision.recognition; r && r->recognized_fraction)
+          row.recognized_fraction = *r->recognized_fraction;
       } else {
         row.stale = true;
       }
@@ -408,6 +410,7 @@ json RowJson(const SegmentRow& r) {
           {"stale", r.stale},       {"task_predicates", r.task_predicates},
           {"uncertain", std::isnan(r.uncertain) ? json(nullptr) : json(r.uncertain != 0.0)},
           {"unreliable", std::isnan(r.unreliable) ? json(nullptr) : json(r.unreliable != 0.0)},
+          {"recognized_fraction", NumberOrNull(r.recognized_fraction)},
           {"label", r.label == "-" ? json(nullptr) : json(r.label)}, {"note", r.note}};
 }
 
@@ -586,7 +589,7 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
       "find",
       "list segments matching KEY=VALUE terms (e.g. decision=motion margin<0.1 object=cracker_box; "
       "uncertain=1: decisions the measured tracking noise could flip; unreliable=1: decisions resting on a failed "
-      "planner query)",
+      "planner query; recognized_fraction>0.8: decisions the motion gave away late)",
       {{"FILTER", ArgKind::kFindTerm, false, {}, true}},
       [json_flag, run_option](CLI::App& sub, FindOptions& o) {
         sub.add_option("FILTER", o.terms,

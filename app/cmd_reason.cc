@@ -146,6 +146,40 @@ struct ExplainOptions {
 };
 
 // A cost: "0.130 m", or "none" (no path, or not planned).
+// When the motion gave the decision away (Eq. 2 on every prefix): the frame
+// and fraction from which the decided hypothesis stayed the most probable,
+// and its posterior at each quarter of the segment.
+std::string RecognitionInWords(const SegmentDecision& d) {
+  const Recognition& r = *d.recognition;
+  const bool task = d.decision == "task";
+  const HypothesisKind kind = task ? HypothesisKind::kTask : HypothesisKind::kMotion;
+  std::string name = task ? "task hypothesis" : "motion hypothesis";
+  if (task) {
+    // The task predicate that leads at the end.
+    const RecognitionCurve* best = nullptr;
+    for (const RecognitionCurve& c : r.curves)
+      if (c.kind == HypothesisKind::kTask && (!best || c.posterior.back() > best->posterior.back())) best = &c;
+    if (best) name += " (" + best->atom + ")";
+  }
+  std::ostringstream out;
+  out << "Recognition: the " << name;
+  if (r.recognized_frame) {
+    out << " became and stayed the most probable at frame " << *r.recognized_frame << ", "
+        << static_cast<int>(std::lround(100.0 * r.recognized_fraction.value_or(0.0))) << " % into the segment";
+  } else {
+    out << " was not the most probable at the segment's end";
+  }
+  const std::vector<double> posterior = r.KindPosterior(kind);
+  out << "; P(" << (task ? "task" : "motion") << " | ξ_{s→t}) =";
+  for (int quarter = 0; quarter <= 4; ++quarter) {
+    const int frame = r.start_frame + static_cast<int>(std::lround(quarter * (r.end_frame - r.start_frame) / 4.0));
+    out << (quarter == 0 ? " " : ", ") << Fixed(posterior[r.FrameIndexAtOrBefore(frame)], 2) << " at "
+        << 25 * quarter << " %";
+  }
+  out << " (Eq. 2 on " << r.frames.size() << " prefixes; C*(ξ(t)→g) from the " << r.cost_source << ").";
+  return out.str();
+}
+
 std::string Metres(double value) { return std::isfinite(value) ? Fixed(value) + " m" : "none"; }
 
 // The exact planar optimum beside a planned hypothesis's C*(s→g), and how far
@@ -225,6 +259,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
   else
     out << " (margin " << Fixed(d.margin) << ").\n";
   if (!d.reason.empty()) out << "Why: " << d.reason << "\n";
+  if (d.recognition) out << RecognitionInWords(d) << "\n";
   if (d.unreliable)
     out << "Unreliable: the decision rests on a planner query that failed, not on evidence; raise "
            "planner_iterations (--set planner_iterations=N) and reason again.\n";

@@ -30,7 +30,8 @@ bool Compare(double value, const FindTerm& t) {
 }  // namespace
 
 const std::vector<std::string>& FindNumericKeys() {
-  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale", "uncertain", "unreliable"};
+  static const std::vector<std::string> keys = {"margin", "start", "end", "length", "stale", "uncertain", "unreliable",
+                                                 "recognized_fraction"};
   return keys;
 }
 
@@ -105,6 +106,7 @@ bool Matches(const SegmentRow& row, const FindTerm& t) {
   if (t.key == "stale") return Compare(row.stale ? 1.0 : 0.0, t);
   if (t.key == "uncertain") return Compare(row.uncertain, t);
   if (t.key == "unreliable") return Compare(row.unreliable, t);
+  if (t.key == "recognized_fraction") return Compare(row.recognized_fraction, t);
   // Absent decisions and labels read as "-" (find label=- lists unlabelled segments).
   const std::string wanted = t.text.empty() ? "-" : t.text;
   if (t.key == "task") {

@@ -31,6 +31,10 @@ struct SegmentRow {
   /// (and for decisions made before motive recorded it); NaN without a
   /// decision.
   double unreliable = std::numeric_limits<double>::quiet_NaN();
+  /// How far into the segment its decision became and stayed the most
+  /// probable (Recognition::recognized_fraction, 0 to 1); NaN without a
+  /// recognition (an easy case, an unreliable decision, none computed).
+  double recognized_fraction = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> task_predicates;
   std::string label = "-";
   std::string note;

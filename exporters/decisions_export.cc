@@ -75,7 +75,8 @@ json SegmentDecisionJson(const SegmentDecision& decision, const Segment& segment
           {"reason", decision.reason},
           {"uncertain", decision.uncertain},
           {"uncertainty", decision.uncertainty},
-          {"unreliable", decision.unreliable}};
+          {"unreliable", decision.unreliable},
+          {"recognition", decision.recognition ? RecognitionJson(*decision.recognition) : json(nullptr)}};
 }
 
 json DecisionsJson(Database& db, const RunRecord& run, const std::vector<DemoRecord>& demos) {
@@ -118,7 +119,7 @@ std::string DecisionsCsv(const json& decisions) {
   static const std::vector<std::string> kSegmentColumns = {
       "run",         "method",   "demo",   "task",            "goal",    "index",    "start_frame",
       "end_frame",   "object",   "origin", "task_predicates", "blocked", "unblocks", "observed_cost",
-      "decision",    "intended", "margin", "uncertain",       "unreliable"};
+      "decision",    "intended", "margin", "uncertain",       "unreliable", "recognized_frame", "recognized_fraction"};
   static const std::vector<std::string> kHypothesisColumns = {
       "hypothesis",    "hypothesis_kind", "hypothesis_atom", "cost_from_start", "exact_cost_from_start",
       "cost_from_end", "log_likelihood",  "log_prior",       "planner_status",  "planner_failed_queries"};
@@ -148,6 +149,10 @@ std::string DecisionsCsv(const json& decisions) {
               << CsvNumber(s["observed_cost"]) << "," << s["decision"].get<std::string>() << ","
               << CsvField(Join(s["intended"], ";")) << "," << CsvNumber(s["margin"]) << "," << flag(s, "uncertain")
               << "," << flag(s, "unreliable");
+      const json recognition = s.value("recognition", json(nullptr));
+      const json none(nullptr);
+      segment << "," << CsvNumber(recognition.is_object() ? recognition.value("recognized_frame", none) : none) << ","
+              << CsvNumber(recognition.is_object() ? recognition.value("recognized_fraction", none) : none);
       if (s["hypotheses"].empty()) {
         csv << segment.str() << no_hypothesis << "\n";
         continue;

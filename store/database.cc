@@ -1088,7 +1088,7 @@ void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_rev
     for (const auto* path : {&h.path_from_start, &h.path_from_end})
       for (const auto& p : *path) paths.insert(paths.end(), {p.x(), p.y(), p.z()});
   }
-  const json evidence = {{"task_predicates", decision.task_predicates},
+  json evidence = {{"task_predicates", decision.task_predicates},
                          {"blocked", ids_of(decision.blocked)},
                          {"unblocks", ids_of(decision.unblocks)},
                          {"hypotheses", hypotheses},
@@ -1097,6 +1097,7 @@ void Database::WriteDecision(int64_t run_id, int64_t segment_id, int segment_rev
                          {"uncertain", decision.uncertain},
                          {"uncertainty", decision.uncertainty},
                          {"unreliable", decision.unreliable}};
+  if (decision.recognition) evidence["recognition"] = RecognitionJson(*decision.recognition);
   const auto path_bytes = ToBytes(paths);
   Prepared("decisions.upsert",
            "INSERT OR REPLACE INTO decisions(run_id, segment_id, segment_revision, decision, margin, "
@@ -1171,6 +1172,10 @@ std::vector<StoredDecision> Database::ReadDecisions(int64_t run_id, int64_t demo
       hypothesis.path_from_start = take(h.value("path_from_start_points", size_t{0}));
       hypothesis.path_from_end = take(h.value("path_from_end_points", size_t{0}));
       d.hypotheses.push_back(std::move(hypothesis));
+    }
+    if (const auto recognition = evidence.find("recognition"); recognition != evidence.end()) {
+      const Segment& segment = segments[static_cast<size_t>(d.segment_index)];
+      d.recognition = RecognitionFromJson(*recognition, segment.start_frame, segment.end_frame);
     }
     out.push_back(std::move(stored));
   }

@@ -20,4 +20,18 @@ nlohmann::json JsonNumberOrNull(double value);
 /// solve). Its paths are left out.
 nlohmann::json HypothesisJson(const Hypothesis& hypothesis);
 
+/// A recognition as JSON (FORMATS.md `recognition`): `frames`, `posterior`
+/// ({"task": [...], "motion": [...]}, each kind summed over its hypotheses),
+/// `recognized_frame` and `recognized_fraction` (null when never
+/// recognized); and, for readers that want more, `cost_source`,
+/// `observed_cost` per frame, `hypotheses` (per compared hypothesis: its
+/// index in the decision's hypotheses, kind, atom, cost_from_start,
+/// cost_to_go, log_likelihood and posterior per frame; infinite costs as
+/// null) and `queries` (answered, in_goal, failed, exact_searches).
+nlohmann::json RecognitionJson(const Recognition& recognition);
+
+/// The recognition RecognitionJson wrote. Throws nlohmann::json::exception
+/// (or std::invalid_argument for series of unequal lengths) on other JSON.
+Recognition RecognitionFromJson(const nlohmann::json& json, int start_frame, int end_frame);
+
 }  // namespace motive
