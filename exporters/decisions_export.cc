@@ -119,13 +119,15 @@ std::string DecisionsCsv(const json& decisions) {
   static const std::vector<std::string> kSegmentColumns = {
       "run",         "method",   "demo",   "task",            "goal",    "index",    "start_frame",
       "end_frame",   "object",   "origin", "task_predicates", "blocked", "unblocks", "observed_cost",
-      "decision",    "intended", "margin", "uncertain",       "unreliable", "recognized_frame", "recognized_fraction"};
+      "decision",    "intended", "margin", "uncertain",       "unreliable"};
   static const std::vector<std::string> kHypothesisColumns = {
       "hypothesis",    "hypothesis_kind", "hypothesis_atom", "cost_from_start", "exact_cost_from_start",
       "cost_from_end", "log_likelihood",  "log_prior",       "planner_status",  "planner_failed_queries"};
+  // The segment's, added since: after every earlier column, so that none moves.
+  static const std::vector<std::string> kLaterSegmentColumns = {"recognized_frame", "recognized_fraction"};
   std::ostringstream csv;
   std::string header;
-  for (const auto* columns : {&kSegmentColumns, &kHypothesisColumns})
+  for (const auto* columns : {&kSegmentColumns, &kHypothesisColumns, &kLaterSegmentColumns})
     for (const auto& c : *columns) header += (header.empty() ? "" : ",") + c;
   csv << header << "\n";
   const std::string no_hypothesis(kHypothesisColumns.size(), ',');  // a comma before each empty field
@@ -137,7 +139,8 @@ std::string DecisionsCsv(const json& decisions) {
                                CsvField(demo["demo"].get<std::string>()) + "," +
                                CsvField(demo["task"].get<std::string>()) + "," + CsvField(Join(demo["goal"], ";"));
     if (demo["segments"].empty()) {
-      csv << prefix << std::string(kSegmentColumns.size() - 5, ',') << no_hypothesis << "\n";
+      csv << prefix << std::string(kSegmentColumns.size() - 5, ',') << no_hypothesis
+          << std::string(kLaterSegmentColumns.size(), ',') << "\n";
       continue;
     }
     for (const auto& s : demo["segments"]) {
@@ -151,10 +154,11 @@ std::string DecisionsCsv(const json& decisions) {
               << "," << flag(s, "unreliable");
       const json recognition = s.value("recognition", json(nullptr));
       const json none(nullptr);
-      segment << "," << CsvNumber(recognition.is_object() ? recognition.value("recognized_frame", none) : none) << ","
-              << CsvNumber(recognition.is_object() ? recognition.value("recognized_fraction", none) : none);
+      const std::string later =
+          "," + CsvNumber(recognition.is_object() ? recognition.value("recognized_frame", none) : none) + "," +
+          CsvNumber(recognition.is_object() ? recognition.value("recognized_fraction", none) : none);
       if (s["hypotheses"].empty()) {
-        csv << segment.str() << no_hypothesis << "\n";
+        csv << segment.str() << no_hypothesis << later << "\n";
         continue;
       }
       int k = 0;
@@ -164,7 +168,7 @@ std::string DecisionsCsv(const json& decisions) {
             << CsvNumber(h["cost_from_start"]) << "," << CsvNumber(h.value("exact_cost_from_start", json(nullptr)))
             << "," << CsvNumber(h["cost_from_end"]) << "," << CsvNumber(h["log_likelihood"]) << ","
             << CsvNumber(h.value("log_prior", json(nullptr))) << "," << CsvField(h.value("planner_status", ""))
-            << "," << h.value("planner_failed_queries", 0) << "\n";
+            << "," << h.value("planner_failed_queries", 0) << later << "\n";
       }
     }
   }

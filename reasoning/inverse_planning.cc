@@ -61,6 +61,9 @@ const ParamTable<ReasoningParams>& ReasoningParamsTable() {
           "1: planar queries take the exact planar optimum (visibility graph) instead of RRT*");
     t.Add("recognition_stride", &ReasoningParams::recognition_stride, 0, 10000,
           "online recognition: Eq. 2 on every k-th prefix of a decided segment (0: none)");
+    t.Add("recognition_rotation_tolerance", &ReasoningParams::recognition_rotation_tolerance, 0.0, 180.0,
+          "online recognition: degrees the object may turn before a planar hypothesis's visibility graph is searched "
+          "again");
     return t;
   }();
   return table;

@@ -40,6 +40,10 @@ struct ReasoningParams {
   /// prefix of a decided segment (its end always); 0 computes none. It
   /// changes no decision.
   int recognition_stride = 1;
+  /// Online recognition, planar queries: the visibility graph of a
+  /// hypothesis is searched again only when the object's orientation moves
+  /// more than this (degrees) from the one it was searched for.
+  double recognition_rotation_tolerance = 5.0;
 
   /// log P(task) and log P(motion) from task_log_odds.
   double LogPriorTask() const;

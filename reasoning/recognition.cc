@@ -1,6 +1,7 @@
 #include "reasoning/recognition.h"
 
 #include "reasoning/motion_predicate.h"
+#include "reasoning/numeric.h"
 #include "reasoning/planning.h"
 #include "reasoning/polygon2.h"
 #include "reasoning/tracks.h"
@@ -229,6 +230,21 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
     if (base_query.planar) X_WO.translation().z() = X_WO_start.translation().z();
     return X_WO;
   };
+  // Planar queries hold an orientation while the object's stays within the
+  // tolerance of it: walking every frame of the segment, an orientation
+  // anchors the frames that follow until one turns further from it. The
+  // anchors depend on the track alone, not on the stride, so a frame's cost
+  // is the same at any stride; frames sharing an anchor share a search.
+  std::vector<Eigen::Matrix3d> held;  // per frame of the segment
+  if (base_query.planar) {
+    const double tolerance = params.recognition_rotation_tolerance * kPi / 180.0;
+    Eigen::Matrix3d anchor = pose_at(segment.start_frame).linear();
+    for (int f = segment.start_frame; f <= segment.end_frame; ++f) {
+      const Eigen::Matrix3d R = pose_at(f).linear();
+      if (Eigen::AngleAxisd(anchor.transpose() * R).angle() > tolerance) anchor = R;
+      held.push_back(anchor);
+    }
+  }
 
   std::vector<PlanningQuery> queries;
   std::vector<ExactPlanarCostToGo> fields;  // per hypothesis, planar queries
@@ -261,7 +277,8 @@ std::optional<Recognition> RecognizeSegment(const DemoEvidence& evidence, int in
                             : at_start ? 0.0
                                        : SmoothedPathLength(smoothed, segment.start_frame, frame, params.planar);
     result.observed_cost.push_back(observed);
-    const Eigen::Isometry3d X_WO = pose_at(frame);
+    Eigen::Isometry3d X_WO = pose_at(frame);
+    if (exact) X_WO.linear() = held[static_cast<size_t>(frame - segment.start_frame)];
     for (size_t i = 0; i < planned.size(); ++i) {
       const Hypothesis& h = decision.hypotheses[static_cast<size_t>(planned[i].hypothesis)];
       RecognitionCurve& curve = result.curves[i];
@@ -326,13 +343,25 @@ void ScoreRecognition(Recognition& recognition, const SegmentDecision& decision,
     for (size_t i = 0; i < recognition.curves.size(); ++i) recognition.curves[i].posterior[k] = posterior[i];
   }
 
-  // The first frame from which the decision's kind leads to the end.
+  // The first frame from which the decision's kind leads to the end: more
+  // probable than the other kind (a tie is no lead: at the start, with even
+  // prior odds, nothing is recognized yet), and at the end by the decision's
+  // own rule (a tie to the task).
   const HypothesisKind decided = decision.decision == "task" ? HypothesisKind::kTask : HypothesisKind::kMotion;
+  const auto leads = [&](size_t k) {
+    if (k + 1 == n) return recognition.LeadingKind(k) == decided;
+    double task = 0.0, motion = 0.0;
+    for (const RecognitionCurve& curve : recognition.curves)
+      (curve.kind == HypothesisKind::kTask ? task : motion) =
+          std::max(curve.kind == HypothesisKind::kTask ? task : motion, curve.posterior[k]);
+    constexpr double kTie = 1e-9;
+    return decided == HypothesisKind::kTask ? task > motion + kTie : motion > task + kTie;
+  };
   recognition.recognized_frame.reset();
   recognition.recognized_fraction.reset();
   std::optional<size_t> first;
   for (size_t k = n; k-- > 0;) {
-    if (recognition.LeadingKind(k) != decided) break;
+    if (!leads(k)) break;
     first = k;
   }
   if (first) {

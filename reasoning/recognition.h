@@ -57,7 +57,11 @@ uint64_t RecognitionQuerySeed(uint64_t run_seed, std::string_view demo_id, int s
 /// hypothesis's goal (the task region, or clear of the hulls of the
 /// decision's blocked segments). A planar query is answered by the exact
 /// planar optimum, one backward search of the visibility graph per
-/// hypothesis reused by every prefix (ExactPlanarCostToGo), and its curve
+/// hypothesis reused by every prefix (ExactPlanarCostToGo) while the object
+/// keeps its orientation to within recognition_rotation_tolerance (the
+/// orientation held is that of the last frame, walking the segment frame by
+/// frame, that turned further than the tolerance: the same at any stride),
+/// and its curve
 /// measures C*(s→g) in that model too (Hypothesis::exact_cost_from_start);
 /// a 3-D query by `plan` (RRT*), seeded by RecognitionQuerySeed, positions
 /// already in the goal costing 0 without a query. The first and the last

@@ -253,9 +253,10 @@ struct Recognition {
   /// orientation holds).
   int exact_searches = 0;
   /// The first frame from which the decision's hypothesis (the best task
-  /// predicate for "task", the motion predicate for "motion"; a tie goes to
-  /// the task, as in the decision) stays the most probable to the end;
-  /// nullopt when it never does.
+  /// predicate for "task", the motion predicate for "motion") stays the most
+  /// probable to the end: strictly (a tie, as at the start with even prior
+  /// odds, is no recognition), except at the last frame, where the
+  /// decision's own rule holds (a tie to the task); nullopt when it never does.
   std::optional<int> recognized_frame;
   /// (recognized_frame − start_frame) / (end_frame − start_frame); 0 for a
   /// one-frame segment; nullopt with recognized_frame.

@@ -208,7 +208,7 @@ TEST_F(PlannerFailureTest, TheDecisionsCsvHasOneRowPerHypothesisTheSecondTaskHyp
             "run,method,demo,task,goal,index,start_frame,end_frame,object,origin,task_predicates,blocked,unblocks,"
             "observed_cost,decision,intended,margin,uncertain,unreliable,hypothesis,hypothesis_kind,hypothesis_atom,"
             "cost_from_start,exact_cost_from_start,cost_from_end,log_likelihood,log_prior,planner_status,"
-            "planner_failed_queries");
+            "planner_failed_queries,recognized_frame,recognized_fraction");
   const auto rows = ParseCsv(csv.out);
   std::map<std::pair<std::string, int>, std::vector<std::map<std::string, std::string>>> by_segment;
   for (const auto& row : rows) by_segment[{row.at("demo"), std::stoi(row.at("index"))}].push_back(row);

@@ -142,9 +142,10 @@ TEST_F(DecisionsExport, CsvHasOneRowPerHypothesisAndTheUnreliableColumn) {
   const std::string segment = "1,ours,000001,,,0,10,20,cracker_box,automatic,cooked(tomato_soup_can);on_stove(bowl),"
                               ",,0.3,task,cooked(tomato_soup_can);on_stove(bowl),,false,true,";
   EXPECT_EQ(rows[0], segment + "0,task,on_stove(bowl),0.42,0.4,0,-1.2,0,"
-                               "from start: reached the goal region; from end: starts in the goal region,0");
-  EXPECT_EQ(rows[1], segment + "1,task,cooked(tomato_soup_can),,,,,0,not planned (no spatial goal),0");
-  EXPECT_EQ(rows[2], segment + "2,motion,,,,0,,0,from start: no path found; from end: starts in the goal region,1");
+                               "from start: reached the goal region; from end: starts in the goal region,0,,");
+  EXPECT_EQ(rows[1], segment + "1,task,cooked(tomato_soup_can),,,,,0,not planned (no spatial goal),0,,");
+  EXPECT_EQ(rows[2],
+            segment + "2,motion,,,,0,,0,from start: no path found; from end: starts in the goal region,1,,");
   EXPECT_EQ(std::count(rows[3].begin(), rows[3].end(), ','), std::count(header.begin(), header.end(), ','));
 }
 
@@ -179,6 +180,87 @@ TEST_F(DecisionsExport, DecisionsWrittenBeforeVersionThreeExportAsNotUncertain) 
     EXPECT_EQ(s["uncertain"], false);
     EXPECT_EQ(s["uncertainty"], "");
   }
+}
+
+TEST_F(DecisionsExport, TheRecognitionIsStoredWholeAndExportedAsFormatsSays) {
+  SegmentDecision d;
+  d.decision = "motion";
+  d.margin = 1.5;
+  d.observed_cost = 0.2;
+  d.task_predicates = {"in_storage(cracker_box)"};
+  Hypothesis task;
+  task.atom = "in_storage(cracker_box)";
+  task.cost_from_start = 0.3;
+  task.cost_from_end = 0.0;
+  task.log_likelihood = -1.0;
+  task.log_prior = std::log(0.5);
+  task.planner_status = "from start: reached the goal region; from end: starts in the goal region";
+  Hypothesis motion = task;
+  motion.kind = HypothesisKind::kMotion;
+  motion.atom.clear();
+  motion.cost_from_start = 0.1;
+  motion.log_likelihood = -1.0 + 1.5;
+  d.hypotheses = {task, motion};
+  Recognition r;
+  r.start_frame = 10;
+  r.end_frame = 20;
+  r.frames = {10, 15, 20};
+  r.observed_cost = {0.0, 0.1, 0.2};
+  r.cost_source = "exact planar optimum";
+  r.planner_queries = 2;
+  r.exact_searches = 2;
+  for (int h = 0; h < 2; ++h) {
+    RecognitionCurve c;
+    c.hypothesis = h;
+    c.kind = d.hypotheses[static_cast<size_t>(h)].kind;
+    c.atom = d.hypotheses[static_cast<size_t>(h)].atom;
+    c.cost_from_start = d.hypotheses[static_cast<size_t>(h)].cost_from_start;
+    c.cost_to_go = {c.cost_from_start, h == 0 ? std::numeric_limits<double>::infinity() : 0.05, 0.0};
+    c.log_likelihood = {0.0, h == 0 ? -std::numeric_limits<double>::infinity() : -0.5, h == 0 ? -1.0 : 0.5};
+    c.posterior = {0.5, h == 0 ? 0.0 : 1.0, h == 0 ? 0.18 : 0.82};
+    r.curves.push_back(c);
+  }
+  r.recognized_frame = 15;
+  r.recognized_fraction = 0.5;
+  d.recognition = r;
+  {
+    Transaction tx(*db_);
+    db_->WriteDecision(run_.id, ids_[0], 1, d, ids_);
+    tx.Commit();
+  }
+  // Read back whole: costs, scores, the frame and fraction.
+  const auto stored = db_->ReadDecisions(run_.id, demo_id_);
+  ASSERT_TRUE(stored[0].decision.recognition.has_value());
+  const Recognition& back = *stored[0].decision.recognition;
+  EXPECT_EQ(back.frames, r.frames);
+  EXPECT_EQ(back.start_frame, 10);
+  EXPECT_EQ(back.end_frame, 20);
+  EXPECT_EQ(back.observed_cost, r.observed_cost);
+  EXPECT_EQ(back.cost_source, r.cost_source);
+  ASSERT_EQ(back.curves.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.curves[i].cost_to_go, r.curves[i].cost_to_go);
+    EXPECT_EQ(back.curves[i].log_likelihood, r.curves[i].log_likelihood);
+    EXPECT_EQ(back.curves[i].posterior, r.curves[i].posterior);
+    EXPECT_EQ(back.curves[i].kind, r.curves[i].kind);
+  }
+  EXPECT_EQ(back.recognized_frame, 15);
+  EXPECT_EQ(back.recognized_fraction, 0.5);
+  EXPECT_FALSE(stored[1].decision.recognition.has_value());
+
+  // FORMATS.md: frames, posterior per kind, recognized_frame and _fraction.
+  const json j = Export();
+  const json& recognition = j["demos"][0]["segments"][0]["recognition"];
+  EXPECT_EQ(recognition["frames"], json({10, 15, 20}));
+  EXPECT_EQ(recognition["posterior"]["task"], json({0.5, 0.0, 0.18}));
+  EXPECT_EQ(recognition["posterior"]["motion"], json({0.5, 1.0, 0.82}));
+  EXPECT_EQ(recognition["recognized_frame"], 15);
+  EXPECT_EQ(recognition["recognized_fraction"], 0.5);
+  EXPECT_TRUE(recognition["hypotheses"][0]["cost_to_go"][1].is_null());  // no path: null, never ∞
+  EXPECT_TRUE(j["demos"][0]["segments"][1]["recognition"].is_null());
+  const std::string csv = DecisionsCsv(j);
+  EXPECT_NE(csv.find(",recognized_frame,recognized_fraction\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0,15,0.5\n"), std::string::npos) << csv;
 }
 
 }  // namespace

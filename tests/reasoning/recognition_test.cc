@@ -78,7 +78,8 @@ TEST(RecognitionTest, CarriedPastTheClearPlaceIntoStorageIsRecognizedAsTaskBefor
   ASSERT_TRUE(recognition.recognized_frame.has_value());
   EXPECT_LT(*recognition.recognized_frame, enters_storage);
   EXPECT_LT(*recognition.recognized_fraction, (enters_storage - 30) / 50.0);
-  EXPECT_GE(*recognition.recognized_fraction, 0.0);
+  // At the start the prior ties the hypotheses: that is no recognition yet.
+  EXPECT_GT(*recognition.recognized_fraction, 0.0);
   // Just before it arrives, the task is already clearly the more probable.
   const std::vector<double> task = recognition.KindPosterior(HypothesisKind::kTask);
   EXPECT_GT(task[static_cast<size_t>(enters_storage - 1 - 30)], 0.75);
