@@ -551,6 +551,19 @@ class OursMethod : public PlannedMethod {
     return Pooled(demo, std::move(decisions));
   }
 
+  bool DecidesOnPrefixes() const override { return true; }
+
+  /// Each decision at the chosen β and prior (RedecideSegment), then on the
+  /// prefix (DecideAtFraction: a decision without a recognition stands),
+  /// pooled as Run pools (over the demo's evidence).
+  MethodOutput RunAtFraction(const DemoCase& demo, double fraction) const override {
+    RequirePlanned(demo);
+    std::vector<SegmentDecision> decisions;
+    for (const SegmentDecision& planned : demo.ours_decisions)
+      decisions.push_back(DecideAtFraction(RedecideSegment(planned, params_), fraction));
+    return Pooled(demo, std::move(decisions));
+  }
+
  private:
   int trained_on_ = 0;
   double training_success_ = 0.0;
@@ -564,6 +577,10 @@ SegmentDecision GoalMethod::DecideSegmentAt(const DemoEvidence&, int, uint64_t, 
 
 std::vector<std::string> GoalMethod::PoolGoal(const DemoEvidence&, const std::vector<SegmentDecision>&) const {
   throw std::logic_error(name() + " does not pool segment decisions");
+}
+
+MethodOutput GoalMethod::RunAtFraction(const DemoCase&, double) const {
+  throw std::logic_error(name() + " does not decide on prefixes of a demo");
 }
 
 std::unique_ptr<GoalMethod> MakeMethod(const std::string& name, const ReasoningParams& params) {

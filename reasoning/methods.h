@@ -120,6 +120,17 @@ class GoalMethod {
   /// The goal pooled from every segment's decision (DecidesSegmentsIncrementally()).
   virtual std::vector<std::string> PoolGoal(const DemoEvidence& evidence,
                                             const std::vector<SegmentDecision>& decisions) const;
+
+  /// Whether the method says what it would have decided had the video
+  /// stopped part-way through each segment from the full demo's own
+  /// decisions (ours: Eq. 2 on the prefix, SegmentDecision::recognition),
+  /// by RunAtFraction; any other method is run on a demo cut at the prefix
+  /// (`motive eval --prefix`, PrefixCase in reasoning/evaluation.h).
+  virtual bool DecidesOnPrefixes() const { return false; }
+  /// The goal had the video of `demo` stopped after `fraction` (0 to 1) of
+  /// each segment's frames, with the decisions it made at that prefix. Only
+  /// for DecidesOnPrefixes(); throws std::logic_error otherwise.
+  virtual MethodOutput RunAtFraction(const DemoCase& demo, double fraction) const;
 };
 
 /// Any method but rnn (see MakeRnnMethod); `params` gives ours' defaults
