@@ -3,16 +3,20 @@
 // other, as a table, Markdown, JSON or CSV, and a bar chart.
 #include "app/cli.h"
 #include "app/pipeline.h"
+#include "app/progress.h"
 #include "exporters/decisions_export.h"
 #include "exporters/eval_export.h"
 #include "exporters/output_files.h"
 #include "reasoning/atoms.h"
 #include "reasoning/evaluation.h"
+#include "reasoning/parallel.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -36,6 +40,7 @@ struct EvalOptions {
   double max_missing = 0.2;
   std::vector<std::string> set;
   int jobs = 0;
+  std::string prefix;  ///< --prefix F1,F2,...; empty for none
 };
 
 std::vector<std::string> ParseMethods(const std::string& text) {
@@ -60,6 +65,27 @@ std::vector<std::string> ParseMethods(const std::string& text) {
   return ordered;
 }
 
+/// --prefix's fractions, increasing and without repeats; each must be a number in (0, 1].
+std::vector<double> ParsePrefixes(const std::string& text) {
+  std::vector<double> fractions;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t first = item.find_first_not_of(" \t");
+    const std::string value =
+        first == std::string::npos ? "" : item.substr(first, item.find_last_not_of(" \t") - first + 1);
+    char* end = nullptr;
+    const double f = value.empty() ? 0.0 : std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(f) || !(f > 0.0 && f <= 1.0))
+      throw UsageError("eval: --prefix \"" + value + "\" is not a fraction in (0, 1] (e.g. --prefix 0.25,0.5,0.75,1)");
+    fractions.push_back(f);
+  }
+  if (fractions.empty()) throw UsageError("eval: --prefix names no fraction (e.g. --prefix 0.25,0.5,0.75,1)");
+  std::sort(fractions.begin(), fractions.end());
+  fractions.erase(std::unique(fractions.begin(), fractions.end()), fractions.end());
+  return fractions;
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -67,6 +93,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 int RunEval(const EvalOptions& o, CommandEnv& env) {
   const auto started = std::chrono::steady_clock::now();
   const std::vector<std::string> methods = ParseMethods(o.methods);
+  const std::vector<double> fractions = o.prefix.empty() ? std::vector<double>{} : ParsePrefixes(o.prefix);
   RefuseProjectFileAsOutput(o.output, o.db, "eval");
   RefuseProjectFileAsOutput(o.chart, o.db, "eval");
   auto db = Database::Open(o.db, Database::Mode::kReadOnly);
@@ -126,6 +153,58 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
   options.seed = o.seed;
   options.methods = methods;
   options.jobs = jobs;
+
+  // --prefix: the demos cut at each fraction below 1 for the methods that run
+  // on a cut demo (every one but ours, which decides on the prefix from its
+  // own decisions), planned with the run's seed where such a method plans.
+  // At 1 the cut demo is the demo.
+  const auto cut_started = std::chrono::steady_clock::now();
+  bool cut_needed = false, cut_plan = false;
+  for (const std::string& m : fractions.empty() ? std::vector<std::string>{} : methods) {
+    const auto method = MakeGoalMethod(m, reasoning);
+    if (method->DecidesOnPrefixes()) continue;
+    cut_needed = true;
+    cut_plan = cut_plan || method->NeedsPlanning();
+  }
+  std::vector<std::vector<std::unique_ptr<DemoCase>>> cut_cases(fractions.size());
+  std::vector<std::pair<size_t, size_t>> to_cut;  // (fraction, demo)
+  for (size_t k = 0; k < fractions.size(); ++k) {
+    PrefixDemos prefix;
+    prefix.fraction = fractions[k];
+    if (cut_needed && fractions[k] < 1.0) {
+      cut_cases[k].resize(case_list.size());
+      for (size_t i = 0; i < case_list.size(); ++i) to_cut.emplace_back(k, i);
+    } else if (cut_needed) {
+      prefix.demos = case_list;
+    }
+    options.prefixes.push_back(std::move(prefix));
+  }
+  int cut_planner_queries = 0;
+  if (!to_cut.empty()) {
+    ProgressBar bar(cut_plan ? "cutting and planning prefixes" : "cutting prefixes",
+                    static_cast<int64_t>(to_cut.size()), progress);
+    ParallelFor(to_cut.size(), jobs, [&](size_t j) {
+      const auto [k, i] = to_cut[j];
+      const MotionGeometry geometry = MotionGeometry::Default(reasoning.swept_hull_max_poses);
+      try {
+        cut_cases[k][i] = PrefixCase(*case_list[i], fractions[k], reasoning, cut_plan, config.seed, geometry);
+      } catch (const std::exception& e) {
+        std::ostringstream what;
+        what << "demo " << case_list[i]->info.id << " cut at prefix " << fractions[k] << ": " << e.what();
+        throw CommandError(what.str());
+      }
+      bar.Advance();
+    });
+    bar.Finish();
+    for (size_t k = 0; k < fractions.size(); ++k) {
+      if (cut_cases[k].empty()) continue;
+      for (const auto& c : cut_cases[k]) {
+        options.prefixes[k].demos.push_back(c.get());
+        cut_planner_queries += c->planner_queries;
+      }
+    }
+  }
+  const double cut_seconds = Seconds(cut_started);
   const auto evaluate_started = std::chrono::steady_clock::now();
   const EvaluationResult result =
       Evaluate(case_list, options, [&](const std::string& name) { return MakeGoalMethod(name, reasoning); });
@@ -149,12 +228,15 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
                      {"no_ground_truth", no_truth},
                      {"max_missing_fraction", o.max_missing}};
     j["planner_queries"] = planner_queries;
+    if (!fractions.empty()) j["prefix"]["planner_queries"] = cut_planner_queries;
     text = j.dump(2) + "\n";
   } else if (o.format == "csv") {
     text = EvalCsv(result);
   } else {
     text = o.format == "markdown" ? EvalMarkdown(result) : EvalTable(result);
     text += left_out + "\n";
+    if (!fractions.empty())
+      text += "\n" + (o.format == "markdown" ? EvalPrefixMarkdown(result) : EvalPrefixTable(result));
     if (o.by_task) text += "\n" + EvalPerTaskTable(result);
   }
   if (o.output.empty() || o.output == "-") {
@@ -164,15 +246,21 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
     *env.err << "wrote " << o.output << "\n";
   }
   if (o.format == "csv" || o.format == "json") *env.err << left_out << "\n";
+  if (o.format == "csv") *env.err << EvalPrefixNote(result);
   if (!o.chart.empty()) {
     WriteEvalChart(result, o.chart, o.force);
     *env.err << "wrote " << o.chart << "\n";
   }
+  std::ostringstream cut_timing;
+  if (!to_cut.empty())
+    cut_timing << std::fixed << std::setprecision(1) << cut_seconds << " s cutting " << to_cut.size()
+               << " prefix demos"
+               << (cut_plan ? " with " + std::to_string(cut_planner_queries) + " planner queries" : "") << ", ";
   std::ostringstream timing;
   timing << std::fixed << std::setprecision(1) << "eval: " << demos.size() << " demos, " << methods.size()
          << " methods, " << o.splits << " splits in " << Seconds(started) << " s (" << prepare_seconds
          << " s preparing" << (plan ? " and " + std::to_string(planner_queries) + " planner queries" : "") << ", "
-         << evaluate_seconds << " s training and testing; " << jobs << " threads)";
+         << cut_timing.str() << evaluate_seconds << " s training and testing; " << jobs << " threads)";
   *env.err << timing.str() << "\n";
   return 0;
 }
@@ -200,6 +288,9 @@ void DeclareEvalOptions(CLI::App& sub, EvalOptions& o) {
       ->capture_default_str();
   sub.add_option("--set", o.set, "a reasoning parameter, repeatable (e.g. planner_iterations=300)");
   sub.add_option("--jobs", o.jobs, "threads (default: all cores)")->check(InRange(1, 256));
+  sub.add_option("--prefix", o.prefix,
+                 "also score every method with each segment seen only up to these fractions of its frames "
+                 "(comma-separated, in (0, 1], e.g. 0.25,0.5,0.75,1)");
 }
 
 }  // namespace

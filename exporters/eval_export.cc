@@ -64,6 +64,17 @@ std::string Aligned(const std::vector<std::vector<std::string>>& rows) {
   return out.str();
 }
 
+/// A prefix fraction as given: its shortest decimal form ("0.25", "1").
+std::string FractionText(double fraction) {
+  std::ostringstream out;
+  out << std::setprecision(6) << fraction;
+  return out.str();
+}
+
+const char* const kPrefixTitle =
+    "with each segment seen only up to a fraction of its frames (--prefix; trained on full demos); mean ± std over "
+    "splits";
+
 std::string Summary(const EvaluationResult& r) {
   return std::to_string(r.splits) + " split" + (r.splits == 1 ? "" : "s") + " of the tasks (seed " +
          std::to_string(r.seed) + "): " + std::to_string(r.train_tasks) + " for training, " +
@@ -102,9 +113,31 @@ json EvalJson(const EvaluationResult& r) {
   }
   json splits = json::array();
   for (const TaskSplit& s : r.task_splits) splits.push_back({{"train", s.train_tasks}, {"test", s.test_tasks}});
-  return {{"format", "motive.eval/1"}, {"splits", r.splits},         {"train_tasks", r.train_tasks},
-          {"test_tasks", r.test_tasks}, {"seed", r.seed},            {"demos", r.demos},
-          {"methods", methods},         {"task_splits", splits}};
+  json j = {{"format", "motive.eval/1"}, {"splits", r.splits},         {"train_tasks", r.train_tasks},
+            {"test_tasks", r.test_tasks}, {"seed", r.seed},            {"demos", r.demos},
+            {"methods", methods},         {"task_splits", splits}};
+  if (r.prefix_fractions.empty()) return j;
+  json prefix = {{"fractions", r.prefix_fractions}, {"methods", json::object()}};
+  for (const MethodEvaluation& m : r.methods) {
+    json per_fraction = json::array();
+    for (const PrefixScores& p : m.prefixes) {
+      json entry = {{"fraction", p.fraction}};
+      entry.update(ScoresJson(p.mean));
+      entry["std"] = ScoresJson(p.std);
+      entry["per_split"] = json::array();
+      for (const GoalScores& s : p.per_split) entry["per_split"].push_back(ScoresJson(s));
+      per_fraction.push_back(std::move(entry));
+    }
+    prefix["methods"][m.method] = std::move(per_fraction);
+    if (m.decides_on_prefixes) {
+      const std::optional<double> median = Median(m.recognized_fractions);
+      prefix[m.method + "_median_recognized_fraction"] = median ? json(*median) : json(nullptr);
+      prefix["recognized_segments"] = m.recognized_fractions.size();
+      prefix["unrecognized_segments"] = m.unrecognized_segments;
+    }
+  }
+  j["prefix"] = std::move(prefix);
+  return j;
 }
 
 std::string EvalTable(const EvaluationResult& r) {
@@ -135,13 +168,26 @@ std::string EvalMarkdown(const EvaluationResult& r) {
 }
 
 std::string EvalCsv(const EvaluationResult& r) {
+  const bool prefixes = !r.prefix_fractions.empty();
   std::ostringstream out;
-  out << "method,precision,recall,f1,f1_blk,success,precision_std,recall_std,f1_std,f1_blk_std,success_std\n";
+  out << "method,precision,recall,f1,f1_blk,success,precision_std,recall_std,f1_std,f1_blk_std,success_std"
+      << (prefixes ? ",prefix" : "") << "\n";
   out << std::setprecision(6);
+  const auto row = [&](const std::string& method, const GoalScores& mean, const GoalScores& std) {
+    out << method << "," << mean.precision << "," << mean.recall << "," << mean.f1 << "," << mean.f1_blk << ","
+        << mean.success << "," << std.precision << "," << std.recall << "," << std.f1 << "," << std.f1_blk << ","
+        << std.success;
+  };
   for (const MethodEvaluation& m : r.methods) {
-    out << m.method << "," << m.mean.precision << "," << m.mean.recall << "," << m.mean.f1 << "," << m.mean.f1_blk
-        << "," << m.mean.success << "," << m.std.precision << "," << m.std.recall << "," << m.std.f1 << ","
-        << m.std.f1_blk << "," << m.std.success << "\n";
+    row(m.method, m.mean, m.std);
+    out << (prefixes ? "," : "") << "\n";
+  }
+  for (size_t k = 0; k < r.prefix_fractions.size(); ++k) {
+    for (const MethodEvaluation& m : r.methods) {
+      if (k >= m.prefixes.size()) continue;
+      row(m.method, m.prefixes[k].mean, m.prefixes[k].std);
+      out << "," << FractionText(m.prefixes[k].fraction) << "\n";
+    }
   }
   return out.str();
 }
@@ -162,12 +208,78 @@ std::string EvalPerTaskTable(const EvaluationResult& r) {
   return "success / F1_blk per task (over the splits that tested it)\n" + Aligned(rows);
 }
 
+std::string EvalPrefixNote(const EvaluationResult& r) {
+  std::ostringstream out;
+  for (const MethodEvaluation& m : r.methods) {
+    if (!m.decides_on_prefixes) continue;
+    const std::optional<double> median = Median(m.recognized_fractions);
+    const size_t n = m.recognized_fractions.size();
+    if (median) {
+      out << MethodDisplayName(m.method) << ": median recognized_fraction " << Fixed(*median) << " over " << n
+          << " test decision" << (n == 1 ? "" : "s")
+          << " with a recognition (every split's test demos, each with its split's parameters)";
+      if (m.unrecognized_segments > 0)
+        out << "; " << m.unrecognized_segments << " more never recognized";
+      out << "\n";
+    } else if (m.unrecognized_segments > 0) {
+      out << MethodDisplayName(m.method) << ": none of the " << m.unrecognized_segments
+          << " test decisions with a recognition is ever recognized\n";
+    } else {
+      out << MethodDisplayName(m.method)
+          << ": no test decision has a recognition (recognition_stride = 0, or only easy cases), so it decides at "
+             "every prefix as on the full demo\n";
+    }
+  }
+  return out.str();
+}
+
+std::string EvalPrefixTable(const EvaluationResult& r) {
+  if (r.prefix_fractions.empty()) return "";
+  std::vector<std::vector<std::string>> rows = {{"prefix", "method", "F1_blk", "Succ."}};
+  for (size_t k = 0; k < r.prefix_fractions.size(); ++k)
+    for (const MethodEvaluation& m : r.methods)
+      if (k < m.prefixes.size())
+        rows.push_back({FractionText(m.prefixes[k].fraction), MethodDisplayName(m.method),
+                        MeanStd(m.prefixes[k].mean.f1_blk, m.prefixes[k].std.f1_blk),
+                        MeanStd(m.prefixes[k].mean.success, m.prefixes[k].std.success)});
+  return std::string("F1_blk and success ") + kPrefixTitle + "\n" + Aligned(rows) + EvalPrefixNote(r);
+}
+
+std::string EvalPrefixMarkdown(const EvaluationResult& r) {
+  if (r.prefix_fractions.empty()) return "";
+  std::ostringstream out;
+  out << "| prefix | method | F1_blk | Succ. |\n| --- | --- | --- | --- |\n";
+  for (size_t k = 0; k < r.prefix_fractions.size(); ++k)
+    for (const MethodEvaluation& m : r.methods)
+      if (k < m.prefixes.size())
+        out << "| " << FractionText(m.prefixes[k].fraction) << " | " << MethodDisplayName(m.method) << " | "
+            << MeanStd(m.prefixes[k].mean.f1_blk, m.prefixes[k].std.f1_blk) << " | "
+            << MeanStd(m.prefixes[k].mean.success, m.prefixes[k].std.success) << " |\n";
+  out << "\nF1_blk and success " << kPrefixTitle << ".\n";
+  const std::string note = EvalPrefixNote(r);
+  if (!note.empty()) out << "\n" << note;
+  return out.str();
+}
+
+cv::Scalar MethodColour(const std::string& method) {
+  // BGR, apart from the bars' blue and orange.
+  if (method == "final-state") return cv::Scalar(127, 127, 127);     // grey
+  if (method == "task-predicates") return cv::Scalar(44, 160, 44);   // green
+  if (method == "rnn") return cv::Scalar(189, 103, 148);             // purple
+  if (method == "dgm") return cv::Scalar(75, 86, 140);               // brown
+  if (method == "ours-no-motion") return cv::Scalar(194, 119, 227);  // pink
+  if (method == "ours") return cv::Scalar(40, 39, 214);              // red
+  return cv::Scalar(0, 0, 0);
+}
+
 cv::Mat DrawEvalChart(const EvaluationResult& r, std::vector<cv::Rect>* text_boxes) {
   // The title and the legend have bands of their own above the plot, so that
   // the values written over the highest bars (1.00) stay clear of the legend.
   const int width = 900, height = 540;
   const int left = 80, right = 30, top = 84, bottom = 90;
-  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const bool prefix_panel = !r.prefix_fractions.empty();
+  const int panel_height = 380;  // below the bars, with prefixes
+  cv::Mat image(height + (prefix_panel ? panel_height : 0), width, CV_8UC3, cv::Scalar(255, 255, 255));
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
   const cv::Scalar colours[2] = {cv::Scalar(180, 119, 31), cv::Scalar(14, 127, 255)};  // BGR: blue, orange
   const int plot_w = width - left - right, plot_h = height - top - bottom;
@@ -223,6 +335,75 @@ cv::Mat DrawEvalChart(const EvaluationResult& r, std::vector<cv::Rect>* text_box
     cv::rectangle(image, cv::Point(x, 44), cv::Point(x + 16, 56), colours[k], cv::FILLED);
     if (text_boxes != nullptr) text_boxes->emplace_back(x, 44, 17, 13);
     put(names[k], {x + 22, 56}, 0.45);
+  }
+  if (!prefix_panel) return image;
+
+  // Success against the prefix fraction: the fraction on x (0 to 1), one
+  // line per method through its prefixes, in the method's colour; the legend
+  // is laid out left to right in a band of its own, wrapping when full.
+  const int panel_top = height;
+  put("Success with each segment seen up to a fraction of its frames (mean over splits)", {left, panel_top + 30}, 0.6);
+  int legend_x = left, legend_y = panel_top + 44;
+  for (const MethodEvaluation& m : r.methods) {
+    const std::string name = MethodDisplayName(m.method);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(name, font, 0.45, 1, &baseline);
+    if (legend_x + 22 + size.width > width - right) {
+      legend_x = left;
+      legend_y += 20;
+    }
+    cv::rectangle(image, cv::Point(legend_x, legend_y), cv::Point(legend_x + 16, legend_y + 12), MethodColour(m.method),
+                  cv::FILLED);
+    if (text_boxes != nullptr) text_boxes->emplace_back(legend_x, legend_y, 17, 13);
+    put(name, {legend_x + 22, legend_y + 12}, 0.45);
+    legend_x += 22 + size.width + 24;
+  }
+  const int p_top = legend_y + 36, p_bottom = panel_top + panel_height - 60;
+  const int p_h = p_bottom - p_top;
+  const auto py_of = [&](double v) {
+    return p_top + static_cast<int>(std::lround((1.0 - std::clamp(v, 0.0, 1.0)) * p_h));
+  };
+  const auto px_of = [&](double f) { return left + static_cast<int>(std::lround(std::clamp(f, 0.0, 1.0) * plot_w)); };
+  for (int k = 0; k <= 5; ++k) {
+    const double v = k / 5.0;
+    cv::line(image, {left, py_of(v)}, {left + plot_w, py_of(v)}, grey, 1);
+    put(Fixed(v, 1), {left - 40, py_of(v) + 5}, 0.45);
+  }
+  for (int k = 0; k <= 4; ++k) {
+    const double f = k / 4.0;
+    cv::line(image, {px_of(f), p_bottom}, {px_of(f), p_bottom + 4}, black, 1);
+    const std::string tick = Fixed(f);
+    int baseline = 0;
+    const cv::Size size = cv::getTextSize(tick, font, 0.45, 1, &baseline);
+    put(tick, {px_of(f) - size.width / 2, p_bottom + 22}, 0.45);
+  }
+  cv::line(image, {left, p_top}, {left, p_bottom}, black, 1);
+  cv::line(image, {left, p_bottom}, {left + plot_w, p_bottom}, black, 1);
+  const std::string x_label = "prefix (fraction of each segment's frames seen)";
+  int x_label_baseline = 0;
+  const cv::Size x_label_size = cv::getTextSize(x_label, font, 0.55, 1, &x_label_baseline);
+  put(x_label, {left + (plot_w - x_label_size.width) / 2, p_bottom + 48}, 0.55);
+  // The legend takes at most four rows, so that the y label (160 high) fits beside the plot.
+  cv::Mat p_label(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(p_label, "success (0-1)", {10, 17}, font, 0.55, black, 1, cv::LINE_AA);
+  cv::Mat p_rotated;
+  cv::rotate(p_label, p_rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const cv::Rect p_y_label(12, (p_top + p_bottom) / 2 - 80, p_rotated.cols, p_rotated.rows);
+  p_rotated.copyTo(image(p_y_label));
+  if (text_boxes != nullptr) text_boxes->push_back(p_y_label);
+  // The first methods widest, so that a line another one covers still shows at its edges.
+  const int n_methods = static_cast<int>(r.methods.size());
+  for (int i = 0; i < n_methods; ++i) {
+    const MethodEvaluation& m = r.methods[static_cast<size_t>(i)];
+    const int thickness = 2 + (n_methods - 1 - i);
+    const cv::Scalar colour = MethodColour(m.method);
+    for (size_t k = 0; k < m.prefixes.size(); ++k) {
+      const cv::Point point(px_of(m.prefixes[k].fraction), py_of(m.prefixes[k].mean.success));
+      if (k > 0)
+        cv::line(image, {px_of(m.prefixes[k - 1].fraction), py_of(m.prefixes[k - 1].mean.success)}, point, colour,
+                 thickness, cv::LINE_AA);
+      cv::circle(image, point, thickness + 2, colour, cv::FILLED, cv::LINE_AA);
+    }
   }
   return image;
 }

@@ -98,8 +98,10 @@ EvaluationResult Evaluate(const std::vector<const DemoCase*>& demos, const Evalu
         if (k > 0 || cut_demos[job.method]) continue;
         for (const SegmentDecision& d : out.decisions) {
           if (!d.recognition) continue;
-          if (d.recognition->recognized_fraction) job.recognized_fractions.push_back(*d.recognition->recognized_fraction);
-          else ++job.unrecognized;
+          if (d.recognition->recognized_fraction)
+            job.recognized_fractions.push_back(*d.recognition->recognized_fraction);
+          else
+            ++job.unrecognized;
         }
       }
       job.prefix_scores.push_back(MeanScores(prefix_scores));

@@ -39,7 +39,8 @@ std::unique_ptr<DemoCase> FigureOneCase(bool clearing, uint64_t noise_seed, cons
   const test::FigureOneScene scene =
       clearing ? test::FigureOneMotion(0.003, noise_seed) : test::FigureOneTask(0.003, noise_seed);
   const MotionGeometry geometry = test::AxisAlignedGeometry();
-  auto demo = PrepareCase(Kitchen(), Info(clearing, id, task), scene.tracks, scene.segments, ReasoningParams(), geometry);
+  auto demo =
+      PrepareCase(Kitchen(), Info(clearing, id, task), scene.tracks, scene.segments, ReasoningParams(), geometry);
   PlanCosts(*demo, ReasoningParams(), 1, geometry, test::ExactCostOracle{});
   return demo;
 }
@@ -81,14 +82,16 @@ TEST(EvalPrefixTest, ACutObjectIsSeenToStopAtTheCutUntilItsNextSegment) {
   test::Drop(box, 44, 45);  // no pose at the cut: the last one before it is held
   box.rejected.push_back({60, test::PoseAt(1.0, 1.0), 0.9, "far"});
   box.rejected.push_back({10, test::PoseAt(1.0, 1.0), 0.9, "far"});
-  const ObjectTrack bowl = test::CarryTrack(test::kBowl, n, test::PoseAt(0.60, 0.48), test::PoseAt(0.12, 0.48), 160, 190);
+  const ObjectTrack bowl =
+      test::CarryTrack(test::kBowl, n, test::PoseAt(0.60, 0.48), test::PoseAt(0.12, 0.48), 160, 190);
   const DemoTracks tracks = test::Tracks(n, {box, bowl});
   const std::vector<Segment> segments = {test::MakeSegment(test::kCrackerBox, 120, 150),
                                          test::MakeSegment(test::kCrackerBox, 30, 80),
                                          test::MakeSegment(test::kBowl, 160, 190)};
   const DemoTracks cut = PrefixTracks(tracks, segments, 0.3);
   const ObjectTrack& b = *cut.Find(test::kCrackerBox);
-  for (int f = 0; f <= 43; ++f) ExpectSameSample(b.samples[f], box.samples[f], "before the cut, frame " + std::to_string(f));
+  for (int f = 0; f <= 43; ++f)
+    ExpectSameSample(b.samples[f], box.samples[f], "before the cut, frame " + std::to_string(f));
   EXPECT_FALSE(b.samples[44].known());  // missing up to the cut, as seen
   EXPECT_FALSE(b.samples[45].known());
   for (int f = 46; f < 120; ++f) ExpectSameSample(b.samples[f], box.samples[43], "held, frame " + std::to_string(f));
@@ -100,7 +103,8 @@ TEST(EvalPrefixTest, ACutObjectIsSeenToStopAtTheCutUntilItsNextSegment) {
   EXPECT_EQ(b.rejected[0].frame, 10);
   const ObjectTrack& w = *cut.Find(test::kBowl);
   for (int f = 0; f <= 169; ++f) ExpectSameSample(w.samples[f], bowl.samples[f], "bowl frame " + std::to_string(f));
-  for (int f = 170; f < n; ++f) ExpectSameSample(w.samples[f], bowl.samples[169], "bowl held, frame " + std::to_string(f));
+  for (int f = 170; f < n; ++f)
+    ExpectSameSample(w.samples[f], bowl.samples[169], "bowl held, frame " + std::to_string(f));
   // The box carried deep into storage is, at 0.3 of its move, not there yet.
   EXPECT_LT(b.samples[100].X_WO.translation().y(), 0.55);
 }
@@ -177,7 +181,8 @@ EvaluationResult EvaluateWithPrefixes(const std::vector<std::unique_ptr<DemoCase
   options.methods = kMethods;
   options.jobs = jobs;
   for (size_t k = 0; k < fractions.size(); ++k) options.prefixes.push_back({fractions[k], Pointers(cut[k])});
-  return Evaluate(Pointers(demos), options, [](const std::string& name) { return MakeMethod(name, ReasoningParams()); });
+  return Evaluate(Pointers(demos), options,
+                  [](const std::string& name) { return MakeMethod(name, ReasoningParams()); });
 }
 
 void ExpectSameScores(const GoalScores& a, const GoalScores& b, const std::string& what) {
