@@ -25,6 +25,13 @@ OverlayLayers ParseLayers(const std::string& text, const std::string& command) {
   }
 }
 
+/// The help of --layers: every layer's name (OverlayLayers::Names).
+std::string LayersHelp() {
+  std::string names;
+  for (const std::string& name : OverlayLayers::Names()) names += (names.empty() ? "" : ", ") + name;
+  return "what to draw, comma-separated: " + names + "; or all, or none";
+}
+
 /// Refuses (a usage error) an output whose name does not end in `extension` (".png"); `what` is "picture" or "video".
 void RequireExtension(const std::string& path, const std::string& extension, const std::string& what,
                       const std::string& command) {
@@ -167,10 +174,7 @@ void DeclareRenderOptions(CLI::App& sub, RenderOptions& o) {
   sub.add_option("-o,--output", o.output, "the picture (.png)")->required();
   sub.add_option("--run", o.run,
                  "the run whose decisions are drawn (default: the newest complete run with decisions for the demo)");
-  sub.add_option("--layers", o.layers,
-                 "what to draw, comma-separated: regions, trajectories, hulls, paths, poses, rejected, labels, "
-                 "timeline; or all, or none")
-      ->capture_default_str();
+  sub.add_option("--layers", o.layers, LayersHelp())->capture_default_str();
   sub.add_flag("--force", o.force, "overwrite an existing picture");
 }
 
@@ -194,10 +198,7 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
   v->add_option("--run", o->run,
                 "the run whose decisions are drawn (default: for each demo, the newest complete run with decisions "
                 "for it)");
-  v->add_option("--layers", o->layers,
-                "what to draw, comma-separated: regions, trajectories, hulls, paths, poses, rejected, labels, "
-                 "timeline; or all, or none")
-      ->capture_default_str();
+  v->add_option("--layers", o->layers, LayersHelp())->capture_default_str();
   v->add_option("--codec", o->codec, "avc1 (H.264), mp4v (MPEG-4), or auto: avc1 where available")
       ->check(CLI::IsMember({"auto", "avc1", "mp4v"}))
       ->capture_default_str();

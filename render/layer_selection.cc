@@ -8,7 +8,7 @@ namespace motive {
 
 const std::vector<std::string>& OverlayLayers::Names() {
   static const std::vector<std::string> names = {"regions", "trajectories", "hulls",  "paths",
-                                                 "poses",   "rejected",     "labels", "timeline"};
+                                                 "poses",   "rejected",     "labels", "timeline", "recognition"};
   return names;
 }
 
@@ -23,6 +23,7 @@ bool* LayerFlag(OverlayLayers& layers, const std::string& name) {
   if (name == "rejected") return &layers.rejected;
   if (name == "labels") return &layers.labels;
   if (name == "timeline") return &layers.timeline;
+  if (name == "recognition") return &layers.recognition;
   return nullptr;
 }
 

@@ -22,6 +22,12 @@ struct OverlayLayers {
   bool rejected = true;
   bool labels = true;        ///< object names, the segment's decision, a header line
   bool timeline = true;      ///< the strip along the bottom: segments by decision, frame, atoms
+  /// Online intent recognition (SegmentDecision::recognition): under the
+  /// timeline, per hypothesis of the frame's segment a bar as long as its
+  /// posterior at the frame; in an explanation's panel, the plot of the task
+  /// and motion posteriors over the segment's frames. Takes no room in a
+  /// demo none of whose decisions has a recognition.
+  bool recognition = true;
 
   /// Every layer name, in drawing order.
   static const std::vector<std::string>& Names();

@@ -9,6 +9,7 @@
 #include "render/overlay_marks.h"
 #include "render/overlay_strokes.h"
 #include "render/label_placer.h"
+#include "render/overlay_recognition.h"
 #include "render/overlay_timeline.h"
 #include "render/overlay_trajectories.h"
 #include "render/text_sprites.h"
@@ -90,6 +91,8 @@ struct OverlayPainter::State {
   std::vector<RegionOutline> outlines;
   std::vector<RejectedMark> rejected_marks;  ///< every track's, in frame order
   OverlayTimeline timeline;
+  RecognitionStrip recognition_strip;  ///< empty when the layer is off or no decision has a recognition
+  std::optional<cv::Rect> recognition_plot;  ///< where the last explanation drew its plot
   // The region outlines as drawn over a clear layer, while the camera is fixed.
   OverlaySprite outline_sprite;
   bool outline_sprite_valid = false;
@@ -143,7 +146,9 @@ struct OverlayPainter::State {
                  bool outlined);
   /// The explanation's numbers of segment `segment_index` in a panel beside `picture` (to its right, dark, as
   /// high as the picture or the text), into `out`: the picture itself is left whole.
-  void PutNumbersBeside(int segment_index, const cv::Mat& picture, cv::Mat& out) const;
+  /// With the recognition layer and a decision that has a recognition, its plot under the numbers
+  /// (recognition_plot says where).
+  void PutNumbersBeside(int segment_index, const cv::Mat& picture, cv::Mat& out);
   std::vector<int> FocusAt(int frame) const;
 };
 
@@ -174,8 +179,11 @@ void OverlayPainter::State::Precompute() {
   std::vector<int> rejected_frames;
   if (options.layers.rejected)
     for (const RejectedMark& mark : rejected_marks) rejected_frames.push_back(mark.frame);
+  if (options.layers.recognition)
+    recognition_strip = RecognitionStrip(width, height, sizes, demo.segments, decision_of);
+  // The timeline goes over the recognition's strip.
   timeline = OverlayTimeline(width, height, sizes, demo.tracks.num_frames, demo.segments, decision_of, rejected_frames,
-                             demo.evidence.timeline);
+                             demo.evidence.timeline, recognition_strip.strip_height());
 }
 
 void OverlayPainter::State::DrawOutlines(int frame, OverlayLayer& layer) {
@@ -457,7 +465,7 @@ void OverlayPainter::State::PlaceText(OverlayLayer& layer, const std::string& la
   text.Draw(layer, label, cv::Point(box->x + pad, box->y + pad + size.height), font, color, outlined);
 }
 
-void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::Mat& out) const {
+void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::Mat& out) {
   const Segment& s = demo.segments[static_cast<size_t>(i)];
   const SegmentDecision* d = decision_of[static_cast<size_t>(i)];
   struct Line {
@@ -490,6 +498,14 @@ void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::
                        HypothesisColor(h.kind)});
     }
     lines.push_back({"decision: " + d->decision + "  margin " + Number(d->margin, 3), DecisionColor(d->decision)});
+    if (options.layers.recognition && d->recognition) {
+      const Recognition& r = *d->recognition;
+      lines.push_back({r.recognized_frame ? "recognized at frame " + std::to_string(*r.recognized_frame) + " (" +
+                                                Number(100.0 * r.recognized_fraction.value_or(0.0), 0) +
+                                                "% of the motion)"
+                                          : std::string("never recognized before the end"),
+                       plain});
+    }
   }
   if (i < static_cast<int>(demo.labels.size()) && !demo.labels[static_cast<size_t>(i)].empty())
     lines.push_back({"label: " + demo.labels[static_cast<size_t>(i)], plain});
@@ -500,8 +516,18 @@ void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::
   int widest = 0;
   for (const Line& l : lines) widest = std::max(widest, cv::getTextSize(l.text, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width);
   const int margin = std::max(4, static_cast<int>(std::lround(6 * sizes.scale)));
-  const int panel_width = widest + 2 * margin;
-  const int rows = std::max(picture.rows, line_height * static_cast<int>(lines.size()) + 2 * margin);
+  const int text_bottom = line_height * static_cast<int>(lines.size()) + 2 * margin;
+  // The recognition's plot under the numbers, as wide as they are (or as it needs).
+  recognition_plot.reset();
+  const Recognition* recognition =
+      options.layers.recognition && d != nullptr && d->recognition && !d->recognition->frames.empty()
+          ? &*d->recognition
+          : nullptr;
+  cv::Size plot_size(0, 0);
+  if (recognition != nullptr) plot_size = RecognitionPlot::PreferredSize(widest, picture.rows, sizes);
+  const int panel_width = std::max(widest, plot_size.width) + 2 * margin;
+  const int plot_top = text_bottom + line_height / 2;
+  const int rows = std::max(picture.rows, recognition != nullptr ? plot_top + plot_size.height + margin : text_bottom);
   out.create(rows, picture.cols + panel_width, CV_8UC3);
   out.setTo(cv::Scalar(38, 38, 38));
   picture.copyTo(out(cv::Rect(0, 0, picture.cols, picture.rows)));
@@ -510,6 +536,11 @@ void OverlayPainter::State::PutNumbersBeside(int i, const cv::Mat& picture, cv::
     cv::putText(out, l.text, cv::Point(picture.cols + margin, y - 3), cv::FONT_HERSHEY_SIMPLEX, font,
                 cv::Scalar(l.color[0], l.color[1], l.color[2]), 1, cv::LINE_AA);
     y += line_height;
+  }
+  if (recognition != nullptr) {
+    const cv::Rect area(picture.cols + margin, plot_top, plot_size.width, plot_size.height);
+    RecognitionPlot(*recognition, area, sizes).Draw(out);
+    recognition_plot = area;
   }
 }
 
@@ -554,6 +585,7 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
   if (layers.labels) placer.Reserve(HeaderAt(frame).box);
   if (layers.timeline)
     for (const cv::Rect& area : timeline.Areas(frame)) placer.Reserve(area);
+  if (!recognition_strip.empty()) placer.Reserve(recognition_strip.Area());
   if (gl_layer && NeedsGlLayer(focus)) PutGlLayer(frame, focus, layer);
   const CameraFrame& camera = demo.camera.At(frame);
   if (layers.regions) DrawOutlines(frame, layer);
@@ -573,6 +605,8 @@ void OverlayPainter::State::DrawOverlay(int frame, const std::vector<int>& focus
                 font, RegionColor(outline.name), true);
     }
   if (layers.timeline) timeline.Draw(frame, layer, text);
+  // An explanation shows its segment's final posteriors: the decision its whole motion led to.
+  recognition_strip.Draw(frame, focus, full_segment >= 0, layer, text);
   if (layers.labels) DrawLabels(frame, focus, layer);
 }
 
@@ -706,6 +740,8 @@ int OverlayPainter::KeyFrame(int segment_index) const {
   return state_->demo.segments.at(static_cast<size_t>(segment_index)).start_frame;
 }
 const LabelPlacer& OverlayPainter::labels() const { return state_->placer; }
+const RecognitionStrip& OverlayPainter::recognition_strip() const { return state_->recognition_strip; }
+std::optional<cv::Rect> OverlayPainter::recognition_plot() const { return state_->recognition_plot; }
 int OverlayPainter::num_frames() const { return state_->demo.tracks.num_frames; }
 int OverlayPainter::width() const { return state_->width; }
 int OverlayPainter::height() const { return state_->height; }

@@ -22,11 +22,13 @@
 #include "render/layer_selection.h"
 #include "render/overlay_gl.h"
 #include "render/overlay_layer.h"
+#include "render/overlay_recognition.h"
 #include "render/scene_renderer.h"
 
 #include <opencv2/core.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -117,13 +119,22 @@ class OverlayPainter {
   /// log P(ξ|g) of Eq. 2, decision, margin) in a panel beside it, to its
   /// right, so that the panel hides nothing of the scene: `image_bgr` is the
   /// picture's height (or the panel's, when taller) and wider than the
-  /// picture by the panel. Throws std::out_of_range for an unknown segment.
+  /// picture by the panel. With the recognition layer, a decision that has a
+  /// recognition gets its plot (RecognitionPlot) in the panel under the
+  /// numbers, and the strip under the timeline shows its final posteriors.
+  /// Throws std::out_of_range for an unknown segment.
   void DrawExplanation(int segment_index, const cv::Mat* background, cv::Mat& image_bgr);
 
   /// Where the text of the last frame drawn went, and the areas it was kept
   /// off (the header, the timeline and its atoms): no label overlaps another
   /// or a reserved area.
   const LabelPlacer& labels() const;
+  /// The recognition's strip under the timeline (empty when the layer is off
+  /// or no decision of the demo has a recognition): where its bars go.
+  const RecognitionStrip& recognition_strip() const;
+  /// Where the last DrawExplanation drew the recognition's plot in its
+  /// picture; nullopt when it drew none (no recognition, or the layer off).
+  std::optional<cv::Rect> recognition_plot() const;
 
   /// The frame an explanation is drawn at: the segment's start frame.
   int KeyFrame(int segment_index) const;

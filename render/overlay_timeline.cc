@@ -14,7 +14,7 @@ namespace motive {
 OverlayTimeline::OverlayTimeline(int width, int height, const OverlayScale& scale, int num_frames,
                                  const std::vector<Segment>& segments,
                                  const std::vector<const SegmentDecision*>& decision_of,
-                                 const std::vector<int>& rejected_frames, const PredicateTimeline& atoms)
+                                 const std::vector<int>& rejected_frames, const PredicateTimeline& atoms, int below)
     : width_(width), height_(height), num_frames_(num_frames), scale_(scale) {
   for (int f = 1; f < static_cast<int>(atoms.atoms.size()); ++f) {
     const auto& before = atoms.atoms[static_cast<size_t>(f - 1)];
@@ -23,6 +23,7 @@ OverlayTimeline::OverlayTimeline(int width, int height, const OverlayScale& scal
   }
 
   strip_height_ = std::max(16, static_cast<int>(std::lround(0.13 * height)));
+  top_ = height - std::max(0, below) - strip_height_;
   cv::Mat strip(strip_height_, width, CV_8UC3, cv::Scalar(35, 35, 35));
   const int margin = std::max(2, static_cast<int>(std::lround(6 * scale.scale)));
   x0_ = margin;
@@ -103,8 +104,8 @@ int OverlayTimeline::AtomLine() const {
 }
 
 std::vector<cv::Rect> OverlayTimeline::Areas(int frame) const {
-  std::vector<cv::Rect> areas = {cv::Rect(0, height_ - strip_height_, width_, strip_height_)};
-  int y = height_ - strip_height_ - 4;
+  std::vector<cv::Rect> areas = {cv::Rect(0, top_, width_, strip_height_)};
+  int y = top_ - 4;
   for (const Onset* onset : Recent(frame)) {
     int baseline = 0;
     const cv::Size size = cv::getTextSize(OnsetText(*onset), cv::FONT_HERSHEY_SIMPLEX, AtomFont(), 1, &baseline);
@@ -115,7 +116,7 @@ std::vector<cv::Rect> OverlayTimeline::Areas(int frame) const {
 }
 
 void OverlayTimeline::Draw(int frame, OverlayLayer& layer, TextSprites& text) const {
-  const cv::Rect rect(0, height_ - strip_height_, width_, strip_height_);
+  const cv::Rect rect(0, top_, width_, strip_height_);
   cv::Mat roi = layer.pixels()(rect);
   if (layer.IsClear(rect))
     strip_over_clear_.copyTo(roi);
@@ -133,7 +134,7 @@ void OverlayTimeline::Draw(int frame, OverlayLayer& layer, TextSprites& text) co
            std::max(1, static_cast<int>(std::lround(2 * scale_.scale))));
   // The newest atoms that became true, just above the strip.
   const double font = AtomFont();
-  int y = height_ - strip_height_ - 4;
+  int y = top_ - 4;
   const std::vector<const Onset*> shown = Recent(frame);
   for (size_t k = 0; k < shown.size(); ++k, y -= AtomLine())
     text.Draw(layer, OnsetText(*shown[k]), cv::Point(4, y), font,

@@ -1,4 +1,5 @@
-// The timeline strip along the bottom of an overlay: the segments in lanes,
+// The timeline strip along the bottom of an overlay (over the recognition's
+// strip, when there is one): the segments in lanes,
 // coloured by decision with their object's colour on top, the rejected
 // observations as red ticks (drawn once); per frame the atoms that became
 // true so far as white ticks, the frame's cursor, and the newest atoms
@@ -25,10 +26,11 @@ class OverlayTimeline {
   /// Builds the strip `width` wide at the bottom of a picture `height` high
   /// for a demo of `num_frames` frames: `decision_of` per segment (null
   /// without one), `rejected_frames` the frames with a rejected observation
-  /// (empty: no ticks), `atoms` the predicate timeline.
+  /// (empty: no ticks), `atoms` the predicate timeline; `below` rows under
+  /// the strip are left to what is drawn under it (the recognition's strip).
   OverlayTimeline(int width, int height, const OverlayScale& scale, int num_frames,
                   const std::vector<Segment>& segments, const std::vector<const SegmentDecision*>& decision_of,
-                  const std::vector<int>& rejected_frames, const PredicateTimeline& atoms);
+                  const std::vector<int>& rejected_frames, const PredicateTimeline& atoms, int below = 0);
 
   /// Draws the strip at frame `frame` over `layer`, the newest atoms with `text`.
   void Draw(int frame, OverlayLayer& layer, TextSprites& text) const;
@@ -55,7 +57,7 @@ class OverlayTimeline {
   std::vector<Onset> onsets_;  ///< atoms becoming true, in frame order
   cv::Mat opaque_strip_;       ///< without the frame-dependent marks, with alpha, for the layer
   cv::Mat strip_over_clear_;   ///< the same as drawn over a clear layer (premultiplied, 80 %)
-  int strip_height_ = 0, x0_ = 0, x1_ = 0, tick_y0_ = 0;
+  int strip_height_ = 0, top_ = 0, x0_ = 0, x1_ = 0, tick_y0_ = 0;  ///< top_: the strip's first row
 };
 
 }  // namespace motive

@@ -146,6 +146,40 @@ OverlayDemo TinyDemoWithARejection() {
   return WithEvidence(std::move(demo));  // of the changed track
 }
 
+// The bowl's segment (0, frames 5-20, decided "motion") as recognized
+// online: every third frame, the task hypothesis leads at first and the
+// motion hypothesis from frame 11 on.
+Recognition TheBowlsRecognition() {
+  Recognition r;
+  r.start_frame = 5;
+  r.end_frame = 20;
+  r.frames = {5, 8, 11, 14, 17, 20};
+  r.observed_cost = {0.0, 0.06, 0.12, 0.18, 0.24, 0.29};
+  r.cost_source = "exact planar optimum";
+  RecognitionCurve task;
+  task.hypothesis = 0;
+  task.kind = HypothesisKind::kTask;
+  task.atom = "in_workspace(bowl)";
+  task.posterior = {0.70, 0.55, 0.40, 0.25, 0.15, 0.10};
+  RecognitionCurve motion;
+  motion.hypothesis = 1;
+  motion.kind = HypothesisKind::kMotion;
+  for (double p : task.posterior) motion.posterior.push_back(1.0 - p);
+  for (RecognitionCurve* curve : {&task, &motion}) {
+    curve->cost_to_go.assign(r.frames.size(), 0.1);
+    curve->log_likelihood.assign(r.frames.size(), -1.0);
+  }
+  r.curves = {task, motion};
+  r.recognized_frame = 11;
+  r.recognized_fraction = 0.4;
+  return r;
+}
+
+OverlayDemo WithTheBowlsRecognition(OverlayDemo demo) {
+  demo.decisions[0].recognition = TheBowlsRecognition();
+  return demo;
+}
+
 // A video frame stand-in: a smooth gradient, nothing like the overlay colours.
 cv::Mat Background() {
   cv::Mat image(kHeight, kWidth, CV_8UC3);
@@ -238,7 +272,7 @@ TEST(Overlay, EveryLayerDrawsSomething) {
   for (const std::string& layer : OverlayLayers::Names()) {
     OverlayOptions options;
     options.layers = OverlayLayers::Parse(layer);
-    OverlayPainter painter(TinyDemoWithARejection(), options);
+    OverlayPainter painter(WithTheBowlsRecognition(TinyDemoWithARejection()), options);
     cv::Mat image;
     painter.DrawFrame(12, &background, image);
     EXPECT_GT(DifferingFraction(image, background, 10), 0.001) << layer;
@@ -269,7 +303,10 @@ TEST(Overlay, PathsAreDrawnWhereTheMotionHypothesisGoes) {
 }
 
 TEST(Overlay, LayersParse) {
-  EXPECT_EQ(OverlayLayers::Parse("all").ToString(), "regions,trajectories,hulls,paths,poses,rejected,labels,timeline");
+  EXPECT_EQ(OverlayLayers::Parse("all").ToString(),
+            "regions,trajectories,hulls,paths,poses,rejected,labels,timeline,recognition");
+  EXPECT_TRUE(OverlayLayers{}.recognition);
+  EXPECT_FALSE(OverlayLayers::Parse("timeline").recognition);
   EXPECT_EQ(OverlayLayers{}.ToString(), OverlayLayers::Parse("all").ToString());
   EXPECT_FALSE(OverlayLayers::Parse("regions").rejected);
   EXPECT_TRUE(OverlayLayers::Parse("rejected").rejected);
@@ -543,21 +580,26 @@ namespace {
 // Labels never overlap each other, the header or the timeline and its atoms,
 // in any frame (the box reaches storage, under the region's name, at the end).
 TEST(OverlayLabels, NoLabelOverlapsAnotherOrTheTimelineInAnyFrame) {
-  OverlayPainter painter(TinyDemoWithARejection());
   const cv::Mat background = Background();
-  for (int f = 0; f < painter.num_frames(); ++f) {
-    cv::Mat image;
-    painter.DrawFrame(f, &background, image);
-    const LabelPlacer& labels = painter.labels();
-    ASSERT_GE(labels.reserved().size(), 2u) << "frame " << f << ": the header and the timeline";
-    // Region names and the two objects' names, at least, find a place.
-    EXPECT_GE(labels.placed().size(), 4u) << "frame " << f;
-    const auto& placed = labels.placed();
-    for (size_t i = 0; i < placed.size(); ++i) {
-      for (const cv::Rect& r : labels.reserved())
-        EXPECT_EQ((placed[i] & r).area(), 0) << "frame " << f << ": label " << placed[i] << " over " << r;
-      for (size_t j = i + 1; j < placed.size(); ++j)
-        EXPECT_EQ((placed[i] & placed[j]).area(), 0) << "frame " << f << ": " << placed[i] << " and " << placed[j];
+  for (const bool recognized : {false, true}) {
+    SCOPED_TRACE(recognized ? "with the recognition's strip" : "without a recognition");
+    OverlayPainter painter(recognized ? WithTheBowlsRecognition(TinyDemoWithARejection()) : TinyDemoWithARejection());
+    ASSERT_EQ(painter.recognition_strip().empty(), !recognized);
+    for (int f = 0; f < painter.num_frames(); ++f) {
+      cv::Mat image;
+      painter.DrawFrame(f, &background, image);
+      const LabelPlacer& labels = painter.labels();
+      ASSERT_GE(labels.reserved().size(), recognized ? 3u : 2u)
+          << "frame " << f << ": the header, the timeline (and the recognition's strip)";
+      // Region names and the two objects' names, at least, find a place.
+      EXPECT_GE(labels.placed().size(), 4u) << "frame " << f;
+      const auto& placed = labels.placed();
+      for (size_t i = 0; i < placed.size(); ++i) {
+        for (const cv::Rect& r : labels.reserved())
+          EXPECT_EQ((placed[i] & r).area(), 0) << "frame " << f << ": label " << placed[i] << " over " << r;
+        for (size_t j = i + 1; j < placed.size(); ++j)
+          EXPECT_EQ((placed[i] & placed[j]).area(), 0) << "frame " << f << ": " << placed[i] << " and " << placed[j];
+      }
     }
   }
 }
@@ -583,6 +625,291 @@ TEST(OverlayExplanation, TheNumbersAreBesideThePictureNotOverIt) {
   cv::cvtColor(image(under_header), a, cv::COLOR_BGR2GRAY);
   cv::cvtColor(frame(under_header), b, cv::COLOR_BGR2GRAY);
   EXPECT_LT(cv::norm(a, b, cv::NORM_L1) / under_header.area(), 40.0);
+}
+
+}  // namespace
+}  // namespace motive
+
+namespace motive {
+namespace {
+
+// Pixels of `rect` in `image` within `within` of `color` (BGR).
+int PixelsOfColor(const cv::Mat& image, const cv::Rect& rect, const cv::Scalar& color, double within = 12.0) {
+  int found = 0;
+  const cv::Rect inside = rect & cv::Rect(0, 0, image.cols, image.rows);
+  for (int v = inside.y; v < inside.y + inside.height; ++v)
+    for (int u = inside.x; u < inside.x + inside.width; ++u)
+      if (cv::norm(cv::Vec3d(image.at<cv::Vec3b>(v, u)) - cv::Vec3d(color[0], color[1], color[2])) < within) ++found;
+  return found;
+}
+
+const cv::Scalar kTaskColor = DecisionColor("task");
+const cv::Scalar kMotionColor = DecisionColor("motion");
+
+// Frame 12 of the bowl's motion: the last recognized frame at or before it
+// is 11, where the task hypothesis has 0.40 and the motion hypothesis 0.60.
+// Each gets a bar that long in its decision's colour, named, in the strip at
+// the very bottom, under the timeline.
+TEST(OverlayRecognition, TheStripShowsEachHypothesisPosteriorAtTheFrameInItsColour) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("timeline,recognition");
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()), options);
+  const RecognitionStrip& strip = painter.recognition_strip();
+  ASSERT_FALSE(strip.empty());
+  EXPECT_EQ(strip.Area().y + strip.Area().height, kHeight);
+  EXPECT_LT(strip.Area().height, kHeight / 10);
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(12, &background, image);
+  // The timeline sits right over the strip.
+  bool timeline_over_strip = false;
+  for (const cv::Rect& r : painter.labels().reserved())
+    timeline_over_strip = timeline_over_strip || (r.width == kWidth && r.y + r.height == strip.Area().y);
+  EXPECT_TRUE(timeline_over_strip) << "the timeline is not right over the recognition's strip";
+
+  const std::vector<RecognitionStrip::Bar> bars = strip.Bars(12, {0});
+  ASSERT_EQ(bars.size(), 2u);
+  EXPECT_EQ(bars[0].kind, HypothesisKind::kTask);
+  EXPECT_EQ(bars[1].kind, HypothesisKind::kMotion);
+  EXPECT_DOUBLE_EQ(bars[0].posterior, 0.40);
+  EXPECT_DOUBLE_EQ(bars[1].posterior, 0.60);
+  EXPECT_EQ(bars[0].label, "in_workspace(bowl)");
+  EXPECT_EQ(bars[1].label, "clear the way");
+  EXPECT_EQ(bars[0].value, "0.40");
+  EXPECT_EQ(bars[1].value, "0.60");
+  EXPECT_EQ((bars[0].cell & bars[1].cell).area(), 0);
+  for (size_t b = 0; b < bars.size(); ++b) {
+    const RecognitionStrip::Bar& bar = bars[b];
+    const cv::Scalar color = b == 0 ? kTaskColor : kMotionColor;
+    const cv::Scalar other = b == 0 ? kMotionColor : kTaskColor;
+    EXPECT_TRUE((bar.cell & strip.Area()) == bar.cell);
+    EXPECT_NEAR(bar.filled.width, bar.posterior * bar.cell.width, 1.0);
+    // The filled part is the kind's colour (but where the name is written over it) ...
+    EXPECT_GT(PixelsOfColor(image, bar.filled, color), bar.filled.area() / 2) << b;
+    EXPECT_EQ(PixelsOfColor(image, bar.filled, other), 0) << b;
+    // ... and the rest of the bar is not.
+    const cv::Rect rest(bar.filled.br().x + 1, bar.cell.y, bar.cell.br().x - bar.filled.br().x - 1, bar.cell.height);
+    EXPECT_EQ(PixelsOfColor(image, rest, color), 0) << b;
+  }
+  // The motion leads: its bar is longer.
+  EXPECT_GT(PixelsOfColor(image, strip.Area(), kMotionColor), PixelsOfColor(image, strip.Area(), kTaskColor));
+  // Frame 5 (the start) has the task ahead instead, frame 20 (the end) the final values.
+  EXPECT_DOUBLE_EQ(strip.Bars(5, {0})[0].posterior, 0.70);
+  EXPECT_DOUBLE_EQ(strip.Bars(20, {0})[1].posterior, 0.90);
+  cv::Mat start;
+  painter.DrawFrame(5, &background, start);
+  EXPECT_GT(PixelsOfColor(start, strip.Area(), kTaskColor), PixelsOfColor(start, strip.Area(), kMotionColor));
+}
+
+// Frames outside the recognized segment (before it, between the segments,
+// in the box's segment, whose decision has no recognition) leave the strip
+// empty: its background only, no bar in either colour.
+TEST(OverlayRecognition, FramesOutsideARecognizedSegmentDrawNoBars) {
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("recognition");
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()), options);
+  const RecognitionStrip& strip = painter.recognition_strip();
+  ASSERT_FALSE(strip.empty());
+  const cv::Mat background = Background();
+  cv::Mat empty_strip;
+  for (int f : {0, 4, 21, 24, 30, 39}) {
+    cv::Mat image;
+    painter.DrawFrame(f, &background, image);
+    EXPECT_EQ(PixelsOfColor(image, strip.Area(), kTaskColor, 40.0), 0) << "frame " << f;
+    EXPECT_EQ(PixelsOfColor(image, strip.Area(), kMotionColor, 40.0), 0) << "frame " << f;
+    // Above the strip nothing is drawn; the strip itself is the same on every such frame.
+    EXPECT_EQ(cv::norm(image(cv::Rect(0, 0, kWidth, strip.Area().y)), background(cv::Rect(0, 0, kWidth, strip.Area().y)),
+                       cv::NORM_INF),
+              0.0)
+        << "frame " << f;
+    if (empty_strip.empty())
+      empty_strip = image(strip.Area()).clone();
+    else
+      EXPECT_EQ(cv::norm(image(strip.Area()), empty_strip, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+  EXPECT_TRUE(strip.Bars(30, {1}).empty());
+  EXPECT_EQ(strip.Bars(12, {0, 1}).size(), 2u);
+}
+
+// Without any recognition in the demo the strip takes no room: every picture
+// is the one drawn without the layer. With one, turning the layer off gives
+// the pictures of the demo without it.
+TEST(OverlayRecognition, TheLayerTakesNoRoomWithoutARecognitionAndTurnsOff) {
+  OverlayOptions off;
+  off.layers = OverlayLayers::Parse("regions,trajectories,hulls,paths,poses,rejected,labels,timeline");
+  OverlayPainter plain(TinyDemo());
+  OverlayPainter plain_off(TinyDemo(), off);
+  OverlayPainter recognized_off(WithTheBowlsRecognition(TinyDemo()), off);
+  OverlayPainter recognized(WithTheBowlsRecognition(TinyDemo()));
+  EXPECT_TRUE(plain.recognition_strip().empty());
+  EXPECT_TRUE(recognized_off.recognition_strip().empty());
+  const cv::Mat background = Background();
+  for (int f : {2, 12, 30}) {
+    cv::Mat a, b, c;
+    plain.DrawFrame(f, &background, a);
+    plain_off.DrawFrame(f, &background, b);
+    recognized_off.DrawFrame(f, &background, c);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "frame " << f;
+    EXPECT_EQ(cv::norm(a, c, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+  cv::Mat a, c;
+  plain.DrawExplanation(0, &background, a);
+  EXPECT_FALSE(plain.recognition_plot());
+  recognized_off.DrawExplanation(0, &background, c);
+  EXPECT_FALSE(recognized_off.recognition_plot());
+  ASSERT_EQ(a.size(), c.size());
+  EXPECT_EQ(cv::norm(a, c, cv::NORM_INF), 0.0);
+  // On, the recognized demo's pictures differ (the strip at least).
+  cv::Mat d;
+  recognized.DrawFrame(12, &background, d);
+  plain.DrawFrame(12, &background, a);
+  EXPECT_GT(DifferingFraction(a, d, 10), 0.01);
+}
+
+// The explanation of the recognized segment has the plot under its numbers:
+// the task and motion posteriors as lines in their colours where the
+// recognition puts them, the recognized frame marked, the labels apart.
+TEST(OverlayRecognition, TheExplanationPlotsThePosteriorsOverTheSegmentsFrames) {
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()));
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawExplanation(0, &background, image);
+  const std::optional<cv::Rect> area = painter.recognition_plot();
+  ASSERT_TRUE(area);
+  EXPECT_GE(area->x, kWidth) << "the plot is not in the panel beside the picture";
+  EXPECT_TRUE((*area & cv::Rect(0, 0, image.cols, image.rows)) == *area);
+  const Recognition recognition = TheBowlsRecognition();
+  OverlayScale scale;
+  scale.scale = kHeight / 480.0;
+  const RecognitionPlot plot(recognition, *area, scale);
+  EXPECT_TRUE((plot.axes() & *area) == plot.axes());
+  EXPECT_GE(plot.axes().width, 100);
+  EXPECT_GE(plot.axes().height, 40);
+  EXPECT_EQ(plot.X(5), plot.axes().x);
+  EXPECT_EQ(plot.X(20), plot.axes().x + plot.axes().width - 1);
+  // Between the recognized frames the lines pass midway: at frame 9.5 (8 and 11) task is 0.475, motion 0.525.
+  for (const auto& [frame, task] : std::vector<std::pair<int, double>>{{5, 0.70}, {14, 0.25}, {17, 0.15}}) {
+    const int x = plot.X(frame);
+    const cv::Rect at_task(x - 2, plot.Y(task) - 2, 5, 5), at_motion(x - 2, plot.Y(1.0 - task) - 2, 5, 5);
+    EXPECT_GE(PixelsOfColor(image, at_task, kTaskColor, 40.0), 2) << "no task line at frame " << frame;
+    EXPECT_GE(PixelsOfColor(image, at_motion, kMotionColor, 40.0), 2) << "no motion line at frame " << frame;
+    EXPECT_EQ(PixelsOfColor(image, at_task, kMotionColor, 40.0), 0) << frame;
+  }
+  // The recognized frame's mark: a dashed light line through the axes' height.
+  const int mark_x = plot.X(11);
+  int light = 0;
+  for (int y = plot.axes().y + 2; y < plot.axes().y + plot.axes().height - 2; ++y) {
+    const cv::Vec3b px = image.at<cv::Vec3b>(y, mark_x);
+    if (px[0] > 200 && px[1] > 200 && px[2] > 200) ++light;
+  }
+  EXPECT_GE(light, plot.axes().height / 4) << "no mark at the recognized frame";
+  // The labels (y ticks, the axis's name, the frames, "frame", "recognized", the kinds) and none over another.
+  cv::Mat again = image.clone();
+  again(*area).setTo(image.at<cv::Vec3b>(area->y, area->x));  // the panel's background
+  plot.Draw(again);
+  EXPECT_EQ(cv::norm(again, image, cv::NORM_INF), 0.0) << "the plot is not drawn where recognition_plot says";
+  const std::vector<cv::Rect>& boxes = plot.label_boxes();
+  EXPECT_EQ(boxes.size(), 11u);
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    EXPECT_TRUE((boxes[i] & *area) == boxes[i]) << boxes[i];
+    EXPECT_EQ((boxes[i] & plot.axes()).area(), 0) << boxes[i];
+    for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_EQ((boxes[i] & boxes[j]).area(), 0) << boxes[i] << boxes[j];
+  }
+  // The explanation's strip shows the decision's final posteriors.
+  const std::vector<RecognitionStrip::Bar> bars = painter.recognition_strip().Bars(5, {0}, true);
+  ASSERT_EQ(bars.size(), 2u);
+  EXPECT_DOUBLE_EQ(bars[1].posterior, 0.90);
+  EXPECT_GT(PixelsOfColor(image, bars[1].filled, kMotionColor), bars[1].filled.area() / 2);
+}
+
+// A decision without a recognition (the box's: an easy case) gets no plot
+// and its panel is the one drawn without any recognition in the demo.
+TEST(OverlayRecognition, ADecisionWithoutARecognitionGetsNoPlot) {
+  OverlayPainter recognized(WithTheBowlsRecognition(TinyDemo()));
+  OverlayPainter plain(TinyDemo());
+  const cv::Mat background = Background();
+  cv::Mat a, b;
+  recognized.DrawExplanation(1, &background, a);
+  EXPECT_FALSE(recognized.recognition_plot());
+  plain.DrawExplanation(1, &background, b);
+  ASSERT_EQ(a.size(), b.size());
+  const cv::Rect panel(kWidth, 0, a.cols - kWidth, a.rows);
+  EXPECT_EQ(cv::norm(a(panel), b(panel), cv::NORM_INF), 0.0);
+  // Its strip is empty.
+  EXPECT_TRUE(recognized.recognition_strip().Bars(30, {1}, true).empty());
+  EXPECT_EQ(PixelsOfColor(a, recognized.recognition_strip().Area(), kTaskColor, 40.0), 0);
+  // The plot went with the explanation that had it.
+  recognized.DrawExplanation(0, &background, a);
+  EXPECT_TRUE(recognized.recognition_plot());
+  recognized.DrawExplanation(1, &background, a);
+  EXPECT_FALSE(recognized.recognition_plot());
+}
+
+// Many hypotheses with long names: every bar keeps to its cell, names are
+// shortened to fit (or left out), never written over another's bar.
+TEST(OverlayRecognition, LongNamesAreShortenedToTheirBars) {
+  OverlayDemo demo = WithTheBowlsRecognition(TinyDemo());
+  Recognition& r = *demo.decisions[0].recognition;
+  RecognitionCurve task = r.curves[0];
+  r.curves.clear();
+  for (int k = 0; k < 4; ++k) {
+    task.atom = "on_top_of_the_shelf_" + std::to_string(k) + "(bowl)";
+    for (double& p : task.posterior) p = 0.1;
+    r.curves.push_back(task);
+  }
+  RecognitionCurve motion = TheBowlsRecognition().curves[1];
+  for (double& p : motion.posterior) p = 0.6;
+  r.curves.push_back(motion);
+  OverlayPainter painter(demo);
+  const std::vector<RecognitionStrip::Bar> bars = painter.recognition_strip().Bars(12, {0});
+  ASSERT_EQ(bars.size(), 5u);
+  const double font = OverlayScale{kHeight / 480.0}.FontScale(0.34);
+  for (size_t i = 0; i < bars.size(); ++i) {
+    int baseline = 0;
+    const std::string written = bars[i].value.empty() ? bars[i].label : bars[i].label + " " + bars[i].value;
+    EXPECT_LE(cv::getTextSize(written, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width, bars[i].cell.width)
+        << written;
+    for (size_t j = i + 1; j < bars.size(); ++j) EXPECT_EQ((bars[i].cell & bars[j].cell).area(), 0);
+  }
+  EXPECT_THAT(bars[0].label, ::testing::EndsWith(".."));
+  // A kind's colour stays its own: the plot sums the four task curves (0.4).
+  EXPECT_NEAR(r.KindPosterior(HypothesisKind::kTask)[2], 0.4, 1e-12);
+  cv::Mat image;
+  const cv::Mat background = Background();
+  painter.DrawExplanation(0, &background, image);
+  ASSERT_TRUE(painter.recognition_plot());
+}
+
+// The strip is drawn within the layer's spans, as the rest of the overlay.
+TEST(OverlayRecognition, TheLayerIsWhatDrawFrameLaysOverTheVideo) {
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()));
+  const cv::Mat background = Background();
+  OverlayLayer layer;
+  for (int f : {0, 5, 12, 20, 21, 30}) {
+    painter.DrawLayer(f, layer);
+    ASSERT_TRUE(layer.TransparentOutsideSpans()) << "frame " << f;
+    cv::Mat composited = background.clone();
+    layer.CompositeOver(composited);
+    cv::Mat drawn;
+    painter.DrawFrame(f, &background, drawn);
+    ASSERT_EQ(cv::norm(composited, drawn, cv::NORM_INF), 0.0) << "frame " << f;
+  }
+}
+
+TEST(OverlayGolden, RecognizedFrameOverVideoFrame) {
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()));
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(12, &background, image);
+  ExpectMatchesGolden(image, "overlay_frame12_recognition.png");
+}
+
+TEST(OverlayGolden, RecognizedExplanation) {
+  OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()));
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawExplanation(0, &background, image);
+  ExpectMatchesGolden(image, "overlay_explain0_recognition.png");
 }
 
 }  // namespace
