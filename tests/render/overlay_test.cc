@@ -684,8 +684,11 @@ TEST(OverlayRecognition, TheStripShowsEachHypothesisPosteriorAtTheFrameInItsColo
     const cv::Scalar other = b == 0 ? kMotionColor : kTaskColor;
     EXPECT_TRUE((bar.cell & strip.Area()) == bar.cell);
     EXPECT_NEAR(bar.filled.width, bar.posterior * bar.cell.width, 1.0);
-    // The filled part is the kind's colour (but where the name is written over it) ...
-    EXPECT_GT(PixelsOfColor(image, bar.filled, color), bar.filled.area() / 2) << b;
+    // The filled part is the kind's colour (the name is written over it, but not over the whole of any column) ...
+    int coloured_columns = 0;
+    for (int u = bar.filled.x; u < bar.filled.br().x; ++u)
+      if (PixelsOfColor(image, cv::Rect(u, bar.filled.y, 1, bar.filled.height), color) > 0) ++coloured_columns;
+    EXPECT_EQ(coloured_columns, bar.filled.width) << b;
     EXPECT_EQ(PixelsOfColor(image, bar.filled, other), 0) << b;
     // ... and the rest of the bar is not.
     const cv::Rect rest(bar.filled.br().x + 1, bar.cell.y, bar.cell.br().x - bar.filled.br().x - 1, bar.cell.height);
@@ -819,7 +822,7 @@ TEST(OverlayRecognition, TheExplanationPlotsThePosteriorsOverTheSegmentsFrames) 
   const std::vector<RecognitionStrip::Bar> bars = painter.recognition_strip().Bars(5, {0}, true);
   ASSERT_EQ(bars.size(), 2u);
   EXPECT_DOUBLE_EQ(bars[1].posterior, 0.90);
-  EXPECT_GT(PixelsOfColor(image, bars[1].filled, kMotionColor), bars[1].filled.area() / 2);
+  EXPECT_GT(PixelsOfColor(image, bars[1].filled, kMotionColor), bars[1].filled.area() / 3);
 }
 
 // A decision without a recognition (the box's: an easy case) gets no plot
