@@ -150,9 +150,10 @@ void RecognitionStrip::Draw(int frame, const std::vector<int>& focus, bool final
   const std::vector<Bar> bars = Bars(frame, focus, final_values);
   if (bars.empty()) return;
   cv::Mat& pixels = layer.pixels();
-  // Whose segment: its object's colour along the top of its bars.
+  // Whose segment, when the strip shows several: its object's colour along the top of its bars.
   const int edge = std::max(1, static_cast<int>(std::lround(0.06 * strip_height_)));
-  for (size_t b = 0; b < bars.size();) {
+  const bool several = bars.front().segment != bars.back().segment;
+  for (size_t b = 0; several && b < bars.size();) {
     size_t e = b;
     while (e < bars.size() && bars[e].segment == bars[b].segment) ++e;
     const int x0 = bars[b].cell.x, x1 = bars[e - 1].cell.br().x - 1;

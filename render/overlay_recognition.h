@@ -30,7 +30,8 @@ std::string RecognitionCurveName(const RecognitionCurve& curve);
 /// demo without any is drawn as before); per frame it shows, for each segment
 /// the frame lies in that has one, a bar per compared hypothesis whose length
 /// is the hypothesis's posterior at the frame, in its kind's colour, with its
-/// name and value. Other frames show the empty strip.
+/// name and value (and, when several segments share the strip, their
+/// objects' colours along the top). Other frames show the empty strip.
 class RecognitionStrip {
  public:
   /// One hypothesis's bar at a frame.

@@ -883,6 +883,44 @@ TEST(OverlayRecognition, LongNamesAreShortenedToTheirBars) {
   ASSERT_TRUE(painter.recognition_plot());
 }
 
+// Two recognized segments at once share the strip: each its half, its
+// object's colour along the top of its bars.
+TEST(OverlayRecognition, OverlappingSegmentsShareTheStrip) {
+  OverlayDemo demo = WithTheBowlsRecognition(TinyDemo());
+  demo.segments[1].start_frame = 15;
+  Recognition box = TheBowlsRecognition();
+  box.start_frame = 15;
+  box.end_frame = 36;
+  box.frames = {15, 18, 24, 30, 33, 36};
+  box.curves[0].atom = "in_storage(box)";
+  box.recognized_frame.reset();
+  box.recognized_fraction.reset();
+  demo.decisions[1].recognition = box;
+  demo = WithEvidence(std::move(demo));
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("recognition");
+  OverlayPainter painter(demo, options);
+  const RecognitionStrip& strip = painter.recognition_strip();
+  const std::vector<RecognitionStrip::Bar> bars = strip.Bars(18, {0, 1});
+  ASSERT_EQ(bars.size(), 4u);
+  EXPECT_EQ(bars[0].segment, 0);
+  EXPECT_EQ(bars[2].segment, 1);
+  EXPECT_LT(bars[1].cell.br().x, kWidth / 2);
+  EXPECT_GT(bars[2].cell.x, kWidth / 2);
+  EXPECT_DOUBLE_EQ(bars[0].posterior, 0.15);  // the bowl's at frame 17
+  EXPECT_DOUBLE_EQ(bars[2].posterior, 0.55);  // the box's at frame 18
+  const cv::Mat background = Background();
+  cv::Mat image;
+  painter.DrawFrame(18, &background, image);
+  const cv::Rect top_row(0, strip.Area().y + 1, kWidth, 1);
+  EXPECT_GT(PixelsOfColor(image, top_row & cv::Rect(0, 0, kWidth / 2, kHeight), ObjectColor(1)), kWidth / 4);
+  EXPECT_GT(PixelsOfColor(image, top_row & cv::Rect(kWidth / 2, 0, kWidth / 2, kHeight), ObjectColor(2)), kWidth / 4);
+  // Alone (frame 12), a segment has the whole strip and no edge.
+  painter.DrawFrame(12, &background, image);
+  EXPECT_GT(strip.Bars(12, {0})[1].cell.br().x, kWidth * 3 / 4);
+  EXPECT_EQ(PixelsOfColor(image, top_row, ObjectColor(1)), 0);
+}
+
 // The strip is drawn within the layer's spans, as the rest of the overlay.
 TEST(OverlayRecognition, TheLayerIsWhatDrawFrameLaysOverTheVideo) {
   OverlayPainter painter(WithTheBowlsRecognition(TinyDemo()));
