@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace motive {
 
@@ -43,6 +44,7 @@ double PosteriorAt(const RecognitionCurve& curve, size_t k) {
 
 // `text` shortened from its end (with "..") to at most `width` pixels; empty when not even two characters fit.
 std::string Shortened(const std::string& text, double font, int width) {
+  if (width <= 0) return "";
   if (TextSize(text, font).width <= width) return text;
   for (size_t keep = text.size() - 1; keep >= 2; --keep) {
     const std::string shorter = text.substr(0, keep) + "..";

@@ -87,7 +87,7 @@ class RecognitionStrip {
 /// above it, every label placed clear of the others (LabelPlacer).
 class RecognitionPlot {
  public:
-  /// The plot of `recognition` laid out in `area` of the picture.
+  /// The plot of `recognition` (kept by reference: it must outlive the plot) laid out in `area` of the picture.
   RecognitionPlot(const Recognition& recognition, cv::Rect area, const OverlayScale& scale);
 
   /// The size a plot wants `width` pixels wide, at `scale`.
