@@ -5,11 +5,14 @@
 # measured in the same script, alternating, the median of 3 runs each.
 # Then the prefix queries behind the curves and the median recognized
 # fraction, from the decisions export.
-#   bench/recognition_bench.sh [BUILD_DIR] [WORK_DIR]
+#   bench/recognition_bench.sh [BUILD_DIR] [WORK_DIR] [IMPORT_OPTION...]
+# IMPORT_OPTIONs go to `motive import` (e.g. --poses csv, for a WORK_DIR
+# whose kitchen/ was generated with tracker noise).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
+shift $(( $# < 2 ? $# : 2 ))
 rm -f "$work/recognition_base.db"*
-"$motive" import "$work/kitchen" --db "$work/recognition_base.db" >/dev/null 2>&1
+"$motive" import "$work/kitchen" --db "$work/recognition_base.db" "$@" >/dev/null 2>&1
 run() {  # stride → seconds
   rm -f "$work/recognition.db"*
   cp "$work/recognition_base.db" "$work/recognition.db"
