@@ -519,12 +519,15 @@ int Parse(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr
 
 }  // namespace
 
+void AddMergeCommands(std::vector<CommandSpec>& table);  // app/cmd_merge.cc: merge
+
 const std::vector<CommandSpec>& CommandTable() {
   static const std::vector<CommandSpec> table = [] {
     std::vector<CommandSpec> t;
     AddSamplesCommands(t);
     AddDatasetCommands(t);
     AddReasonCommands(t);
+    AddMergeCommands(t);
     AddAtomsCommands(t);
     AddExportCommands(t);
     AddOverlayCommands(t);

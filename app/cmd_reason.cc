@@ -75,13 +75,29 @@ struct ReasonOptions {
   std::vector<std::string> set;
   std::vector<std::string> train_tasks;
   int jobs = 0;
+  std::string shard;  ///< "K/N", or empty
   bool json_output = false;
 };
 
 int RunReason(const ReasonOptions& options, CommandEnv& env) {
   auto db = Database::Open(options.db, Database::Mode::kReadWrite);
   std::string demo = options.demo.empty() && !options.all ? env.current_demo : options.demo;
-  const auto demos = SelectDemos(*db, demo, options.all, "reason");
+  std::optional<Shard> shard;
+  if (!options.shard.empty()) {
+    shard = ParseShard(options.shard, "reason");
+    if (!options.all) throw UsageError("reason: --shard " + options.shard + " takes --all (it reasons a share of every demo)");
+  }
+  std::vector<DemoRecord> demos = SelectDemos(*db, demo, options.all, "reason");
+  const size_t all_demos = demos.size();
+  if (shard) {
+    demos = ShardDemos(std::move(demos), *shard);
+    if (demos.empty()) {
+      *env.err << "reason: shard " << shard->Text() << " has no demos (the project has " << Counted(static_cast<long long>(all_demos), "demo")
+               << "); nothing to do\n";
+      if (options.json_output) *env.out << json{{"run", nullptr}, {"demos", 0}, {"shard", shard->Text()}}.dump(2) << "\n";
+      return 0;
+    }
+  }
   MethodConfig config = MethodConfig::Defaults(options.method);
   config.seed = options.seed;
   config.train_tasks = options.train_tasks;
@@ -120,12 +136,15 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
                      {"method", config.method},
                      {"training_demos", report.training_demos},
                      {"note", report.note},
-                     {"attempts", report.attempts}}
+                     {"attempts", report.attempts},
+                     {"shard", shard ? json(shard->Text()) : json(nullptr)}}
                     .dump(2)
              << "\n";
   } else {
     *env.out << "run " << report.run_id << " (" << config.method << ", seed " << config.seed << "): "
-             << Counted(report.demos, "demo") << ", " << Counted(report.segments_recomputed, "segment decision")
+             << Counted(report.demos, "demo")
+             << (shard ? " (shard " + shard->Text() + " of " + Counted(static_cast<long long>(all_demos), "demo") + ")" : "")
+             << ", " << Counted(report.segments_recomputed, "segment decision")
              << " computed, " << report.segments_kept << " kept, " << Counted(report.planner_queries, "planner query", "planner queries");
     if (report.segments_written_by_segmentation > 0)
       *env.out << "; " << report.segments_written_by_segmentation << " segments found by segmentation";
@@ -413,6 +432,10 @@ void AddReasonCommands(std::vector<CommandSpec>& table) {
             ->capture_default_str();
         sub.add_option("--set", o.set, "a reasoning parameter, repeatable (e.g. beta=10)");
         sub.add_option("--jobs", o.jobs, "demos reasoned in parallel (default: all cores)")->check(InRange(1, 256));
+        sub.add_option("--shard", o.shard,
+                       "with --all: only the K-th of N shares of the demos (K/N: those whose position in name order, "
+                       "from 0, is K-1 modulo N), on a copy of the project; `motive merge` joins the copies")
+            ->excludes(demo);
         sub.add_flag("--json", o.json_output, "print the summary as JSON");
       },
       RunReason));

@@ -252,6 +252,33 @@ std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool 
   return demos;
 }
 
+Shard ParseShard(const std::string& text, const std::string& command) {
+  const auto error = [&](const std::string& why) {
+    return UsageError(command + ": --shard " + text + ": " + why + " (K/N, e.g. 1/4: the first of 4 shards)");
+  };
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) throw error("expected K/N");
+  const auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 9 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      throw error("expected K/N with whole numbers K and N");
+    return std::stoi(part);
+  };
+  Shard shard;
+  shard.index = number(text.substr(0, slash));
+  shard.count = number(text.substr(slash + 1));
+  if (shard.count < 1) throw error("N must be 1 or more");
+  if (shard.index < 1 || shard.index > shard.count) throw error("K must be from 1 to N");
+  return shard;
+}
+
+std::vector<DemoRecord> ShardDemos(std::vector<DemoRecord> demos, const Shard& shard) {
+  std::sort(demos.begin(), demos.end(), [](const DemoRecord& a, const DemoRecord& b) { return a.info.id < b.info.id; });
+  std::vector<DemoRecord> share;
+  for (size_t i = 0; i < demos.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(shard.count)) == shard.index - 1) share.push_back(std::move(demos[i]));
+  return share;
+}
+
 std::string DbOptionText(const std::string& db_path, const CommandEnv& env) {
   return db_path == env.default_db ? "" : " --db " + CommandWord(db_path);
 }

@@ -108,6 +108,19 @@ ReasonReport RunMethod(Database& db, const std::vector<DemoRecord>& demos, const
 /// The demos a command names: `demo` alone, or all of them.
 std::vector<DemoRecord> SelectDemos(Database& db, const std::string& demo, bool all, const std::string& command);
 
+/// One share of a dataset's demos (`reason --all --shard K/N`): the `index`-th of `count`, 1 ≤ index ≤ count.
+struct Shard {
+  int index = 1;
+  int count = 1;
+  std::string Text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+/// Parses "K/N" (decimal digits only, 1 ≤ K ≤ N); a UsageError "COMMAND: --shard TEXT: ..." otherwise.
+Shard ParseShard(const std::string& text, const std::string& command);
+
+/// The demos of `shard`: those whose position in name order, counted from 0, is ≡ index − 1 (mod count).
+std::vector<DemoRecord> ShardDemos(std::vector<DemoRecord> demos, const Shard& shard);
+
 // ------------------------------------------------------------------ runs
 // Which run a command that reads decisions or goals shows: for each demo, the
 // newest complete run that covers that demo (RunCoverage), unless --run names

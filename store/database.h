@@ -308,3 +308,52 @@ std::string SymmetriesToJson(const ObjectSymmetries& symmetries);
 ObjectSymmetries SymmetriesFromJson(const std::string& text);
 
 }  // namespace motive
+
+namespace motive {
+
+// ------------------------------------------------------------ merging shards
+// `motive merge` (docs/formats-extra.md, "Runs"): the runs, decisions and
+// goals of shards, copies of one project each reasoned about some of its
+// demos (`motive reason --all --shard K/N`), merged into the project.
+
+/// What MergeShards did.
+struct MergeReport {
+  int shards = 0;
+  int runs_created = 0;  ///< runs made in the project for shard runs it had none like
+  int runs_joined = 0;   ///< shard runs that became a run the project had, or one this merge made
+  /// (run, demo) results copied: new to the project's run, or replacing its
+  /// stale or incomplete results of the demo.
+  int demo_results_copied = 0;
+  int demo_results_same = 0;  ///< (run, demo) results the project already held, identical
+  int demo_results_kept = 0;  ///< the shard's were stale or incomplete and the project's current
+  int decisions_copied = 0;
+  int goals_copied = 0;
+  int segments_copied = 0;  ///< segments a shard's segmentation made, copied to demos that had none
+  std::vector<int64_t> runs;  ///< the project's runs the shards' runs became, ascending
+};
+
+/// A shard that cannot be merged, in one line naming the shard file (and the
+/// demo): another dataset, other segments, results that conflict.
+struct MergeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Merges the complete runs of the project files `shard_paths` (opened read
+/// only) into `out`, in one transaction: all of it, or nothing (any error
+/// rolls it back). Each shard must hold the same dataset as `out` (the
+/// domain's sha256, the same demos with the same source_sha256), else a
+/// MergeError names it. A shard run becomes the run of `out` with the same id
+/// and record (a run the copy was made with), else the one this merge made or
+/// the newest complete one of `out` with the same method, parameters
+/// (params JSON) and seed, else a new run with its record. For each demo a
+/// shard run covers, its decisions and goal are copied to that run (segment
+/// ids mapped by the demos' segments, in order); segments a shard's
+/// segmentation made are copied first, in demo name order, to demos of `out`
+/// that have none; other segments than `out`'s are refused. Results that
+/// differ from what the run already holds of the demo are refused (a
+/// MergeError naming the demo), unless one side is current (a fresh goal, and
+/// a fresh decision for each of the demo's segments at its revision) and the
+/// other not: the current one is kept. Labels and edits are not merged.
+MergeReport MergeShards(Database& out, const std::vector<std::string>& shard_paths);
+
+}  // namespace motive
