@@ -80,21 +80,23 @@ struct ReasonOptions {
 };
 
 int RunReason(const ReasonOptions& options, CommandEnv& env) {
-  auto db = Database::Open(options.db, Database::Mode::kReadWrite);
-  std::string demo = options.demo.empty() && !options.all ? env.current_demo : options.demo;
   std::optional<Shard> shard;
   if (!options.shard.empty()) {
     shard = ParseShard(options.shard, "reason");
-    if (!options.all) throw UsageError("reason: --shard " + options.shard + " takes --all (it reasons a share of every demo)");
+    if (!options.all)
+      throw UsageError("reason: --shard " + options.shard + " takes --all (it reasons a share of every demo)");
   }
+  auto db = Database::Open(options.db, Database::Mode::kReadWrite);
+  std::string demo = options.demo.empty() && !options.all ? env.current_demo : options.demo;
   std::vector<DemoRecord> demos = SelectDemos(*db, demo, options.all, "reason");
   const size_t all_demos = demos.size();
   if (shard) {
     demos = ShardDemos(std::move(demos), *shard);
     if (demos.empty()) {
-      *env.err << "reason: shard " << shard->Text() << " has no demos (the project has " << Counted(static_cast<long long>(all_demos), "demo")
-               << "); nothing to do\n";
-      if (options.json_output) *env.out << json{{"run", nullptr}, {"demos", 0}, {"shard", shard->Text()}}.dump(2) << "\n";
+      *env.err << "reason: shard " << shard->Text() << " has no demos (the project has "
+               << Counted(static_cast<long long>(all_demos), "demo") << "); nothing to do\n";
+      if (options.json_output)
+        *env.out << json{{"run", nullptr}, {"demos", 0}, {"shard", shard->Text()}}.dump(2) << "\n";
       return 0;
     }
   }
@@ -143,7 +145,8 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
   } else {
     *env.out << "run " << report.run_id << " (" << config.method << ", seed " << config.seed << "): "
              << Counted(report.demos, "demo")
-             << (shard ? " (shard " + shard->Text() + " of " + Counted(static_cast<long long>(all_demos), "demo") + ")" : "")
+             << (shard ? " (shard " + shard->Text() + " of " + Counted(static_cast<long long>(all_demos), "demo") + ")"
+                       : "")
              << ", " << Counted(report.segments_recomputed, "segment decision")
              << " computed, " << report.segments_kept << " kept, " << Counted(report.planner_queries, "planner query", "planner queries");
     if (report.segments_written_by_segmentation > 0)

@@ -259,7 +259,8 @@ Shard ParseShard(const std::string& text, const std::string& command) {
   const auto slash = text.find('/');
   if (slash == std::string::npos) throw error("expected K/N");
   const auto number = [&](const std::string& part) {
-    if (part.empty() || part.size() > 9 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    const bool digits = std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (part.empty() || part.size() > 9 || !digits)
       throw error("expected K/N with whole numbers K and N");
     return std::stoi(part);
   };
@@ -275,7 +276,8 @@ std::vector<DemoRecord> ShardDemos(std::vector<DemoRecord> demos, const Shard& s
   std::sort(demos.begin(), demos.end(), [](const DemoRecord& a, const DemoRecord& b) { return a.info.id < b.info.id; });
   std::vector<DemoRecord> share;
   for (size_t i = 0; i < demos.size(); ++i)
-    if (static_cast<int>(i % static_cast<size_t>(shard.count)) == shard.index - 1) share.push_back(std::move(demos[i]));
+    if (static_cast<int>(i % static_cast<size_t>(shard.count)) == shard.index - 1)
+      share.push_back(std::move(demos[i]));
   return share;
 }
 

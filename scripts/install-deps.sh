@@ -18,7 +18,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libreadline-dev
   libtorch-dev
-  ffmpeg tmux time bc
+  ffmpeg tmux time bc parallel
   clang-14 libclang-rt-14-dev
 )
 
