@@ -18,9 +18,10 @@
 # other segments, conflicting results: the message names the shard and the
 # demo), nothing.
 #
-# Costs measured on 2 cores (docs/performance.md, "Sharding"): about 0.1 s of
-# CPU a demo to reason with the defaults, the same per demo in a shard as in
-# one process; copying and merging add about 2 ms a demo.
+# Costs measured on 2 shared cores (docs/performance.md, "Sharding"): 0.24 s
+# of CPU a demo of the kitchen sample to reason with the defaults, the same
+# per demo in a shard as in one process; the merge 2-3 ms a demo; the copy
+# is the project file (0.27 MB a demo of the sample) at disk speed.
 #
 #SBATCH --job-name=motive-reason
 #SBATCH --array=1-16
