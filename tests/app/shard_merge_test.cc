@@ -128,6 +128,40 @@ TEST_F(ShardMergeTest, TwoShardsThroughGnuParallelMergeIntoTheExportOfOneProcess
   EXPECT_EQ(continued["segments_kept"], 24);
 }
 
+TEST_F(ShardMergeTest, TheShardThatRecomputedAStaleDemoWinsOverTheOtherShardsStaleCopy) {
+  // A reasoned project whose demo 000003 went stale (as after an edit), copied to 2 shards and to one process.
+  const std::string out = Copy("out.db", true);
+  {
+    auto db = Database::Open(out, Database::Mode::kReadWrite);
+    Transaction tx(*db);
+    const int64_t demo = db->ReadDemo("000003")->id;
+    std::vector<int64_t> ids;
+    for (const Segment& s : db->ReadSegments(demo)) ids.push_back(s.id);
+    db->MarkStale(demo, ids);
+    tx.Commit();
+  }
+  const std::string one = (dir_ / "one-stale.db").string(), s1 = (dir_ / "s1.db").string(),
+                    s2 = (dir_ / "s2.db").string();
+  for (const std::string& copy : {one, s1, s2}) fs::copy_file(out, copy);
+  ASSERT_EQ(Run(Cat({"reason", "--all"}, FastReasonArgs()), one).code, 0);
+  // Demo 000003 (position 2) is in shard 1/2; shard 2/2 still holds its stale results.
+  CommandResult r = Run(Cat({"reason", "--all", "--shard", "1/2", "--json"}, FastReasonArgs()), s1);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["demos_recomputed"], 1);
+  ASSERT_EQ(Run(Cat({"reason", "--all", "--shard", "2/2"}, FastReasonArgs()), s2).code, 0);
+  // Either order: the recomputed results replace the stale ones, which the other shard's copy does not bring back.
+  for (const auto& order : {std::vector<std::string>{s1, s2}, std::vector<std::string>{s2, s1}}) {
+    const std::string merged = (dir_ / "merged.db").string();
+    fs::copy_file(out, merged, fs::copy_options::overwrite_existing);
+    r = Run(Cat({"merge"}, Cat(order, {"--json"})), merged);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json report = json::parse(r.out);
+    EXPECT_EQ(report["demo_results_copied"], 1);
+    EXPECT_EQ(report["runs_created"], 0);
+    EXPECT_EQ(Export("decisions", merged), Export("decisions", one));
+  }
+}
+
 TEST_F(ShardMergeTest, AShardIsTheDemosAtItsPositionsInNameOrder) {
   const std::string db = Copy("s.db");
   CommandResult r = Run(Cat({"reason", "--all", "--shard", "2/4", "--json"}, FastReasonArgs()), db);
