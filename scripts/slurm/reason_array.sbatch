@@ -20,7 +20,8 @@
 #
 # Costs measured on 2 shared cores (docs/performance.md, "Sharding"): 0.24 s
 # of CPU a demo of the kitchen sample to reason with the defaults, the same
-# per demo in a shard as in one process; the merge 2-3 ms a demo; the copy
+# per demo in a shard as in one process; the merge 0.1 s plus under 1 ms a
+# demo (0.34 s for 384 demos); the copy
 # is the project file (0.27 MB a demo of the sample) at disk speed.
 #
 #SBATCH --job-name=motive-reason
