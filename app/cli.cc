@@ -224,7 +224,8 @@ std::string ValueText(const CLI::Option* option) {
       {"db", "FILE"},        {"png", "FILE"},        {"chart", "FILE"},          {"env", "FILE"},
       {"state", "FILE"},     {"out", "DIR"},         {"out-dir", "DIR"},         {"set", "NAME=VALUE"},
       {"note", "TEXT"},      {"layers", "LAYERS"},   {"methods", "METHODS"},     {"train-tasks", "TASKS"},
-      {"demo", "DEMO"},      {"object", "OBJECT"},   {"run", "ID"}};
+      {"demo", "DEMO"},      {"object", "OBJECT"},   {"run", "ID"},              {"shard", "K/N"},
+      {"prefix", "FRACTIONS"}};
   if (const auto it = kNames.find(name); it != kNames.end()) return it->second;
   if (name == "output") return option->get_description().find("folder") != std::string::npos ? "DIR" : "FILE";
   if (base == "INT" || base == "UINT") return "N";
