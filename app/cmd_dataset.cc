@@ -113,7 +113,11 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   const fs::path root(options.dataset);
   const std::string root_name = options.dataset.empty() || options.dataset.back() == '/' ? options.dataset
                                                                                          : options.dataset + "/";
-  const PoseSource source = options.poses == "csv" ? PoseSource::kTrackerCsv : PoseSource::kGroundTruth;
+  // --poses gt, csv, or a results file for the whole dataset (anything else; it must exist).
+  const bool results_file = options.poses != "gt" && options.poses != "csv";
+  const PoseSource source = results_file            ? PoseSource::kResultsFile
+                            : options.poses == "csv" ? PoseSource::kTrackerCsv
+                                                     : PoseSource::kGroundTruth;
   const ParamSet filter_set = FilterParamsFrom(options.set);
   const TrackFilterParams filter_params = TrackFilterParams::FromParamSet(filter_set);
   const std::string filter_json = ParamsJson(filter_set).dump();
@@ -123,12 +127,30 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   DomainBundle domain_bundle;
   std::vector<DemoBundle> demos;
   std::vector<int> rejected_of;  // per demo: observations the filter rejected
+  DatasetResults results;
+  std::string notes;  // what the results file leaves out
   try {
     domain_bundle = ReadDomainBundle(root);
     const auto ids = ListDemos(root);
+    if (results_file) {
+      results = ReadDatasetResults(options.poses, options.poses, domain_bundle.domain, ids);
+      int without = 0;
+      for (const auto& id : ids) without += results.scenes.count(id) ? 0 : 1;
+      // A sparse run may leave demos out: they are imported with no observation, and said so.
+      // Said once the import has succeeded (a failing import writes its one error line only).
+      if (without > 0)
+        notes += "warning: " + options.poses + " has no rows for " + Counted(without, "demo") + " of " +
+                 std::to_string(ids.size()) + "; imported without observations\n";
+      if (results.skipped_rows > 0) {
+        std::string list;
+        for (const long long obj_id : results.skipped_obj_ids) list += (list.empty() ? "" : ", ") + std::to_string(obj_id);
+        notes += "note: " + options.poses + ": skipped " + Counted(results.skipped_rows, "row") +
+                 " of obj_ids not in domain.json (" + list + ")\n";
+      }
+    }
     ProgressBar bar("reading", static_cast<int64_t>(ids.size()), env.progress);
     for (const auto& id : ids) {
-      demos.push_back(ReadDemoBundle(root, id, domain_bundle.domain, source));
+      demos.push_back(ReadDemoBundle(root, id, domain_bundle.domain, source, results_file ? &results : nullptr));
       DemoBundle& demo = demos.back();
       // Gross errors out first, so that interpolation covers their frames.
       int rejected = 0;
@@ -141,7 +163,8 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
     }
   } catch (const BundleError& e) {
     const std::string what = e.what();
-    throw CommandError(what.rfind(options.dataset, 0) == 0 ? what : root_name + what);
+    const bool named = what.rfind(options.dataset, 0) == 0 || (results_file && what.rfind(options.poses + ":", 0) == 0);
+    throw CommandError(named ? what : root_name + what);
   }
 
   auto db = Database::Open(options.db, Database::Mode::kCreate);
@@ -215,6 +238,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
     throw;
   }
   bar.Finish();
+  *env.err << notes;
 
   if (options.json_output) {
     *env.out << json{{"added", added},
@@ -253,6 +277,13 @@ json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : js
 
 std::string Fixed(double value, int digits) { return FormatFixed(value, digits, {"-", "-", "-"}); }
 
+/// A pose score in 3 significant digits: 1, 0.987, 5.2e-06.
+std::string ScoreText(double score) {
+  std::ostringstream s;
+  s << std::setprecision(3) << score;
+  return s.str();
+}
+
 /// What info says of one object over every demo.
 struct ObjectSummary {
   int demos_present = 0;
@@ -275,7 +306,8 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
   }
   std::map<int, ObjectSummary> summaries;
   std::set<std::string> tasks;
-  int64_t frames = 0, expected = 0, observed = 0, interpolated = 0, rejected = 0;
+  int64_t frames = 0, expected = 0, observed = 0, interpolated = 0, rejected = 0, observed_frames = 0;
+  double min_score = std::numeric_limits<double>::infinity(), max_score = -min_score;
   json per_demo = json::array();
   for (const auto& demo : demos) {
     if (!demo.info.task.empty()) tasks.insert(demo.info.task);
@@ -306,9 +338,20 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
         summaries[object.obj_id].rotation_sigma.push_back(noise.rotation_sigma);
       }
     }
+    const Database::ObservedPoseStats stats = db->ReadObservedPoseStats(demo.id);
+    observed_frames += stats.frames;
+    if (std::isfinite(stats.min_score)) {
+      min_score = std::min(min_score, stats.min_score);
+      max_score = std::max(max_score, stats.max_score);
+    }
     per_demo.push_back({{"demo", demo.info.id},
                         {"task", demo.info.task},
                         {"frames", demo.info.num_frames},
+                        {"pose_source", demo.pose_source},
+                        {"observed_frames", stats.frames},
+                        {"observed_poses", counts.observed},
+                        {"score_min", NumberOrNull(stats.min_score)},
+                        {"score_max", NumberOrNull(stats.max_score)},
                         {"missing_pose_fraction", counts.MissingFraction()},
                         {"interpolated_pose_fraction",
                          counts.expected ? static_cast<double>(counts.interpolated) / counts.expected : 0.0},
@@ -348,6 +391,9 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
                         {"object_list", object_list},
                         {"poses", observed + interpolated},
                         {"rejected_poses", rejected},
+                        {"observed_frames", observed_frames},
+                        {"score_min", NumberOrNull(min_score)},
+                        {"score_max", NumberOrNull(max_score)},
                         {"missing_pose_fraction", missing},
                         {"interpolated_pose_fraction", expected ? static_cast<double>(interpolated) / expected : 0.0},
                         {"runs", runs.size()},
@@ -368,6 +414,9 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
       << expected << " (object, frame) pairs of the objects in each scene, "
       << (expected ? 100.0 * interpolated / expected : 0.0) << "% interpolated; " << rejected
       << " observation" << (rejected == 1 ? "" : "s") << " rejected as gross errors\n";
+  out << "observed " << observed_frames << " of " << frames << " frames have an observed pose";
+  if (std::isfinite(min_score)) out << "; scores " << ScoreText(min_score) << " .. " << ScoreText(max_score);
+  out << "\n";
   out << "runs     " << runs.size() << "\n";
   for (const auto& run : runs)
     out << "  run " << run.id << ": " << run.method << ", seed " << run.seed << ", " << run.status << ", "
@@ -394,12 +443,16 @@ int RunInfo(const InfoOptions& options, CommandEnv& env) {
              "rests; rotation modulo its symmetries)\n";
   }
   if (!demos.empty()) {
-    Table table({"demo", "task", "frames", "missing %", "interpolated %", "rejected", "absent"});
+    Table table({"demo", "task", "frames", "observed", "scores", "missing %", "interpolated %", "rejected", "absent"});
     for (const auto& d : per_demo) {
       std::string absent;
       for (const auto& name : d["absent"]) absent += (absent.empty() ? "" : ", ") + name.get<std::string>();
+      const std::string scores = d["score_min"].is_number() ? ScoreText(d["score_min"].get<double>()) + ".." +
+                                                                  ScoreText(d["score_max"].get<double>())
+                                                            : "-";
       table.AddRow({d["demo"].get<std::string>(), d["task"].get<std::string>(),
-                    std::to_string(d["frames"].get<int>()), Fixed(100.0 * d["missing_pose_fraction"].get<double>(), 2),
+                    std::to_string(d["frames"].get<int>()), std::to_string(d["observed_frames"].get<int64_t>()), scores,
+                    Fixed(100.0 * d["missing_pose_fraction"].get<double>(), 2),
                     Fixed(100.0 * d["interpolated_pose_fraction"].get<double>(), 2),
                     std::to_string(d["rejected_poses"].get<int64_t>()), absent.empty() ? "-" : absent});
     }
@@ -498,8 +551,9 @@ void AddDatasetCommands(std::vector<CommandSpec>& table) {
       {{"DATASET", ArgKind::kPath}},
       [](CLI::App& sub, ImportOptions& o) {
         sub.add_option("DATASET", o.dataset, "the dataset folder")->required();
-        sub.add_option("--poses", o.poses, "pose source: gt (scene_gt.json) or csv (poses.csv)")
-            ->check(CLI::IsMember({"gt", "csv"}))
+        sub.add_option("--poses", o.poses,
+                       "pose source: gt (scene_gt.json), csv (each demo's poses.csv) or FILE.csv (one BOP19 "
+                       "results file for the whole dataset)")
             ->capture_default_str();
         sub.add_flag("--replace", o.replace, "re-import demos (and the domain) whose files changed");
         sub.add_option("--max-gap", o.max_gap, "interpolate missing poses over gaps up to this many frames")

@@ -715,6 +715,74 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
   return poses;
 }
 
+namespace {
+
+const char* const kPosesCsvHeader = "scene_id,im_id,obj_id,score,R,t,time";
+
+/// One row of a BOP19 results file, its ids and score checked.
+struct PosesCsvRow {
+  std::vector<std::string> fields;
+  std::string where;  ///< "line N"
+  long long scene = 0, im = 0, obj = 0;
+  double score = 0;
+};
+
+/// The shared line parser of poses.csv and of a results file for the whole
+/// dataset: false for a blank line and for the header (checked, in
+/// `*header_seen`); otherwise the row with its scene_id, im_id, obj_id
+/// (1..INT_MAX) and score checked. The pose is PosesCsvPose's.
+bool ParsePosesCsvLine(std::string line, int line_number, const std::string& file, bool* header_seen,
+                       PosesCsvRow* row) {
+  static const std::vector<std::string> header = {"scene_id", "im_id", "obj_id", "score", "R", "t", "time"};
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.find_first_not_of(" \t") == std::string::npos) return false;
+  row->fields = SplitCsvLine(line);
+  row->where = "line " + std::to_string(line_number);
+  const auto& fields = row->fields;
+  const std::string& where = row->where;
+  if (!*header_seen) {
+    if (fields != header) Fail(file, where + ": expected the header " + kPosesCsvHeader);
+    *header_seen = true;
+    return false;
+  }
+  if (fields.size() != header.size())
+    Fail(file, where + ": " + std::to_string(fields.size()) + " fields, expected 7");
+  if (auto problem = IntegerProblem(fields[0], &row->scene); !problem.empty()) Fail(file, where + ": scene_id " + problem);
+  if (auto problem = IntegerProblem(fields[1], &row->im); !problem.empty()) Fail(file, where + ": im_id " + problem);
+  if (auto problem = IntegerProblem(fields[2], &row->obj); !problem.empty()) Fail(file, where + ": obj_id " + problem);
+  if (auto problem = DoubleProblem(fields[3], &row->score); !problem.empty()) Fail(file, where + ": score " + problem);
+  if (!std::isfinite(row->score)) Fail(file, where + ": score is not a finite number");
+  return true;
+}
+
+/// The row's R and t (mm) as X_CO in metres, checked.
+Eigen::Isometry3d PosesCsvPose(const PosesCsvRow& row, const std::string& file) {
+  const std::string& where = row.where;
+  auto numbers = [&](const std::string& field, size_t expected, const char* name) {
+    const auto tokens = SplitSpaces(field);
+    if (tokens.size() != expected)
+      Fail(file, where + ": " + name + " has " + std::to_string(tokens.size()) + " numbers, expected " +
+                     std::to_string(expected));
+    std::vector<double> values;
+    for (const auto& token : tokens) {
+      double v = 0;
+      if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + ": " + problem);
+      if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
+      values.push_back(v);
+    }
+    return values;
+  };
+  const auto R = numbers(row.fields[4], 9, "R");
+  const auto t = Bounded(numbers(row.fields[5], 3, "t"), kMaxCoordinateMm, "mm", file, where, "t");
+  return Pose(Rotation(R, file, where, "R"), t);
+}
+
+std::string OutsideFrames(const std::string& im_id, int num_frames) {
+  return "im_id " + im_id + " is outside 0.." + std::to_string(num_frames - 1);
+}
+
+}  // namespace
+
 CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames, const Domain& domain,
                                long scene_id, FrameScores* scores) {
   CameraFramePoses poses(static_cast<size_t>(num_frames));
@@ -723,62 +791,107 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
   std::string line;
   int line_number = 0;
   bool header_seen = false;
-  const std::vector<std::string> header = {"scene_id", "im_id", "obj_id", "score", "R", "t", "time"};
+  PosesCsvRow row;
   while (std::getline(in, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    const auto fields = SplitCsvLine(line);
-    const std::string where = "line " + std::to_string(line_number);
-    if (!header_seen) {
-      if (fields != header) Fail(file, where + ": expected the header scene_id,im_id,obj_id,score,R,t,time");
-      header_seen = true;
-      continue;
-    }
-    if (fields.size() != header.size())
-      Fail(file, where + ": " + std::to_string(fields.size()) + " fields, expected 7");
-    long long scene = 0, im = 0, obj = 0;
-    double score = 0;
-    if (auto problem = IntegerProblem(fields[0], &scene); !problem.empty()) Fail(file, where + ": scene_id " + problem);
-    if (auto problem = IntegerProblem(fields[1], &im); !problem.empty()) Fail(file, where + ": im_id " + problem);
-    if (auto problem = IntegerProblem(fields[2], &obj); !problem.empty()) Fail(file, where + ": obj_id " + problem);
-    if (auto problem = DoubleProblem(fields[3], &score); !problem.empty()) Fail(file, where + ": score " + problem);
-    if (!std::isfinite(score)) Fail(file, where + ": score is not a finite number");
-    if (scene != static_cast<long long>(scene_id))
-      Fail(file, where + ": scene_id " + fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
-    if (im < 0 || im >= num_frames)
-      Fail(file, where + ": im_id " + fields[1] + " is outside 0.." + std::to_string(num_frames - 1));
-    if (obj < 1 || obj > std::numeric_limits<int>::max())
-      Fail(file, where + ": unknown obj_id " + fields[2] + " (not in domain.json)");
-    const int obj_id = static_cast<int>(obj);
-    if (domain.FindObjectById(obj_id) == nullptr) Fail(file, where + ": unknown obj_id " + fields[2] + " (not in domain.json)");
-    auto numbers = [&](const std::string& field, size_t expected, const char* name) {
-      const auto tokens = SplitSpaces(field);
-      if (tokens.size() != expected)
-        Fail(file, where + ": " + name + " has " + std::to_string(tokens.size()) + " numbers, expected " +
-                       std::to_string(expected));
-      std::vector<double> values;
-      for (const auto& token : tokens) {
-        double v = 0;
-        if (auto problem = DoubleProblem(token, &v); !problem.empty()) Fail(file, where + ": " + name + ": " + problem);
-        if (!std::isfinite(v)) Fail(file, where + ": " + name + " is not finite");
-        values.push_back(v);
-      }
-      return values;
-    };
-    const auto R = numbers(fields[4], 9, "R");
-    const auto t = Bounded(numbers(fields[5], 3, "t"), kMaxCoordinateMm, "mm", file, where, "t");
-    const Eigen::Matrix3d rotation = Rotation(R, file, where, "R");
-    const size_t frame = static_cast<size_t>(im);
+    if (!ParsePosesCsvLine(line, ++line_number, file, &header_seen, &row)) continue;
+    const std::string& where = row.where;
+    if (row.scene != static_cast<long long>(scene_id))
+      Fail(file, where + ": scene_id " + row.fields[0] + " does not match the demo (" + std::to_string(scene_id) + ")");
+    if (row.im < 0 || row.im >= num_frames) Fail(file, where + ": " + OutsideFrames(row.fields[1], num_frames));
+    if (row.obj < 1 || row.obj > std::numeric_limits<int>::max() ||
+        domain.FindObjectById(static_cast<int>(row.obj)) == nullptr)
+      Fail(file, where + ": unknown obj_id " + row.fields[2] + " (not in domain.json)");
+    const int obj_id = static_cast<int>(row.obj);
+    const Eigen::Isometry3d X_CO = PosesCsvPose(row, file);
+    const size_t frame = static_cast<size_t>(row.im);
     auto it = best[frame].find(obj_id);
-    if (it == best[frame].end() || score > it->second) {
-      best[frame][obj_id] = score;
-      poses[frame][obj_id] = Pose(rotation, t);
+    if (it == best[frame].end() || row.score > it->second) {
+      best[frame][obj_id] = row.score;
+      poses[frame][obj_id] = X_CO;
     }
   }
-  if (!header_seen) Fail(file, "empty file: expected the header scene_id,im_id,obj_id,score,R,t,time");
+  if (!header_seen) Fail(file, std::string("empty file: expected the header ") + kPosesCsvHeader);
   if (scores != nullptr) *scores = std::move(best);
   return poses;
+}
+
+static DatasetResults ReadDatasetResultsUnguarded(const fs::path& path, const std::string& file, const Domain& domain,
+                                                  const std::vector<std::string>& demo_ids);
+
+DatasetResults ReadDatasetResults(const fs::path& path, const std::string& file, const Domain& domain,
+                                  const std::vector<std::string>& demo_ids) {
+  try {
+    return ReadDatasetResultsUnguarded(path, file, domain, demo_ids);
+  } catch (const fs::filesystem_error& e) {
+    Fail(file, "cannot be read: " + e.code().message());
+  }
+}
+
+static DatasetResults ReadDatasetResultsUnguarded(const fs::path& path, const std::string& file, const Domain& domain,
+                                                  const std::vector<std::string>& demo_ids) {
+  // scene_id → demo folder name: "000048" and "48" are scene 48; a folder name that is no number has no scene.
+  std::map<long long, std::string> demo_of_scene;
+  for (const auto& id : demo_ids) {
+    long long scene = 0;
+    if (!IntegerProblem(id, &scene).empty() || scene < 0) continue;
+    const auto [it, inserted] = demo_of_scene.emplace(scene, id);
+    if (!inserted)
+      Fail(file, "demos " + it->second + " and " + id + " both are scene_id " + std::to_string(scene) +
+                     ", so its rows would belong to both");
+  }
+  if (InspectFile(path, file) == Entry::kAbsent) Fail(file, "missing (--poses takes gt, csv or a results file)");
+  std::ifstream in(path, std::ios::binary);
+  struct stat info {};
+  if (!in || ::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) Fail(file, "not a regular file");
+  DatasetResults results;
+  results.file = file;
+  Sha256 hash;
+  std::map<long long, Sha256> scene_hash;
+  std::string line;
+  int line_number = 0;
+  bool header_seen = false;
+  PosesCsvRow row;
+  while (std::getline(in, line)) {
+    hash.Update(line);
+    hash.Update("\n");
+    if (!ParsePosesCsvLine(line, ++line_number, file, &header_seen, &row)) continue;
+    const std::string& where = row.where;
+    const auto demo = demo_of_scene.find(row.scene);
+    if (demo == demo_of_scene.end())
+      Fail(file, where + ": scene_id " + row.fields[0] +
+                     " is not a demo of the dataset (no folder under demos/ has that number)");
+    if (row.im < 0) Fail(file, where + ": im_id " + row.fields[1] + " is negative");
+    if (row.im > std::numeric_limits<int>::max()) Fail(file, where + ": im_id " + row.fields[1] + " is out of range");
+    const Eigen::Isometry3d X_CO = PosesCsvPose(row, file);
+    ++results.rows;
+    SceneResults& scene = results.scenes[demo->second];
+    if (row.im > scene.max_im_id) {
+      scene.max_im_id = static_cast<int>(row.im);
+      scene.max_im_line = line_number;
+    }
+    ++scene.rows;
+    // Objects of other datasets (an estimator's results cover all its objects) are skipped, as in
+    // models_info.json; poses.csv, written for one demo, refuses them.
+    if (row.obj < 1 || row.obj > std::numeric_limits<int>::max() ||
+        domain.FindObjectById(static_cast<int>(row.obj)) == nullptr) {
+      ++results.skipped_rows;
+      results.skipped_obj_ids.insert(row.obj);
+      continue;
+    }
+    scene_hash[row.scene].Update(line + "\n");
+    const std::pair<int, int> key(static_cast<int>(row.im), static_cast<int>(row.obj));
+    auto it = scene.best.find(key);
+    if (it == scene.best.end()) {
+      scene.best.emplace(key, std::make_pair(row.score, X_CO));
+    } else if (row.score > it->second.first) {
+      it->second = std::make_pair(row.score, X_CO);
+    }
+  }
+  if (in.bad()) Fail(file, std::string("cannot be read: ") + std::strerror(errno));
+  if (!header_seen) Fail(file, std::string("empty file: expected the header ") + kPosesCsvHeader);
+  for (auto& [scene_id, scene_sha] : scene_hash) results.scenes[demo_of_scene[scene_id]].sha256 = scene_sha.HexDigest();
+  results.sha256 = hash.HexDigest();
+  return results;
 }
 
 namespace {
@@ -903,7 +1016,7 @@ DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* score
 static DomainBundle ReadDomainBundleUnguarded(const fs::path& root);
 static std::vector<std::string> ListDemosUnguarded(const fs::path& root);
 static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
-                                          PoseSource source);
+                                          PoseSource source, const DatasetResults* results);
 
 DomainBundle ReadDomainBundle(const fs::path& root) {
   return Guarded(root, [&] { return ReadDomainBundleUnguarded(root); });
@@ -1018,12 +1131,13 @@ static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
   return ids;
 }
 
-DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source) {
-  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source); });
+DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source,
+                          const DatasetResults* results) {
+  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source, results); });
 }
 
 static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
-                                          PoseSource source) {
+                                          PoseSource source, const DatasetResults* results) {
   const fs::path folder = root / "demos" / demo_id;
   const std::string prefix = "demos/" + demo_id + "/";
   DemoBundle bundle;
@@ -1117,11 +1231,30 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
   const auto csv_path = OptionalFile(root, prefix + "poses.csv");
   const bool has_gt = gt_path.has_value();
   const bool has_csv = csv_path.has_value();
-  bool use_csv = source == PoseSource::kTrackerCsv;
+  const bool use_results = source == PoseSource::kResultsFile;
+  bool use_csv = source == PoseSource::kTrackerCsv || use_results;
   if (!use_csv && !has_gt && has_csv) use_csv = true;  // only tracker output: use it
   CameraFramePoses poses;
   FrameScores scores;
-  if (use_csv) {
+  if (use_results) {
+    if (results == nullptr) throw std::logic_error("ReadDemoBundle: PoseSource::kResultsFile without results");
+    poses.resize(static_cast<size_t>(info.num_frames));
+    scores.resize(static_cast<size_t>(info.num_frames));
+    hash.Update("results");
+    const auto it = results->scenes.find(demo_id);
+    if (it != results->scenes.end()) {
+      const SceneResults& scene = it->second;
+      if (scene.max_im_id >= info.num_frames)
+        Fail(results->file, "line " + std::to_string(scene.max_im_line) + ": " +
+                                OutsideFrames(std::to_string(scene.max_im_id), info.num_frames) + " (demos/" +
+                                demo_id + "/demo.json: num_frames " + std::to_string(info.num_frames) + ")");
+      hash.Update(scene.sha256);
+      for (const auto& [key, best] : scene.best) {
+        poses[static_cast<size_t>(key.first)][key.second] = best.second;
+        scores[static_cast<size_t>(key.first)][key.second] = best.first;
+      }
+    }
+  } else if (use_csv) {
     const std::string text = ReadText(csv_path ? *csv_path : RequiredFile(root, prefix + "poses.csv"), prefix + "poses.csv");
     hash.Update("csv");
     hash.Update(text);

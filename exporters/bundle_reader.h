@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,7 +26,8 @@ struct BundleError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class PoseSource { kGroundTruth, kTrackerCsv };
+/// kResultsFile: the demo's rows of a DatasetResults (none: not observed).
+enum class PoseSource { kGroundTruth, kTrackerCsv, kResultsFile };
 
 /// domain.json without meshes; `file` names it in messages.
 Domain ParseDomainJson(const std::string& text, const std::string& file);
@@ -52,6 +55,37 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
 /// poses.csv (BOP19 results); the highest score per (im_id, obj_id) wins.
 CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames,
                                const Domain& domain, long scene_id, FrameScores* scores);
+
+/// The rows of one scene of a results file for the whole dataset.
+struct SceneResults {
+  /// (im_id, obj_id) → the highest-scoring row's (score, X_CO in metres); objects of the domain only.
+  std::map<std::pair<int, int>, std::pair<double, Eigen::Isometry3d>> best;
+  int rows = 0;            ///< every row of the scene, objects of other datasets included
+  int max_im_id = -1;      ///< the highest im_id, checked against the demo's num_frames
+  int max_im_line = 0;     ///< the first line with it
+  std::string sha256;      ///< over the kept rows' lines, for the demo's source hash
+};
+
+/// A BOP19 results file for the whole dataset (`import --poses FILE.csv`).
+struct DatasetResults {
+  std::string file;                            ///< as named in messages
+  std::string sha256;                          ///< over the whole file
+  std::map<std::string, SceneResults> scenes;  ///< demo id → its rows; demos without rows absent
+  int64_t rows = 0;
+  int64_t skipped_rows = 0;                    ///< rows of obj_ids not in domain.json
+  std::set<long long> skipped_obj_ids;
+};
+
+/// Streams a results file once, with poses.csv's checks (shared line
+/// parser): scene_id is a demo of `demo_ids` as a number ("000048" is scene
+/// 48), else an error naming the line; the highest score per (im_id, obj_id)
+/// wins within a scene; rows of obj_ids not in the domain are counted and
+/// skipped (an estimator's results cover all the objects of its dataset, as
+/// models_info.json does). im_id is checked against num_frames by
+/// ReadDemoBundle, e.g.
+///   results.csv: line 7: scene_id 2 is not a demo of the dataset (no folder under demos/ has that number)
+DatasetResults ReadDatasetResults(const std::filesystem::path& path, const std::string& file, const Domain& domain,
+                                  const std::vector<std::string>& demo_ids);
 
 /// What models/models_info.json says of one object of the domain.
 struct ModelInfo {
@@ -91,7 +125,8 @@ struct DemoBundle {
 };
 
 /// Reads one demo; checks the video's frame count against num_frames.
+/// kResultsFile takes its poses from `results` (required then).
 DemoBundle ReadDemoBundle(const std::filesystem::path& root, const std::string& demo_id,
-                          const Domain& domain, PoseSource source);
+                          const Domain& domain, PoseSource source, const DatasetResults* results = nullptr);
 
 }  // namespace motive

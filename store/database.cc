@@ -872,6 +872,19 @@ PoseCounts Database::CountPoses(int64_t demo_id) {
   return counts;
 }
 
+Database::ObservedPoseStats Database::ReadObservedPoseStats(int64_t demo_id) {
+  ObservedPoseStats stats;
+  auto& s = Prepared("poses.observed_stats",
+                     "SELECT COUNT(DISTINCT frame), MIN(score), MAX(score) FROM poses WHERE demo_id = ?1 AND status = 1");
+  s.Bind(1, demo_id);
+  if (s.Step()) {
+    stats.frames = s.ColumnInt(0);
+    if (!s.ColumnIsNull(1)) stats.min_score = s.ColumnDouble(1);
+    if (!s.ColumnIsNull(2)) stats.max_score = s.ColumnDouble(2);
+  }
+  return stats;
+}
+
 std::vector<int> Database::ReadPresentObjects(int64_t demo_id) {
   auto& s = Prepared("poses.present",
                      "SELECT obj_id FROM poses WHERE demo_id = ?1 AND status = 1 "

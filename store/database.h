@@ -10,6 +10,7 @@
 #include "reasoning/types.h"
 #include "store/sqlite_util.h"
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -207,6 +208,14 @@ class Database {
   void WriteTracks(int64_t demo_id, const DemoTracks& tracks);
   DemoTracks ReadTracks(int64_t demo_id);
   PoseCounts CountPoses(int64_t demo_id);
+  /// Of the demo's observed poses: the frames with at least one, and the
+  /// lowest and highest score (NaN without any).
+  struct ObservedPoseStats {
+    int64_t frames = 0;
+    double min_score = std::numeric_limits<double>::quiet_NaN();
+    double max_score = std::numeric_limits<double>::quiet_NaN();
+  };
+  ObservedPoseStats ReadObservedPoseStats(int64_t demo_id);
   /// The obj_ids with an observed or a rejected pose in the demo, sorted:
   /// the objects of its scene. The domain's other objects are absent.
   std::vector<int> ReadPresentObjects(int64_t demo_id);
