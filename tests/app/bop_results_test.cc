@@ -338,6 +338,25 @@ TEST_F(BopResultsTest, ImIdBeyondTheDemoIsRefusedNamingTheLine) {
   EXPECT_EQ(ReadFile(db_), before) << "the project changed";
 }
 
+TEST_F(BopResultsTest, NegativeImIdIsRefusedNamingTheLine) {
+  const std::string path = EditedCopy([&](std::string& text) { text.replace(text.find(",1034,"), 6, ",-3,"); });
+  ExpectRefused(path, {path + ": line 2: im_id -3 is negative"});
+}
+
+TEST_F(BopResultsTest, TwoFoldersOfOneSceneAreRefused) {
+  // "000048" and "48" are both scene 48: its rows would belong to both.
+  ASSERT_EQ(Import(RealResultsFile().string()).code, 0);
+  fs::create_directories(bundle_ / "demos" / "48");
+  fs::copy_file(bundle_ / "demos" / "000048" / "demo.json", bundle_ / "demos" / "48" / "demo.json");
+  fs::copy_file(bundle_ / "demos" / "000048" / "scene_camera.json", bundle_ / "demos" / "48" / "scene_camera.json");
+  const std::string before = ReadFile(db_);
+  const CommandResult r = Import(RealResultsFile().string(), {"--replace"});
+  EXPECT_EQ(r.code, 1);
+  // The bundle's own check (ListDemos) comes first.
+  EXPECT_NE(r.err.find("demos/48: duplicate demo id: scene 48 is also demos/000048"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(db_), before) << "the project changed";
+}
+
 TEST_F(BopResultsTest, AFolderForTheFileIsRefused) {
   ExpectRefused(dir_.string(), {dir_.string() + ": is a folder, not a file"});
 }
