@@ -25,12 +25,12 @@
 namespace motive {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
 using testing::CommandResult;
-using testing::ReadFile;
 using testing::RunInProcess;
+using testing::ReadFile;
 using testing::WriteFile;
+using nlohmann::json;
+namespace fs = std::filesystem;
 
 fs::path RealResultsFile() {
   return fs::path(MOTIVE_SOURCE_DIR) / "tests" / "data" / "bop19-results" / "cnos-fastsammegapose_ycbv-test.csv";
@@ -147,10 +147,13 @@ class BopResultsTest : public ::testing::Test {
     WriteFile(path, text);
     return path.string();
   }
-  /// Imports the real file, then checks that `poses` fails with exit 1, one
-  /// line naming `names`, and leaves the project byte for byte as it was.
-  void ExpectRefused(const std::string& poses, const std::vector<std::string>& names) {
+  /// Imports the real file, applies `damage` to the bundle, then checks that
+  /// `poses` fails with exit 1, one line naming `names`, and leaves the
+  /// project byte for byte as it was.
+  void ExpectRefused(const std::string& poses, const std::vector<std::string>& names,
+                     const std::function<void()>& damage = [] {}) {
     ASSERT_EQ(Import(RealResultsFile().string()).code, 0);
+    damage();
     const std::string before = ReadFile(db_);
     const CommandResult r = Import(poses, {"--replace"});
     EXPECT_EQ(r.code, 1) << r.out << r.err;
@@ -309,9 +312,7 @@ TEST_F(BopResultsTest, MissingFileIsRefusedNamingIt) {
 }
 
 TEST_F(BopResultsTest, ImIdBeyondTheDemoIsRefusedNamingTheLine) {
-  // Scene 52's demo is shorter than the estimator's im_ids.
-  WriteFile(bundle_ / "demos" / "000052" / "demo.json",
-            json{{"fps", 30.0}, {"num_frames", 500}, {"task", "ycbv"}}.dump(2));
+  // Scene 52's demo becomes shorter than the estimator's im_ids; the first line with its highest im_id is named.
   int highest = -1, line = 0, n = 0;
   std::istringstream in(csv_text_);
   for (std::string text; std::getline(in, text);) {
@@ -321,21 +322,14 @@ TEST_F(BopResultsTest, ImIdBeyondTheDemoIsRefusedNamingTheLine) {
     if (im > highest) highest = im, line = n;
   }
   ASSERT_GE(highest, 500);
-  // The first import (in ExpectRefused) must work: give it back its frames for that, then shorten it again.
-  WriteFile(bundle_ / "demos" / "000052" / "demo.json",
-            json{{"fps", 30.0}, {"num_frames", kNumFrames}, {"task", "ycbv"}}.dump(2));
-  ASSERT_EQ(Import(RealResultsFile().string()).code, 0);
-  WriteFile(bundle_ / "demos" / "000052" / "demo.json",
-            json{{"fps", 30.0}, {"num_frames", 500}, {"task", "ycbv"}}.dump(2));
-  const std::string before = ReadFile(db_);
-  const CommandResult r = Import(RealResultsFile().string(), {"--replace"});
-  EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(RealResultsFile().string() + ": line " + std::to_string(line) + ": im_id " +
-                       std::to_string(highest) + " is outside 0..499 (demos/000052/demo.json: num_frames 500)"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(ReadFile(db_), before) << "the project changed";
+  const std::string path = RealResultsFile().string();
+  ExpectRefused(path,
+                {path + ": line " + std::to_string(line) + ": im_id " + std::to_string(highest) +
+                 " is outside 0..499 (demos/000052/demo.json: num_frames 500)"},
+                [&] {
+                  WriteFile(bundle_ / "demos" / "000052" / "demo.json",
+                            json{{"fps", 30.0}, {"num_frames", 500}, {"task", "ycbv"}}.dump(2));
+                });
 }
 
 TEST_F(BopResultsTest, NegativeImIdIsRefusedNamingTheLine) {
@@ -344,17 +338,12 @@ TEST_F(BopResultsTest, NegativeImIdIsRefusedNamingTheLine) {
 }
 
 TEST_F(BopResultsTest, TwoFoldersOfOneSceneAreRefused) {
-  // "000048" and "48" are both scene 48: its rows would belong to both.
-  ASSERT_EQ(Import(RealResultsFile().string()).code, 0);
-  fs::create_directories(bundle_ / "demos" / "48");
-  fs::copy_file(bundle_ / "demos" / "000048" / "demo.json", bundle_ / "demos" / "48" / "demo.json");
-  fs::copy_file(bundle_ / "demos" / "000048" / "scene_camera.json", bundle_ / "demos" / "48" / "scene_camera.json");
-  const std::string before = ReadFile(db_);
-  const CommandResult r = Import(RealResultsFile().string(), {"--replace"});
-  EXPECT_EQ(r.code, 1);
-  // The bundle's own check (ListDemos) comes first.
-  EXPECT_NE(r.err.find("demos/48: duplicate demo id: scene 48 is also demos/000048"), std::string::npos) << r.err;
-  EXPECT_EQ(ReadFile(db_), before) << "the project changed";
+  // "000048" and "48" are both scene 48; the bundle's own check (ListDemos) says so first.
+  ExpectRefused(RealResultsFile().string(), {"demos/48: duplicate demo id: scene 48 is also demos/000048"}, [&] {
+    fs::create_directories(bundle_ / "demos" / "48");
+    fs::copy_file(bundle_ / "demos" / "000048" / "demo.json", bundle_ / "demos" / "48" / "demo.json");
+    fs::copy_file(bundle_ / "demos" / "000048" / "scene_camera.json", bundle_ / "demos" / "48" / "scene_camera.json");
+  });
 }
 
 TEST_F(BopResultsTest, AFolderForTheFileIsRefused) {
