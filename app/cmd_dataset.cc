@@ -277,10 +277,15 @@ json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : js
 
 std::string Fixed(double value, int digits) { return FormatFixed(value, digits, {"-", "-", "-"}); }
 
-/// A pose score in 3 significant digits: 1, 0.987, 5.2e-06.
+/// A pose score for a table, never shown higher than it is: three decimals
+/// rounded down (0.99998 is 0.999, not 1), and below 0.001 two significant
+/// digits (2.4e-04).
 std::string ScoreText(double score) {
   std::ostringstream s;
-  s << std::setprecision(3) << score;
+  if (score != 0 && std::fabs(score) < 1e-3)
+    s << std::scientific << std::setprecision(1) << score;
+  else
+    s << std::fixed << std::setprecision(3) << std::floor(score * 1000.0) / 1000.0;
   return s.str();
 }
 
