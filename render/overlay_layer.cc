@@ -1,6 +1,7 @@
 #include "render/overlay_layer.h"
 
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -526,6 +527,20 @@ void OverlayLayer::CompositeOver(const Yuv420Planes& picture, const YuvMatrix& m
 #endif
     for (; x < e; x += 2) blend.Block(l0, l1, luma0, luma1, cb, cr, x);
   }
+}
+
+TranslucentStrip::TranslucentStrip(const cv::Mat& bgr) {
+  cv::cvtColor(bgr, opaque_, cv::COLOR_BGR2BGRA);
+  cv::addWeighted(cv::Mat::zeros(opaque_.size(), CV_8UC4), 0.2, opaque_, 0.8, 0.0, over_clear_);
+}
+
+void TranslucentStrip::Lay(OverlayLayer& layer, const cv::Rect& rect) const {
+  cv::Mat roi = layer.pixels()(rect);
+  if (layer.IsClear(rect))
+    over_clear_.copyTo(roi);
+  else
+    cv::addWeighted(roi, 0.2, opaque_, 0.8, 0.0, roi);
+  layer.Touch(rect);
 }
 
 }  // namespace motive

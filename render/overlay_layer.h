@@ -121,4 +121,19 @@ class OverlaySprite {
   int width_ = 0, height_ = 0;
 };
 
+/// A strip laid at 80 % over what the layer holds (the timeline's, the
+/// recognition strip's), prepared once from its BGR picture.
+class TranslucentStrip {
+ public:
+  TranslucentStrip() = default;
+  explicit TranslucentStrip(const cv::Mat& bgr);
+  /// Lays the strip at `rect` (of its size) and touches it: copied where the
+  /// layer is clear there, else blended over what is drawn.
+  void Lay(OverlayLayer& layer, const cv::Rect& rect) const;
+
+ private:
+  cv::Mat opaque_;      ///< with alpha
+  cv::Mat over_clear_;  ///< as drawn over a clear layer (premultiplied, 80 %)
+};
+
 }  // namespace motive

@@ -75,8 +75,7 @@ RecognitionStrip::RecognitionStrip(int width, int height, const OverlayScale& sc
   strip_height_ = std::min(height, std::max(text_height + 8, static_cast<int>(std::lround(0.075 * height))));
   cv::Mat strip(strip_height_, width, CV_8UC3, cv::Scalar(28, 28, 28));
   cv::line(strip, cv::Point(0, 0), cv::Point(width - 1, 0), cv::Scalar(70, 70, 70), 1);
-  cv::cvtColor(strip, opaque_strip_, cv::COLOR_BGR2BGRA);
-  cv::addWeighted(cv::Mat::zeros(opaque_strip_.size(), CV_8UC4), 0.2, opaque_strip_, 0.8, 0.0, strip_over_clear_);
+  background_ = TranslucentStrip(strip);
 }
 
 cv::Rect RecognitionStrip::Area() const {
@@ -143,12 +142,7 @@ void RecognitionStrip::Draw(int frame, const std::vector<int>& focus, bool final
                             TextSprites& text) const {
   if (empty()) return;
   const cv::Rect rect = Area();
-  cv::Mat roi = layer.pixels()(rect);
-  if (layer.IsClear(rect))
-    strip_over_clear_.copyTo(roi);
-  else
-    cv::addWeighted(roi, 0.2, opaque_strip_, 0.8, 0.0, roi);
-  layer.Touch(rect);
+  background_.Lay(layer, rect);
   const std::vector<Bar> bars = Bars(frame, focus, final_values);
   if (bars.empty()) return;
   cv::Mat& pixels = layer.pixels();

@@ -75,8 +75,7 @@ class RecognitionStrip {
   OverlayScale scale_;
   std::vector<int> object_of_;  ///< per segment, its object
   std::vector<const Recognition*> recognition_of_;  ///< per segment; null without one
-  cv::Mat strip_over_clear_;  ///< the empty strip as drawn over a clear layer (premultiplied)
-  cv::Mat opaque_strip_;      ///< the same, opaque with alpha, to lay over what is already drawn
+  TranslucentStrip background_;  ///< the empty strip
 };
 
 /// The plot of a recognition in an explanation's panel: x the segment's

@@ -72,8 +72,7 @@ OverlayTimeline::OverlayTimeline(int width, int height, const OverlayScale& scal
     cv::line(strip, cv::Point(x, (tick_y0_ + strip_height_) / 2), cv::Point(x, strip_height_ - 2), RejectedColor(),
              scale.Thickness(1.5));
   }
-  cv::cvtColor(strip, opaque_strip_, cv::COLOR_BGR2BGRA);
-  cv::addWeighted(cv::Mat::zeros(opaque_strip_.size(), CV_8UC4), 0.2, opaque_strip_, 0.8, 0.0, strip_over_clear_);
+  background_ = TranslucentStrip(strip);
 }
 
 int OverlayTimeline::X(int frame) const {
@@ -117,12 +116,8 @@ std::vector<cv::Rect> OverlayTimeline::Areas(int frame) const {
 
 void OverlayTimeline::Draw(int frame, OverlayLayer& layer, TextSprites& text) const {
   const cv::Rect rect(0, top_, width_, strip_height_);
+  background_.Lay(layer, rect);
   cv::Mat roi = layer.pixels()(rect);
-  if (layer.IsClear(rect))
-    strip_over_clear_.copyTo(roi);
-  else
-    cv::addWeighted(roi, 0.2, opaque_strip_, 0.8, 0.0, roi);
-  layer.Touch(rect);
   // Atoms appear on the strip as they become true.
   for (const Onset& onset : onsets_) {
     if (onset.frame > frame) break;

@@ -55,8 +55,7 @@ class OverlayTimeline {
   int width_ = 0, height_ = 0, num_frames_ = 0;
   OverlayScale scale_;
   std::vector<Onset> onsets_;  ///< atoms becoming true, in frame order
-  cv::Mat opaque_strip_;       ///< without the frame-dependent marks, with alpha, for the layer
-  cv::Mat strip_over_clear_;   ///< the same as drawn over a clear layer (premultiplied, 80 %)
+  TranslucentStrip background_;  ///< the strip without the frame-dependent marks
   int strip_height_ = 0, top_ = 0, x0_ = 0, x1_ = 0, tick_y0_ = 0;  ///< top_: the strip's first row
 };
 

@@ -17,24 +17,11 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunInProcess;
 
-/// eval_test.cc's 24-task sample (the same cache: built once per motive binary), copied into `dir`.
-std::string TwentyFourTaskProject(const fs::path& dir) {
-  const fs::path cache = testing::CachedCommands("kitchen24", "the 24-task project", [](const fs::path& folder) {
-    const std::string data = (folder / "kitchen").string();
-    return std::vector<std::vector<std::string>>{
-        {"samples", "kitchen", "--out", data, "--no-video", "--demos-per-task", "1"},
-        {"import", data, "--db", (folder / "kitchen.db").string()}};
-  });
-  const fs::path copy = dir / "kitchen.db";
-  fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
-  return copy.string();
-}
-
 class EvalPrefixTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = testing::MakeTempDir("eval_prefix");
-    db_ = TwentyFourTaskProject(dir_);
+    db_ = testing::TwentyFourTaskProject(dir_);
   }
   /// The eval tests' short planner budget, and a recognition every 10th frame (ours' prefix posterior; a
   /// third of the planning time of every frame's).

@@ -18,25 +18,11 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RunInProcess;
 
-/// The 24-task sample, generated and imported once per motive binary (ctest
-/// runs each test in its own process) and copied into `dir`.
-std::string TwentyFourTaskProject(const fs::path& dir) {
-  const fs::path cache = testing::CachedCommands("kitchen24", "the 24-task project", [](const fs::path& folder) {
-    const std::string data = (folder / "kitchen").string();
-    return std::vector<std::vector<std::string>>{
-        {"samples", "kitchen", "--out", data, "--no-video", "--demos-per-task", "1"},
-        {"import", data, "--db", (folder / "kitchen.db").string()}};
-  });
-  const fs::path copy = dir / "kitchen.db";
-  fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
-  return copy.string();
-}
-
 class EvalTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = testing::MakeTempDir("eval");
-    db_ = TwentyFourTaskProject(dir_);
+    db_ = testing::TwentyFourTaskProject(dir_);
   }
   std::vector<std::string> Args(std::vector<std::string> args) const {
     args.insert(args.end(), {"--db", db_, "--set", "planner_iterations=300", "--jobs", "2"});

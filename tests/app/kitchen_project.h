@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -74,6 +75,36 @@ inline std::set<std::pair<std::string, int>> FoundSegments(const std::string& db
   for (const auto& s : listed.at("segments"))
     found.emplace(s.at("demo").get<std::string>(), s.at("segment").get<int>());
   return found;
+}
+
+/// The 24-task sample (one demo a task), generated and imported once per
+/// motive binary (CachedCommands) and copied into `dir`: the eval tests' project.
+inline std::string TwentyFourTaskProject(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const fs::path cache = CachedCommands("kitchen24", "the 24-task project", [](const fs::path& folder) {
+    const std::string data = (folder / "kitchen").string();
+    return std::vector<std::vector<std::string>>{
+        {"samples", "kitchen", "--out", data, "--no-video", "--demos-per-task", "1"},
+        {"import", data, "--db", (folder / "kitchen.db").string()}};
+  });
+  const fs::path copy = dir / "kitchen.db";
+  fs::copy_file(cache / "kitchen.db", copy, fs::copy_options::overwrite_existing);
+  return copy.string();
+}
+
+/// (demo, segment index) → the segment object of `export decisions --db DB`,
+/// for run `run` (0: each demo's default run).
+inline std::map<std::pair<std::string, int>, nlohmann::json> ExportedSegments(const std::string& db, int64_t run = 0) {
+  std::vector<std::string> args = {"export", "decisions"};
+  if (run > 0) args.insert(args.end(), {"--run", std::to_string(run)});
+  const CommandResult r = RunInProcessOnDb(args, db);
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::map<std::pair<std::string, int>, nlohmann::json> segments;
+  const nlohmann::json exported = nlohmann::json::parse(r.out);
+  for (const auto& demo : exported.at("demos"))
+    for (const auto& s : demo.at("segments"))
+      segments[{demo.at("demo").get<std::string>(), s.at("index").get<int>()}] = s;
+  return segments;
 }
 
 }  // namespace motive::testing

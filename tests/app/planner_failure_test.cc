@@ -74,15 +74,7 @@ class PlannerFailureTest : public ::testing::Test {
     return Run({"reason", "--all", "--set", "planner_iterations=1", "--jobs", "2"});
   }
   /// (demo, index) → the segment object of `export decisions` for `run`.
-  std::map<std::pair<std::string, int>, json> Exported(int64_t run) {
-    const CommandResult r = Run({"export", "decisions", "--run", std::to_string(run)});
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::map<std::pair<std::string, int>, json> segments;
-    const json exported = json::parse(r.out);
-    for (const auto& demo : exported["demos"])
-      for (const auto& s : demo["segments"]) segments[{demo["demo"].get<std::string>(), s["index"].get<int>()}] = s;
-    return segments;
-  }
+  std::map<std::pair<std::string, int>, json> Exported(int64_t run) { return testing::ExportedSegments(db_, run); }
 
   std::filesystem::path dir_;
   std::string db_;

@@ -28,26 +28,9 @@ class RecognitionCliTest : public ::testing::Test {
   }
   CommandResult Run(std::vector<std::string> args) { return testing::RunInProcessOnDb(std::move(args), db_); }
   /// (demo, index) → the segment object of `export decisions` for `run` (0: the default).
-  std::map<std::pair<std::string, int>, json> Exported(int64_t run = 0) {
-    std::vector<std::string> args = {"export", "decisions"};
-    if (run > 0) args.insert(args.end(), {"--run", std::to_string(run)});
-    const CommandResult r = Run(args);
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::map<std::pair<std::string, int>, json> segments;
-    const json exported = json::parse(r.out);
-    for (const auto& demo : exported["demos"])
-      for (const auto& s : demo["segments"]) segments[{demo["demo"].get<std::string>(), s["index"].get<int>()}] = s;
-    return segments;
-  }
+  std::map<std::pair<std::string, int>, json> Exported(int64_t run = 0) { return testing::ExportedSegments(db_, run); }
   /// The (demo, index) pairs `find TERM` lists.
-  std::set<std::pair<std::string, int>> Found(const std::string& term) {
-    const CommandResult r = Run({"find", term, "--json"});
-    EXPECT_EQ(r.code, 0) << r.err;
-    std::set<std::pair<std::string, int>> found;
-    const json listed = json::parse(r.out);
-    for (const auto& row : listed["segments"]) found.insert({row["demo"].get<std::string>(), row["segment"].get<int>()});
-    return found;
-  }
+  std::set<std::pair<std::string, int>> Found(const std::string& term) { return testing::FoundSegments(db_, {term}); }
 
   std::filesystem::path dir_;
   std::string db_;

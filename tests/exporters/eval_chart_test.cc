@@ -2,6 +2,8 @@
 // the "1.00" written over the highest bars).
 #include "exporters/eval_export.h"
 
+#include "tests/exporters/chart_text_boxes.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -29,13 +31,7 @@ void ExpectNoOverlap(const EvaluationResult& r, const std::string& what) {
   ASSERT_FALSE(image.empty());
   // Title, 6 ticks, 12 values, 6 method names, "method", the y label, 2 swatches and 2 legend names.
   ASSERT_EQ(boxes.size(), 31u) << what;
-  const cv::Rect picture(0, 0, image.cols, image.rows);
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    EXPECT_EQ(boxes[i] & picture, boxes[i]) << what << ": text " << i << " leaves the picture";
-    for (size_t j = i + 1; j < boxes.size(); ++j)
-      EXPECT_EQ((boxes[i] & boxes[j]).area(), 0)
-          << what << ": texts " << i << " (" << boxes[i] << ") and " << j << " (" << boxes[j] << ") overlap";
-  }
+  testing::ExpectTextBoxesInsideAndApart(image, boxes, what);
 }
 
 TEST(EvalChart, NoTextOverlapsAnotherWhenEveryMethodScoresOne) { ExpectNoOverlap(Result(1.0, 0.0), "all 1.00"); }

@@ -3,6 +3,8 @@
 // success against the prefix, whose texts overlap none another.
 #include "exporters/eval_export.h"
 
+#include "tests/exporters/chart_text_boxes.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -106,13 +108,7 @@ void ExpectNoOverlap(const EvaluationResult& r, size_t texts, int rows, const st
   ASSERT_EQ(image.rows, rows) << what;
   ASSERT_EQ(image.cols, 900) << what;
   ASSERT_EQ(boxes.size(), texts) << what;
-  const cv::Rect picture(0, 0, image.cols, image.rows);
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    EXPECT_EQ(boxes[i] & picture, boxes[i]) << what << ": text " << i << " leaves the picture";
-    for (size_t j = i + 1; j < boxes.size(); ++j)
-      EXPECT_EQ((boxes[i] & boxes[j]).area(), 0)
-          << what << ": texts " << i << " (" << boxes[i] << ") and " << j << " (" << boxes[j] << ") overlap";
-  }
+  testing::ExpectTextBoxesInsideAndApart(image, boxes, what);
 }
 
 TEST(EvalPrefixExport, ChartGainsAPanelOfSuccessAgainstPrefixWithoutOverlaps) {

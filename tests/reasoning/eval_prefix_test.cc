@@ -6,6 +6,7 @@
 
 #include "reasoning/atoms.h"
 #include "reasoning/methods.h"
+#include "tests/reasoning/figure_one_cases.h"
 #include "tests/reasoning/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -14,45 +15,14 @@ namespace motive {
 namespace {
 
 using Atoms = std::vector<std::string>;
-
-const Atoms kMotionGoal = {"on_stove(bowl)"};
-const Atoms kTaskGoal = {"in_storage(cracker_box)", "on_stove(bowl)"};
-
-const Domain& Kitchen() {
-  static const Domain domain = test::KitchenDomain();
-  return domain;
-}
-
-DemoInfo Info(bool clearing, const std::string& id, const std::string& task) {
-  DemoInfo info;
-  info.id = id;
-  info.task = task;
-  info.goal = clearing ? kMotionGoal : kTaskGoal;
-  info.has_goal = true;
-  info.blocking_object = "cracker_box";
-  return info;
-}
-
-/// Figure 1 with the box moved out of the way (`clearing`) or put away, prepared and planned (exact costs).
-std::unique_ptr<DemoCase> FigureOneCase(bool clearing, uint64_t noise_seed, const std::string& id,
-                                        const std::string& task) {
-  const test::FigureOneScene scene =
-      clearing ? test::FigureOneMotion(0.003, noise_seed) : test::FigureOneTask(0.003, noise_seed);
-  const MotionGeometry geometry = test::AxisAlignedGeometry();
-  auto demo =
-      PrepareCase(Kitchen(), Info(clearing, id, task), scene.tracks, scene.segments, ReasoningParams(), geometry);
-  PlanCosts(*demo, ReasoningParams(), 1, geometry, test::ExactCostOracle{});
-  return demo;
-}
+using test::FigureOneCase;
+using test::kMotionGoal;
+using test::kTaskGoal;
+using test::Kitchen;
+using test::Pointers;
 
 std::unique_ptr<DemoCase> Cut(const DemoCase& demo, double fraction) {
   return PrefixCase(demo, fraction, ReasoningParams(), true, 1, test::AxisAlignedGeometry(), test::ExactCostOracle{});
-}
-
-std::vector<const DemoCase*> Pointers(const std::vector<std::unique_ptr<DemoCase>>& cases) {
-  std::vector<const DemoCase*> out;
-  for (const auto& c : cases) out.push_back(c.get());
-  return out;
 }
 
 void ExpectSameSample(const PoseSample& a, const PoseSample& b, const std::string& what) {

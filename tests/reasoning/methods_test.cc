@@ -6,6 +6,7 @@
 #include "reasoning/atoms.h"
 #include "reasoning/evaluation.h"
 #include "reasoning/reason_demo.h"
+#include "tests/reasoning/figure_one_cases.h"
 #include "tests/reasoning/scene_builders.h"
 
 #include <gtest/gtest.h>
@@ -17,38 +18,11 @@ namespace motive {
 namespace {
 
 using Atoms = std::vector<std::string>;
-
-const Atoms kMotionGoal = {"on_stove(bowl)"};
-const Atoms kTaskGoal = {"in_storage(cracker_box)", "on_stove(bowl)"};
-
-const Domain& Kitchen() {
-  static const Domain domain = test::KitchenDomain();
-  return domain;
-}
-
-/// Figure 1 with the box moved out of the way (`clearing`) or put away, as a
-/// prepared and planned demo with its true goal.
-std::unique_ptr<DemoCase> FigureOneCase(bool clearing, uint64_t noise_seed, const std::string& id,
-                                        const std::string& task = "") {
-  const test::FigureOneScene scene =
-      clearing ? test::FigureOneMotion(0.003, noise_seed) : test::FigureOneTask(0.003, noise_seed);
-  DemoInfo info;
-  info.id = id;
-  info.task = task.empty() ? (clearing ? "clear" : "store") : task;
-  info.goal = clearing ? kMotionGoal : kTaskGoal;
-  info.has_goal = true;
-  info.blocking_object = "cracker_box";
-  const MotionGeometry geometry = test::AxisAlignedGeometry();
-  auto demo = PrepareCase(Kitchen(), info, scene.tracks, scene.segments, ReasoningParams(), geometry);
-  PlanCosts(*demo, ReasoningParams(), 1, geometry, test::ExactCostOracle{});
-  return demo;
-}
-
-std::vector<const DemoCase*> Pointers(const std::vector<std::unique_ptr<DemoCase>>& cases) {
-  std::vector<const DemoCase*> out;
-  for (const auto& c : cases) out.push_back(c.get());
-  return out;
-}
+using test::FigureOneCase;
+using test::kMotionGoal;
+using test::kTaskGoal;
+using test::Kitchen;
+using test::Pointers;
 
 TEST(MethodsTest, NamesInThePapersOrder) {
   EXPECT_EQ(MethodNames(), (std::vector<std::string>{"final-state", "task-predicates", "rnn", "dgm",
