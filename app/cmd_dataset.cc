@@ -152,13 +152,20 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
     for (const auto& id : ids) {
       demos.push_back(ReadDemoBundle(root, id, domain_bundle.domain, source, results_file ? &results : nullptr));
       DemoBundle& demo = demos.back();
-      // Gross errors out first, so that interpolation covers their frames.
       int rejected = 0;
-      for (const auto& summary : FilterTracks(domain_bundle.domain, demo.tracks, filter_params))
-        rejected += summary.rejected;
+      if (demo.statuses_given) {
+        // A bundle of `export bop`: its poses keep the statuses they had (filtered, interpolated or
+        // corrected there), and no filter runs again over them.
+        for (const auto& track : demo.tracks.tracks) rejected += static_cast<int>(track.rejected.size());
+        demo.record.track_filter_json = demo.given_track_filter_json;
+      } else {
+        // Gross errors out first, so that interpolation covers their frames.
+        for (const auto& summary : FilterTracks(domain_bundle.domain, demo.tracks, filter_params))
+          rejected += summary.rejected;
+        demo.record.track_filter_json = filter_json;
+        InterpolateShortGaps(demo.tracks, options.max_gap);
+      }
       rejected_of.push_back(rejected);
-      demo.record.track_filter_json = filter_json;
-      InterpolateShortGaps(demo.tracks, options.max_gap);
       bar.Advance();
     }
   } catch (const BundleError& e) {
@@ -197,7 +204,8 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
       writing = "demo " + demo.record.info.id;
       const auto existing = db->ReadDemo(demo.record.info.id);
       const bool same_files = existing && existing->source_sha256 == demo.record.source_sha256;
-      const std::string filter_change = existing ? FilterDifference(existing->track_filter_json, filter_set) : "";
+      const std::string filter_change =
+          !existing || demo.statuses_given ? "" : FilterDifference(existing->track_filter_json, filter_set);
       if (same_files && filter_change.empty()) {
         ++unchanged;
         bar.Advance();

@@ -10,10 +10,15 @@
 #include "exporters/decisions_export.h"
 #include "exporters/output_files.h"
 #include "exporters/pddl.h"
+#include "exporters/sha256.h"
+#include "render/mesh_io.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace motive {
@@ -164,8 +169,40 @@ int RunExportPddl(const ExportPddlOptions& o, CommandEnv& env) {
 
 struct ExportBopOptions {
   std::string db, demo, output;
-  bool all = false, force = false, observed_only = false;
+  bool all = false, force = false, observed_only = false, no_video = false;
 };
+
+/// The demo's video as it was imported, for the bundle: (name in the demo
+/// folder, bytes) per file; a video file as rgb.EXT, an image sequence as
+/// rgb/NAME. Refused, naming the file, when it is gone or changed.
+std::vector<std::pair<std::string, std::string>> VideoFiles(const VideoRecord& video, const std::string& demo) {
+  const std::string advice = " (export bop --no-video leaves the videos out)";
+  std::vector<std::pair<std::string, std::string>> files;
+  const fs::path path(video.path);
+  std::error_code error;
+  if (video.codec == "images") {
+    if (!fs::is_directory(path, error))
+      throw CommandError("export bop: demo " + demo + ": its frames " + video.path + " are gone" + advice);
+    std::vector<fs::path> frames;
+    for (const auto& entry : fs::directory_iterator(path, error))
+      if (entry.is_regular_file()) frames.push_back(entry.path());
+    std::sort(frames.begin(), frames.end());
+    if (static_cast<int>(frames.size()) != video.frame_count)
+      throw CommandError("export bop: demo " + demo + ": " + video.path + " has " + std::to_string(frames.size()) +
+                         " files, the project " + std::to_string(video.frame_count) + " frames" + advice);
+    for (const auto& frame : frames)
+      files.emplace_back("rgb/" + frame.filename().string(), ReadTextFile(frame.string(), "export bop", "a frame of demo " + demo));
+    return files;
+  }
+  if (!fs::is_regular_file(path, error))
+    throw CommandError("export bop: demo " + demo + ": its video " + video.path + " is gone" + advice);
+  std::string bytes = ReadTextFile(video.path, "export bop", "the video of demo " + demo);
+  if (Sha256Hex(bytes) != video.sha256)
+    throw CommandError("export bop: demo " + demo + ": its video " + video.path + " changed since it was imported" + advice);
+  const std::string extension = path.extension().string();
+  files.emplace_back("rgb" + (extension.empty() ? std::string(".mp4") : extension), std::move(bytes));
+  return files;
+}
 
 int RunExportBop(ExportBopOptions o, CommandEnv& env) {
   if (o.demo.empty() && !o.all) o.demo = env.current_demo;
@@ -180,8 +217,23 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
   // Every file is made before any is written, so that a refusal or an error
   // leaves the folder as it was.
   std::vector<std::pair<fs::path, std::string>> outputs;
+  // A bundle that imports again (FORMATS.md): the domain and its models first.
+  const Domain domain = db->ReadDomain();
+  try {
+    outputs.emplace_back(root / "domain.json", ExportedDomainJson(db->ReadDomainSourceJson()));
+    outputs.emplace_back(root / "models" / "models_info.json", ModelsInfoJson(domain));
+    for (const auto& object : domain.objects) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "obj_%06d.ply", object.obj_id);
+      outputs.emplace_back(root / "models" / name, PlyMeshText(object.mesh, 1000.0, name));
+    }
+  } catch (const std::exception& e) {
+    throw CommandError(std::string("export bop: ") + e.what());
+  }
   std::string results = BopResultsHeader();
-  int64_t poses = 0;
+  int64_t poses = 0, videos = 0;
+  std::optional<std::pair<int, int>> image_size;  // camera.json's, where every demo has one size
+  bool one_size = true;
   for (const auto& demo : demos) {
     const DemoTracks tracks = db->ReadTracks(demo.id);
     const DemoCamera camera = db->ReadCamera(demo.id);
@@ -189,15 +241,33 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
     const long scene_id = SceneIdOfDemo(demo.info.id);
     const fs::path folder = root / "demos" / demo.info.id;
     const std::string rows = BopResultsRows(scene_id, tracks, camera, options);
+    std::string video_name;
+    if (!o.no_video)
+      if (const auto video = db->ReadVideo(demo.id)) {
+        for (auto& [name, bytes] : VideoFiles(*video, demo.info.id)) outputs.emplace_back(folder / name, std::move(bytes));
+        video_name = video->codec == "images" ? "rgb" : outputs.back().first.filename().string();
+        ++videos;
+      }
+    if (!image_size) image_size.emplace(demo.width, demo.height);
+    one_size = one_size && *image_size == std::make_pair(demo.width, demo.height);
+    outputs.emplace_back(folder / "demo.json", DemoJson(demo.info, video_name));
     outputs.emplace_back(folder / "scene_gt.json", SceneGtJson(tracks, camera, options));
     outputs.emplace_back(folder / "scene_camera.json", SceneCameraJson(camera));
     outputs.emplace_back(folder / "poses.csv", BopResultsHeader() + rows);
+    // With every known pose exported, their statuses go too, so that the bundle imports as it is here.
+    if (!o.observed_only)
+      outputs.emplace_back(folder / "pose_status.json", PoseStatusJson(tracks, camera, demo.track_filter_json));
     results += rows;
     for (const auto& track : tracks.tracks)
       for (const auto& sample : track.samples)
         poses += (o.observed_only ? sample.status == PoseStatus::kObserved : sample.known()) ? 1 : 0;
   }
   outputs.emplace_back(root / "results.csv", results);
+  // The image size of demos without a video: camera.json's where they share one (else 2·cx × 2·cy,
+  // FORMATS.md, which the export's cam_K keeps).
+  if (image_size && one_size)
+    outputs.emplace_back(root / "camera.json", "{\"width\": " + std::to_string(image_size->first) +
+                                                    ", \"height\": " + std::to_string(image_size->second) + "}\n");
   for (const auto& [path, text] : outputs) RefuseProjectFileAsOutput(path.string(), o.db, "export bop");
   // All of them or none, the folders made only if they are written.
   OutputFiles files(o.force, /*create_folders=*/true);
@@ -210,7 +280,9 @@ int RunExportBop(ExportBopOptions o, CommandEnv& env) {
   }
   files.Write();
   *env.err << "wrote " << demos.size() << " BOP scene" << (demos.size() == 1 ? "" : "s") << " (" << poses
-           << (o.observed_only ? " observed" : " known") << " poses) and " << (root / "results.csv").string() << "\n";
+           << (o.observed_only ? " observed" : " known") << " poses" << (o.observed_only ? "" : " with their statuses")
+           << ", " << videos << (videos == 1 ? " video" : " videos") << "), domain.json, models/ and "
+           << (root / "results.csv").string() << ": a bundle that motive import reads\n";
   return 0;
 }
 
@@ -241,12 +313,14 @@ void AddExportCommands(std::vector<CommandSpec>& table) {
                      p->add_option("-o,--output", pddl->output, "the output folder (domain.pddl, problem.pddl)")->required();
                      p->add_flag("--force", pddl->force, "overwrite existing files");
                      CLI::App* b = sub.add_subcommand(
-                         "bop", "poses (interpolated ones included) as BOP scene_gt.json, scene_camera.json and results CSV");
+                         "bop", "a bundle that imports again: poses (interpolated ones included, with their statuses) as BOP "
+                         "scene_gt.json, scene_camera.json and results CSV, demo.json, the video, domain.json, models/");
                      AddDbOption(*b, bop->db, env);
                      b->add_option("demo", bop->demo, "the demo (or --all)");
                      b->add_flag("--all", bop->all, "every demo");
                      b->add_option("-o,--output", bop->output, "the output folder")->required();
                      b->add_flag("--observed-only", bop->observed_only, "leave out interpolated poses");
+                     b->add_flag("--no-video", bop->no_video, "leave out the demos' videos");
                      b->add_flag("--force", bop->force, "overwrite existing files");
                      const VideoExportHook video = AddVideoExport(sub, env);  // app/cmd_overlay.cc
                      const AtomsExportHook atoms = AddAtomsExport(sub, env);  // app/cmd_atoms.cc

@@ -1,5 +1,7 @@
 #include "exporters/bop_export.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -100,6 +102,105 @@ std::string BopResultsRows(long scene_id, const DemoTracks& tracks, const DemoCa
     }
   }
   return out;
+}
+
+std::string PoseStatusJson(const DemoTracks& tracks, const DemoCamera& camera, const std::string& track_filter_json) {
+  using nlohmann::json;
+  if (camera.frames.empty()) throw std::invalid_argument("pose_status.json: the demo has no camera");
+  json objects = json::object();
+  for (const auto& track : tracks.tracks) {
+    json entry = json::object();
+    json ranges = json::array();
+    for (int frame = 0; frame < static_cast<int>(track.samples.size()); ++frame) {
+      if (track.samples[static_cast<size_t>(frame)].status != PoseStatus::kInterpolated) continue;
+      if (!ranges.empty() && ranges.back()[1].get<int>() == frame - 1)
+        ranges.back()[1] = frame;
+      else
+        ranges.push_back(json::array({frame, frame}));
+    }
+    if (!ranges.empty()) entry["interpolated"] = std::move(ranges);
+    json rejected = json::array();
+    for (const auto& r : track.rejected) {
+      const BopPose pose = CameraFramePose(camera.At(r.frame), r.X_WO);
+      json R = json::array(), t = json::array();
+      for (double v : pose.R) R.push_back(json::parse(Number(v)));
+      for (double v : pose.t) t.push_back(json::parse(Number(v)));
+      rejected.push_back(json{{"frame", r.frame}, {"cam_R_m2c", R}, {"cam_t_m2c", t},
+                              {"score", json::parse(Number(r.score))}, {"reason", r.reason}});
+    }
+    if (!rejected.empty()) entry["rejected"] = std::move(rejected);
+    if (!entry.empty()) objects[std::to_string(track.obj_id)] = std::move(entry);
+  }
+  json filter = json::parse(track_filter_json.empty() ? "{}" : track_filter_json);
+  if (!filter.is_object()) filter = json::object();
+  // One line per object: a person reads the file as a list of objects.
+  std::string out = "{\n  \"format\": \"motive.pose_status/1\",\n  \"track_filter\": " + filter.dump() +
+                    ",\n  \"objects\": {";
+  bool first = true;
+  for (const auto& [obj_id, entry] : objects.items()) {
+    out += std::string(first ? "" : ",") + "\n    " + json(obj_id).dump() + ": " + entry.dump();
+    first = false;
+  }
+  return out + (first ? "}\n}\n" : "\n  }\n}\n");
+}
+
+std::string DemoJson(const DemoInfo& info, const std::string& video) {
+  using nlohmann::ordered_json;
+  ordered_json out{{"fps", info.fps}, {"num_frames", info.num_frames}};
+  if (!info.task.empty()) out["task"] = info.task;
+  if (info.has_goal) out["goal"] = info.goal;
+  if (!info.blocking_object.empty()) out["blocking_object"] = info.blocking_object;
+  if (!video.empty()) out["video"] = video;
+  return out.dump(2) + "\n";
+}
+
+std::string ModelsInfoJson(const Domain& domain) {
+  using nlohmann::ordered_json;
+  ordered_json out = ordered_json::object();
+  auto number = [](double value) { return ordered_json::parse(Number(value)); };
+  for (const auto& object : domain.objects) {
+    ordered_json entry{{"diameter", number(object.diameter * 1e3)}};
+    const Eigen::AlignedBox3d bounds = object.mesh.Bounds();
+    const Eigen::Vector3d low = bounds.isEmpty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(bounds.min());
+    const Eigen::Vector3d high = bounds.isEmpty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(bounds.max());
+    const char* axes[3] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) entry[std::string("min_") + axes[a]] = number(low[a] * 1e3);
+    for (int a = 0; a < 3; ++a) entry[std::string("size_") + axes[a]] = number((high[a] - low[a]) * 1e3);
+    if (!object.symmetries.continuous.empty()) {
+      ordered_json list = ordered_json::array();
+      for (const auto& c : object.symmetries.continuous)
+        list.push_back({{"axis", {number(c.axis.x()), number(c.axis.y()), number(c.axis.z())}},
+                        {"offset", {number(c.offset.x() * 1e3), number(c.offset.y() * 1e3), number(c.offset.z() * 1e3)}}});
+      entry["symmetries_continuous"] = std::move(list);
+    }
+    if (!object.symmetries.discrete.empty()) {
+      ordered_json list = ordered_json::array();
+      for (const auto& S : object.symmetries.discrete) {
+        ordered_json m = ordered_json::array();
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) m.push_back(number(r < 3 && c == 3 ? S.matrix()(r, c) * 1e3 : S.matrix()(r, c)));
+        list.push_back(std::move(m));
+      }
+      entry["symmetries_discrete"] = std::move(list);
+    }
+    out[std::to_string(object.obj_id)] = std::move(entry);
+  }
+  return out.dump(2) + "\n";
+}
+
+std::string ExportedDomainJson(const std::string& source_json) {
+  using nlohmann::ordered_json;
+  ordered_json domain;
+  try {
+    domain = ordered_json::parse(source_json);
+  } catch (const ordered_json::exception& e) {
+    throw std::invalid_argument(std::string("the project's domain.json does not parse: ") + e.what());
+  }
+  if (!domain.is_object() || !domain.contains("objects") || !domain["objects"].is_object())
+    throw std::invalid_argument("the project's domain.json has no \"objects\"");
+  for (auto& [name, object] : domain["objects"].items())
+    if (object.is_object()) object.erase("mesh");
+  return domain.dump(2) + "\n";
 }
 
 long SceneIdOfDemo(const std::string& demo_id) {

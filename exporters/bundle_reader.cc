@@ -1131,6 +1131,82 @@ static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
   return ids;
 }
 
+std::string ApplyPoseStatusJson(const std::string& text, const std::string& file, const DemoCamera& camera,
+                                const Domain& domain, const std::string& pose_file, DemoTracks& tracks) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object()) Fail(file, "expected an object, found " + std::string(TypeName(root)));
+  const std::string format = String(Require(root, "format", file, ""), file, "format");
+  if (format != "motive.pose_status/1")
+    Fail(file, "format " + Quoted(format) + " is not one this motive reads (motive.pose_status/1)");
+  json filter = json::object();
+  if (root.contains("track_filter")) {
+    filter = root["track_filter"];
+    if (!filter.is_object()) Fail(file, "track_filter must be an object, found " + std::string(TypeName(filter)));
+    for (const auto& [name, value] : filter.items()) Number(value, file, "track_filter." + name);
+  }
+  const int num_frames = tracks.num_frames;
+  if (!root.contains("objects")) return filter.dump();
+  const json& objects = root["objects"];
+  if (!objects.is_object()) Fail(file, "objects must be an object of obj_id → statuses, found " + std::string(TypeName(objects)));
+  auto frame_in = [&](const json& value, const std::string& what) {
+    if (!value.is_number_integer()) Fail(file, what + " must be a frame index, found " + TypeName(value));
+    const int64_t frame = value.get<int64_t>();
+    if (frame < 0 || frame >= num_frames)
+      Fail(file, what + " is frame " + std::to_string(frame) + ", outside 0.." + std::to_string(num_frames - 1) +
+                     " (num_frames " + std::to_string(num_frames) + " in demo.json)");
+    return static_cast<int>(frame);
+  };
+  for (const auto& [key, entry] : objects.items()) {
+    const std::string context = "objects." + Quoted(key);
+    if (!IsCanonicalDecimal(key, 9)) Fail(file, context + " is not an obj_id (decimal digits without sign or leading zeros)");
+    const int obj_id = static_cast<int>(std::strtol(key.c_str(), nullptr, 10));
+    ObjectTrack* track = domain.FindObjectById(obj_id) ? tracks.Find(obj_id) : nullptr;
+    if (track == nullptr) Fail(file, context + ": unknown obj_id (not in domain.json)");
+    if (!entry.is_object()) Fail(file, context + " must be an object, found " + std::string(TypeName(entry)));
+    if (entry.contains("interpolated")) {
+      const json& ranges = entry["interpolated"];
+      if (!ranges.is_array()) Fail(file, context + ".interpolated must be an array of [first, last] frames");
+      for (size_t i = 0; i < ranges.size(); ++i) {
+        const std::string where = context + ".interpolated[" + std::to_string(i) + "]";
+        if (!ranges[i].is_array() || ranges[i].size() != 2) Fail(file, where + " must be [first, last]");
+        const int first = frame_in(ranges[i][0], where + "[0]"), last = frame_in(ranges[i][1], where + "[1]");
+        if (first > last) Fail(file, where + ": first frame " + std::to_string(first) + " is after last " + std::to_string(last));
+        for (int frame = first; frame <= last; ++frame) {
+          PoseSample& sample = track->samples[static_cast<size_t>(frame)];
+          if (!sample.known()) Fail(file, where + ": frame " + std::to_string(frame) + " has no pose in " + pose_file);
+          sample.status = PoseStatus::kInterpolated;
+          sample.score = 0.0;  // as reasoning/tracks.h fills interpolated poses
+        }
+      }
+    }
+    if (entry.contains("rejected")) {
+      const json& list = entry["rejected"];
+      if (!list.is_array()) Fail(file, context + ".rejected must be an array of observations");
+      std::set<int> frames;
+      for (size_t i = 0; i < list.size(); ++i) {
+        const std::string where = context + ".rejected[" + std::to_string(i) + "]";
+        const json& item = list[i];
+        RejectedPose rejected;
+        rejected.frame = frame_in(Require(item, "frame", file, where), where + ".frame");
+        if (!frames.insert(rejected.frame).second)
+          Fail(file, where + ": frame " + std::to_string(rejected.frame) + " is listed twice");
+        if (track->samples[static_cast<size_t>(rejected.frame)].status == PoseStatus::kObserved)
+          Fail(file, where + ": frame " + std::to_string(rejected.frame) + " also has an observed pose in " + pose_file);
+        const auto R = Numbers(Require(item, "cam_R_m2c", file, where), 9, file, where, "cam_R_m2c");
+        const auto t = Bounded(Numbers(Require(item, "cam_t_m2c", file, where), 3, file, where, "cam_t_m2c"),
+                               kMaxCoordinateMm, "mm", file, where, "cam_t_m2c");
+        rejected.X_WO = camera.At(rejected.frame).X_CW.inverse() * Pose(Rotation(R, file, where, "cam_R_m2c"), t);
+        rejected.score = Number(Require(item, "score", file, where), file, where + ".score");
+        rejected.reason = String(Require(item, "reason", file, where), file, where + ".reason");
+        track->rejected.push_back(std::move(rejected));
+      }
+      std::sort(track->rejected.begin(), track->rejected.end(),
+                [](const RejectedPose& a, const RejectedPose& b) { return a.frame < b.frame; });
+    }
+  }
+  return filter.dump();
+}
+
 DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source,
                           const DatasetResults* results) {
   return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source, results); });
@@ -1270,6 +1346,19 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
     poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
   }
   bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
+  // The statuses an exporting project gave its poses (export bop): they
+  // describe this folder's own pose files, not a results file's rows.
+  if (!use_results) {
+    if (const auto status_path = OptionalFile(root, prefix + "pose_status.json")) {
+      const std::string file = prefix + "pose_status.json";
+      const std::string text = ReadText(*status_path, file);
+      hash.Update("pose_status");
+      hash.Update(text);
+      bundle.given_track_filter_json = ApplyPoseStatusJson(text, file, bundle.camera, domain,
+                                                           use_csv ? "poses.csv" : "scene_gt.json", bundle.tracks);
+      bundle.statuses_given = true;
+    }
+  }
   if (bundle.video) {
     hash.Update(bundle.video->sha256);
     info.video = video_file;

@@ -120,9 +120,26 @@ std::vector<std::string> ListDemos(const std::filesystem::path& root);
 struct DemoBundle {
   DemoRecord record;  ///< id 0; info, size, hash, pose source filled
   DemoCamera camera;
-  DemoTracks tracks;  ///< observed poses only (interpolation is the caller's choice)
+  /// Observed poses only (interpolation is the caller's choice), unless the
+  /// demo folder has a pose_status.json (`export bop` writes one): then every
+  /// pose has the status it had in the project that exported it, rejected
+  /// observations included, and `statuses_given` is set.
+  DemoTracks tracks;
   std::optional<VideoRecord> video;
+  bool statuses_given = false;
+  /// With `statuses_given`: the track filter parameters the statuses were
+  /// decided with, as a JSON object (pose_status.json's "track_filter").
+  std::string given_track_filter_json;
 };
+
+/// pose_status.json (docs/formats-extra.md, "Bundles that export bop
+/// writes"), checked against the demo's poses and applied to `tracks`: the
+/// listed interpolated frames must have a pose (it becomes interpolated,
+/// score 0), a rejected observation's frame may not keep an observed pose.
+/// Returns the "track_filter" object's JSON text ("{}" when absent). E.g.
+///   demos/000003/pose_status.json: objects."2".interpolated[0]: frame 12 has no pose in scene_gt.json
+std::string ApplyPoseStatusJson(const std::string& text, const std::string& file, const DemoCamera& camera,
+                                const Domain& domain, const std::string& pose_file, DemoTracks& tracks);
 
 /// Reads one demo; checks the video's frame count against num_frames.
 /// kResultsFile takes its poses from `results` (required then).

@@ -472,26 +472,31 @@ TriangleMesh LoadMesh(const std::string& path, double scale) {
   return LoadMeshWithAssimp(path, scale);
 }
 
-void WritePlyMesh(const std::string& path, const TriangleMesh& mesh, double scale) {
+std::string PlyMeshText(const TriangleMesh& mesh, double scale, const std::string& name) {
   const int num_vertices = static_cast<int>(mesh.vertices.size());
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k)
       if (t[k] < 0 || t[k] >= num_vertices)
-        ThrowMeshError(path, "cannot write: a triangle refers to vertex " + std::to_string(t[k]) +
-                                 " of " + std::to_string(num_vertices));
-
-  std::ofstream file(path);
-  if (!file) ThrowMeshError(path, "cannot open for writing");
-  file << "ply\nformat ascii 1.0\ncomment written by motive\n"
+        ThrowMeshError(name, "cannot write: a triangle refers to vertex " + std::to_string(t[k]) + " of " +
+                                 std::to_string(num_vertices));
+  std::ostringstream text;
+  text << "ply\nformat ascii 1.0\ncomment written by motive\n"
        << "element vertex " << mesh.vertices.size() << "\n"
        << "property float x\nproperty float y\nproperty float z\n"
        << "element face " << mesh.triangles.size() << "\n"
        << "property list uchar int vertex_indices\nend_header\n";
   // Enough digits that a float reader gets the nearest float back.
-  file << std::setprecision(std::numeric_limits<float>::max_digits10);
-  for (const auto& v : mesh.vertices)
-    file << scale * v.x() << ' ' << scale * v.y() << ' ' << scale * v.z() << '\n';
-  for (const auto& t : mesh.triangles) file << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  text << std::setprecision(std::numeric_limits<float>::max_digits10);
+  for (const auto& v : mesh.vertices) text << scale * v.x() << ' ' << scale * v.y() << ' ' << scale * v.z() << '\n';
+  for (const auto& t : mesh.triangles) text << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  return text.str();
+}
+
+void WritePlyMesh(const std::string& path, const TriangleMesh& mesh, double scale) {
+  const std::string text = PlyMeshText(mesh, scale, path);
+  std::ofstream file(path);
+  if (!file) ThrowMeshError(path, "cannot open for writing");
+  file << text;
   file.flush();
   if (!file) ThrowMeshError(path, "write failed");
 }

@@ -73,4 +73,8 @@ TriangleMesh LoadMeshWithAssimp(const std::string& path, double scale, const Mes
 /// millimetres). Throws MeshError when the file cannot be written.
 void WritePlyMesh(const std::string& path, const TriangleMesh& mesh, double scale = 1000.0);
 
+/// The text WritePlyMesh writes. Throws MeshError (naming `name`) when a
+/// triangle refers to a vertex the mesh does not have.
+std::string PlyMeshText(const TriangleMesh& mesh, double scale = 1000.0, const std::string& name = "mesh");
+
 }  // namespace motive

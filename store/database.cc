@@ -549,6 +549,11 @@ std::string Database::ReadDomainSha256() {
   return s.Step() ? s.ColumnText(0) : std::string();
 }
 
+std::string Database::ReadDomainSourceJson() {
+  auto& s = Prepared("domain.source", "SELECT source_json FROM domain WHERE id = 1");
+  return s.Step() ? s.ColumnText(0) : std::string();
+}
+
 void Database::WriteDomain(const Domain& domain, const std::string& source_json, const std::string& sha256) {
   sqlite::Exec(db_, "DELETE FROM regions; DELETE FROM region_predicates; DELETE FROM domain;");
   Prepared("domain.insert",

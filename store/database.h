@@ -189,6 +189,8 @@ class Database {
   void WriteDomain(const Domain& domain, const std::string& source_json, const std::string& sha256);
   Domain ReadDomain();
   std::string ReadDomainSha256();
+  /// domain.json as imported ("" without a domain).
+  std::string ReadDomainSourceJson();
 
   // Demos.
   std::vector<DemoRecord> ReadAllDemos();
