@@ -4,6 +4,8 @@
 
 #include <fcl/fcl.h>
 
+#include <array>
+#include <memory>
 #include <stdexcept>
 
 namespace motive {
@@ -162,8 +164,46 @@ bool ConvexCollisionModel::Intersects(const MeshCollisionModel& mesh, const Eige
   return mesh.ContainsPoint(X_WO, impl_->hull.vertices.front());
 }
 
+namespace {
+
+/// The collision models of the last few meshes or hulls one thread asked
+/// about, found by content: a model is reused only for the same vertices
+/// and triangles, so that its answers are a fresh model's.
+template <class Model, class Geometry>
+class RecentModels {
+ public:
+  const Model& Get(const Geometry& geometry) {
+    for (const auto& entry : entries_)
+      if (entry && Same(Content(*entry), geometry)) return *entry;
+    auto& slot = entries_[next_];
+    next_ = (next_ + 1) % entries_.size();
+    slot.reset();
+    slot = std::make_unique<Model>(geometry);
+    return *slot;
+  }
+
+ private:
+  static const Geometry& Content(const MeshCollisionModel& model) { return model.mesh(); }
+  static const Geometry& Content(const ConvexCollisionModel& model) { return model.hull(); }
+  static bool Same(const Geometry& a, const Geometry& b) {
+    return a.vertices.size() == b.vertices.size() && a.triangles.size() == b.triangles.size() &&
+           a.vertices == b.vertices && a.triangles == b.triangles;
+  }
+  std::array<std::unique_ptr<Model>, 16> entries_;
+  size_t next_ = 0;
+};
+
+}  // namespace
+
 bool MeshIntersectsHull(const TriangleMesh& mesh, const Eigen::Isometry3d& X_WO, const ConvexHull3& hull) {
-  return ConvexCollisionModel(hull).Intersects(MeshCollisionModel(mesh), X_WO);
+  // Callers ask about a few meshes and hulls at many poses (AssessUncertainty shifts the object in four
+  // directions against every later swept hull, FindBlocking tries each later hull): building the BVH and
+  // FCL's convex (with its topology check) was a third of `reason`'s time. The models of the last 16 meshes
+  // and hulls are kept per thread.
+  thread_local RecentModels<MeshCollisionModel, TriangleMesh> meshes;
+  thread_local RecentModels<ConvexCollisionModel, ConvexHull3> hulls;
+  const MeshCollisionModel& mesh_model = meshes.Get(mesh);
+  return hulls.Get(hull).Intersects(mesh_model, X_WO);
 }
 
 bool MeshesIntersect(const TriangleMesh& a, const Eigen::Isometry3d& X_WA, const TriangleMesh& b,

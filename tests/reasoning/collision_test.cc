@@ -41,6 +41,27 @@ TEST(MeshIntersectsHull, CountsCrossingAndContainmentBothWays) {
   EXPECT_TRUE(MeshIntersectsHull(crate, Translation(0.05, 0, 0), hull));
 }
 
+// MeshIntersectsHull keeps the models of recent meshes and hulls: one changed in place (the same object,
+// other content), or more of them than it keeps, must still be answered as fresh models would.
+TEST(MeshIntersectsHull, AMeshOrHullChangedInPlaceIsAnsweredAfresh) {
+  TriangleMesh can = MakeCylinderMesh(0.033, 0.12);
+  ConvexHull3 hull = ConvexHullOfPoints(MakeBoxMesh(0.4, 0.2, 0.3).vertices);
+  EXPECT_FALSE(MeshIntersectsHull(can, Translation(0.24, 0, 0), hull));
+  hull = ConvexHullOfPoints(MakeBoxMesh(0.6, 0.2, 0.3).vertices);  // wider: now it reaches the can
+  EXPECT_TRUE(MeshIntersectsHull(can, Translation(0.24, 0, 0), hull));
+  can = MakeCylinderMesh(0.01, 0.12);  // thinner, further out: apart again
+  EXPECT_FALSE(MeshIntersectsHull(can, Translation(0.32, 0, 0), hull));
+  for (int k = 0; k < 40; ++k) {  // more hulls than it keeps, each asked twice
+    const double half = 0.105 + 0.01 * k;  // never touching the can (radius 0.01 at x = 0.3)
+    const ConvexHull3 grown = ConvexHullOfPoints(MakeBoxMesh(2 * half, 0.2, 0.3).vertices);
+    for (int twice = 0; twice < 2; ++twice) {
+      EXPECT_EQ(MeshIntersectsHull(can, Translation(0.3, 0, 0), grown), half + 0.01 > 0.3) << k;
+      EXPECT_EQ(ConvexCollisionModel(grown).Intersects(MeshCollisionModel(can), Translation(0.3, 0, 0)),
+                half + 0.01 > 0.3) << k;
+    }
+  }
+}
+
 TEST(MeshCollisionModel, ContainsPointByParity) {
   const MeshCollisionModel can(MakeCylinderMesh(0.05, 0.2, 32));
   const Eigen::Isometry3d X_WC = PoseXYYaw(1.0, 0.5, 0.1, 0.3);
