@@ -36,7 +36,29 @@ struct ImportOptions {
   int max_gap = kDefaultMaxInterpolationGap;
   std::vector<std::string> set;  ///< filter_NAME=VALUE
   bool json_output = false;
+  std::string split;   ///< BOP layout: the split folder, e.g. "test"
+  std::string domain;  ///< BOP layout: domain.json
+  std::string demos;   ///< BOP layout: demos.json (optional)
 };
+
+/// The dataset's layout from --split, --domain and --demos: usage errors
+/// for a combination that names no layout.
+DatasetLayout LayoutFrom(const ImportOptions& options) {
+  if (options.split.empty()) {
+    if (!options.domain.empty() || !options.demos.empty())
+      throw UsageError("import: --domain and --demos read a BOP dataset's split: give --split SPLIT too");
+    return DatasetLayout();
+  }
+  const std::string& split = options.split;
+  if (split == "." || split == ".." || split.find('/') != std::string::npos)
+    throw UsageError("import --split " + split + ": name a folder of the dataset (test, train_pbr, ...)");
+  if (options.domain.empty())
+    throw UsageError("import --split " + split +
+                     ": name the domain with --domain FILE (a BOP dataset has no domain.json of ours)");
+  DatasetLayout layout = BopLayout(split, options.domain);
+  layout.demos_file = options.demos;
+  return layout;
+}
 
 /// The track filter's parameters from --set filter_NAME=VALUE assignments.
 /// An unknown name, a malformed assignment or a value out of range is a usage
@@ -118,6 +140,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   const PoseSource source = results_file            ? PoseSource::kResultsFile
                             : options.poses == "csv" ? PoseSource::kTrackerCsv
                                                      : PoseSource::kGroundTruth;
+  DatasetLayout layout = LayoutFrom(options);
   const ParamSet filter_set = FilterParamsFrom(options.set);
   const TrackFilterParams filter_params = TrackFilterParams::FromParamSet(filter_set);
   const std::string filter_json = ParamsJson(filter_set).dump();
@@ -130,10 +153,11 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   DatasetResults results;
   std::string notes;  // what the results file leaves out
   try {
-    domain_bundle = ReadDomainBundle(root);
-    const auto ids = ListDemos(root);
+    domain_bundle = ReadDomainBundle(root, layout);
+    const auto ids = ListDemos(root, layout);
+    if (layout.bop && !options.demos.empty()) ReadDemosFile(options.demos, ids, &layout);
     if (results_file) {
-      results = ReadDatasetResults(options.poses, options.poses, domain_bundle.domain, ids);
+      results = ReadDatasetResults(options.poses, options.poses, domain_bundle.domain, ids, layout.demos);
       int without = 0;
       for (const auto& id : ids) without += results.scenes.count(id) ? 0 : 1;
       // A sparse run may leave demos out: they are imported with no observation, and said so.
@@ -148,10 +172,28 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
                  " of obj_ids not in domain.json (" + list + ")\n";
       }
     }
+    if (layout.bop) {
+      // A scene demos.json leaves out is imported with the defaults, and said so.
+      size_t without = 0;
+      for (const auto& id : ids) without += layout.demo_entries.count(id) ? 0 : 1;
+      if (without > 0) {
+        std::ostringstream fps;
+        fps << kBopDefaultFps;
+        notes += "note: " +
+                 (options.demos.empty() ? "no --demos: " + Counted(static_cast<long long>(without), "scene")
+                                        : Counted(static_cast<long long>(without), "scene") + " of " +
+                                              std::to_string(ids.size()) + " not in " + options.demos + ":") +
+                 " imported with fps " + fps.str() + ", no task and no goal\n";
+      }
+    }
     ProgressBar bar("reading", static_cast<int64_t>(ids.size()), env.progress);
+    size_t without_video = 0;
+    std::string video_note;  // the first scene's, as the example
     for (const auto& id : ids) {
-      demos.push_back(ReadDemoBundle(root, id, domain_bundle.domain, source, results_file ? &results : nullptr));
+      demos.push_back(
+          ReadDemoBundle(root, id, domain_bundle.domain, source, results_file ? &results : nullptr, layout));
       DemoBundle& demo = demos.back();
+      if (!demo.video_note.empty() && without_video++ == 0) video_note = demo.video_note;
       // Gross errors out first, so that interpolation covers their frames.
       int rejected = 0;
       for (const auto& summary : FilterTracks(domain_bundle.domain, demo.tracks, filter_params))
@@ -161,9 +203,16 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
       InterpolateShortGaps(demo.tracks, options.max_gap);
       bar.Advance();
     }
+    if (without_video == 1) notes += "note: " + root_name + video_note + "\n";
+    if (without_video > 1)
+      notes += "note: " + Counted(static_cast<long long>(without_video), "scene") + " imported without video, e.g. " +
+               root_name + video_note + "\n";
   } catch (const BundleError& e) {
+    // Files outside the dataset folder (results, --domain, --demos) are named as given.
     const std::string what = e.what();
-    const bool named = what.rfind(options.dataset, 0) == 0 || (results_file && what.rfind(options.poses + ":", 0) == 0);
+    auto names = [&](const std::string& file) { return !file.empty() && what.rfind(file + ":", 0) == 0; };
+    const bool named = what.rfind(options.dataset, 0) == 0 || (results_file && names(options.poses)) ||
+                       names(options.domain) || names(options.demos);
     throw CommandError(named ? what : root_name + what);
   }
 
@@ -176,7 +225,8 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
   try {
     Transaction tx(*db);
     if (db->HasDomain() && db->ReadDomainSha256() != domain_bundle.sha256 && !options.replace)
-      throw CommandError(root_name + "domain.json: the domain or its models differ from the ones in " + options.db +
+      throw CommandError((layout.domain_file.empty() ? root_name + "domain.json" : layout.domain_file) +
+                         ": the domain or its models differ from the ones in " + options.db +
                          " (use --replace to import them anyway)");
     if (!db->HasDomain() || db->ReadDomainSha256() != domain_bundle.sha256) {
       db->WriteDomain(domain_bundle.domain, domain_bundle.source_json, domain_bundle.sha256);
@@ -205,7 +255,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
       }
       if (existing) {
         if (!options.replace)
-          throw CommandError(root_name + "demos/" + demo.record.info.id + ": demo " + demo.record.info.id +
+          throw CommandError(root_name + layout.demos + "/" + demo.record.info.id + ": demo " + demo.record.info.id +
                              " is already imported and " +
                              (same_files ? filter_change : std::string("its files changed")) +
                              " (use --replace to re-import it)");
@@ -552,10 +602,19 @@ int RunLs(LsOptions options, CommandEnv& env) {
 
 void AddDatasetCommands(std::vector<CommandSpec>& table) {
   table.push_back(DbCommand<ImportOptions>(
-      "import", "import a dataset bundle (BOP layout + domain.json, demo.json) into the project file",
+      "import",
+      "import a dataset bundle (BOP layout + domain.json, demo.json), or a BOP dataset as the BOP toolkit lays it "
+      "out (--split, --domain), into the project file",
       {{"DATASET", ArgKind::kPath}},
       [](CLI::App& sub, ImportOptions& o) {
         sub.add_option("DATASET", o.dataset, "the dataset folder")->required();
+        sub.add_option("--split", o.split,
+                       "read DATASET as a BOP dataset: one demo per scene folder DATASET/SPLIT/SCENE/ (frames are "
+                       "im_ids; needs --domain)");
+        sub.add_option("--domain", o.domain, "with --split: the domain.json of the BOP dataset's objects");
+        sub.add_option("--demos", o.demos,
+                       "with --split: demos.json, each scene's fps, task, goal, blocking_object (and a static camera "
+                       "pose); scenes it leaves out get fps 30, no task or goal");
         sub.add_option("--poses", o.poses,
                        "pose source: gt (scene_gt.json), csv (each demo's poses.csv) or FILE.csv (one BOP19 "
                        "results file for the whole dataset)")

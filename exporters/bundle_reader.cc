@@ -651,7 +651,8 @@ DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const s
   return info;
 }
 
-DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames) {
+DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames,
+                            const SceneCameraRules& rules) {
   const json root = ParseJson(text, file);
   if (!root.is_object() || root.empty()) Fail(file, "expected an object of frame → camera");
   std::map<int, CameraFrame> frames;
@@ -665,15 +666,49 @@ DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, in
     Bounded(K, kMaxPixels, "pixels", file, context, "cam_K");
     if (std::abs(K[6]) > 1e-9 || std::abs(K[7]) > 1e-9 || std::abs(K[8] - 1) > 1e-9)
       Fail(file, context + ": cam_K's last row must be 0 0 1");
-    const auto R = Numbers(Require(entry, "cam_R_w2c", file, context), 9, file, context, "cam_R_w2c");
-    const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c"),
-                           kMaxCoordinateMm, "mm", file, context, "cam_t_w2c");
-    camera.X_CW = Pose(Rotation(R, file, context, "cam_R_w2c"), t);
+    const bool has_pose = entry.contains("cam_R_w2c") || entry.contains("cam_t_w2c");
+    if (rules.static_X_CW && has_pose)
+      Fail(file, context + ": has cam_R_w2c/cam_t_w2c, and " + rules.static_from +
+                     " gives the scene a static camera pose too (give the camera pose in one place)");
+    if (rules.static_X_CW) {
+      camera.X_CW = *rules.static_X_CW;
+    } else {
+      // BOP datasets often lack the world pose: their world is no table frame (z up, table at z = 0).
+      if (rules.sparse && !has_pose)
+        Fail(file, context + ": no cam_R_w2c/cam_t_w2c, so the camera's pose in the table frame is unknown (give the "
+                             "scene a static camera pose, cam_R_w2c and cam_t_w2c, in demos.json)");
+      const auto R = Numbers(Require(entry, "cam_R_w2c", file, context), 9, file, context, "cam_R_w2c");
+      const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", file, context), 3, file, context, "cam_t_w2c"),
+                             kMaxCoordinateMm, "mm", file, context, "cam_t_w2c");
+      camera.X_CW = Pose(Rotation(R, file, context, "cam_R_w2c"), t);
+    }
     frames[frame] = camera;
   }
   DemoCamera camera;
   if (frames.size() == 1 && frames.count(0)) {
     camera.frames.push_back(frames[0]);
+    return camera;
+  }
+  if (rules.sparse) {
+    // im_ids: listed sparsely. All alike (a static camera, listed per image as BOP does) is one camera.
+    const CameraFrame& first = frames.begin()->second;
+    const bool alike = std::all_of(frames.begin(), frames.end(), [&](const auto& item) {
+      return item.second.K == first.K && item.second.X_CW.matrix() == first.X_CW.matrix();
+    });
+    if (rules.listed) {
+      rules.listed->assign(static_cast<size_t>(num_frames), false);
+      for (const auto& item : frames) (*rules.listed)[static_cast<size_t>(item.first)] = true;
+    }
+    if (alike) {
+      camera.frames.push_back(first);
+      return camera;
+    }
+    const CameraFrame* held = &first;
+    for (int frame = 0; frame < num_frames; ++frame) {
+      const auto it = frames.find(frame);
+      if (it != frames.end()) held = &it->second;
+      camera.frames.push_back(*held);
+    }
     return camera;
   }
   for (int frame = 0; frame < num_frames; ++frame) {
@@ -816,19 +851,21 @@ CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file,
 }
 
 static DatasetResults ReadDatasetResultsUnguarded(const fs::path& path, const std::string& file, const Domain& domain,
-                                                  const std::vector<std::string>& demo_ids);
+                                                  const std::vector<std::string>& demo_ids,
+                                                  const std::string& demos_folder);
 
 DatasetResults ReadDatasetResults(const fs::path& path, const std::string& file, const Domain& domain,
-                                  const std::vector<std::string>& demo_ids) {
+                                  const std::vector<std::string>& demo_ids, const std::string& demos_folder) {
   try {
-    return ReadDatasetResultsUnguarded(path, file, domain, demo_ids);
+    return ReadDatasetResultsUnguarded(path, file, domain, demo_ids, demos_folder);
   } catch (const fs::filesystem_error& e) {
     Fail(file, "cannot be read: " + e.code().message());
   }
 }
 
 static DatasetResults ReadDatasetResultsUnguarded(const fs::path& path, const std::string& file, const Domain& domain,
-                                                  const std::vector<std::string>& demo_ids) {
+                                                  const std::vector<std::string>& demo_ids,
+                                                  const std::string& demos_folder) {
   // scene_id → demo folder name: "000048" and "48" are scene 48; a folder name that is no number has no scene.
   std::map<long long, std::string> demo_of_scene;
   for (const auto& id : demo_ids) {
@@ -859,7 +896,7 @@ static DatasetResults ReadDatasetResultsUnguarded(const fs::path& path, const st
     const auto demo = demo_of_scene.find(row.scene);
     if (demo == demo_of_scene.end())
       Fail(file, where + ": scene_id " + row.fields[0] +
-                     " is not a demo of the dataset (no folder under demos/ has that number)");
+                     " is not a demo of the dataset (no folder under " + demos_folder + "/ has that number)");
     if (row.im < 0) Fail(file, where + ": im_id " + row.fields[1] + " is negative");
     if (row.im > std::numeric_limits<int>::max()) Fail(file, where + ": im_id " + row.fields[1] + " is out of range");
     const Eigen::Isometry3d X_CO = PosesCsvPose(row, file);
@@ -1013,21 +1050,57 @@ DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* score
 // ------------------------------------------------------------------ Bundles
 
 // The readers proper; the public functions wrap them in Guarded.
-static DomainBundle ReadDomainBundleUnguarded(const fs::path& root);
-static std::vector<std::string> ListDemosUnguarded(const fs::path& root);
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root, const DatasetLayout& layout);
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root, const DatasetLayout& layout);
 static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
-                                          PoseSource source, const DatasetResults* results);
+                                          PoseSource source, const DatasetResults* results,
+                                          const DatasetLayout& layout);
 
-DomainBundle ReadDomainBundle(const fs::path& root) {
-  return Guarded(root, [&] { return ReadDomainBundleUnguarded(root); });
+DatasetLayout BopLayout(const std::string& split, const std::string& domain_file) {
+  DatasetLayout layout;
+  layout.demos = split;
+  layout.domain_file = domain_file;
+  layout.bop = true;
+  return layout;
 }
 
-static DomainBundle ReadDomainBundleUnguarded(const fs::path& root) {
+/// A folder of `root` that holds BOP scenes (a folder with a scene_camera.json), for the hint that a
+/// root without demos/ is a BOP dataset; empty when there is none.
+static std::string BopSplitOf(const fs::path& root) {
+  std::error_code error;
+  std::vector<fs::path> folders;
+  for (fs::directory_iterator it(root, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (!name.empty() && name[0] != '.' && name != "models" && it->is_directory(error)) folders.push_back(it->path());
+  }
+  std::sort(folders.begin(), folders.end());
+  for (const auto& folder : folders) {
+    int looked = 0;
+    for (fs::directory_iterator it(folder, error), end; !error && it != end && looked < 20; it.increment(error), ++looked)
+      if (fs::is_regular_file(it->path() / "scene_camera.json", error)) return folder.filename().string();
+  }
+  return {};
+}
+
+DomainBundle ReadDomainBundle(const fs::path& root, const DatasetLayout& layout) {
+  return Guarded(root, [&] { return ReadDomainBundleUnguarded(root, layout); });
+}
+
+static DomainBundle ReadDomainBundleUnguarded(const fs::path& root, const DatasetLayout& layout) {
   std::error_code error;
   if (!fs::is_directory(root, error)) throw BundleError(OneLine(root.string() + ": not a dataset folder", kMaxMessageBytes));
   DomainBundle bundle;
-  bundle.source_json = ReadText(RequiredFile(root, "domain.json"), "domain.json");
-  bundle.domain = ParseDomainJson(bundle.source_json, "domain.json");
+  // The bundle's own domain.json, or the file given (BOP: `--domain`), named as given.
+  const std::string domain_file = layout.domain_file.empty() ? "domain.json" : layout.domain_file;
+  if (layout.domain_file.empty() && !OptionalFile(root, "domain.json") && Inspect(root / "demos", "demos") == Entry::kAbsent) {
+    // A BOP dataset as the toolkit lays it out has neither: say how to import it.
+    if (const std::string split = BopSplitOf(root); !split.empty())
+      Fail("domain.json", "missing (this looks like a BOP dataset, with scenes under " + split +
+                              "/: import it with --split " + split + " --domain FILE)");
+  }
+  bundle.source_json = ReadText(layout.domain_file.empty() ? RequiredFile(root, "domain.json") : fs::path(domain_file),
+                                domain_file);
+  bundle.domain = ParseDomainJson(bundle.source_json, domain_file);
   Sha256 hash;
   hash.Update(bundle.source_json);
 
@@ -1046,7 +1119,7 @@ static DomainBundle ReadDomainBundleUnguarded(const fs::path& root) {
       mesh_file = object.mesh_file;
       // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
       if (InspectFile(root / mesh_file, mesh_file) == Entry::kAbsent) Fail(mesh_file, "missing (mesh of " + object.name + ")");
-      mesh_path = InsideFolder(root, object.mesh_file, "domain.json", "objects." + object.name + ".mesh");
+      mesh_path = InsideFolder(root, object.mesh_file, domain_file, "objects." + object.name + ".mesh");
     } else {
       char stem[32];
       std::snprintf(stem, sizeof(stem), "obj_%06d", object.obj_id);
@@ -1096,25 +1169,34 @@ static DomainBundle ReadDomainBundleUnguarded(const fs::path& root) {
   return bundle;
 }
 
-std::vector<std::string> ListDemos(const fs::path& root) {
-  return Guarded(root, [&] { return ListDemosUnguarded(root); });
+std::vector<std::string> ListDemos(const fs::path& root, const DatasetLayout& layout) {
+  return Guarded(root, [&] { return ListDemosUnguarded(root, layout); });
 }
 
-static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
-  const fs::path demos = root / "demos";
-  const Entry entry = Inspect(demos, "demos");
-  if (entry == Entry::kAbsent) Fail("demos/", "missing: a dataset has one folder per demonstration under demos/");
-  if (entry != Entry::kFolder) Fail("demos", "not a folder: a dataset has one folder per demonstration under demos/");
+static std::vector<std::string> ListDemosUnguarded(const fs::path& root, const DatasetLayout& layout) {
+  const std::string& folder = layout.demos;
+  const fs::path demos = root / folder;
+  const Entry entry = Inspect(demos, folder);
+  const std::string rule = layout.bop ? "a BOP dataset has one folder per scene under its split, " + folder + "/"
+                                      : "a dataset has one folder per demonstration under demos/";
+  if (entry == Entry::kAbsent) {
+    const std::string split = layout.bop ? std::string() : BopSplitOf(root);
+    Fail(folder + "/", "missing: " + rule +
+                           (split.empty() ? std::string()
+                                          : " (this looks like a BOP dataset, with scenes under " + split +
+                                                "/: import it with --split " + split + " --domain FILE)"));
+  }
+  if (entry != Entry::kFolder) Fail(folder, "not a folder: " + rule);
   std::vector<std::string> ids;
   for (const auto& item : fs::directory_iterator(demos)) {
     const std::string name = item.path().filename().string();
     // Hidden entries (.ipynb_checkpoints, .DS_Store, .git) are no demos: skipped.
     if (name.empty() || name[0] == '.') continue;
     // Files beside the demo folders (a README) are skipped; a dangling link or a loop is an error (Inspect).
-    if (Inspect(item.path(), "demos/" + name) != Entry::kFolder) continue;
+    if (Inspect(item.path(), folder + "/" + name) != Entry::kFolder) continue;
     // The folder name is the demo id (FORMATS.md): it reaches messages, exports and file names.
     if (const std::string problem = DemoIdProblem(name); !problem.empty())
-      Fail("demos/" + name, "the folder name " + Quoted(name) + " is no demo id: it " + problem +
+      Fail(folder + "/" + name, "the folder name " + Quoted(name) + " is no demo id: it " + problem +
                                 " (letters, digits, '_', '-' and '.' only, not starting with '-'; rename or remove it)");
     ids.push_back(name);
   }
@@ -1126,30 +1208,187 @@ static std::vector<std::string> ListDemosUnguarded(const fs::path& root) {
     const long number = std::strtol(id.c_str(), &end, 10);
     if (id.empty() || *end != '\0') continue;
     const auto [it, inserted] = by_number.emplace(number, id);
-    if (!inserted) Fail("demos/" + id, "duplicate demo id: scene " + std::to_string(number) + " is also demos/" + it->second);
+    if (!inserted)
+      Fail(folder + "/" + id, "duplicate demo id: scene " + std::to_string(number) + " is also " + folder + "/" + it->second);
   }
   return ids;
 }
 
-DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source,
-                          const DatasetResults* results) {
-  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source, results); });
+namespace {
+
+/// The fields of a scene's entry in demos.json (demo.json's, and a static camera pose).
+const char* const kDemoEntryKeys[] = {"fps", "num_frames", "task", "goal", "blocking_object", "video",
+                                      "cam_R_w2c", "cam_t_w2c"};
+const char* const kDemoEntryKeyList =
+    "fps, num_frames, task, goal, blocking_object, video, cam_R_w2c and cam_t_w2c";
+
+}  // namespace
+
+void ReadDemosFile(const fs::path& path, const std::vector<std::string>& demo_ids, DatasetLayout* layout) {
+  const std::string& file = layout->demos_file;
+  try {
+    const json root = ParseJson(ReadText(path, file), file);
+    if (!root.is_object())
+      Fail(file, "expected an object of scene → {fps, task, goal, ...}, found " + std::string(TypeName(root)));
+    std::map<long long, std::string> by_number;  // "48" names test/000048
+    for (const auto& id : demo_ids) {
+      long long number = 0;
+      if (IntegerProblem(id, &number).empty() && number >= 0) by_number.emplace(number, id);
+    }
+    std::map<std::string, DatasetLayout::DemoEntry> entries;
+    for (const auto& [key, entry] : root.items()) {
+      std::string id;
+      long long number = 0;
+      if (std::binary_search(demo_ids.begin(), demo_ids.end(), key)) id = key;
+      else if (IntegerProblem(key, &number).empty() && by_number.count(number)) id = by_number[number];
+      if (id.empty())
+        Fail(file, "scene " + Quoted(key) + " is not a scene of " + layout->demos + "/ (no folder " + layout->demos +
+                       "/" + key + ")");
+      if (const auto it = entries.find(id); it != entries.end())
+        Fail(file, Quoted(it->second.key) + " and " + Quoted(key) + " both name scene " + layout->demos + "/" + id);
+      const std::string context = "scene " + Quoted(key);
+      if (!entry.is_object())
+        Fail(file, context + ": expected an object of the scene's fields (" + kDemoEntryKeyList + "), found " +
+                       TypeName(entry));
+      for (const auto& [field, value] : entry.items()) {
+        (void)value;
+        if (std::find(std::begin(kDemoEntryKeys), std::end(kDemoEntryKeys), field) == std::end(kDemoEntryKeys))
+          Fail(file, context + ": unknown key " + Quoted(field) + " (a scene's entry has " + kDemoEntryKeyList + ")");
+      }
+      entries[id] = {key, entry.dump()};
+    }
+    layout->demo_entries = std::move(entries);
+  } catch (const fs::filesystem_error& e) {
+    Fail(file, "cannot be read: " + e.code().message());
+  }
 }
 
+namespace {
+
+/// The highest frame key of a BOP scene file ("17": 17), -1 without any; keys
+/// that are no frame index are left to the parser's message.
+int HighestFrameKey(const std::string& text, const std::string& file) {
+  const json root = ParseJson(text, file);
+  if (!root.is_object()) return -1;
+  long highest = -1;
+  std::string highest_key;
+  for (const auto& [key, value] : root.items()) {
+    (void)value;
+    if (!IsCanonicalDecimal(key, 9)) continue;
+    const long frame = std::strtol(key.c_str(), nullptr, 10);
+    if (frame > highest) highest = frame, highest_key = key;
+  }
+  // Frames are held densely (ParseDemoJson's bound on num_frames).
+  if (highest >= 1'000'000) Fail(file, "frame \"" + highest_key + "\" is beyond the 1000000 frames a demo may have");
+  return static_cast<int>(highest);
+}
+
+}  // namespace
+
+DemoBundle ReadDemoBundle(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source,
+                          const DatasetResults* results, const DatasetLayout& layout) {
+  return Guarded(root, [&] { return ReadDemoBundleUnguarded(root, demo_id, domain, source, results, layout); });
+}
+
+namespace {
+
+/// BOP: why the scene's rgb/ (`folder`, named `name`) is no image sequence of
+/// `num_frames` frames, 000000.png on (frames are im_ids); empty when it is one.
+std::string BopImagesProblem(const fs::path& folder, const std::string& name, int num_frames) {
+  std::set<long> frames;
+  int png = 0, jpg = 0;
+  for (const auto& item : fs::directory_iterator(folder)) {
+    const std::string extension = item.path().extension().string();
+    const std::string stem = item.path().stem().string();
+    if (extension == ".jpg" || extension == ".jpeg") ++jpg;
+    if (extension != ".png") continue;
+    ++png;
+    if (stem.size() == 6 && std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      frames.insert(std::strtol(stem.c_str(), nullptr, 10));
+  }
+  if (png == 0 && jpg > 0)
+    return name + " holds .jpg images: imported without video (an image sequence is PNG: 000000.png, 000001.png, ...)";
+  const bool every = png == num_frames && static_cast<int>(frames.size()) == num_frames &&
+                     (frames.empty() || (*frames.begin() == 0 && *frames.rbegin() == num_frames - 1));
+  if (every) return {};
+  std::string range;
+  if (!frames.empty()) range = " (im_ids " + std::to_string(*frames.begin()) + ".." + std::to_string(*frames.rbegin()) + ")";
+  return name + " has images for " + std::to_string(frames.size()) + " of " + std::to_string(num_frames) + " frames" +
+         range + ": imported without video (an image sequence has one image a frame, 000000.png on)";
+}
+
+}  // namespace
+
 static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
-                                          PoseSource source, const DatasetResults* results) {
-  const fs::path folder = root / "demos" / demo_id;
-  const std::string prefix = "demos/" + demo_id + "/";
+                                          PoseSource source, const DatasetResults* results,
+                                          const DatasetLayout& layout) {
+  const fs::path folder = root / layout.demos / demo_id;
+  const std::string prefix = layout.demos + "/" + demo_id + "/";
   DemoBundle bundle;
   Sha256 hash;
 
-  const std::string demo_text = ReadText(RequiredFile(root, prefix + "demo.json"), prefix + "demo.json");
-  hash.Update(demo_text);
-  DemoInfo info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id, &domain);
-
-  const std::string camera_text = ReadText(RequiredFile(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
-  hash.Update(camera_text);
-  bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames);
+  DemoInfo info;
+  std::string camera_text;
+  std::string frames_from;  // where num_frames comes from, for a results file's im_id beyond it
+  SceneCameraRules camera_rules;
+  std::vector<bool> listed;  // BOP, a moving camera: the frames scene_camera.json lists
+  std::optional<std::string> gt_text;  // BOP: scene_gt.json, read once
+  std::string metadata_file = prefix + "demo.json";  // BOP: demos.json's entry, e.g. `demos.json: scene "48"`
+  if (!layout.bop) {
+    const std::string demo_text = ReadText(RequiredFile(root, prefix + "demo.json"), prefix + "demo.json");
+    hash.Update(demo_text);
+    info = ParseDemoJson(demo_text, prefix + "demo.json", demo_id, &domain);
+    camera_text = ReadText(RequiredFile(root, prefix + "scene_camera.json"), prefix + "scene_camera.json");
+    hash.Update(camera_text);
+    frames_from = prefix + "demo.json: num_frames " + std::to_string(info.num_frames);
+  } else {
+    // No demo.json: the scene's entry of demos.json with defaults, checked as demo.json is.
+    const auto found = layout.demo_entries.find(demo_id);
+    json entry = found != layout.demo_entries.end() ? json::parse(found->second.json) : json::object();
+    const std::string entry_name = (layout.demos_file.empty() ? std::string("demos.json") : layout.demos_file) +
+                                   ": scene " + Quoted(found != layout.demo_entries.end() ? found->second.key : demo_id);
+    const std::string camera_file = prefix + "scene_camera.json";
+    camera_text = ReadText(RequiredFile(root, camera_file), camera_file);
+    // Frames are im_ids: num_frames exceeds the highest one of the files read.
+    int highest = HighestFrameKey(camera_text, camera_file);
+    std::string highest_file = camera_file;
+    if (source == PoseSource::kGroundTruth) {
+      if (const auto gt_path = OptionalFile(root, prefix + "scene_gt.json")) {
+        gt_text = ReadText(*gt_path, prefix + "scene_gt.json");
+        const int gt_highest = HighestFrameKey(*gt_text, prefix + "scene_gt.json");
+        if (gt_highest > highest) highest = gt_highest, highest_file = prefix + "scene_gt.json";
+      }
+    }
+    if (!entry.contains("num_frames")) {
+      entry["num_frames"] = std::max(highest + 1, 1);
+      frames_from = camera_file + ": im_ids up to " + std::to_string(highest);
+    } else {
+      const json& given = entry["num_frames"];
+      if (given.is_number_integer() && given.get<int64_t>() >= 1 && given.get<int64_t>() <= highest)
+        Fail(entry_name, "num_frames " + given.dump() + " leaves out frame \"" + std::to_string(highest) + "\" of " +
+                             highest_file + " (frames are im_ids: num_frames must exceed the highest)");
+      frames_from = entry_name + ": num_frames " + given.dump();
+    }
+    if (!entry.contains("fps")) entry["fps"] = kBopDefaultFps;
+    if (entry.contains("cam_R_w2c") || entry.contains("cam_t_w2c")) {
+      // A static camera's pose in the table frame, for a scene_camera.json without one (BOP's usual case).
+      const auto R = Numbers(Require(entry, "cam_R_w2c", entry_name, ""), 9, entry_name, "", "cam_R_w2c");
+      const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", entry_name, ""), 3, entry_name, "", "cam_t_w2c"),
+                             kMaxCoordinateMm, "mm", entry_name, "", "cam_t_w2c");
+      camera_rules.static_X_CW = Pose(Rotation(R, entry_name, "", "cam_R_w2c"), t);
+      camera_rules.static_from = entry_name;
+    }
+    metadata_file = entry_name;
+    const std::string demo_text = entry.dump();
+    hash.Update(demo_text);
+    hash.Update(camera_text);
+    entry.erase("cam_R_w2c");
+    entry.erase("cam_t_w2c");
+    info = ParseDemoJson(entry.dump(), entry_name, demo_id, &domain);
+    camera_rules.sparse = true;
+    camera_rules.listed = &listed;
+  }
+  bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames, camera_rules);
 
   // The video first: where there is one, its frame count must match num_frames before anything sized
   // by num_frames is allocated (poses and tracks are dense: a 30-frame demo saying num_frames 1000000
@@ -1157,7 +1396,11 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
   // Video: demo.json's "video", else rgb.mp4, else rgb/ frames.
   std::string video_file = info.video;
   if (video_file.empty() && Inspect(folder / "rgb.mp4", prefix + "rgb.mp4") != Entry::kAbsent) video_file = "rgb.mp4";
-  if (video_file.empty() && Inspect(folder / "rgb", prefix + "rgb") == Entry::kFolder) video_file = "rgb";
+  if (video_file.empty() && Inspect(folder / "rgb", prefix + "rgb") == Entry::kFolder) {
+    // BOP: rgb/ names its images by im_id; a subsampled split has some frames only, and no video then.
+    if (layout.bop) bundle.video_note = BopImagesProblem(folder / "rgb", prefix + "rgb/", info.num_frames);
+    if (bundle.video_note.empty()) video_file = "rgb";
+  }
   int width = 0, height = 0;
   if (!video_file.empty()) {
     const std::string file = prefix + video_file;
@@ -1167,16 +1410,16 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
       const fs::path base = folder.lexically_normal();
       const auto mismatch = std::mismatch(base.begin(), base.end(), lexical.begin(), lexical.end());
       if (fs::path(info.video).is_absolute())
-        Fail(prefix + "demo.json", "video \"" + info.video + "\" is absolute; it must be relative to its folder");
+        Fail(metadata_file, "video \"" + info.video + "\" is absolute; it must be relative to its folder");
       if (mismatch.first != base.end() && !mismatch.first->empty())
-        Fail(prefix + "demo.json", "video \"" + info.video + "\" leaves its folder");
+        Fail(metadata_file, "video \"" + info.video + "\" leaves its folder");
     }
     // Before InsideFolder resolves links: a dangling link is named as one, a loop does not throw there.
     std::string kind;
     const Entry entry = Inspect(folder / video_file, file, &kind);
     if (entry == Entry::kAbsent) Fail(file, "video is missing");
     if (entry == Entry::kOther) Fail(file, "not a regular file (" + kind + ")");
-    const fs::path path = InsideFolder(folder, video_file, prefix + "demo.json", "video");
+    const fs::path path = InsideFolder(folder, video_file, metadata_file, "video");
     VideoRecord video;
     video.path = path.string();
     if (entry == Entry::kFolder) {
@@ -1218,8 +1461,8 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
       if (video.width <= 0 || video.height <= 0) Fail(file, "video has no frames of a known size");
     }
     if (video.frame_count != info.num_frames)
-      Fail(file, "video has " + std::to_string(video.frame_count) + " frames, demo.json says num_frames " +
-                     std::to_string(info.num_frames));
+      Fail(file, "video has " + std::to_string(video.frame_count) + " frames, " +
+                     (layout.bop ? frames_from : "demo.json says num_frames " + std::to_string(info.num_frames)));
     width = video.width;
     height = video.height;
     bundle.video = video;
@@ -1246,8 +1489,8 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
       const SceneResults& scene = it->second;
       if (scene.max_im_id >= info.num_frames)
         Fail(results->file, "line " + std::to_string(scene.max_im_line) + ": " +
-                                OutsideFrames(std::to_string(scene.max_im_id), info.num_frames) + " (demos/" +
-                                demo_id + "/demo.json: num_frames " + std::to_string(info.num_frames) + ")");
+                                OutsideFrames(std::to_string(scene.max_im_id), info.num_frames) + " (" +
+                                frames_from + ")");
       hash.Update(scene.sha256);
       for (const auto& [key, best] : scene.best) {
         poses[static_cast<size_t>(key.first)][key.second] = best.second;
@@ -1264,10 +1507,25 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
       Fail(prefix + "poses.csv", "the demo folder name \"" + demo_id + "\" is not a number, so no scene_id can match it");
     poses = ParsePosesCsv(text, prefix + "poses.csv", info.num_frames, domain, scene_id, &scores);
   } else {
-    const std::string text = ReadText(gt_path ? *gt_path : RequiredFile(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
+    const std::string text =
+        gt_text ? *gt_text
+                : ReadText(gt_path ? *gt_path : RequiredFile(root, prefix + "scene_gt.json"), prefix + "scene_gt.json");
     hash.Update("gt");
     hash.Update(text);
     poses = ParseSceneGt(text, prefix + "scene_gt.json", info.num_frames, domain);
+  }
+  if (bundle.camera.frames.size() > 1 && !listed.empty()) {
+    // BOP, a moving camera: a frame's poses are in its own camera's frame, which must be listed.
+    for (size_t frame = 0; frame < poses.size(); ++frame) {
+      if (poses[frame].empty() || listed[frame]) continue;
+      const std::string im_id = std::to_string(frame);
+      const std::string where = use_results ? results->file + ": scene_id " + demo_id + ", im_id " + im_id
+                                : use_csv   ? prefix + "poses.csv: im_id " + im_id
+                                            : prefix + "scene_gt.json: frame \"" + im_id + "\"";
+      throw BundleError(OneLine(where + " has poses, but " + prefix + "scene_camera.json does not list frame \"" +
+                                    im_id + "\" (the camera moves: each frame with poses needs its camera)",
+                                kMaxMessageBytes));
+    }
   }
   bundle.tracks = ToWorldTracks(poses, use_csv ? &scores : nullptr, bundle.camera, domain, info.fps);
   if (bundle.video) {

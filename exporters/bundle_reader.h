@@ -39,8 +39,26 @@ Domain ParseDomainJson(const std::string& text, const std::string& file);
 DemoInfo ParseDemoJson(const std::string& text, const std::string& file, const std::string& demo_id,
                        const Domain* domain = nullptr);
 
-/// scene_camera.json: either frame "0" only (a static camera) or every frame.
-DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames);
+/// How ParseSceneCamera reads a scene_camera.json; the default is the bundle's rules.
+struct SceneCameraRules {
+  /// The BOP layout's: frames (im_ids) may be listed sparsely. One listed
+  /// frame, or all listed alike, is a static camera; otherwise a frame
+  /// without an entry has the camera of the listed frame before it (of the
+  /// first listed, before that), and `listed` says which were listed. An
+  /// entry without cam_R_w2c/cam_t_w2c is refused unless `static_X_CW`.
+  bool sparse = false;
+  /// The scene's static camera pose from elsewhere (demos.json), for
+  /// entries without cam_R_w2c/cam_t_w2c; an entry with them is then refused
+  /// (the pose is given in one place). `static_from` names the elsewhere.
+  std::optional<Eigen::Isometry3d> static_X_CW;
+  std::string static_from;
+  std::vector<bool>* listed = nullptr;  ///< out, sparse and moving only: per frame, whether the file lists it
+};
+
+/// scene_camera.json: either frame "0" only (a static camera) or every frame
+/// (the bundle's rules; `rules` for the BOP layout's).
+DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, int num_frames,
+                            const SceneCameraRules& rules = SceneCameraRules());
 
 /// Per-frame object poses in the camera frame, metres: frame → obj_id → X_CO.
 using CameraFramePoses = std::vector<std::map<int, Eigen::Isometry3d>>;
@@ -84,8 +102,10 @@ struct DatasetResults {
 /// models_info.json does). im_id is checked against num_frames by
 /// ReadDemoBundle, e.g.
 ///   results.csv: line 7: scene_id 2 is not a demo of the dataset (no folder under demos/ has that number)
+/// (`demos_folder` names the folder of the demo folders: DatasetLayout::demos).
 DatasetResults ReadDatasetResults(const std::filesystem::path& path, const std::string& file, const Domain& domain,
-                                  const std::vector<std::string>& demo_ids);
+                                  const std::vector<std::string>& demo_ids,
+                                  const std::string& demos_folder = "demos");
 
 /// What models/models_info.json says of one object of the domain.
 struct ModelInfo {
@@ -106,27 +126,66 @@ std::map<int, ModelInfo> ParseModelsInfo(const std::string& text, const std::str
 DemoTracks ToWorldTracks(const CameraFramePoses& poses, const FrameScores* scores,
                          const DemoCamera& camera, const Domain& domain, double fps);
 
+/// Where the parts of a dataset are. The default is the bundle (FORMATS.md):
+/// ROOT/domain.json, and ROOT/demos/ID/ with a demo.json each. BopLayout()
+/// is the BOP toolkit's own layout (`import BOP_ROOT --split SPLIT --domain
+/// FILE [--demos FILE]`, docs/formats-extra.md): scenes ROOT/SPLIT/SCENE/,
+/// frames numbered by im_id (sparse, often from 1), no demo.json: a scene's
+/// metadata is its entry of demos.json, with defaults for what it leaves out.
+struct DatasetLayout {
+  std::string demos = "demos";  ///< the folder of the demo (scene) folders, relative to the root
+  /// The domain file, opened and named in messages as given; empty: ROOT/domain.json.
+  std::string domain_file;
+  bool bop = false;
+  std::string demos_file;  ///< BOP: demos.json as named in messages; empty when none is given
+  /// BOP: a scene's entry of demos.json: its key as written ("48" or "000048") and the object's text.
+  struct DemoEntry {
+    std::string key;
+    std::string json;
+  };
+  std::map<std::string, DemoEntry> demo_entries;  ///< BOP: demo id → its entry; ReadDemosFile fills it
+};
+
+/// BOP: the frame rate of a scene whose demos.json entry has no "fps".
+inline constexpr double kBopDefaultFps = 30.0;
+
+DatasetLayout BopLayout(const std::string& split, const std::string& domain_file);
+
 /// The domain of a bundle with its object models (meshes read with assimp).
 struct DomainBundle {
   Domain domain;
   std::string source_json;
   std::string sha256;  ///< over domain.json, models_info.json and the meshes
 };
-DomainBundle ReadDomainBundle(const std::filesystem::path& root);
+/// Meshes are found relative to the root (models/obj_NNNNNN.ply, or an object's "mesh").
+DomainBundle ReadDomainBundle(const std::filesystem::path& root, const DatasetLayout& layout = DatasetLayout());
 
-/// The demo folder names under demos/, sorted.
-std::vector<std::string> ListDemos(const std::filesystem::path& root);
+/// The demo folder names under demos/ (the layout's folder), sorted.
+std::vector<std::string> ListDemos(const std::filesystem::path& root, const DatasetLayout& layout = DatasetLayout());
+
+/// BOP: reads demos.json (`path`, named `layout->demos_file`) into
+/// `layout->demo_entries`: an object of scene → {fps, num_frames, task, goal,
+/// blocking_object, video, cam_R_w2c, cam_t_w2c}, a scene named by its folder
+/// ("000048") or its number ("48"). A key that is no scene of `demo_ids`, two
+/// keys of one scene, an entry that is no object or has an unknown key are
+/// errors naming the key; the fields are checked by ReadDemoBundle, e.g.
+///   demos.json: scene "000049" is not a scene of test/ (no folder test/000049)
+void ReadDemosFile(const std::filesystem::path& path, const std::vector<std::string>& demo_ids, DatasetLayout* layout);
 
 struct DemoBundle {
   DemoRecord record;  ///< id 0; info, size, hash, pose source filled
   DemoCamera camera;
   DemoTracks tracks;  ///< observed poses only (interpolation is the caller's choice)
   std::optional<VideoRecord> video;
+  /// BOP: why the scene's rgb/ is no video (images for only some frames, or
+  /// not PNG), named relative to the root; empty otherwise.
+  std::string video_note;
 };
 
 /// Reads one demo; checks the video's frame count against num_frames.
 /// kResultsFile takes its poses from `results` (required then).
 DemoBundle ReadDemoBundle(const std::filesystem::path& root, const std::string& demo_id,
-                          const Domain& domain, PoseSource source, const DatasetResults* results = nullptr);
+                          const Domain& domain, PoseSource source, const DatasetResults* results = nullptr,
+                          const DatasetLayout& layout = DatasetLayout());
 
 }  // namespace motive
