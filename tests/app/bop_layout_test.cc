@@ -345,6 +345,18 @@ TEST_F(BopLayoutTest, RgbImagesAreTheVideoWhenEveryFrameHasOne) {
   auto sparse_project = Database::Open(c, Database::Mode::kReadOnly);
   EXPECT_FALSE(sparse_project->ReadVideo(sparse_project->ReadDemo("000001")->id).has_value());
   EXPECT_EQ(Info(c)["poses"], Info(b)["poses"]);
+
+  // JPEG images (some BOP datasets): no video either; the poses are imported.
+  fs::remove_all(Scene("000002") / "rgb");
+  fs::create_directories(Scene("000002") / "rgb");
+  for (int f = 0; f < kFrames; ++f) WriteFile(Scene("000002") / "rgb" / (std::to_string(100000 + f).substr(1) + ".jpg"), "");
+  fs::remove_all(Scene("000001") / "rgb");
+  const std::string d = (dir_ / "jpg.db").string();
+  const CommandResult jpg = ImportBop(d);
+  ASSERT_EQ(jpg.code, 0) << jpg.err;
+  EXPECT_EQ(jpg.err, "note: " + bop_.string() +
+                         "/test/000002/rgb/ holds .jpg images: imported without video (an image sequence is PNG: "
+                         "000000.png, 000001.png, ...)\n");
 }
 
 TEST_F(BopLayoutTest, StaticCameraPoseFromDemosJson) {
