@@ -60,6 +60,21 @@ DatasetLayout LayoutFrom(const ImportOptions& options) {
   return layout;
 }
 
+/// BOP layout: the note on the scenes demos.json leaves out (imported with
+/// the defaults); empty when it has them all.
+std::string DefaultsNote(const ImportOptions& options, const DatasetLayout& layout, const std::vector<std::string>& ids) {
+  long long without = 0;
+  for (const auto& id : ids) without += layout.demo_entries.count(id) ? 0 : 1;
+  if (without == 0) return {};
+  std::ostringstream fps;
+  fps << kBopDefaultFps;
+  const std::string scenes = Counted(without, "scene");
+  return "note: " +
+         (options.demos.empty() ? "no --demos: " + scenes
+                                : scenes + " of " + std::to_string(ids.size()) + " not in " + options.demos + ":") +
+         " imported with fps " + fps.str() + ", no task and no goal\n";
+}
+
 /// The track filter's parameters from --set filter_NAME=VALUE assignments.
 /// An unknown name, a malformed assignment or a value out of range is a usage
 /// error (exit 2) that names the assignment.
@@ -172,20 +187,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
                  " of obj_ids not in domain.json (" + list + ")\n";
       }
     }
-    if (layout.bop) {
-      // A scene demos.json leaves out is imported with the defaults, and said so.
-      size_t without = 0;
-      for (const auto& id : ids) without += layout.demo_entries.count(id) ? 0 : 1;
-      if (without > 0) {
-        std::ostringstream fps;
-        fps << kBopDefaultFps;
-        notes += "note: " +
-                 (options.demos.empty() ? "no --demos: " + Counted(static_cast<long long>(without), "scene")
-                                        : Counted(static_cast<long long>(without), "scene") + " of " +
-                                              std::to_string(ids.size()) + " not in " + options.demos + ":") +
-                 " imported with fps " + fps.str() + ", no task and no goal\n";
-      }
-    }
+    if (layout.bop) notes += DefaultsNote(options, layout, ids);
     ProgressBar bar("reading", static_cast<int64_t>(ids.size()), env.progress);
     size_t without_video = 0;
     std::string video_note;  // the first scene's, as the example
