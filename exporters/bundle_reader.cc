@@ -1092,7 +1092,9 @@ static DomainBundle ReadDomainBundleUnguarded(const fs::path& root, const Datase
   DomainBundle bundle;
   // The bundle's own domain.json, or the file given (BOP: `--domain`), named as given.
   const std::string domain_file = layout.domain_file.empty() ? "domain.json" : layout.domain_file;
-  if (layout.domain_file.empty() && !OptionalFile(root, "domain.json") && Inspect(root / "demos", "demos") == Entry::kAbsent) {
+  std::error_code no_demos;
+  if (layout.domain_file.empty() && !OptionalFile(root, "domain.json") &&
+      fs::symlink_status(root / "demos", no_demos).type() == fs::file_type::not_found) {
     // A BOP dataset as the toolkit lays it out has neither: say how to import it.
     if (const std::string split = BopSplitOf(root); !split.empty())
       Fail("domain.json", "missing (this looks like a BOP dataset, with scenes under " + split +
