@@ -1321,6 +1321,72 @@ std::string BopImagesProblem(const fs::path& folder, const std::string& name, in
 
 }  // namespace
 
+namespace {
+
+/// BOP: what a scene folder's demo.json would say, from its entry of
+/// demos.json with the defaults (fps 30; num_frames past the highest im_id of
+/// scene_camera.json, and of scene_gt.json when it gives the poses), checked
+/// as demo.json is.
+struct BopScene {
+  DemoInfo info;
+  std::string entry_text;   ///< the entry with its defaults, hashed for the demo
+  std::string camera_text;  ///< scene_camera.json
+  std::string frames_from;  ///< where num_frames comes from, for messages
+  std::string metadata_file;  ///< the entry in messages: `demos.json: scene "48"`
+  std::optional<std::string> gt_text;  ///< scene_gt.json, read once, when it gives the poses
+  SceneCameraRules camera_rules;  ///< sparse; the entry's static camera pose
+};
+
+BopScene ReadBopScene(const fs::path& root, const std::string& demo_id, const Domain& domain, PoseSource source,
+                      const DatasetLayout& layout) {
+  const std::string prefix = layout.demos + "/" + demo_id + "/";
+  BopScene scene;
+  const auto found = layout.demo_entries.find(demo_id);
+  json entry = found != layout.demo_entries.end() ? json::parse(found->second.json) : json::object();
+  const std::string entry_name = (layout.demos_file.empty() ? std::string("demos.json") : layout.demos_file) +
+                                 ": scene " + Quoted(found != layout.demo_entries.end() ? found->second.key : demo_id);
+  const std::string camera_file = prefix + "scene_camera.json";
+  scene.camera_text = ReadText(RequiredFile(root, camera_file), camera_file);
+  // Frames are im_ids: num_frames exceeds the highest one of the files read.
+  int highest = HighestFrameKey(scene.camera_text, camera_file);
+  std::string highest_file = camera_file;
+  if (source == PoseSource::kGroundTruth) {
+    if (const auto gt_path = OptionalFile(root, prefix + "scene_gt.json")) {
+      scene.gt_text = ReadText(*gt_path, prefix + "scene_gt.json");
+      const int gt_highest = HighestFrameKey(*scene.gt_text, prefix + "scene_gt.json");
+      if (gt_highest > highest) highest = gt_highest, highest_file = prefix + "scene_gt.json";
+    }
+  }
+  if (!entry.contains("num_frames")) {
+    entry["num_frames"] = std::max(highest + 1, 1);
+    scene.frames_from = camera_file + ": im_ids up to " + std::to_string(highest);
+  } else {
+    const json& given = entry["num_frames"];
+    if (given.is_number_integer() && given.get<int64_t>() >= 1 && given.get<int64_t>() <= highest)
+      Fail(entry_name, "num_frames " + given.dump() + " leaves out frame \"" + std::to_string(highest) + "\" of " +
+                           highest_file + " (frames are im_ids: num_frames must exceed the highest)");
+    scene.frames_from = entry_name + ": num_frames " + given.dump();
+  }
+  if (!entry.contains("fps")) entry["fps"] = kBopDefaultFps;
+  if (entry.contains("cam_R_w2c") || entry.contains("cam_t_w2c")) {
+    // A static camera's pose in the table frame, for a scene_camera.json without one (BOP's usual case).
+    const auto R = Numbers(Require(entry, "cam_R_w2c", entry_name, ""), 9, entry_name, "", "cam_R_w2c");
+    const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", entry_name, ""), 3, entry_name, "", "cam_t_w2c"),
+                           kMaxCoordinateMm, "mm", entry_name, "", "cam_t_w2c");
+    scene.camera_rules.static_X_CW = Pose(Rotation(R, entry_name, "", "cam_R_w2c"), t);
+    scene.camera_rules.static_from = entry_name;
+  }
+  scene.camera_rules.sparse = true;
+  scene.metadata_file = entry_name;
+  scene.entry_text = entry.dump();
+  entry.erase("cam_R_w2c");
+  entry.erase("cam_t_w2c");
+  scene.info = ParseDemoJson(entry.dump(), entry_name, demo_id, &domain);
+  return scene;
+}
+
+}  // namespace
+
 static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::string& demo_id, const Domain& domain,
                                           PoseSource source, const DatasetResults* results,
                                           const DatasetLayout& layout) {
@@ -1344,50 +1410,15 @@ static DemoBundle ReadDemoBundleUnguarded(const fs::path& root, const std::strin
     hash.Update(camera_text);
     frames_from = prefix + "demo.json: num_frames " + std::to_string(info.num_frames);
   } else {
-    // No demo.json: the scene's entry of demos.json with defaults, checked as demo.json is.
-    const auto found = layout.demo_entries.find(demo_id);
-    json entry = found != layout.demo_entries.end() ? json::parse(found->second.json) : json::object();
-    const std::string entry_name = (layout.demos_file.empty() ? std::string("demos.json") : layout.demos_file) +
-                                   ": scene " + Quoted(found != layout.demo_entries.end() ? found->second.key : demo_id);
-    const std::string camera_file = prefix + "scene_camera.json";
-    camera_text = ReadText(RequiredFile(root, camera_file), camera_file);
-    // Frames are im_ids: num_frames exceeds the highest one of the files read.
-    int highest = HighestFrameKey(camera_text, camera_file);
-    std::string highest_file = camera_file;
-    if (source == PoseSource::kGroundTruth) {
-      if (const auto gt_path = OptionalFile(root, prefix + "scene_gt.json")) {
-        gt_text = ReadText(*gt_path, prefix + "scene_gt.json");
-        const int gt_highest = HighestFrameKey(*gt_text, prefix + "scene_gt.json");
-        if (gt_highest > highest) highest = gt_highest, highest_file = prefix + "scene_gt.json";
-      }
-    }
-    if (!entry.contains("num_frames")) {
-      entry["num_frames"] = std::max(highest + 1, 1);
-      frames_from = camera_file + ": im_ids up to " + std::to_string(highest);
-    } else {
-      const json& given = entry["num_frames"];
-      if (given.is_number_integer() && given.get<int64_t>() >= 1 && given.get<int64_t>() <= highest)
-        Fail(entry_name, "num_frames " + given.dump() + " leaves out frame \"" + std::to_string(highest) + "\" of " +
-                             highest_file + " (frames are im_ids: num_frames must exceed the highest)");
-      frames_from = entry_name + ": num_frames " + given.dump();
-    }
-    if (!entry.contains("fps")) entry["fps"] = kBopDefaultFps;
-    if (entry.contains("cam_R_w2c") || entry.contains("cam_t_w2c")) {
-      // A static camera's pose in the table frame, for a scene_camera.json without one (BOP's usual case).
-      const auto R = Numbers(Require(entry, "cam_R_w2c", entry_name, ""), 9, entry_name, "", "cam_R_w2c");
-      const auto t = Bounded(Numbers(Require(entry, "cam_t_w2c", entry_name, ""), 3, entry_name, "", "cam_t_w2c"),
-                             kMaxCoordinateMm, "mm", entry_name, "", "cam_t_w2c");
-      camera_rules.static_X_CW = Pose(Rotation(R, entry_name, "", "cam_R_w2c"), t);
-      camera_rules.static_from = entry_name;
-    }
-    metadata_file = entry_name;
-    const std::string demo_text = entry.dump();
-    hash.Update(demo_text);
-    hash.Update(camera_text);
-    entry.erase("cam_R_w2c");
-    entry.erase("cam_t_w2c");
-    info = ParseDemoJson(entry.dump(), entry_name, demo_id, &domain);
-    camera_rules.sparse = true;
+    BopScene scene = ReadBopScene(root, demo_id, domain, source, layout);
+    hash.Update(scene.entry_text);
+    hash.Update(scene.camera_text);
+    info = std::move(scene.info);
+    camera_text = std::move(scene.camera_text);
+    frames_from = std::move(scene.frames_from);
+    metadata_file = std::move(scene.metadata_file);
+    gt_text = std::move(scene.gt_text);
+    camera_rules = std::move(scene.camera_rules);
     camera_rules.listed = &listed;
   }
   bundle.camera = ParseSceneCamera(camera_text, prefix + "scene_camera.json", info.num_frames, camera_rules);
