@@ -184,7 +184,8 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
         std::string list;
         for (const long long obj_id : results.skipped_obj_ids) list += (list.empty() ? "" : ", ") + std::to_string(obj_id);
         notes += "note: " + options.poses + ": skipped " + Counted(results.skipped_rows, "row") +
-                 " of obj_ids not in domain.json (" + list + ")\n";
+                 " of obj_ids not in " + (options.domain.empty() ? std::string("domain.json") : options.domain) +
+                 " (" + list + ")\n";
       }
     }
     if (layout.bop) notes += DefaultsNote(options, layout, ids);

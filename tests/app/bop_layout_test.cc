@@ -17,6 +17,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <sstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -421,6 +423,60 @@ TEST_F(BopLayoutTest, ScenesWithoutAnEntryGetTheDefaults) {
   const CommandResult none = ImportBop((dir_ / "none.db").string(), {}, false);
   ASSERT_EQ(none.code, 0) << none.err;
   EXPECT_EQ(none.err, "note: no --demos: 2 scenes imported with fps 30, no task and no goal\n");
+}
+
+TEST_F(BopLayoutTest, RealResultsOnASubsampledSplitWithoutCameraPoses) {
+  // YCB-Video's test split as BOP19 has it: scenes 48..59, only the target im_ids (75 a scene, sparse), a
+  // scene_camera.json without cam_R_w2c/cam_t_w2c; the camera pose from demos.json; the real CNOS + MegaPose
+  // results for the poses. Our domain has obj_ids 2, 4 and 13 of the file's 1..21.
+  const std::string csv = ReadFile(fs::path(MOTIVE_SOURCE_DIR) / "tests" / "data" / "bop19-results" /
+                                   "cnos-fastsammegapose_ycbv-test.csv");
+  std::map<int, std::set<int>> ims, observed;      // scene → im_ids with a row; with a row of our objects
+  std::map<int, std::set<std::pair<int, int>>> pairs;  // scene → (im_id, obj_id) of our objects
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    int scene = 0, im = 0, obj = 0;
+    if (std::sscanf(line.c_str(), "%d,%d,%d,", &scene, &im, &obj) != 3) continue;
+    ims[scene].insert(im);
+    if (obj != 2 && obj != 4 && obj != 13) continue;
+    observed[scene].insert(im);
+    pairs[scene].insert({im, obj});
+  }
+  ASSERT_EQ(ims.size(), 12u);
+  for (const auto& id : kScenes) fs::remove_all(Scene(id));
+  const Eigen::Isometry3d X_CW = testing::MiniX_CW();
+  json demos = json::object();
+  for (const auto& [scene, list] : ims) {
+    char id[16];
+    std::snprintf(id, sizeof(id), "%06d", scene);
+    json camera = json::object();
+    for (const int im : list)
+      camera[std::to_string(im)] = {{"cam_K", {1066.778, 0.0, 312.9869, 0.0, 1067.487, 241.3109, 0.0, 0.0, 1.0}},
+                                    {"depth_scale", 0.1}};
+    WriteFile(bop_ / "test" / id / "scene_camera.json", camera.dump());
+    demos[std::to_string(scene)] = {{"fps", 30.0}, {"task", "ycbv"}, {"cam_R_w2c", RowMajor(X_CW.linear())},
+                                    {"cam_t_w2c", Millimetres(X_CW.translation())}};
+  }
+  WriteFile(demos_, demos.dump());
+  const std::string db = (dir_ / "ycbv.db").string();
+  const CommandResult r = ImportBop(db, {"--poses", (fs::path(MOTIVE_SOURCE_DIR) / "tests" / "data" / "bop19-results" /
+                                                     "cnos-fastsammegapose_ycbv-test.csv").string(),
+                                         "--max-gap", "0", "--set", "filter_enabled=0"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find(" of obj_ids not in " + domain_ + " (1, 3, 5, 6,"), std::string::npos) << r.err;  // other YCB objects
+  EXPECT_EQ(r.err.find("no rows for"), std::string::npos) << r.err;
+  const json info = Info(db);
+  ASSERT_EQ(info["per_demo"].size(), 12u);
+  for (const auto& d : info["per_demo"]) {
+    const int scene = std::stoi(d["demo"].get<std::string>());
+    SCOPED_TRACE(d["demo"].get<std::string>());
+    EXPECT_EQ(d["frames"], *ims[scene].rbegin() + 1);  // frames are im_ids
+    EXPECT_EQ(d["observed_frames"], observed[scene].size());
+    EXPECT_EQ(d["observed_poses"], pairs[scene].size());
+    EXPECT_EQ(d["task"], "ycbv");
+  }
 }
 
 TEST_F(BopLayoutTest, BadInputIsRefusedNamingTheFileAndKey) {
