@@ -225,7 +225,7 @@ std::string ValueText(const CLI::Option* option) {
       {"state", "FILE"},     {"out", "DIR"},         {"out-dir", "DIR"},         {"set", "NAME=VALUE"},
       {"note", "TEXT"},      {"layers", "LAYERS"},   {"methods", "METHODS"},     {"train-tasks", "TASKS"},
       {"demo", "DEMO"},      {"object", "OBJECT"},   {"run", "ID"},              {"shard", "K/N"},
-      {"prefix", "FRACTIONS"}};
+      {"prefix", "FRACTIONS"}, {"domain", "FILE"},   {"demos", "FILE"},          {"split", "SPLIT"}};
   if (const auto it = kNames.find(name); it != kNames.end()) return it->second;
   if (name == "output") return option->get_description().find("folder") != std::string::npos ? "DIR" : "FILE";
   if (base == "INT" || base == "UINT") return "N";
