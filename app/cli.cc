@@ -300,6 +300,7 @@ class HelpFormatter : public CLI::Formatter {
           << (root ? "Run 'motive COMMAND --help' for the options and arguments of a command."
                    : "Run '" + name + " SUBCOMMAND --help' for the options and arguments of a subcommand.")
           << "\n";
+    if (!app->get_footer().empty()) out << "\n" << Wrap(app->get_footer(), 0, kWidth, 0) << "\n";
     return out.str();
   }
 
@@ -521,6 +522,7 @@ int Parse(const std::vector<std::string>& args, CommandEnv& env, std::unique_ptr
 }  // namespace
 
 void AddMergeCommands(std::vector<CommandSpec>& table);  // app/cmd_merge.cc: merge
+void AddPoseCommands(std::vector<CommandSpec>& table);   // app/cmd_pose.cc: pose set|reject|interpolate
 
 const std::vector<CommandSpec>& CommandTable() {
   static const std::vector<CommandSpec> table = [] {
@@ -535,6 +537,7 @@ const std::vector<CommandSpec>& CommandTable() {
     AddEvalCommands(t);
     AddPlanCommands(t);
     AddEditCommands(t);
+    AddPoseCommands(t);
     AddShellCommands(t);
     return t;
   }();

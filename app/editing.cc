@@ -1,7 +1,10 @@
 #include "app/editing.h"
 
 #include "app/cli.h"
+#include "reasoning/pose_edits.h"
 #include "reasoning/segment_edits.h"
+#include "reasoning/text_format.h"
+#include "reasoning/tracks.h"
 #include "store/demo_snapshot.h"
 
 #include <nlohmann/json.hpp>
@@ -342,8 +345,229 @@ EditOutcome ChangeFrames(Database& db, const std::string& demo, int index, const
   });
 }
 
+
+// ------------------------------------------------------------- pose edits
+
+constexpr char kRejectedByHand[] = "rejected by hand (motive pose reject)";
+constexpr char kReplacedByHand[] = "replaced by hand (motive pose interpolate)";
+
+bool IsPoseKind(const std::string& kind) { return kind.rfind("pose.", 0) == 0; }
+
+const ObjectModel& ObjectNamed(const DemoContext& c, const std::string& object, const std::string& command) {
+  const ObjectModel* model = c.domain.FindObject(object);
+  if (!model) {
+    std::string known;
+    for (const auto& o : c.domain.objects) known += (known.empty() ? "" : ", ") + o.name;
+    throw CommandError(command + ": no object \"" + object + "\" in the domain (objects: " + known + ")");
+  }
+  return *model;
+}
+
+void CheckFrame(const DemoContext& c, int frame, const std::string& command) {
+  const int last = c.demo.info.num_frames - 1;
+  if (frame < 0 || frame > last)
+    throw CommandError(command + ": frame " + std::to_string(frame) + " is outside demo " + c.demo.info.id +
+                       " (frames 0–" + std::to_string(last) + ")");
+}
+
+void CheckFrames(const DemoContext& c, int first, int last, const std::string& command) {
+  if (first > last)
+    throw CommandError(command + ": frames " + Frames(first, last) + " run backwards (" + std::to_string(first) +
+                       " is after " + std::to_string(last) + ")");
+  CheckFrame(c, first, command);
+  CheckFrame(c, last, command);
+}
+
+PoseRow RowOfSample(const PoseSample& sample) {
+  const Eigen::Quaterniond q(sample.X_WO.linear());
+  const Eigen::Vector3d& t = sample.X_WO.translation();
+  PoseRow row;
+  row.x = t.x(), row.y = t.y(), row.z = t.z();
+  row.qw = q.w(), row.qx = q.x(), row.qy = q.y(), row.qz = q.z();
+  row.score = sample.score;
+  row.status = static_cast<int>(sample.status);
+  row.corrected = sample.corrected;
+  return row;
+}
+
+json PoseRowJson(const std::optional<PoseRow>& row, bool rejected) {
+  if (!row) return nullptr;
+  json j = {{"x", row->x},   {"y", row->y},   {"z", row->z},   {"qw", row->qw},
+            {"qx", row->qx}, {"qy", row->qy}, {"qz", row->qz}, {"score", row->score}};
+  if (rejected) {
+    j["reason"] = row->reason;
+  } else {
+    j["status"] = row->status == static_cast<int>(PoseStatus::kInterpolated) ? "interpolated" : "observed";
+    j["corrected"] = row->corrected;
+  }
+  return j;
+}
+
+std::optional<PoseRow> PoseRowFromJson(const json& j, bool rejected) {
+  if (j.is_null()) return std::nullopt;
+  PoseRow row;
+  row.x = j.at("x").get<double>(), row.y = j.at("y").get<double>(), row.z = j.at("z").get<double>();
+  row.qw = j.at("qw").get<double>(), row.qx = j.at("qx").get<double>(), row.qy = j.at("qy").get<double>(),
+  row.qz = j.at("qz").get<double>();
+  row.score = j.at("score").get<double>();
+  if (rejected) {
+    row.status = 0;
+    row.reason = j.at("reason").get<std::string>();
+  } else {
+    row.status = static_cast<int>(j.at("status") == "interpolated" ? PoseStatus::kInterpolated : PoseStatus::kObserved);
+    row.corrected = j.at("corrected").get<bool>();
+  }
+  return row;
+}
+
+/// A pose edit's rows of one object: those of frames [first, last] on one side of the edit.
+struct PoseRows {
+  std::string object;
+  int obj_id = 0;
+  int first = 0, last = 0;
+  std::vector<FramePoseRows> frames;
+};
+
+json PoseRowsJson(const std::string& demo, const PoseRows& rows) {
+  json frames = json::array();
+  for (const FramePoseRows& f : rows.frames)
+    frames.push_back({{"frame", f.frame}, {"pose", PoseRowJson(f.pose, false)}, {"rejected", PoseRowJson(f.rejected, true)}});
+  return {{"demo", demo},
+          {"object", rows.object},
+          {"obj_id", rows.obj_id},
+          {"first_frame", rows.first},
+          {"last_frame", rows.last},
+          {"frames", frames}};
+}
+
+PoseRows PoseRowsFromJson(const std::string& text, const std::string& command) {
+  PoseRows rows;
+  try {
+    const json j = json::parse(text);
+    rows.object = j.at("object").get<std::string>();
+    rows.obj_id = j.at("obj_id").get<int>();
+    rows.first = j.at("first_frame").get<int>();
+    rows.last = j.at("last_frame").get<int>();
+    for (const json& f : j.at("frames"))
+      rows.frames.push_back({f.at("frame").get<int>(), PoseRowFromJson(f.at("pose"), false),
+                             PoseRowFromJson(f.at("rejected"), true)});
+  } catch (const json::exception& e) {
+    throw CommandError(command + ": the edit's stored poses are not readable: " + std::string(e.what()));
+  }
+  return rows;
+}
+
+/// The frames whose rows differ between `from` and `to` (same frames, in order), as ranges.
+std::vector<PoseFrames> ChangedPoseFrames(int obj_id, const std::vector<FramePoseRows>& from,
+                                          const std::vector<FramePoseRows>& to) {
+  std::vector<PoseFrames> changed;
+  for (size_t i = 0; i < from.size() && i < to.size(); ++i) {
+    if (from[i] == to[i]) continue;
+    const int frame = to[i].frame;
+    if (!changed.empty() && changed.back().last_frame == frame - 1) changed.back().last_frame = frame;
+    else changed.push_back({obj_id, frame, frame});
+  }
+  return changed;
+}
+
+/// Writes `to` over `from` (the object's rows of the same frames, as stored now), marks stale the decisions
+/// the change reaches and the demo's goals, and collects the warnings of segments whose object stops moving.
+EditOutcome ApplyPoseChange(Database& db, const DemoContext& c, int obj_id, const std::vector<FramePoseRows>& from,
+                            const std::vector<FramePoseRows>& to) {
+  if (!c.tracks) throw std::logic_error("a pose edit was read without the demo's poses");
+  EditOutcome outcome;
+  outcome.demo = c.demo.info.id;
+  const std::vector<PoseFrames> changed = ChangedPoseFrames(obj_id, from, to);
+  db.WriteFramePoseRows(c.demo.id, obj_id, to);
+  const DemoTracks after = db.ReadTracks(c.demo.id);
+  outcome.stale_segments = PoseEditStaleSegments(c.domain, *c.tracks, after, c.segments, PriorRuns(c), changed);
+  // The pooled goal reads the predicate timeline of every frame (PoolGoal), as after a segment edit.
+  db.MarkStale(c.demo.id, outcome.stale_segments);
+  outcome.warnings = StillObjectWarnings(c.domain, *c.tracks, after, c.segments, changed);
+  return outcome;
+}
+
+std::string Metres(const Eigen::Vector3d& p) {
+  return "(" + FormatFixed(p.x(), 3) + ", " + FormatFixed(p.y(), 3) + ", " + FormatFixed(p.z(), 3) + ") m";
+}
+
+std::string DescribePoses(const DemoContext& c, const std::string& object) {
+  return "demo " + c.demo.info.id + " " + object;
+}
+
+/// A new pose edit of frames [first, last] of `model`: `change` turns the rows stored now into the rows
+/// after it and returns the edit's summary.
+EditOutcome CommitPoseEdit(Database& db, const DemoContext& c, const std::string& kind, const ObjectModel& model,
+                           int first, int last,
+                           const std::function<std::string(std::vector<FramePoseRows>& rows)>& change) {
+  PoseRows before{model.name, model.obj_id, first, last, db.ReadFramePoseRows(c.demo.id, model.obj_id, first, last)};
+  PoseRows after = before;
+  const std::string summary = change(after.frames);
+  if (after.frames == before.frames)
+    throw CommandError(CommandName(kind) + ": " + summary + " changes nothing: the poses are so already");
+  EditOutcome outcome = ApplyPoseChange(db, c, model.obj_id, before.frames, after.frames);
+  outcome.kind = kind;
+  outcome.summary = summary;
+  db.DeleteUndoneEdits();
+  EditRecord edit;
+  edit.demo_id = c.demo.id;
+  edit.kind = kind;
+  edit.before_json = PoseRowsJson(c.demo.info.id, before).dump();
+  json after_json = PoseRowsJson(c.demo.info.id, after);
+  after_json["summary"] = summary;
+  edit.after_json = after_json.dump();
+  edit.at = UtcNow();
+  outcome.edit_id = db.WriteEdit(edit);
+  return outcome;
+}
+
+/// An observed pose of the frame leaves `poses` for `rejected_poses` with `reason` (a frame that has a
+/// rejected observation already keeps that one); any other pose of the frame is removed. Returns whether
+/// the frame had an observed pose.
+bool RetirePose(FramePoseRows& rows, const char* reason) {
+  if (!rows.pose) return false;
+  const bool observed = rows.pose->status == static_cast<int>(PoseStatus::kObserved);
+  if (observed && !rows.rejected) {
+    PoseRow rejected = *rows.pose;
+    rejected.status = 0;
+    rejected.corrected = false;
+    rejected.reason = reason;
+    rows.rejected = rejected;
+  }
+  rows.pose.reset();
+  return observed;
+}
+
+EditOutcome RestorePoses(Database& db, const EditRecord& edit, bool undo) {
+  const std::string command = undo ? "undo" : "redo";
+  const PoseRows before = PoseRowsFromJson(edit.before_json, command);
+  const PoseRows after = PoseRowsFromJson(edit.after_json, command);
+  auto snapshot = DemoSnapshot::ReadById(db, edit.demo_id, EditSnapshotOptions(true));
+  if (!snapshot) throw CommandError(command + ": the demo of edit " + std::to_string(edit.id) + " is gone");
+  const DemoContext c = DemoContext::From(std::move(*snapshot));
+  const std::string which = "edit " + std::to_string(edit.id) + " (" + edit.kind + ")";
+  if (!c.domain.FindObjectById(before.obj_id) || before.last >= c.demo.info.num_frames)
+    throw CommandError(command + ": " + which + " corrected " + before.object + " in frames " +
+                       Frames(before.first, before.last) + " of demo " + c.demo.info.id +
+                       ", which the project no longer has (re-imported?); cannot " + command + " it");
+  const PoseRows& from = undo ? after : before;
+  const PoseRows& to = undo ? before : after;
+  const auto now = db.ReadFramePoseRows(c.demo.id, from.obj_id, from.first, from.last);
+  if (now != from.frames)
+    throw CommandError(command + ": the poses of " + from.object + " in frames " + Frames(from.first, from.last) +
+                       " of demo " + c.demo.info.id + " were changed after " + which +
+                       " outside the edit history (re-imported?); cannot " + command + " it");
+  EditOutcome outcome = ApplyPoseChange(db, c, to.obj_id, from.frames, to.frames);
+  outcome.kind = edit.kind;
+  outcome.edit_id = edit.id;
+  outcome.summary = (undo ? "undid " : "redid ") + which + ": " + EditSummary(edit);
+  db.SetEditUndone(edit.id, undo);
+  return outcome;
+}
+
 EditOutcome Restore(Database& db, const EditRecord& edit, bool undo) {
   const std::string command = undo ? "undo" : "redo";
+  if (IsPoseKind(edit.kind)) return RestorePoses(db, edit, undo);
   const auto before = StatesFromJson(edit.before_json, command);
   const auto after = StatesFromJson(edit.after_json, command);
   auto snapshot =
@@ -498,6 +722,104 @@ EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const
     return CommitEdit(db, c, "label", {before}, {after}, [&](const States&, const Segments&) {
       return Describe(c, index, s) + " labelled " + judgement +
              (before.label ? " (was " + before.label->judgement + ")" : "") + (note.empty() ? "" : ": " + note);
+    });
+  });
+}
+
+// ------------------------------------------------------------- pose edits
+
+EditOutcome SetPose(Database& db, const std::string& demo, const std::string& object, int frame,
+                    const Eigen::Vector3d& xyz, const std::optional<Eigen::Vector3d>& rpy_degrees) {
+  const std::string command = "pose set";
+  if (!xyz.allFinite() || (rpy_degrees && !rpy_degrees->allFinite()))
+    throw CommandError(command + ": --xyz and --rpy take finite numbers");
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const ObjectModel& model = ObjectNamed(c, object, command);
+    CheckFrame(c, frame, command);
+    PoseSample sample;
+    sample.X_WO.translation() = xyz;
+    sample.score = 1.0;
+    sample.status = PoseStatus::kObserved;
+    sample.corrected = true;
+    if (rpy_degrees) {
+      sample.X_WO.linear() = RotationFromRpyDegrees(rpy_degrees->x(), rpy_degrees->y(), rpy_degrees->z());
+    } else {
+      const ObjectTrack* track = c.tracks->Find(model.obj_id);
+      const PoseSample* nearest = track ? NearestKnownSample(*track, frame) : nullptr;
+      if (!nearest)
+        throw CommandError(command + ": " + object + " has no known pose in demo " + c.demo.info.id +
+                           " to take the orientation from; give --rpy R,P,Y (degrees)");
+      sample.X_WO.linear() = nearest->X_WO.linear();
+    }
+    return CommitPoseEdit(db, c, "pose.set", model, frame, frame, [&](std::vector<FramePoseRows>& rows) {
+      FramePoseRows& at = rows.front();
+      std::string was = "had none";
+      if (at.pose)
+        was = "was " + std::string(at.pose->status == static_cast<int>(PoseStatus::kInterpolated) ? "interpolated"
+                                                                                                     : "observed") +
+              (at.pose->corrected ? ", by hand," : "") + " at " + Metres({at.pose->x, at.pose->y, at.pose->z});
+      const PoseRow row = RowOfSample(sample);
+      if (at.pose && *at.pose == row)
+        throw CommandError(command + ": " + DescribePoses(c, object) + " already has this pose at frame " +
+                           std::to_string(frame));
+      at.pose = row;
+      Eigen::Vector3d rpy = RpyDegreesFromRotation(sample.X_WO.linear());
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(rpy[k]) < 0.05) rpy[k] = 0.0;  // no "-0.0"
+      return DescribePoses(c, object) + " frame " + std::to_string(frame) + ": pose set to " + Metres(xyz) +
+             ", rpy (" + FormatFixed(rpy.x(), 1) + ", " + FormatFixed(rpy.y(), 1) + ", " + FormatFixed(rpy.z(), 1) +
+             ")° (" + was + ")";
+    });
+  });
+}
+
+EditOutcome RejectPoses(Database& db, const std::string& demo, const std::string& object, int first, int last) {
+  const std::string command = "pose reject";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const ObjectModel& model = ObjectNamed(c, object, command);
+    CheckFrames(c, first, last, command);
+    return CommitPoseEdit(db, c, "pose.reject", model, first, last, [&](std::vector<FramePoseRows>& rows) {
+      int observed = 0, interpolated = 0;
+      for (FramePoseRows& at : rows) {
+        if (!at.pose) continue;
+        if (RetirePose(at, kRejectedByHand)) ++observed;
+        else ++interpolated;
+      }
+      if (observed + interpolated == 0)
+        throw CommandError(command + ": " + DescribePoses(c, object) + " has no pose in frames " +
+                           Frames(first, last) + "; nothing to reject");
+      return DescribePoses(c, object) + " frames " + Frames(first, last) + ": " + std::to_string(observed) +
+             " observed pose" + (observed == 1 ? "" : "s") + " rejected, " + std::to_string(interpolated) +
+             " interpolated removed";
+    });
+  });
+}
+
+EditOutcome InterpolatePoses(Database& db, const std::string& demo, const std::string& object, int first,
+                             int last) {
+  const std::string command = "pose interpolate";
+  return EditDemo(db, demo, command, [&](const DemoContext& c) {
+    const ObjectModel& model = ObjectNamed(c, object, command);
+    CheckFrames(c, first, last, command);
+    const ObjectTrack* track = c.tracks->Find(model.obj_id);
+    const InterpolationAnchors anchors = track ? FindInterpolationAnchors(*track, first, last) : InterpolationAnchors{};
+    if (!anchors.before || !anchors.after) {
+      std::string sides;
+      if (!anchors.before) sides = "before frame " + std::to_string(first);
+      if (!anchors.after) sides += (sides.empty() ? "" : " nor ") + std::string("after frame ") + std::to_string(last);
+      throw CommandError(command + ": " + DescribePoses(c, object) + " has no observed pose " + sides +
+                         " to interpolate frames " + Frames(first, last) + " from");
+    }
+    const std::vector<PoseSample> samples = InterpolateFrames(*track, first, last, *anchors.before, *anchors.after);
+    return CommitPoseEdit(db, c, "pose.interpolate", model, first, last, [&](std::vector<FramePoseRows>& rows) {
+      int replaced = 0;
+      for (size_t k = 0; k < rows.size(); ++k) {
+        if (RetirePose(rows[k], kReplacedByHand)) ++replaced;
+        rows[k].pose = RowOfSample(samples[k]);
+      }
+      return DescribePoses(c, object) + " frames " + Frames(first, last) + ": interpolated between frames " +
+             std::to_string(*anchors.before) + " and " + std::to_string(*anchors.after) + " (" +
+             std::to_string(replaced) + " observed pose" + (replaced == 1 ? "" : "s") + " replaced)";
     });
   });
 }

@@ -48,6 +48,28 @@ EditOutcome AddSegment(Database& db, const std::string& demo, const std::string&
 EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const std::string& judgement,
                          const std::string& note);
 
+// Pose corrections (`motive pose`): each stores the affected rows of
+// `poses` and `rejected_poses` before and after it (kinds "pose.set",
+// "pose.reject", "pose.interpolate"), marks stale the decisions that read
+// those frames (reasoning/pose_edits.h) and the demo's goals, and never
+// re-segments. Frames are the demo's, world poses in metres.
+
+/// `pose set`: the pose of `object` at `frame`: position `xyz`, orientation
+/// `rpy_degrees` (extrinsic X-Y-Z, RotationFromRpyDegrees) or, without it,
+/// that of the frame's pose, else of the nearest known one. Stored observed,
+/// score 1, corrected; a rejected observation of the frame stays.
+EditOutcome SetPose(Database& db, const std::string& demo, const std::string& object, int frame,
+                    const Eigen::Vector3d& xyz, const std::optional<Eigen::Vector3d>& rpy_degrees);
+/// `pose reject`: the observed poses of frames [first, last] become rejected
+/// ("rejected by hand"; a frame that already has a rejected observation
+/// keeps that one), the interpolated ones are removed.
+EditOutcome RejectPoses(Database& db, const std::string& demo, const std::string& object, int first, int last);
+/// `pose interpolate`: frames [first, last] interpolated between the nearest
+/// observed poses outside them (FindInterpolationAnchors); observed poses
+/// there become rejected ("replaced by hand").
+EditOutcome InterpolatePoses(Database& db, const std::string& demo, const std::string& object, int first,
+                             int last);
+
 /// Restores the state before the newest edit that is not undone.
 EditOutcome UndoEdit(Database& db);
 /// Re-applies the oldest undone edit.

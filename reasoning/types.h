@@ -102,6 +102,9 @@ struct PoseSample {
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   double score = 0.0;
   PoseStatus status = PoseStatus::kMissing;
+  /// Set or interpolated by hand (`motive pose set`, `pose interpolate`),
+  /// not by the tracker or the import.
+  bool corrected = false;
 
   bool known() const { return status != PoseStatus::kMissing; }
 };

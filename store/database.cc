@@ -778,14 +778,14 @@ std::optional<VideoRecord> Database::ReadVideo(int64_t demo_id) {
 void Database::WriteTracks(int64_t demo_id, const DemoTracks& tracks) {
   Prepared("poses.delete", "DELETE FROM poses WHERE demo_id = ?1").Bind(1, demo_id).Run();
   auto& s = Prepared("poses.insert",
-                     "INSERT INTO poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, status) "
-                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+                     "INSERT INTO poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, status, corrected) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
   for (const auto& track : tracks.tracks) {
     for (size_t frame = 0; frame < track.samples.size(); ++frame) {
       const auto& sample = track.samples[frame];
       if (!sample.known()) continue;
       BindPose(s.Reset().Bind(1, demo_id).Bind(2, track.obj_id).Bind(3, static_cast<int64_t>(frame)), sample.X_WO)
-          .Bind(11, sample.score).Bind(12, static_cast<int>(sample.status));
+          .Bind(11, sample.score).Bind(12, static_cast<int>(sample.status)).Bind(13, sample.corrected ? 1 : 0);
       s.Run();
     }
   }
@@ -829,12 +829,14 @@ DemoTracks Database::ReadTracks(int64_t demo_id) {
     }
   };
   for_each_row(Prepared("poses.read",
-                        "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, status FROM poses WHERE demo_id = ?1"),
+                        "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, status, corrected FROM poses "
+                        "WHERE demo_id = ?1"),
                [](const Statement& row, ObjectTrack& track, int64_t frame) {
                  PoseSample& sample = track.samples[static_cast<size_t>(frame)];
                  sample.X_WO = ReadPoseColumns(row);
                  sample.score = row.ColumnDouble(9);
                  sample.status = static_cast<PoseStatus>(row.ColumnInt(10));
+                 sample.corrected = row.ColumnInt(11) != 0;
                });
   for_each_row(Prepared("rejected.read",
                         "SELECT obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason FROM rejected_poses "
@@ -896,6 +898,68 @@ std::vector<int> Database::ReadPresentObjects(int64_t demo_id) {
 int64_t Database::NumRejectedPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM rejected_poses"); }
 
 int64_t Database::NumPoses() { return QueryInt(db_, "SELECT COUNT(*) FROM poses"); }
+
+std::vector<FramePoseRows> Database::ReadFramePoseRows(int64_t demo_id, int obj_id, int first, int last) {
+  std::vector<FramePoseRows> rows;
+  if (last < first) return rows;
+  for (int frame = first; frame <= last; ++frame) rows.push_back({frame, std::nullopt, std::nullopt});
+  const auto values = [](const Statement& row) {
+    PoseRow r;
+    r.x = row.ColumnDouble(1), r.y = row.ColumnDouble(2), r.z = row.ColumnDouble(3);
+    r.qw = row.ColumnDouble(4), r.qx = row.ColumnDouble(5), r.qy = row.ColumnDouble(6), r.qz = row.ColumnDouble(7);
+    r.score = row.ColumnDouble(8);
+    return r;
+  };
+  auto& p = Prepared("poses.range",
+                     "SELECT frame, x, y, z, qw, qx, qy, qz, score, status, corrected FROM poses "
+                     "WHERE demo_id = ?1 AND obj_id = ?2 AND frame BETWEEN ?3 AND ?4");
+  p.Bind(1, demo_id).Bind(2, obj_id).Bind(3, first).Bind(4, last);
+  while (p.Step()) {
+    PoseRow r = values(p);
+    r.status = static_cast<int>(p.ColumnInt(9));
+    r.corrected = p.ColumnInt(10) != 0;
+    rows[static_cast<size_t>(p.ColumnInt(0) - first)].pose = r;
+  }
+  auto& q = Prepared("rejected.range",
+                     "SELECT frame, x, y, z, qw, qx, qy, qz, score, reason FROM rejected_poses "
+                     "WHERE demo_id = ?1 AND obj_id = ?2 AND frame BETWEEN ?3 AND ?4");
+  q.Bind(1, demo_id).Bind(2, obj_id).Bind(3, first).Bind(4, last);
+  while (q.Step()) {
+    PoseRow r = values(q);
+    r.status = 0;
+    r.reason = q.ColumnText(9);
+    rows[static_cast<size_t>(q.ColumnInt(0) - first)].rejected = r;
+  }
+  return rows;
+}
+
+void Database::WriteFramePoseRows(int64_t demo_id, int obj_id, const std::vector<FramePoseRows>& rows) {
+  const auto bind_values = [](Statement& s, const PoseRow& r) -> Statement& {
+    return s.Bind(4, r.x).Bind(5, r.y).Bind(6, r.z).Bind(7, r.qw).Bind(8, r.qx).Bind(9, r.qy).Bind(10, r.qz)
+        .Bind(11, r.score);
+  };
+  for (const FramePoseRows& at : rows) {
+    Prepared("poses.delete_frame", "DELETE FROM poses WHERE demo_id = ?1 AND obj_id = ?2 AND frame = ?3")
+        .Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame).Run();
+    Prepared("rejected.delete_frame", "DELETE FROM rejected_poses WHERE demo_id = ?1 AND obj_id = ?2 AND frame = ?3")
+        .Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame).Run();
+    if (at.pose) {
+      auto& s = Prepared("poses.insert_row",
+                         "INSERT INTO poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, status, corrected) "
+                         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+      bind_values(s.Reset().Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame), *at.pose)
+          .Bind(12, at.pose->status).Bind(13, at.pose->corrected ? 1 : 0);
+      s.Run();
+    }
+    if (at.rejected) {
+      auto& r = Prepared("rejected.insert_row",
+                         "INSERT INTO rejected_poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason) "
+                         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
+      bind_values(r.Reset().Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame), *at.rejected).Bind(12, at.rejected->reason);
+      r.Run();
+    }
+  }
+}
 
 // ------------------------------------------------------------------ Segments
 
@@ -1243,6 +1307,12 @@ std::string Database::ReadDemoFingerprint(int64_t demo_id, int64_t run_id) {
   while (s.Step())
     segments.push_back({s.ColumnInt(0), s.ColumnInt(1), s.ColumnInt(2), s.ColumnInt(3), s.ColumnText(4), s.ColumnInt(5)});
   fingerprint.push_back(segments);
+  json pose_edits = json::array();
+  auto& e = Prepared("fingerprint.pose_edits",
+                     "SELECT id, undone FROM edits WHERE demo_id = ?1 AND kind LIKE 'pose.%' ORDER BY id");
+  e.Bind(1, demo_id);
+  while (e.Step()) pose_edits.push_back({e.ColumnInt(0), e.ColumnInt(1)});
+  fingerprint.push_back(pose_edits);
   if (run_id > 0) {
     json decisions = json::array();
     auto& r = Prepared("fingerprint.decisions",

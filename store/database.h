@@ -20,7 +20,7 @@
 namespace motive {
 
 /// The schema version this program writes (PRAGMA user_version).
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 /// PRAGMA application_id of a motive project file ("MOTV").
 constexpr int32_t kApplicationId = 0x4D4F5456;
 
@@ -60,6 +60,34 @@ struct PoseCounts {
   /// observed pose (rejected ones count as missing).
   double MissingFraction() const {
     return expected > 0 ? 1.0 - static_cast<double>(observed) / static_cast<double>(expected) : 0.0;
+  }
+};
+
+/// One stored pose row of an object at a frame, its values as the file holds them (a row of `poses`, or of
+/// `rejected_poses` with its reason): what a pose edit saves and restores exactly.
+struct PoseRow {
+  double x = 0, y = 0, z = 0;             ///< metres, world
+  double qw = 1, qx = 0, qy = 0, qz = 0;  ///< as stored (not normalized)
+  double score = 0.0;
+  int status = 1;          ///< poses: 1 observed, 2 interpolated (unused for a rejected row)
+  bool corrected = false;  ///< poses: set or interpolated by hand
+  std::string reason;      ///< rejected_poses: why
+
+  bool operator==(const PoseRow& o) const {
+    return x == o.x && y == o.y && z == o.z && qw == o.qw && qx == o.qx && qy == o.qy && qz == o.qz &&
+           score == o.score && status == o.status && corrected == o.corrected && reason == o.reason;
+  }
+  bool operator!=(const PoseRow& o) const { return !(*this == o); }
+};
+
+/// The rows of one object at one frame: its pose (poses) and its rejected observation (rejected_poses).
+struct FramePoseRows {
+  int frame = 0;
+  std::optional<PoseRow> pose;
+  std::optional<PoseRow> rejected;
+
+  bool operator==(const FramePoseRows& o) const {
+    return frame == o.frame && pose == o.pose && rejected == o.rejected;
   }
 };
 
@@ -221,6 +249,11 @@ class Database {
   std::vector<int> ReadPresentObjects(int64_t demo_id);
   int64_t NumPoses();
   int64_t NumRejectedPoses();
+  /// The rows of object `obj_id` in frames [first, last] of the demo, one per frame in order (frames without
+  /// a row have neither).
+  std::vector<FramePoseRows> ReadFramePoseRows(int64_t demo_id, int obj_id, int first, int last);
+  /// Makes the object's rows at each frame of `rows` exactly those given (deleting what a frame lacks).
+  void WriteFramePoseRows(int64_t demo_id, int obj_id, const std::vector<FramePoseRows>& rows);
 
   // Segments, sorted by (start_frame, obj_id, id); a segment's index is its
   // position in that order.
@@ -273,7 +306,8 @@ class Database {
   /// A text that changes whenever anything a method reads of the demo
   /// changes: its row (a re-import, which also rewrites its poses, changes
   /// source_sha256 and imported_at), its segments (ids, frames, objects,
-  /// origins, revisions) and, with `run_id` > 0, the revision and stale flag
+  /// origins, revisions), its pose edits (ids, undone: `motive pose` changes
+  /// poses without a re-import) and, with `run_id` > 0, the revision and stale flag
   /// of each of the run's decisions and its goal. Labels are left out: no
   /// method reads them. Empty when there is no such demo.
   std::string ReadDemoFingerprint(int64_t demo_id, int64_t run_id);

@@ -301,6 +301,25 @@ DROP VIEW segment_view;
                                          kSegmentViewFrom, R"SQL(
 )SQL");
 
+constexpr char kMigrateV3ToV4Text[] = R"SQL(
+-- Version 4: poses corrected by hand (issue 19). 1 on a pose a person set
+-- (`motive pose set`, status observed) or interpolated (`motive pose
+-- interpolate`, status interpolated); 0 on the tracker's and the import's.
+ALTER TABLE poses ADD COLUMN corrected INTEGER NOT NULL DEFAULT 0 CHECK (corrected IN (0, 1));
+
+-- pose_view as in version 3 with `corrected` appended (0 for rejected rows).
+DROP VIEW pose_view;
+CREATE VIEW pose_view AS
+SELECT d.name AS demo, o.name AS object, p.frame, p.x, p.y, p.z, p.qw, p.qx, p.qy, p.qz,
+       p.score, CASE p.status WHEN 1 THEN 'observed' ELSE 'interpolated' END AS status, NULL AS reason,
+       p.corrected AS corrected
+FROM poses p JOIN demos d ON d.id = p.demo_id JOIN objects o ON o.obj_id = p.obj_id
+UNION ALL
+SELECT d.name AS demo, o.name AS object, r.frame, r.x, r.y, r.z, r.qw, r.qx, r.qy, r.qz,
+       r.score, 'rejected' AS status, r.reason AS reason, 0 AS corrected
+FROM rejected_poses r JOIN demos d ON d.id = r.demo_id JOIN objects o ON o.obj_id = r.obj_id;
+)SQL";
+
 }  // namespace
 
 const char* const kCreateV1 = kCreateV1Text.data();
@@ -309,8 +328,10 @@ const char* const kMigrateV1ToV2 = kMigrateV1ToV2Text.data();
 
 const char* const kMigrateV2ToV3 = kMigrateV2ToV3Text.data();
 
+const char* const kMigrateV3ToV4 = kMigrateV3ToV4Text;
+
 const std::vector<const char*>& Migrations() {
-  static const std::vector<const char*> steps = {kMigrateV1ToV2, kMigrateV2ToV3};
+  static const std::vector<const char*> steps = {kMigrateV1ToV2, kMigrateV2ToV3, kMigrateV3ToV4};
   return steps;
 }
 

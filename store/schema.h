@@ -18,6 +18,10 @@ extern const char* const kMigrateV1ToV2;
 /// track filter parameters, decisions' uncertainty, and the views over them.
 extern const char* const kMigrateV2ToV3;
 
+/// Upgrades version 3 to 4: `poses.corrected` (a pose corrected by hand)
+/// and pose_view with it as its last column.
+extern const char* const kMigrateV3ToV4;
+
 /// The upgrade steps in order: element k takes version k + 1 to k + 2.
 const std::vector<const char*>& Migrations();
 
