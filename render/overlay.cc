@@ -40,6 +40,9 @@ cv::Scalar HypothesisColor(HypothesisKind kind) {
 // shape and the dashed line say the rest.
 cv::Scalar RejectedColor() { return cv::Scalar(30, 30, 255); }
 
+// Bright yellow in a dark ring: no object's colour (the palette's olive is darker) and no decision's.
+cv::Scalar CorrectedColor() { return cv::Scalar(0, 235, 255); }
+
 namespace {
 
 constexpr int kAlphaLevels = 8;  // fading trajectories are drawn in this many bands
@@ -88,6 +91,7 @@ struct OverlayPainter::State {
   std::vector<const SegmentDecision*> decision_of;  ///< per segment; null without one
   std::vector<TriangleMesh> hull_meshes;            ///< per segment; empty when not needed
   std::vector<std::pair<int, std::vector<TrajectoryPoint>>> trajectories;  ///< per object
+  std::vector<std::pair<int, std::vector<TrajectoryPoint>>> corrected;     ///< per object with poses corrected by hand
   std::vector<RegionOutline> outlines;
   std::vector<RejectedMark> rejected_marks;  ///< every track's, in frame order
   OverlayTimeline timeline;
@@ -172,8 +176,10 @@ void OverlayPainter::State::Precompute() {
       mesh.triangles = swept_hulls[static_cast<size_t>(j)].triangles;
     }
   }
-  for (const ObjectTrack& track : demo.tracks.tracks)
+  for (const ObjectTrack& track : demo.tracks.tracks) {
     trajectories.emplace_back(track.obj_id, SimplifiedTrajectory(track));
+    if (auto points = CorrectedPoints(track); !points.empty()) corrected.emplace_back(track.obj_id, std::move(points));
+  }
   rejected_marks = RejectedMarks(demo.domain, demo.tracks, demo.tracks.num_frames);
   outlines = RegionOutlines(demo.domain);
   std::vector<int> rejected_frames;
@@ -302,6 +308,16 @@ void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, Overla
       if (auto X_WO = PoseAt(obj_id, frame); X_WO && !band.empty() && (X_WO->translation() - band.back()).norm() > 0.002)
         band.push_back(X_WO->translation());
     flush();
+  }
+  // The poses corrected by hand, over the lines: a yellow dot in a dark ring each.
+  for (const auto& [obj_id, points] : corrected) {
+    const int last_frame = full != nullptr && full->obj_id == obj_id ? std::max(frame, full->end_frame) : frame;
+    for (const TrajectoryPoint& point : points) {
+      if (point.frame > last_frame) break;
+      if (const auto uv = DrawablePixel(camera, point.p_W))
+        DrawDot(layer, Subpixel(*uv), sizes.Thickness(4.0), cv::Scalar(20, 20, 20, 255), sizes.Thickness(2.5),
+                Opaque(CorrectedColor()));
+    }
   }
 }
 

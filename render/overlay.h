@@ -82,6 +82,8 @@ RendererOptions OverlayRendererOptions(const OverlayDemo& demo, const OverlayOpt
 cv::Scalar DecisionColor(const std::string& decision);  ///< "task", "motion", "none", "" (no decision)
 cv::Scalar HypothesisColor(HypothesisKind kind);
 cv::Scalar RejectedColor();  ///< the × of a rejected observation and its timeline ticks
+/// The dot, on its object's trajectory, of a pose corrected by hand (`motive pose set`, `pose interpolate`).
+cv::Scalar CorrectedColor();
 
 class OverlayPainter {
  public:

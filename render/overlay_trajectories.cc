@@ -64,4 +64,13 @@ std::vector<TrajectoryPoint> SimplifiedTrajectory(const ObjectTrack& track) {
   return kept;
 }
 
+std::vector<TrajectoryPoint> CorrectedPoints(const ObjectTrack& track) {
+  std::vector<TrajectoryPoint> points;
+  for (int f = 0; f < static_cast<int>(track.samples.size()); ++f) {
+    const PoseSample& sample = track.samples[static_cast<size_t>(f)];
+    if (sample.known() && sample.corrected) points.push_back({f, sample.X_WO.translation(), false});
+  }
+  return points;
+}
+
 }  // namespace motive

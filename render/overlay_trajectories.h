@@ -22,4 +22,8 @@ struct TrajectoryPoint {
 /// Douglas-Peucker per run of known frames, whose ends are kept).
 std::vector<TrajectoryPoint> SimplifiedTrajectory(const ObjectTrack& track);
 
+/// The known samples of `track` that were corrected by hand (PoseSample::corrected), in frame order, none
+/// dropped: the overlay marks each (CorrectedColor).
+std::vector<TrajectoryPoint> CorrectedPoints(const ObjectTrack& track);
+
 }  // namespace motive

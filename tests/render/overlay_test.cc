@@ -953,5 +953,49 @@ TEST(OverlayGolden, RecognizedExplanation) {
   ExpectMatchesGolden(image, "overlay_explain0_recognition.png");
 }
 
+// A pose corrected by hand (`motive pose set`) gets a yellow dot in a dark
+// ring on its object's trajectory, from its frame on; the frames before, and
+// a demo without corrections, are drawn as without them (so the goldens,
+// which have none, stay as they are).
+TEST(OverlayCorrected, AYellowDotAtTheCorrectedPoseFromItsFrameOn) {
+  constexpr int kCorrectedFrame = 12;
+  OverlayOptions options;
+  options.layers = OverlayLayers::Parse("trajectories");
+  OverlayDemo corrected = TinyDemo();
+  PoseSample& sample = corrected.tracks.tracks[0].samples[kCorrectedFrame];
+  sample.X_WO = At(0.30, 0.22);  // off the bowl's observed path
+  sample.corrected = true;
+  corrected = WithEvidence(std::move(corrected));
+  OverlayDemo plain = corrected;
+  plain.tracks.tracks[0].samples[kCorrectedFrame].corrected = false;
+  OverlayPainter with(std::move(corrected), options), without(std::move(plain), options);
+  const cv::Mat background = Background();
+  const Eigen::Vector2d at = Pixel(with, kCorrectedFrame, Eigen::Vector3d(0.30, 0.22, 0.0));
+  const cv::Scalar yellow = CorrectedColor();
+  for (int f : {kCorrectedFrame, kCorrectedFrame + 5, 39}) {
+    cv::Mat image, reference;
+    with.DrawFrame(f, &background, image);
+    without.DrawFrame(f, &background, reference);
+    EXPECT_GE(PixelsNear(image, at, 2, yellow, 40.0), 4) << "no yellow dot at the corrected pose in frame " << f;
+    EXPECT_EQ(PixelsNear(reference, at, 6, yellow, 80.0), 0) << "frame " << f;
+  }
+  for (int f : {0, kCorrectedFrame - 1}) {
+    cv::Mat image, reference;
+    with.DrawFrame(f, &background, image);
+    without.DrawFrame(f, &background, reference);
+    EXPECT_EQ(cv::norm(image, reference, cv::NORM_INF), 0.0) << "frame " << f << " differs before the correction";
+  }
+  // Without the trajectories layer there is no dot.
+  OverlayOptions off;
+  off.layers = OverlayLayers::Parse("regions");
+  OverlayPainter hidden(with.demo(), off);
+  cv::Mat image;
+  hidden.DrawFrame(kCorrectedFrame, &background, image);
+  EXPECT_EQ(PixelsNear(image, at, 6, yellow, 80.0), 0);
+  // The colour is none of an object's or a decision's.
+  for (int obj_id = 0; obj_id < 10; ++obj_id) EXPECT_GT(cv::norm(ObjectColor(obj_id) - yellow), 80.0) << obj_id;
+  for (const char* d : {"task", "motion", "none", ""}) EXPECT_GT(cv::norm(DecisionColor(d) - yellow), 80.0) << d;
+}
+
 }  // namespace
 }  // namespace motive
