@@ -315,7 +315,7 @@ void OverlayPainter::State::DrawTrajectories(int frame, int full_segment, Overla
     for (const TrajectoryPoint& point : points) {
       if (point.frame > last_frame) break;
       if (const auto uv = DrawablePixel(camera, point.p_W))
-        DrawDot(layer, Subpixel(*uv), sizes.Thickness(4.0), cv::Scalar(20, 20, 20, 255), sizes.Thickness(2.5),
+        DrawDot(layer, Subpixel(*uv), sizes.Thickness(5.0), cv::Scalar(20, 20, 20, 255), sizes.Thickness(3.5),
                 Opaque(CorrectedColor()));
     }
   }
