@@ -93,6 +93,10 @@ TEST(SchemaFixtures, WriteTheCurrentVersionWhenAsked) {
         {"segment", "add", demo, "--object", "cracker_box", "--start", "4", "--end", "16", "--db", db});
     ASSERT_EQ(added.code, 0) << added.err;
   }
+  // Since version 4: a person corrected the box's pose at frame 10 of demo 000001.
+  const auto corrected = testing::RunInProcess(
+      {"pose", "set", "000001", "cracker_box", "--frame", "10", "--xyz", "0.45,0.30,0.0", "--db", db});
+  ASSERT_EQ(corrected.code, 0) << corrected.err;
   std::vector<std::string> reason = {"reason", "--all", "--db", db};
   reason.insert(reason.end(), kFast.begin(), kFast.end());
   const auto reasoned = testing::RunInProcess(reason);
@@ -143,6 +147,13 @@ TEST(SchemaFixtures, EveryVersionOpensMigratesAndReadsBack) {
         EXPECT_EQ(static_cast<int>(tracks.Find(13)->rejected.size()), rejected);
         EXPECT_FALSE(store->ReadSegments(demo.id).empty());
         EXPECT_EQ(demo.track_filter_json == "{}", version < 3) << demo.track_filter_json;
+        // Since version 4 the box's pose at frame 10 of demo 000001 was corrected by hand.
+        const bool corrected = version >= 4 && demo.info.id == "000001";
+        EXPECT_EQ(tracks.Find(2)->samples[10].corrected, corrected);
+        int corrected_samples = 0;
+        for (const auto& track : tracks.tracks)
+          for (const auto& sample : track.samples) corrected_samples += sample.corrected ? 1 : 0;
+        EXPECT_EQ(corrected_samples, corrected ? 1 : 0);
       }
       // Symmetries were declared since version 3; older files have none.
       EXPECT_EQ(domain.FindObject("bowl")->symmetries.continuous.size(), version >= 3 ? 1u : 0u);
@@ -237,7 +248,7 @@ TEST(SchemaFixtures, VersionTwoMigratesToVersionThreeWithTheDefaults) {
   ASSERT_FALSE(decisions_before.empty());
   {
     auto store = Database::Open(migrated, Database::Mode::kReadWrite);
-    EXPECT_EQ(store->SchemaVersion(), 3);
+    EXPECT_EQ(store->SchemaVersion(), kSchemaVersion);  // through version 3 to the newest
     EXPECT_TRUE(store->CheckIntegrity().empty());
     for (const auto& object : store->ReadDomain().objects) EXPECT_TRUE(object.symmetries.empty()) << object.name;
     const auto run = store->ReadLatestRun("ours");
