@@ -92,6 +92,11 @@ int ReportPoseEdit(const EditOutcome& outcome, Database& db, CommandEnv& env, bo
     for (size_t i = 0; i < segments.size(); ++i)
       if (segments[i].id == id) stale.push_back(static_cast<int>(i));
   std::sort(stale.begin(), stale.end());
+  // The shell's current segment follows to the corrected object's segment over the frames, if there is one.
+  int focus = -1;
+  for (size_t i = 0; i < segments.size(); ++i)
+    if (outcome.focus_segment_id != 0 && segments[i].id == outcome.focus_segment_id) focus = static_cast<int>(i);
+  if (focus >= 0) env.edit_focus = std::make_pair(outcome.demo, focus);
   for (const auto& w : outcome.warnings) *env.err << "warning: " << w << "\n";
   if (json_output) {
     PrintJson(env, {{"edit", outcome.edit_id},
@@ -99,7 +104,8 @@ int ReportPoseEdit(const EditOutcome& outcome, Database& db, CommandEnv& env, bo
                     {"demo", outcome.demo},
                     {"summary", outcome.summary},
                     {"warnings", outcome.warnings},
-                    {"stale_segments", stale}});
+                    {"stale_segments", stale},
+                    {"segment", focus < 0 ? json(nullptr) : json(focus)}});
     return 0;
   }
   *env.out << "edit " << outcome.edit_id << ": " << outcome.summary << "\n";

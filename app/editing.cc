@@ -484,6 +484,11 @@ EditOutcome ApplyPoseChange(Database& db, const DemoContext& c, int obj_id, cons
   // The pooled goal reads the predicate timeline of every frame (PoolGoal), as after a segment edit.
   db.MarkStale(c.demo.id, outcome.stale_segments);
   outcome.warnings = StillObjectWarnings(c.domain, *c.tracks, after, c.segments, changed);
+  // The shell's segment after the edit (or its undo): the object's first segment over the changed frames.
+  for (const Segment& s : c.segments)
+    for (const PoseFrames& f : changed)
+      if (!outcome.focus_segment_id && f.Overlaps({s.obj_id, s.start_frame, s.end_frame}))
+        outcome.focus_segment_id = s.id;
   return outcome;
 }
 
