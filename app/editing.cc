@@ -526,21 +526,20 @@ EditOutcome CommitPoseEdit(Database& db, const DemoContext& c, const std::string
   return outcome;
 }
 
-/// An observed pose of the frame leaves `poses` for `rejected_poses` with `reason` (a frame that has a
-/// rejected observation already keeps that one); any other pose of the frame is removed. Returns whether
-/// the frame had an observed pose.
+/// An observed pose the tracker reported leaves `poses` for `rejected_poses` with `reason` (a frame that has a
+/// rejected observation already keeps that one); any other pose of the frame (interpolated, or corrected by
+/// hand: never the tracker's) is removed. Returns whether the frame had a pose the tracker reported.
 bool RetirePose(FramePoseRows& rows, const char* reason) {
   if (!rows.pose) return false;
-  const bool observed = rows.pose->status == static_cast<int>(PoseStatus::kObserved);
-  if (observed && !rows.rejected) {
+  const bool reported = rows.pose->status == static_cast<int>(PoseStatus::kObserved) && !rows.pose->corrected;
+  if (reported && !rows.rejected) {
     PoseRow rejected = *rows.pose;
     rejected.status = 0;
-    rejected.corrected = false;
     rejected.reason = reason;
     rows.rejected = rejected;
   }
   rows.pose.reset();
-  return observed;
+  return reported;
 }
 
 EditOutcome RestorePoses(Database& db, const EditRecord& edit, bool undo) {
@@ -784,18 +783,18 @@ EditOutcome RejectPoses(Database& db, const std::string& demo, const std::string
     const ObjectModel& model = ObjectNamed(c, object, command);
     CheckFrames(c, first, last, command);
     return CommitPoseEdit(db, c, "pose.reject", model, first, last, [&](std::vector<FramePoseRows>& rows) {
-      int observed = 0, interpolated = 0;
+      int observed = 0, removed = 0;
       for (FramePoseRows& at : rows) {
         if (!at.pose) continue;
         if (RetirePose(at, kRejectedByHand)) ++observed;
-        else ++interpolated;
+        else ++removed;
       }
-      if (observed + interpolated == 0)
+      if (observed + removed == 0)
         throw CommandError(command + ": " + DescribePoses(c, object) + " has no pose in frames " +
                            Frames(first, last) + "; nothing to reject");
       return DescribePoses(c, object) + " frames " + Frames(first, last) + ": " + std::to_string(observed) +
-             " observed pose" + (observed == 1 ? "" : "s") + " rejected, " + std::to_string(interpolated) +
-             " interpolated removed";
+             " observed pose" + (observed == 1 ? "" : "s") + " rejected, " + std::to_string(removed) +
+             " interpolated or corrected removed";
     });
   });
 }

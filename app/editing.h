@@ -60,13 +60,14 @@ EditOutcome LabelSegment(Database& db, const std::string& demo, int index, const
 /// score 1, corrected; a rejected observation of the frame stays.
 EditOutcome SetPose(Database& db, const std::string& demo, const std::string& object, int frame,
                     const Eigen::Vector3d& xyz, const std::optional<Eigen::Vector3d>& rpy_degrees);
-/// `pose reject`: the observed poses of frames [first, last] become rejected
-/// ("rejected by hand"; a frame that already has a rejected observation
-/// keeps that one), the interpolated ones are removed.
+/// `pose reject`: the observed poses the tracker reported in frames [first,
+/// last] become rejected ("rejected by hand"; a frame that already has a
+/// rejected observation keeps that one); interpolated poses and poses set
+/// by hand are removed.
 EditOutcome RejectPoses(Database& db, const std::string& demo, const std::string& object, int first, int last);
 /// `pose interpolate`: frames [first, last] interpolated between the nearest
-/// observed poses outside them (FindInterpolationAnchors); observed poses
-/// there become rejected ("replaced by hand").
+/// observed poses outside them (FindInterpolationAnchors); the tracker's
+/// observations there become rejected ("replaced by hand").
 EditOutcome InterpolatePoses(Database& db, const std::string& demo, const std::string& object, int first,
                              int last);
 

@@ -199,7 +199,7 @@ TEST_F(PoseEditTest, RejectMovesObservedPosesToRejectedAndRemovesInterpolatedOne
   const CommandResult r =
       Run({"pose", "reject", Demo(), object_, "--frames", std::to_string(first) + "-" + std::to_string(last)});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("5 observed poses rejected, 0 interpolated removed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("5 observed poses rejected, 0 interpolated or corrected removed"), std::string::npos) << r.out;
   const DemoTracks after = Tracks();
   for (int f = first; f <= last; ++f) EXPECT_FALSE(SampleOf(after, obj_id_, f).known()) << f;
   EXPECT_TRUE(SampleOf(after, obj_id_, first - 1).known());
@@ -235,7 +235,15 @@ TEST_F(PoseEditTest, RejectMovesObservedPosesToRejectedAndRemovesInterpolatedOne
   // Rejecting interpolated poses removes them, without a rejected row of their own.
   const CommandResult removed = Run({"pose", "reject", Demo(), object_, "--frames", std::to_string(first)});
   ASSERT_EQ(removed.code, 0) << removed.err;
-  EXPECT_NE(removed.out.find("0 observed poses rejected, 1 interpolated removed"), std::string::npos) << removed.out;
+  EXPECT_NE(removed.out.find("0 observed poses rejected, 1 interpolated or corrected removed"), std::string::npos) << removed.out;
+  EXPECT_EQ(static_cast<int>(Tracks().Find(obj_id_)->rejected.size()), static_cast<int>(rejected.size()));
+  // So does rejecting a pose set by hand: the tracker never reported it.
+  ASSERT_EQ(Run({"pose", "set", Demo(), object_, "--frame", std::to_string(first - 1), "--xyz", "0.5,0.3,0.02"}).code, 0);
+  const CommandResult hand = Run({"pose", "reject", Demo(), object_, "--frames", std::to_string(first - 1)});
+  ASSERT_EQ(hand.code, 0) << hand.err;
+  EXPECT_NE(hand.out.find("0 observed poses rejected, 1 interpolated or corrected removed"), std::string::npos)
+      << hand.out;
+  EXPECT_FALSE(SampleOf(Tracks(), obj_id_, first - 1).known());
   EXPECT_EQ(static_cast<int>(Tracks().Find(obj_id_)->rejected.size()), static_cast<int>(rejected.size()));
 }
 
