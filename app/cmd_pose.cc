@@ -163,9 +163,11 @@ void AddPoseCommands(std::vector<CommandSpec>& table) {
              "R,P,Y: roll, pitch, yaw in degrees, extrinsic X-Y-Z (R = Rz·Ry·Rx); default: the orientation of the "
              "frame's pose, or of the nearest known one");
          CLI::App* r = sub.add_subcommand(
-             "reject", "reject the object's poses over frames A-B (observed ones kept as rejected, \"rejected by hand\")");
+             "reject",
+             "reject the object's poses over frames A-B (the tracker's kept as rejected, \"rejected by hand\")");
          common(*r, *reject);
-         r->add_option("--frames", reject->frames, "A-B: the first and last frame (inclusive), or one frame")->required();
+         r->add_option("--frames", reject->frames, "A-B: the first and last frame (inclusive), or one frame")
+             ->required();
          CLI::App* i = sub.add_subcommand(
              "interpolate",
              "replace the object's poses over frames A-B by interpolation between the nearest observed poses outside "

@@ -431,7 +431,8 @@ struct PoseRows {
 json PoseRowsJson(const std::string& demo, const PoseRows& rows) {
   json frames = json::array();
   for (const FramePoseRows& f : rows.frames)
-    frames.push_back({{"frame", f.frame}, {"pose", PoseRowJson(f.pose, false)}, {"rejected", PoseRowJson(f.rejected, true)}});
+    frames.push_back(
+        {{"frame", f.frame}, {"pose", PoseRowJson(f.pose, false)}, {"rejected", PoseRowJson(f.rejected, true)}});
   return {{"demo", demo},
           {"object", rows.object},
           {"obj_id", rows.obj_id},

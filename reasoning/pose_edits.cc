@@ -134,8 +134,8 @@ std::vector<int64_t> PoseEditStaleSegments(const Domain& domain, const DemoTrack
 
 Eigen::Matrix3d RotationFromRpyDegrees(double roll, double pitch, double yaw) {
   const double k = M_PI / 180.0;
-  return (Eigen::AngleAxisd(yaw * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch * k, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll * k, Eigen::Vector3d::UnitX()))
+  return (Eigen::AngleAxisd(yaw * k, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch * k, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll * k, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 

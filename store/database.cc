@@ -955,7 +955,8 @@ void Database::WriteFramePoseRows(int64_t demo_id, int obj_id, const std::vector
       auto& r = Prepared("rejected.insert_row",
                          "INSERT INTO rejected_poses(demo_id, obj_id, frame, x, y, z, qw, qx, qy, qz, score, reason) "
                          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
-      bind_values(r.Reset().Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame), *at.rejected).Bind(12, at.rejected->reason);
+      bind_values(r.Reset().Bind(1, demo_id).Bind(2, obj_id).Bind(3, at.frame), *at.rejected)
+          .Bind(12, at.rejected->reason);
       r.Run();
     }
   }

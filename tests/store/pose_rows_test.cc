@@ -33,6 +33,9 @@ std::string Columns(sqlite3* handle, const std::string& table) {
   return columns;
 }
 
+constexpr char kStatuses[] =
+    "SELECT group_concat(status) FROM (SELECT DISTINCT status FROM pose_view ORDER BY status)";
+
 TEST(PoseRows, AVersionThreeProjectMigratesWithNoPoseCorrected) {
   const auto dir = MakeTempDir("pose_rows");
   const std::string path = (dir / "v3.db").string();
@@ -43,7 +46,7 @@ TEST(PoseRows, AVersionThreeProjectMigratesWithNoPoseCorrected) {
     ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
     EXPECT_EQ(testing::QueryText(raw, "PRAGMA user_version"), "3");
     EXPECT_EQ(Columns(raw, "poses").find("corrected"), std::string::npos);
-    statuses_before = testing::QueryText(raw, "SELECT group_concat(status) FROM (SELECT DISTINCT status FROM pose_view ORDER BY status)");
+    statuses_before = testing::QueryText(raw, kStatuses);
     sqlite3_close(raw);
   }
   {
@@ -59,8 +62,7 @@ TEST(PoseRows, AVersionThreeProjectMigratesWithNoPoseCorrected) {
   EXPECT_EQ(testing::QueryText(raw, "SELECT COUNT(*) FROM poses WHERE corrected <> 0"), "0");
   const std::string view = Columns(raw, "pose_view");
   EXPECT_EQ(view, "demo,object,frame,x,y,z,qw,qx,qy,qz,score,status,reason,corrected");
-  EXPECT_EQ(testing::QueryText(raw, "SELECT group_concat(status) FROM (SELECT DISTINCT status FROM pose_view ORDER BY status)"),
-            statuses_before);
+  EXPECT_EQ(testing::QueryText(raw, kStatuses), statuses_before);
   EXPECT_EQ(statuses_before, "interpolated,observed,rejected");
   EXPECT_EQ(testing::QueryText(raw, "SELECT COUNT(*) FROM pose_view WHERE corrected <> 0"), "0");
   sqlite3_close(raw);
