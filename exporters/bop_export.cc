@@ -110,15 +110,22 @@ std::string PoseStatusJson(const DemoTracks& tracks, const DemoCamera& camera, c
   json objects = json::object();
   for (const auto& track : tracks.tracks) {
     json entry = json::object();
-    json ranges = json::array();
-    for (int frame = 0; frame < static_cast<int>(track.samples.size()); ++frame) {
-      if (track.samples[static_cast<size_t>(frame)].status != PoseStatus::kInterpolated) continue;
-      if (!ranges.empty() && ranges.back()[1].get<int>() == frame - 1)
-        ranges.back()[1] = frame;
-      else
-        ranges.push_back(json::array({frame, frame}));
-    }
-    if (!ranges.empty()) entry["interpolated"] = std::move(ranges);
+    // Inclusive frame ranges of the samples `has` picks.
+    const auto ranges_of = [&](const auto& has) {
+      json ranges = json::array();
+      for (int frame = 0; frame < static_cast<int>(track.samples.size()); ++frame) {
+        if (!has(track.samples[static_cast<size_t>(frame)])) continue;
+        if (!ranges.empty() && ranges.back()[1].get<int>() == frame - 1)
+          ranges.back()[1] = frame;
+        else
+          ranges.push_back(json::array({frame, frame}));
+      }
+      return ranges;
+    };
+    json interpolated = ranges_of([](const PoseSample& s) { return s.status == PoseStatus::kInterpolated; });
+    if (!interpolated.empty()) entry["interpolated"] = std::move(interpolated);
+    json corrected = ranges_of([](const PoseSample& s) { return s.known() && s.corrected; });
+    if (!corrected.empty()) entry["corrected"] = std::move(corrected);
     json rejected = json::array();
     for (const auto& r : track.rejected) {
       const BopPose pose = CameraFramePose(camera.At(r.frame), r.X_WO);

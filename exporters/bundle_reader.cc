@@ -1248,22 +1248,29 @@ std::string ApplyPoseStatusJson(const std::string& text, const std::string& file
     ObjectTrack* track = domain.FindObjectById(obj_id) ? tracks.Find(obj_id) : nullptr;
     if (track == nullptr) Fail(file, context + ": unknown obj_id (not in domain.json)");
     if (!entry.is_object()) Fail(file, context + " must be an object, found " + std::string(TypeName(entry)));
-    if (entry.contains("interpolated")) {
-      const json& ranges = entry["interpolated"];
-      if (!ranges.is_array()) Fail(file, context + ".interpolated must be an array of [first, last] frames");
+    // "interpolated" and "corrected": inclusive frame ranges, each frame with a pose in the pose file.
+    const auto for_each_frame = [&](const char* key, const auto& apply) {
+      if (!entry.contains(key)) return;
+      const json& ranges = entry[key];
+      if (!ranges.is_array()) Fail(file, context + "." + key + " must be an array of [first, last] frames");
       for (size_t i = 0; i < ranges.size(); ++i) {
-        const std::string where = context + ".interpolated[" + std::to_string(i) + "]";
+        const std::string where = context + "." + key + "[" + std::to_string(i) + "]";
         if (!ranges[i].is_array() || ranges[i].size() != 2) Fail(file, where + " must be [first, last]");
         const int first = frame_in(ranges[i][0], where + "[0]"), last = frame_in(ranges[i][1], where + "[1]");
         if (first > last) Fail(file, where + ": first frame " + std::to_string(first) + " is after last " + std::to_string(last));
         for (int frame = first; frame <= last; ++frame) {
           PoseSample& sample = track->samples[static_cast<size_t>(frame)];
           if (!sample.known()) Fail(file, where + ": frame " + std::to_string(frame) + " has no pose in " + pose_file);
-          sample.status = PoseStatus::kInterpolated;
-          sample.score = 0.0;  // as reasoning/tracks.h fills interpolated poses
+          apply(sample);
         }
       }
-    }
+    };
+    for_each_frame("interpolated", [](PoseSample& sample) {
+      sample.status = PoseStatus::kInterpolated;
+      sample.score = 0.0;  // as reasoning/tracks.h fills interpolated poses
+    });
+    // Set or interpolated by hand (motive pose set, pose interpolate).
+    for_each_frame("corrected", [](PoseSample& sample) { sample.corrected = true; });
     if (entry.contains("rejected")) {
       const json& list = entry["rejected"];
       if (!list.is_array()) Fail(file, context + ".rejected must be an array of observations");

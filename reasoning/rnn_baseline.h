@@ -79,7 +79,7 @@ MOTIVE_RNN_API std::unique_ptr<GoalMethod> MakeRnnMethod(RnnParams params = {});
 /// from other sources would read them wrongly). Bump the first term when a
 /// type it reads changes without changing size.
 inline constexpr uint64_t kRnnModuleAbi =
-    (uint64_t{1} << 56) ^ (uint64_t{sizeof(DemoCase)} << 40) ^ (uint64_t{sizeof(Domain)} << 28) ^
+    (uint64_t{2} << 56) ^ (uint64_t{sizeof(DemoCase)} << 40) ^ (uint64_t{sizeof(Domain)} << 28) ^
     (uint64_t{sizeof(DemoTracks)} << 16) ^ (uint64_t{sizeof(MethodOutput)} << 8) ^ uint64_t{sizeof(RnnParams)};
 
 /// The name of the module's one C entry point, for dlsym.

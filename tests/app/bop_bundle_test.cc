@@ -1,6 +1,6 @@
 // `export bop` writes a bundle that `motive import` reads back as the
 // project it came from: import(export(P)) has P's poses with their statuses
-// (observed, interpolated, rejected with their reasons), scores, cameras,
+// (observed, interpolated, rejected with their reasons, corrected by hand), scores, cameras,
 // demo metadata and domain, and reasons to the same decisions. Bad
 // pose_status.json files are refused naming the file, the key and the frame.
 #include "common/files.h"
@@ -39,6 +39,16 @@ class BopBundle : public testing::SuiteProject<BopBundle> {
     db_ = new std::string((*dir_ / "p.db").string());
     const CommandResult imported = RunInProcess({"import", options.out_dir, "--poses", "csv", "--db", *db_});
     ASSERT_EQ(imported.code, 0) << imported.err;
+    // Corrections by hand, which the bundle keeps too.
+    for (const std::vector<std::string>& edit :
+         {std::vector<std::string>{"pose", "set", "000001", "cracker_box", "--frame", "5", "--xyz", "0.5,0.3,0.05"},
+          {"pose", "interpolate", "000001", "sugar_box", "--frames", "100-110"},
+          {"pose", "reject", "000001", "bowl", "--frames", "50-52"}}) {
+      std::vector<std::string> args = edit;
+      args.insert(args.end(), {"--db", *db_});
+      const CommandResult corrected = RunInProcess(args);
+      ASSERT_EQ(corrected.code, 0) << corrected.err;
+    }
     const CommandResult exported =
         RunInProcess({"export", "bop", "--all", "-o", (*dir_ / "bundle").string(), "--db", *db_});
     ASSERT_EQ(exported.code, 0) << exported.err;
@@ -81,7 +91,7 @@ TEST_F(BopBundle, ImportsAsTheProjectItCameFrom) {
       ASSERT_LT((a.mesh.vertices[v] - b.mesh.vertices[v]).norm(), 1e-6) << a.name << " vertex " << v;
   }
 
-  int64_t interpolated = 0, rejected = 0;
+  int64_t interpolated = 0, rejected = 0, corrected = 0;
   const auto demos = p->ReadAllDemos();
   ASSERT_EQ(demos.size(), 2u);
   for (const auto& demo : demos) {
@@ -112,7 +122,9 @@ TEST_F(BopBundle, ImportsAsTheProjectItCameFrom) {
       for (size_t f = 0; f < track.samples.size(); ++f) {
         const PoseSample &a = track.samples[f], &b = twin->samples[f];
         ASSERT_EQ(static_cast<int>(a.status), static_cast<int>(b.status)) << track.obj_id << " frame " << f;
+        ASSERT_EQ(a.corrected, b.corrected) << track.obj_id << " frame " << f;
         interpolated += a.status == PoseStatus::kInterpolated ? 1 : 0;
+        corrected += a.corrected ? 1 : 0;
         if (!a.known()) continue;
         EXPECT_NEAR(a.score, b.score, 1e-9) << track.obj_id << " frame " << f;
         EXPECT_LT((a.X_WO.matrix() - b.X_WO.matrix()).cwiseAbs().maxCoeff(), 1e-6) << track.obj_id << " frame " << f;
@@ -129,6 +141,7 @@ TEST_F(BopBundle, ImportsAsTheProjectItCameFrom) {
   }
   EXPECT_GT(interpolated, 0) << "the tracker's gaps were interpolated in P";
   EXPECT_GT(rejected, 0) << "the tracker's gross errors were rejected in P";
+  EXPECT_EQ(corrected, 1 + 11) << "the pose set by hand and the 11 interpolated by hand";
   // The import says so, and importing the same bundle again changes nothing.
   EXPECT_NE(imported.out.find(std::to_string(rejected) + " observations rejected"), std::string::npos) << imported.out;
   const CommandResult again = RunInProcess({"import", (*dir_ / "bundle").string(), "--poses", "csv", "--db", back});
@@ -210,12 +223,17 @@ TEST_F(BopBundle, RefusesAPoseStatusFileThatDoesNotFitThePoses) {
   // An object of demo 000001 with an observation rejected inside a gap that was interpolated over.
   const json status = testing::ReadJson(folder / "pose_status.json");
   std::string obj_id;
-  int covered = -1, first_interpolated = -1;
+  int covered = -1, covered_index = -1, first_interpolated = -1;
   for (const auto& [id, entry] : status["objects"].items()) {
     if (!entry.contains("rejected") || !entry.contains("interpolated") || !obj_id.empty()) continue;
-    for (const auto& r : entry["rejected"])
-      for (const auto& range : entry["interpolated"])
-        if (covered < 0 && r["frame"] >= range[0] && r["frame"] <= range[1]) covered = r["frame"].get<int>();
+    for (size_t r = 0; r < entry["rejected"].size(); ++r)
+      for (const auto& range : entry["interpolated"]) {
+        const json& frame = entry["rejected"][r]["frame"];
+        if (covered < 0 && frame >= range[0] && frame <= range[1]) {
+          covered = frame.get<int>();
+          covered_index = static_cast<int>(r);
+        }
+      }
     if (covered >= 0) {
       obj_id = id;
       first_interpolated = entry["interpolated"][0][0].get<int>();
@@ -237,7 +255,8 @@ TEST_F(BopBundle, RefusesAPoseStatusFileThatDoesNotFitThePoses) {
   json without = status;
   without["objects"][obj_id].erase("interpolated");
   ExpectRefused(bundle, db, without.dump(),
-                object + ".rejected[0]: frame " + std::to_string(covered) + " also has an observed pose in poses.csv");
+                object + ".rejected[" + std::to_string(covered_index) + "]: frame " + std::to_string(covered) +
+                    " also has an observed pose in poses.csv");
   // An interpolated frame without a pose in the pose file: its row taken out of poses.csv.
   std::string csv, line;
   std::istringstream in(testing::ReadFile(folder / "poses.csv"));
