@@ -3,8 +3,10 @@
 #include "app/progress.h"
 #include "samples/kitchen.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <ostream>
+#include <thread>
 
 namespace motive {
 namespace {
@@ -12,6 +14,7 @@ namespace {
 struct KitchenCommandOptions {
   KitchenOptions kitchen;
   bool force = false;
+  int jobs = 0;  ///< 0: all cores
 };
 
 int RunKitchen(const KitchenCommandOptions& o, CommandEnv& env) {
@@ -21,10 +24,12 @@ int RunKitchen(const KitchenCommandOptions& o, CommandEnv& env) {
     throw CommandError(o.kitchen.out_dir + ": already holds a dataset (domain.json); use --force to overwrite it");
   const int total = o.kitchen.max_demos > 0 ? std::min(o.kitchen.max_demos, 24 * o.kitchen.demos_per_task)
                                             : 24 * o.kitchen.demos_per_task;
+  KitchenOptions kitchen = o.kitchen;
+  kitchen.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ProgressBar bar("generating", total, env.progress);
   KitchenSummary summary;
   try {
-    summary = GenerateKitchen(o.kitchen, [&](int, int, const std::string&) { bar.Advance(); });
+    summary = GenerateKitchen(kitchen, [&](int, int, const std::string&) { bar.Advance(); });
   } catch (const std::invalid_argument& e) {
     throw CommandError(std::string("samples kitchen: ") + e.what());
   }
@@ -75,6 +80,8 @@ void DeclareKitchenOptions(CLI::App& sub, KitchenCommandOptions& o, const Comman
   k->add_flag("--no-video", o.kitchen.no_video, "skip rendering rgb.mp4");
   k->add_option("--width", o.kitchen.width, "video width")->check(InRange(32, 4096))->capture_default_str();
   k->add_option("--height", o.kitchen.height, "video height")->check(InRange(32, 4096))->capture_default_str();
+  k->add_option("--jobs", o.jobs, "demos made in parallel (default: all cores; the files are the same)")
+      ->check(InRange(1, 256));
   k->add_flag("--force", o.force, "overwrite an existing dataset in --out");
 }
 

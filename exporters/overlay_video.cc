@@ -1,5 +1,6 @@
 #include "exporters/overlay_video.h"
 
+#include "exporters/bounded_queue.h"
 #include "exporters/mp4_writer.h"
 #include "exporters/png_io.h"
 #include "exporters/video_reader.h"
@@ -122,60 +123,6 @@ std::runtime_error EndedEarly(const DemoRecord& demo, int decoded, int expected)
   return std::runtime_error("the video of demo " + demo.info.id + " ended after " + std::to_string(decoded) +
                             " frames; its poses have " + std::to_string(expected));
 }
-
-// A bounded queue between two threads; Close() wakes both sides for good.
-template <typename T>
-class BoundedQueue {
- public:
-  explicit BoundedQueue(size_t capacity) : capacity_(capacity) {}
-  bool Push(T item) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    not_full_.wait(lock, [&] { return closed_ || items_.size() < capacity_; });
-    if (closed_) return false;
-    items_.push_back(std::move(item));
-    not_empty_.notify_one();
-    return true;
-  }
-  std::optional<T> Pop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    not_empty_.wait(lock, [&] { return closed_ || !items_.empty(); });
-    if (items_.empty()) return std::nullopt;
-    T item = std::move(items_.front());
-    items_.pop_front();
-    not_full_.notify_one();
-    return item;
-  }
-  /// Without waiting: false when full or closed.
-  bool TryPush(T item) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (closed_ || items_.size() >= capacity_) return false;
-    items_.push_back(std::move(item));
-    not_empty_.notify_one();
-    return true;
-  }
-  /// Without waiting: nullopt when empty.
-  std::optional<T> TryPop() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (items_.empty()) return std::nullopt;
-    T item = std::move(items_.front());
-    items_.pop_front();
-    not_full_.notify_one();
-    return item;
-  }
-  void Close() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    closed_ = true;
-    not_full_.notify_all();
-    not_empty_.notify_all();
-  }
-
- private:
-  size_t capacity_;
-  std::deque<T> items_;
-  bool closed_ = false;
-  std::mutex mutex_;
-  std::condition_variable not_full_, not_empty_;
-};
 
 // The first error of any thread, rethrown on the calling one.
 class FirstError {

@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string_view>
@@ -59,10 +60,26 @@ bool HasExtension(const char* extensions, std::string_view name) {
 // a display that never got a context of ours is terminated.
 std::mutex display_mutex;
 std::set<EGLDisplay> displays_with_contexts;
+// The contexts of ours alive on each display.
+std::map<EGLDisplay, int> live_contexts;
+// Contexts are made one at a time, so that each sees where the others went.
+std::mutex creation_mutex;
 
 void MarkDisplayUsed(EGLDisplay display) {
   std::lock_guard<std::mutex> lock(display_mutex);
   displays_with_contexts.insert(display);
+  ++live_contexts[display];
+}
+
+void MarkContextGone(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  if (--live_contexts[display] <= 0) live_contexts.erase(display);
+}
+
+int LiveContexts(EGLDisplay display) {
+  std::lock_guard<std::mutex> lock(display_mutex);
+  const auto it = live_contexts.find(display);
+  return it == live_contexts.end() ? 0 : it->second;
 }
 
 void ReleaseUnusedDisplay(EGLDisplay display) {
@@ -70,10 +87,14 @@ void ReleaseUnusedDisplay(EGLDisplay display) {
   if (displays_with_contexts.count(display) == 0) eglTerminate(display);
 }
 
+// Which devices DeviceDisplay takes.
+enum class Devices { kGpus, kAny, kSoftware };
+
 // A display of the EGL device platform, or EGL_NO_DISPLAY with `why` filled.
 // Mesa lists its software rasterizer as a device too; it is taken only when
-// asked for by name, since the surfaceless platform gives the same renderer.
-EGLDisplay DeviceDisplay(const char* client_extensions, bool accept_software, std::string& why) {
+// asked for by name (kAny), since the surfaceless platform gives the same
+// renderer, or as a second software display (kSoftware).
+EGLDisplay DeviceDisplay(const char* client_extensions, Devices which, std::string& why) {
   if (!HasExtension(client_extensions, "EGL_EXT_platform_device") ||
       !HasExtension(client_extensions, "EGL_EXT_device_enumeration")) {
     why = "EGL_EXT_platform_device or EGL_EXT_device_enumeration not supported";
@@ -97,12 +118,14 @@ EGLDisplay DeviceDisplay(const char* client_extensions, bool accept_software, st
   for (EGLint i = 0; i < count; ++i) {
     const char* device_extensions =
         query_device_string != nullptr ? query_device_string(devices[i], EGL_EXTENSIONS) : nullptr;
-    if (!accept_software && HasExtension(device_extensions, "EGL_MESA_device_software")) continue;
+    const bool software = HasExtension(device_extensions, "EGL_MESA_device_software");
+    if ((which == Devices::kGpus && software) || (which == Devices::kSoftware && !software)) continue;
     EGLDisplay display = eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
     if (display != EGL_NO_DISPLAY) return display;
   }
-  why = accept_software ? "no EGL device gave a display (" + EglErrorName(eglGetError()) + ")"
-                        : std::to_string(count) + " EGL device(s), none of them a GPU";
+  why = which == Devices::kAny    ? "no EGL device gave a display (" + EglErrorName(eglGetError()) + ")"
+        : which == Devices::kGpus ? std::to_string(count) + " EGL device(s), none of them a GPU"
+                                    : "no software EGL device";
   return EGL_NO_DISPLAY;
 }
 
@@ -170,6 +193,7 @@ bool CreateOnDisplay(EGLDisplay display, EGLContext& context, std::string& why) 
 }  // namespace
 
 EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
+  std::lock_guard<std::mutex> creating(creation_mutex);
   const char* requested = std::getenv("MOTIVE_EGL_PLATFORM");
   const std::string forced = requested != nullptr ? requested : "";
   if (!forced.empty() && forced != "device" && forced != "surfaceless" && forced != "default")
@@ -188,13 +212,31 @@ EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
     std::string why;
     EGLDisplay display = EGL_NO_DISPLAY;
     if (platform == "device") {
-      display = DeviceDisplay(client_extensions, /*accept_software=*/!forced.empty(), why);
+      display = DeviceDisplay(client_extensions, forced.empty() ? Devices::kGpus : Devices::kAny, why);
     } else if (platform == "surfaceless") {
       if (HasExtension(client_extensions, "EGL_MESA_platform_surfaceless")) {
         display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA,
                                         reinterpret_cast<void*>(EGL_DEFAULT_DISPLAY), nullptr);
         if (display == EGL_NO_DISPLAY)
           why = "eglGetPlatformDisplay failed (" + EglErrorName(eglGetError()) + ")";
+        // llvmpipe draws the contexts of one display one frame at a time (one
+        // rasterizer per screen). While another context of ours is alive on
+        // the surfaceless display, one made on another thread goes to the
+        // software device's display where that has fewer, so that two
+        // threads draw at once. The pixels are the same on either.
+        if (display != EGL_NO_DISPLAY && forced.empty() && LiveContexts(display) > 0) {
+          std::string ignored;
+          const EGLDisplay second = DeviceDisplay(client_extensions, Devices::kSoftware, ignored);
+          EGLContext context = EGL_NO_CONTEXT;
+          if (second != EGL_NO_DISPLAY && second != display && LiveContexts(second) < LiveContexts(display) &&
+              CreateOnDisplay(second, context, ignored)) {
+            MarkDisplayUsed(second);
+            impl_->display = second;
+            impl_->context = context;
+            platform_ = "device";
+            break;
+          }
+        }
       } else {
         why = "EGL_MESA_platform_surfaceless not supported";
       }
@@ -231,6 +273,7 @@ EglContext::~EglContext() {
   if (eglGetCurrentContext() == impl_->context)
     eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(impl_->display, impl_->context);
+  MarkContextGone(impl_->display);
 }
 
 void EglContext::Release() {

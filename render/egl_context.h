@@ -6,6 +6,12 @@
 // machine without a GPU), else eglGetDisplay(EGL_DEFAULT_DISPLAY). The
 // environment variable MOTIVE_EGL_PLATFORM=device|surfaceless|default forces
 // one.
+//
+// llvmpipe rasterizes the contexts of one display one frame at a time (one
+// rasterizer per screen, LP_NUM_THREADS threads). So a context made while
+// another is alive on the surfaceless display goes to the display of Mesa's
+// software device where that has fewer contexts: two threads then draw at
+// the same time (the pixels are the same on either display).
 #pragma once
 
 #include <memory>

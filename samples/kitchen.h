@@ -49,9 +49,14 @@ struct KitchenOptions {
   bool no_video = false;      ///< skip rendering rgb.mp4
   int width = 640;            ///< image size (even); cam_K scales with the width
   int height = 480;
+  /// Demos made at once (at least 1), each on a thread and, with video, an
+  /// EGL context of its own. The files are the same bytes whatever it is.
+  int jobs = 1;
 };
 
 /// Called after each demo is written: demos done, demos in all, the demo id.
+/// With several jobs it is called from their threads, one call at a time,
+/// `done` counting up.
 using KitchenProgressCallback = std::function<void(int done, int total, const std::string& demo_id)>;
 
 /// One of the 24 tasks: cook `ingredient`, with `blocker` in the way of the
@@ -118,8 +123,12 @@ struct KitchenSummary {
 /// models/ (models_info.json and obj_%06d.ply in mm, read back with LoadMesh
 /// for everything that follows) and demos/%06d/ with demo.json,
 /// scene_camera.json, scene_gt.json (true poses), poses.csv (noisy, with
-/// dropouts) and rgb.mp4. Throws std::invalid_argument for bad options and
-/// std::runtime_error when a file cannot be written.
+/// dropouts) and rgb.mp4. Each demo is written in a hidden folder beside
+/// its own and renamed into place when whole, up to options.jobs demos at
+/// once. Throws std::invalid_argument for bad options and
+/// std::runtime_error when a file cannot be written; after a failure no
+/// other demo is started, and the error is that of the first failing demo
+/// by number (no half-made demo is left, the whole ones made stay).
 KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgressCallback& progress = {});
 
 }  // namespace motive

@@ -3,21 +3,29 @@
 // seed gives byte-identical JSON and CSV files.
 #include "samples/kitchen.h"
 
+#include "exporters/bounded_queue.h"
 #include "exporters/mp4_writer.h"
 #include "reasoning/numeric.h"
+#include "reasoning/parallel.h"
 #include "render/mesh_io.h"
 #include "render/scene_renderer.h"
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 namespace motive {
 namespace {
@@ -398,9 +406,84 @@ void Validate(const KitchenOptions& options) {
   check_range(options.carried_dropout_factor, 1.0, 20.0, "--carried-dropout-factor");
   check_range(options.noise_correlation, 0.0, 0.99, "--noise-correlation");
   if (options.rotation_noise_deg) check_range(*options.rotation_noise_deg, 0.0, 30.0, "--rotation-noise-deg");
+  if (options.jobs < 1) throw std::invalid_argument("kitchen: jobs must be at least 1");
   if (options.width < 16 || options.height < 16 || options.width % 2 || options.height % 2 ||
       options.width > 4096 || options.height > 4096)
     throw std::invalid_argument("kitchen: width and height must be even numbers in [16, 4096]");
+}
+
+// What writing one demo gave.
+struct DemoWritten {
+  int frames = 0;
+  std::string video_codec;  ///< empty without video
+};
+
+// Writes demo `number` into `folder`: rgb.mp4 drawn by `renderer` (none
+// without video), demo.json, scene_camera.json, scene_gt.json, poses.csv.
+// Its bytes follow from the options and the demo alone (its own random
+// streams, a fixed encoder thread count), not from which thread or
+// renderer made it or what was made before.
+DemoWritten WriteDemo(const Domain& domain, const CameraFrame& camera, const KitchenOptions& options, int number,
+                      KitchenDemo& demo, Renderer* renderer, const fs::path& folder) {
+  DemoWritten written;
+  if (renderer) {
+    demo.info.video = "rgb.mp4";
+    // H.264 where libavcodec has libx264, else MPEG-4 part 2; a fixed
+    // thread count, so that the same seed gives the same bytes anywhere.
+    Mp4WriterSettings video;
+    video.width = options.width;
+    video.height = options.height;
+    video.fps = demo.info.fps;
+    video.threads = 2;
+    Mp4Writer writer((folder / demo.info.video).string(), video);
+    written.video_codec = writer.codec();
+    // Drawing (this thread, the renderer's) and encoding (a thread of its
+    // own) overlap; the frames go through in order, so the bytes are those
+    // of drawing and encoding one after the other.
+    BoundedQueue<cv::Mat> drawn(4), free_frames(4);
+    for (int i = 0; i < 4; ++i) free_frames.Push(cv::Mat());
+    std::exception_ptr encoder_error;
+    std::thread encoder([&] {
+      try {
+        while (auto image = drawn.Pop()) {
+          writer.Write(*image);
+          free_frames.Push(std::move(*image));
+        }
+      } catch (...) {
+        encoder_error = std::current_exception();
+        drawn.Close();  // stops the drawing
+        free_frames.Close();
+      }
+    });
+    std::exception_ptr drawing_error;
+    try {
+      RenderScene scene;
+      scene.domain = &domain;
+      scene.clear_color = cv::Scalar(235, 235, 235);
+      for (const auto& frame : demo.X_WO) {
+        std::optional<cv::Mat> image = free_frames.Pop();
+        if (!image) break;  // the encoder failed
+        scene.objects.clear();
+        for (size_t i = 0; i < domain.objects.size(); ++i)
+          scene.objects.push_back({domain.objects[i].obj_id, frame[i]});
+        renderer->Render(camera, scene, *image);
+        if (!drawn.Push(std::move(*image))) break;
+      }
+    } catch (...) {
+      drawing_error = std::current_exception();
+    }
+    drawn.Close();
+    encoder.join();
+    if (drawing_error) std::rethrow_exception(drawing_error);
+    if (encoder_error) std::rethrow_exception(encoder_error);
+    writer.Finish();
+  }
+  WriteText(folder / "demo.json", DemoJson(demo.info));
+  WriteText(folder / "scene_camera.json", SceneCameraJson(camera));
+  WriteText(folder / "scene_gt.json", SceneGtJson(domain, camera, demo));
+  WriteText(folder / "poses.csv", PosesCsv(domain, camera, demo, number, options));
+  written.frames = demo.info.num_frames;
+  return written;
 }
 
 }  // namespace
@@ -444,47 +527,81 @@ KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgr
     if (entry.is_directory() && name.size() == 6 && name.find_first_not_of("0123456789") == std::string::npos &&
         std::stoi(name) > total)
       fs::remove_all(entry.path());
+    // A demo a killed run left half-made.
+    if (entry.is_directory() && name.size() == 15 && name[0] == '.' && name.substr(7) == ".partial")
+      fs::remove_all(entry.path());
   }
-  std::unique_ptr<Renderer> renderer;
-  if (!options.no_video) renderer = std::make_unique<Renderer>(RendererOptions{options.width, options.height});
+  // Each demo is made in a folder of its own beside its place (hidden, so
+  // that an importer skips it) and renamed into place when whole: a failure
+  // leaves no half-written demo, and an earlier run's demo stays until its
+  // replacement is complete.
+  const auto staging = [&](const std::string& id) { return root / "demos" / ("." + id + ".partial"); };
+
+  // Up to `jobs` demos at once, each on a renderer (an EGL context) of its
+  // own, taken from the idle ones or made when none is idle.
+  std::mutex renderers_mutex;
+  std::vector<std::unique_ptr<Renderer>> idle_renderers;
+  const auto take_renderer = [&]() -> std::unique_ptr<Renderer> {
+    std::lock_guard<std::mutex> lock(renderers_mutex);
+    if (!idle_renderers.empty()) {
+      std::unique_ptr<Renderer> renderer = std::move(idle_renderers.back());
+      idle_renderers.pop_back();
+      return renderer;
+    }
+    return std::make_unique<Renderer>(RendererOptions{options.width, options.height});
+  };
+  const auto give_back = [&](std::unique_ptr<Renderer> renderer) {
+    renderer->ReleaseContext();  // so that another thread can draw with it
+    std::lock_guard<std::mutex> lock(renderers_mutex);
+    idle_renderers.push_back(std::move(renderer));
+  };
+
+  std::vector<DemoWritten> written(static_cast<size_t>(total));
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(total));
+  std::atomic<bool> failed{false};
+  std::mutex progress_mutex;
+  int done = 0;
+  ParallelFor(static_cast<size_t>(total), options.jobs, [&](size_t index) {
+    // After a failure no demo is started; those under way are finished.
+    if (failed) return;
+    const int number = static_cast<int>(index) + 1;
+    std::string id;
+    try {
+      KitchenDemo demo = DemonstrateKitchenDemo(domain, number, options.demos_per_task, options.seed);
+      id = demo.info.id;
+      std::unique_ptr<Renderer> renderer;
+      if (!options.no_video) renderer = take_renderer();
+      fs::remove_all(staging(id));
+      fs::create_directories(staging(id));
+      written[index] = WriteDemo(domain, camera, options, number, demo, renderer.get(), staging(id));
+      if (renderer) give_back(std::move(renderer));
+      const fs::path folder = root / "demos" / id;
+      fs::remove_all(folder);
+      fs::rename(staging(id), folder);
+    } catch (...) {
+      errors[index] = std::current_exception();
+      failed = true;
+      if (!id.empty()) {
+        std::error_code ignored;
+        fs::remove_all(staging(id), ignored);
+      }
+      return;
+    }
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(++done, total, id);
+    }
+  });
+  // The first failing demo's error, whatever the order they ran in: every
+  // demo before it was started, and each fails or not on its own.
+  for (const auto& error : errors)
+    if (error) std::rethrow_exception(error);
 
   KitchenSummary summary;
-  for (int number = 1; number <= total; ++number) {
-    KitchenDemo demo = DemonstrateKitchenDemo(domain, number, options.demos_per_task, options.seed);
-    const fs::path folder = root / "demos" / demo.info.id;
-    fs::create_directories(folder);
-    if (renderer) {
-      demo.info.video = "rgb.mp4";
-      // H.264 where libavcodec has libx264, else MPEG-4 part 2; a fixed
-      // thread count, so that the same seed gives the same bytes anywhere.
-      Mp4WriterSettings video;
-      video.width = options.width;
-      video.height = options.height;
-      video.fps = demo.info.fps;
-      video.threads = 2;
-      Mp4Writer writer((folder / demo.info.video).string(), video);
-      summary.video_codec = writer.codec();
-      RenderScene scene;
-      scene.domain = &domain;
-      scene.clear_color = cv::Scalar(235, 235, 235);
-      cv::Mat image;
-      for (const auto& frame : demo.X_WO) {
-        scene.objects.clear();
-        for (size_t i = 0; i < domain.objects.size(); ++i) scene.objects.push_back({domain.objects[i].obj_id, frame[i]});
-        renderer->Render(camera, scene, image);
-        writer.Write(image);
-      }
-      writer.Finish();
-    } else {
-      fs::remove(folder / "rgb.mp4");
-    }
-    WriteText(folder / "demo.json", DemoJson(demo.info));
-    WriteText(folder / "scene_camera.json", SceneCameraJson(camera));
-    WriteText(folder / "scene_gt.json", SceneGtJson(domain, camera, demo));
-    WriteText(folder / "poses.csv", PosesCsv(domain, camera, demo, number, options));
+  for (const DemoWritten& demo : written) {
     ++summary.demos;
-    summary.frames += demo.info.num_frames;
-    if (progress) progress(number, total, demo.info.id);
+    summary.frames += demo.frames;
+    if (!demo.video_codec.empty()) summary.video_codec = demo.video_codec;
   }
   return summary;
 }
