@@ -4,13 +4,19 @@
 #include "app/pipeline.h"
 #include "app/progress.h"
 #include "exporters/overlay_video.h"
+#include "reasoning/parallel.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <ostream>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 namespace motive {
 namespace {
@@ -113,7 +119,71 @@ struct VideoOptions {
   bool all = false;
   int64_t run = 0;
   bool force = false;
+  int jobs = 0;  ///< with --all: videos made at once (0: all cores)
 };
+
+// The "wrote" line of one video.
+void PrintWrote(std::ostream& err, const OverlayVideoResult& result, const std::optional<RunRecord>& run) {
+  err << "wrote " << result.path << ": " << result.frames << " frames at " << result.fps << " fps, " << result.width
+      << "x" << result.height << ", " << result.codec << ", over "
+      << (result.video_background ? "the video" : "the rendered scene (no video)") << "; " << PictureRunText(run)
+      << "\n";
+}
+
+// `export video --all`: up to `jobs` videos at once, each on a connection of
+// its own, every one under its temporary name until all are written, then
+// renamed into place: a failure leaves none of them (the first failing
+// demo's error, in the project's order, whatever order they ran in). One
+// progress bar counts the frames of all of them; the "wrote" lines follow in
+// the project's order.
+void ExportAllVideos(const VideoOptions& o, Database& db, const std::vector<DemoRecord>& demos,
+                     const std::vector<std::string>& outputs, OverlayVideoOptions options, int jobs, CommandEnv& env) {
+  std::vector<std::optional<RunRecord>> runs;
+  int64_t frames = 0;
+  for (const DemoRecord& demo : demos) {
+    runs.push_back(PictureRun(db, env, o.run, demo, "export video"));
+    frames += std::max(0, demo.info.num_frames);
+  }
+  ProgressBar bar("video frames", frames, env.progress);
+  options.on_frame = [&bar] { bar.Advance(); };
+  options.leave_partial = true;
+  std::vector<std::optional<OverlayVideoResult>> results(demos.size());
+  std::vector<std::exception_ptr> errors(demos.size());
+  std::atomic<bool> failed{false};
+  ParallelFor(demos.size(), jobs, [&](size_t i) {
+    if (failed) return;  // after a failure no video is started; those under way finish
+    try {
+      auto connection = Database::Open(o.db, Database::Mode::kReadOnly);
+      results[i] = AsCommandError("export video", [&] {
+        return ExportOverlayVideo(*connection, demos[i], runs[i] ? &*runs[i] : nullptr, outputs[i], options);
+      });
+    } catch (...) {
+      errors[i] = std::current_exception();
+      failed = true;
+    }
+  });
+  const auto discard = [&] {
+    std::error_code ignored;
+    for (auto& result : results)
+      if (result && !result->partial_path.empty()) fs::remove(result->partial_path, ignored);
+  };
+  for (const auto& error : errors) {
+    if (!error) continue;
+    discard();
+    std::rethrow_exception(error);
+  }
+  bar.Finish();
+  for (size_t i = 0; i < results.size(); ++i) {
+    std::error_code ec;
+    fs::rename(results[i]->partial_path, outputs[i], ec);
+    if (ec) {
+      discard();
+      throw CommandError("export video: " + outputs[i] + ": cannot be written (" + ec.message() + ")");
+    }
+    results[i]->partial_path.clear();
+  }
+  for (size_t i = 0; i < results.size(); ++i) PrintWrote(*env.err, *results[i], runs[i]);
+}
 
 int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   const OverlayLayers layers = ParseLayers(o.layers, "export video");
@@ -148,21 +218,20 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   options.force = o.force;
   options.codec = o.codec;
   options.crf = o.crf;
-  const bool progress = env.progress;
-  for (size_t i = 0; i < demos.size(); ++i) {
-    const DemoRecord& demo = demos[i];
-    const auto run = PictureRun(*db, env, o.run, demo, "export video");
-    ProgressBar bar("video " + demo.info.id, demo.info.num_frames, progress);
-    options.on_frame = [&bar] { bar.Advance(); };
-    const OverlayVideoResult result = AsCommandError("export video", [&] {
-      return ExportOverlayVideo(*db, demo, run ? &*run : nullptr, outputs[i], options);
-    });
-    bar.Finish();
-    *env.err << "wrote " << result.path << ": " << result.frames << " frames at " << result.fps << " fps, "
-             << result.width << "x" << result.height << ", " << result.codec << ", over "
-             << (result.video_background ? "the video" : "the rendered scene (no video)") << "; "
-             << PictureRunText(run) << "\n";
+  if (o.all) {
+    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    ExportAllVideos(o, *db, demos, outputs, options, jobs, env);
+    return 0;
   }
+  const DemoRecord& demo = demos.front();
+  const auto run = PictureRun(*db, env, o.run, demo, "export video");
+  ProgressBar bar("video " + demo.info.id, demo.info.num_frames, env.progress);
+  options.on_frame = [&bar] { bar.Advance(); };
+  const OverlayVideoResult result = AsCommandError("export video", [&] {
+    return ExportOverlayVideo(*db, demo, run ? &*run : nullptr, outputs.front(), options);
+  });
+  bar.Finish();
+  PrintWrote(*env.err, result, run);
   return 0;
 }
 
@@ -205,6 +274,8 @@ VideoExportHook AddVideoExport(CLI::App& export_cmd, CommandEnv& env) {
   v->add_option("--crf", o->crf, "H.264's quality: lower is better and bigger, 0 is lossless, 23 ffmpeg's default")
       ->check(InRange(0, 51))
       ->capture_default_str();
+  v->add_option("--jobs", o->jobs, "with --all: videos made in parallel (default: all cores; the videos are the same)")
+      ->check(InRange(1, 256));
   v->add_flag("--force", o->force, "overwrite existing videos");
   return {v, [o, &env] { return RunExportVideo(*o, env); }};
 }

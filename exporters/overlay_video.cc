@@ -447,7 +447,10 @@ OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, cons
     if (result.frames != num_frames)
       throw std::runtime_error("wrote " + std::to_string(result.frames) + " of " + std::to_string(num_frames) +
                                " frames of " + out_path);
-    fs::rename(partial, out_path);
+    if (options.leave_partial)
+      result.partial_path = partial;
+    else
+      fs::rename(partial, out_path);
   } catch (const std::runtime_error& e) {
     discard();
     throw std::runtime_error(NamingTheOutput(e.what(), partial, out_path));

@@ -39,7 +39,11 @@ struct OverlayVideoOptions {
   bool force = false;      ///< overwrite an existing output
   std::string codec = "auto";  ///< "avc1", "mp4v", or "auto": avc1 where libavcodec has libx264, else mp4v
   int crf = 23;                ///< H.264's constant rate factor (0-51; lower is better and bigger)
-  std::function<void()> on_frame;  ///< called after each frame is written (a progress bar)
+  std::function<void()> on_frame;  ///< called after each frame is written (a progress bar), on the encoder's thread
+  /// Leave the finished video under its temporary name (result.partial_path)
+  /// for the caller to rename into place, e.g. once every video of a batch is
+  /// written, or to remove.
+  bool leave_partial = false;
 };
 
 struct OverlayVideoResult {
@@ -55,12 +59,18 @@ struct OverlayVideoResult {
   /// conversion, and the output keeps the source's colour tags. Otherwise
   /// frames are converted to BGR, drawn on and converted back.
   bool yuv_passthrough = false;
+  /// With options.leave_partial: where the finished video lies (out_path
+  /// + ".partial.mp4"); otherwise empty, the video being at `path`.
+  std::string partial_path;
 };
 
 /// Every frame of the demo with overlays as an MP4 at `out_path` (which must
 /// end in .mp4), with the source's frame count and frame rate. Written to a
-/// temporary file beside it and renamed at the end, so a failure leaves
-/// nothing behind. Decoding, drawing and encoding run on three threads.
+/// temporary file beside it and renamed at the end (unless
+/// options.leave_partial), so a failure leaves nothing behind. Decoding,
+/// drawing and encoding run on three threads. Several videos may be made at
+/// once on other threads, each with a Database connection of its own; the
+/// bytes do not depend on it.
 OverlayVideoResult ExportOverlayVideo(Database& db, const DemoRecord& demo, const RunRecord* run,
                                       const std::string& out_path, const OverlayVideoOptions& options);
 

@@ -578,8 +578,18 @@ KitchenSummary GenerateKitchen(const KitchenOptions& options, const KitchenProgr
       const fs::path folder = root / "demos" / id;
       fs::remove_all(folder);
       fs::rename(staging(id), folder);
+    } catch (const std::runtime_error& e) {
+      // The message names the demo's folder, not the hidden one it was made in.
+      const std::string message = e.what(), hidden = id.empty() ? std::string() : staging(id).string();
+      const size_t at = hidden.empty() ? std::string::npos : message.find(hidden);
+      errors[index] = at == std::string::npos
+                          ? std::current_exception()
+                          : std::make_exception_ptr(std::runtime_error(
+                                message.substr(0, at) + (root / "demos" / id).string() + message.substr(at + hidden.size())));
     } catch (...) {
       errors[index] = std::current_exception();
+    }
+    if (errors[index]) {
       failed = true;
       if (!id.empty()) {
         std::error_code ignored;
