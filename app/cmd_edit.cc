@@ -574,7 +574,7 @@ void AddEditCommands(std::vector<CommandSpec>& table) {
       },
       RunLabel));
   table.push_back(DbCommand<HistoryOptions>(
-      "history", "the edit history (segment edits and labels), oldest first", {{"DEMO", ArgKind::kDemo}},
+      "history", "the edit history (segment edits, labels and pose corrections), oldest first", {{"DEMO", ArgKind::kDemo}},
       [json_flag](CLI::App& sub, HistoryOptions& o) {
         sub.add_option("DEMO", o.demo, "only this demo's edits");
         json_flag(sub, o.json_output, "print the edits with their before/after states");

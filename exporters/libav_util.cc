@@ -14,8 +14,11 @@ namespace motive {
 namespace libav {
 namespace {
 
-std::mutex g_log_mutex;
-std::string g_last_error;
+// Per thread: videos are written concurrently (export video --all --jobs,
+// samples kitchen --jobs), and a failing call's message must be its own
+// thread's, not another video's. (A line libav logs on one of its own worker
+// threads is kept there and not quoted.)
+thread_local std::string g_last_error;
 
 void KeepErrors(void* context, int level, const char* format, va_list args) {
   if (level > AV_LOG_ERROR) return;
@@ -24,7 +27,6 @@ void KeepErrors(void* context, int level, const char* format, va_list args) {
   av_log_format_line(context, level, format, args, line, sizeof line, &print_prefix);
   std::string text(line);
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-  std::lock_guard<std::mutex> lock(g_log_mutex);
   g_last_error = text;
 }
 
@@ -40,10 +42,7 @@ std::string ErrorText(int code) {
   av_strerror(code, text, sizeof text);
   std::string message = text;
   std::string log;
-  {
-    std::lock_guard<std::mutex> lock(g_log_mutex);
-    log.swap(g_last_error);
-  }
+  log.swap(g_last_error);
   if (!log.empty()) message += " (" + log + ")";
   return message;
 }
