@@ -1241,7 +1241,10 @@ std::string ApplyPoseStatusJson(const std::string& text, const std::string& file
                      " (num_frames " + std::to_string(num_frames) + " in demo.json)");
     return static_cast<int>(frame);
   };
-  for (const auto& [key, entry] : objects.items()) {
+  for (const auto& item : objects.items()) {
+    // Named, not bound: the lambdas below use them (C++17 lambdas cannot capture structured bindings).
+    const std::string& key = item.key();
+    const json& entry = item.value();
     const std::string context = "objects." + Quoted(key);
     if (!IsCanonicalDecimal(key, 9)) Fail(file, context + " is not an obj_id (decimal digits without sign or leading zeros)");
     const int obj_id = static_cast<int>(std::strtol(key.c_str(), nullptr, 10));
