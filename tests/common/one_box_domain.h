@@ -4,6 +4,9 @@
 
 #include "common/mini_bundle.h"  // BoxMesh
 #include "reasoning/types.h"
+#include "store/database.h"  // DemoRecord
+
+#include <string>
 
 namespace motive::testing {
 
@@ -20,6 +23,18 @@ inline Domain OneBoxDomain() {
   box.size = box.mesh.Bounds().sizes();
   domain.objects.push_back(box);
   return domain;
+}
+
+/// A demo record to write with Database::WriteDemo: id, 30 fps, `num_frames`,
+/// poses from ground truth, a stand-in source hash.
+inline DemoRecord StoredDemoRecord(const std::string& id, int num_frames) {
+  DemoRecord demo;
+  demo.info.id = id;
+  demo.info.fps = 30;
+  demo.info.num_frames = num_frames;
+  demo.source_sha256 = "abc";
+  demo.pose_source = "gt";
+  return demo;
 }
 
 }  // namespace motive::testing

@@ -27,13 +27,7 @@ class DecisionsExport : public ::testing::Test {
     const Domain domain = testing::OneBoxDomain();
     Transaction tx(*db_);
     db_->WriteDomain(domain, "{}", "sha");
-    DemoRecord demo;
-    demo.info.id = "000001";
-    demo.info.fps = 30;
-    demo.info.num_frames = 100;
-    demo.source_sha256 = "abc";
-    demo.pose_source = "gt";
-    demo_id_ = db_->WriteDemo(demo);
+    demo_id_ = db_->WriteDemo(testing::StoredDemoRecord("000001", 100));
     db_->ReplaceAutomaticSegments(demo_id_, {{0, 2, 10, 20}, {0, 2, 40, 50}});
     for (const auto& s : db_->ReadSegments(demo_id_)) ids_.push_back(s.id);
     run_.method = "ours";

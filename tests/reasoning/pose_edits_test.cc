@@ -14,17 +14,9 @@ namespace motive {
 namespace {
 
 using test::KitchenDomain;
+using test::MakeSegment;
 using test::PoseAt;
 using test::TrackFromKeyframes;
-
-Segment MakeSegment(int64_t id, int obj_id, int start, int end) {
-  Segment s;
-  s.id = id;
-  s.obj_id = obj_id;
-  s.start_frame = start;
-  s.end_frame = end;
-  return s;
-}
 
 /// Over 100 frames: the cracker box moves in the workspace over frames
 /// 10–25 (segment 21), then to the storage over 60–70 (segment 23); the soup

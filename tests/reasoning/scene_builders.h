@@ -164,6 +164,13 @@ inline Segment MakeSegment(int obj_id, int start, int end) {
   return s;
 }
 
+/// The same, with a store id (for the edit and stale-decision rules, which name segments by id).
+inline Segment MakeSegment(int64_t id, int obj_id, int start, int end) {
+  Segment s = MakeSegment(obj_id, start, end);
+  s.id = id;
+  return s;
+}
+
 // ---- exact axis-aligned geometry (valid for unrotated boxes) ----
 
 inline Eigen::AlignedBox3d PlacedBounds(const std::vector<Eigen::Vector3d>& vertices,

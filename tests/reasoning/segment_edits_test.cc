@@ -12,17 +12,9 @@ namespace {
 
 using test::CarryTrack;
 using test::KitchenDomain;
+using test::MakeSegment;
 using test::PoseAt;
 using test::TrackFromKeyframes;
-
-Segment MakeSegment(int64_t id, int obj_id, int start, int end) {
-  Segment s;
-  s.id = id;
-  s.obj_id = obj_id;
-  s.start_frame = start;
-  s.end_frame = end;
-  return s;
-}
 
 /// The cracker box carried from the workspace to the storage over frames
 /// 10–40; the soup can stands in the workspace all along.

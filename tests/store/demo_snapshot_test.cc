@@ -21,12 +21,7 @@ struct Project {
   Project() {
     db = Database::Open((MakeTempDir("snapshot") / "p.db").string());
     const Domain domain = testing::OneBoxDomain();
-    DemoRecord demo;
-    demo.info.id = "000001";
-    demo.info.fps = 30;
-    demo.info.num_frames = 10;
-    demo.source_sha256 = "abc";
-    demo.pose_source = "gt";
+    const DemoRecord demo = testing::StoredDemoRecord("000001", 10);
     Transaction tx(*db);
     db->WriteDomain(domain, "{}", "sha");
     demo_id = db->WriteDemo(demo);

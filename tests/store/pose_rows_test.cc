@@ -81,13 +81,7 @@ class PoseRowsDb : public ::testing::Test {
     db_ = Database::Open((dir_ / "p.db").string(), Database::Mode::kCreate);
     domain_ = testing::OneBoxDomain();
     db_->WriteDomain(domain_, "{}", "sha");
-    DemoRecord demo;
-    demo.info.id = "000001";
-    demo.info.fps = 30;
-    demo.info.num_frames = 10;
-    demo.source_sha256 = "abc";
-    demo.pose_source = "gt";
-    demo_id_ = db_->WriteDemo(demo);
+    demo_id_ = db_->WriteDemo(testing::StoredDemoRecord("000001", 10));
     obj_id_ = domain_.objects.front().obj_id;
     tracks_.num_frames = 10;
     tracks_.fps = 30;

@@ -12,12 +12,8 @@ namespace motive {
 namespace {
 
 DemoRecord Demo(const std::string& name) {
-  DemoRecord demo;
-  demo.info.id = name;
-  demo.info.fps = 30;
-  demo.info.num_frames = 50;
+  DemoRecord demo = testing::StoredDemoRecord(name, 50);
   demo.source_sha256 = "abc" + name;
-  demo.pose_source = "gt";
   return demo;
 }
 
