@@ -47,6 +47,9 @@ const char* MotiveTestExe() { return "@PROJECT_BINARY_DIR@/app/motive"; }
   target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_options(${target} PRIVATE "SHELL:-include ${PROJECT_SOURCE_DIR}/tests/common/test_paths.h")
   motive_set_warnings(${target})
+  if(MOTIVE_UNITY_TESTS)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   gtest_discover_tests(${target} TEST_PREFIX "${module}/" DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "MOTIVE_TEST=1")
 endfunction()

@@ -5,6 +5,7 @@
 // FORMATS.md's JSON shape, the CSV export and its refusals, the messages of
 // bad requests, and the shell.
 #include "app/shell.h"
+#include "common/files.h"
 #include "common/mini_import_fixture.h"
 #include "kitchen_project.h"
 
@@ -53,12 +54,7 @@ std::vector<std::string> CsvFields(const std::string& line) {
   return fields;
 }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using testing::SplitLines;
 
 class AtomsTest : public ::testing::Test {
  protected:
@@ -212,7 +208,7 @@ TEST_F(AtomsTest, TheTextTableListsTheSameChangesGroupedByFrame) {
   const std::vector<Change> changes = Changes(demo);
   const CommandResult r = Run({"atoms", demo});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::vector<std::string> lines = Lines(r.out);
+  const std::vector<std::string> lines = SplitLines(r.out);
   ASSERT_EQ(lines.size(), changes.size() + 3) << r.out;  // summary, header, rule, one line per change
   EXPECT_EQ(lines[0], "demo " + demo + " (frames 0–" + std::to_string(demos_[0].info.num_frames - 1) + "): " +
                           std::to_string(changes.size()) + " changes of an atom's truth");
@@ -231,7 +227,7 @@ TEST_F(AtomsTest, TheTextTableListsTheSameChangesGroupedByFrame) {
   }
   const CommandResult at = Run({"atoms", demo, "--frame", "0"});
   ASSERT_EQ(at.code, 0) << at.err;
-  const std::vector<std::string> at_lines = Lines(at.out);
+  const std::vector<std::string> at_lines = SplitLines(at.out);
   const std::vector<std::string> atoms = AtomsAt(demo, 0);
   ASSERT_EQ(at_lines.size(), atoms.size() + 1) << at.out;
   EXPECT_EQ(at_lines[0].rfind("demo " + demo + ", frame 0 (0.00 s): " + std::to_string(atoms.size()) + " atoms true", 0),
@@ -244,7 +240,7 @@ TEST_F(AtomsTest, TheCsvExportHasItsHeaderAndRoundTripsAgainstTheJson) {
   const std::string csv_path = (dir_ / "atoms.csv").string();
   const CommandResult r = Run({"export", "atoms", "--all", "-o", csv_path});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::vector<std::string> lines = Lines(testing::ReadFile(csv_path));
+  const std::vector<std::string> lines = SplitLines(testing::ReadFile(csv_path));
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines[0], "demo,frame,atom,value");
   std::map<std::string, std::vector<Change>> from_csv;
@@ -270,7 +266,7 @@ TEST_F(AtomsTest, TheCsvExportHasItsHeaderAndRoundTripsAgainstTheJson) {
   const CommandResult one = Run({"export", "atoms", demos_[1].info.id});
   ASSERT_EQ(one.code, 0) << one.err;
   EXPECT_EQ(one.out.rfind("demo,frame,atom,value\n", 0), 0u);
-  EXPECT_EQ(Lines(one.out).size(), Changes(demos_[1].info.id).size() + 1);
+  EXPECT_EQ(SplitLines(one.out).size(), Changes(demos_[1].info.id).size() + 1);
 }
 
 TEST_F(AtomsTest, TheCsvExportRefusesToOverwriteWithoutForceAndNeverWritesTheProjectFile) {
@@ -282,7 +278,7 @@ TEST_F(AtomsTest, TheCsvExportRefusesToOverwriteWithoutForceAndNeverWritesThePro
   EXPECT_EQ(testing::ReadFile(csv_path), "keep me\n");
   const CommandResult forced = Run({"export", "atoms", demos_[0].info.id, "-o", csv_path, "--force"});
   ASSERT_EQ(forced.code, 0) << forced.err;
-  EXPECT_EQ(Lines(testing::ReadFile(csv_path)).at(0), "demo,frame,atom,value");
+  EXPECT_EQ(SplitLines(testing::ReadFile(csv_path)).at(0), "demo,frame,atom,value");
 
   const std::string before = testing::ReadFile(db_);
   const CommandResult project = Run({"export", "atoms", "--all", "-o", db_, "--force"});

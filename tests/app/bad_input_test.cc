@@ -7,6 +7,7 @@
 // the classes nothing else checked.
 #include "app/cli.h"
 #include "app/shell.h"
+#include "common/files.h"
 #include "common/mini_bundle.h"
 #include "common/mini_import_fixture.h"
 #include "common/run_motive.h"
@@ -28,17 +29,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CommandResult;
+using testing::EditJson;
 using testing::ReadFile;
 using testing::RunInProcess;
 using testing::WriteFile;
 
-int Lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
-
-void EditJson(const fs::path& path, const std::function<void(json&)>& edit) {
-  json j = json::parse(ReadFile(path));
-  edit(j);
-  WriteFile(path, j.dump());
-}
+using testing::CountLines;
 
 /// Sets field `field` (0-based) of line `line` (1-based) of a CSV file.
 void SetCsvField(const fs::path& path, int line, size_t field, const std::string& value) {
@@ -396,7 +392,7 @@ TEST_P(BundleBadInput, FailsWithOneLineNamingTheFileAndLeavesTheProjectAsItWas) 
   args.insert(args.end(), GetParam().extra_args.begin(), GetParam().extra_args.end());
   const CommandResult r = RunInProcess(args);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_EQ(r.err.rfind("error: " + bundle_.string(), 0), 0u) << "the line names the bundle's file: " << r.err;
   for (const auto& part : GetParam().expected)
     EXPECT_NE(r.err.find(part), std::string::npos) << "want \"" << part << "\" in: " << r.err;
@@ -436,7 +432,7 @@ class ProjectFileBadInput : public ::testing::Test {
     args.insert(args.end(), {"--db", path});
     const CommandResult r = RunInProcess(args);
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.out << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("error: " + path + ": " + words), std::string::npos) << args[0] << ": " << r.err;
     EXPECT_EQ(fs::exists(path), existed);
     if (existed && !fs::is_directory(path)) {
@@ -500,7 +496,7 @@ TEST_F(ProjectFileBadInput, ADamagedFileIsNamedAndSaidToBeDamaged) {
     with_db.insert(with_db.end(), {"--db", path});
     const CommandResult r = RunInProcess(with_db);
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.out << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("error: " + path + ": the project file is damaged or not an SQLite database (restore it from a copy)"),
               std::string::npos)
         << args[0] << ": " << r.err;
@@ -537,7 +533,7 @@ class CommandBadInput : public testing::SuiteProject<CommandBadInput> {
   void ExpectRefused(const std::vector<std::string>& args, const std::string& words) {
     const CommandResult r = args[0] == "plan" ? RunInProcess(args) : Run(args);
     EXPECT_EQ(r.code, 1) << args[0] << ": " << r.out << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(words), std::string::npos) << "want \"" << words << "\" in: " << r.err;
     EXPECT_TRUE(ReadFile(*db_) == before_) << "the project changed after " << args[0];

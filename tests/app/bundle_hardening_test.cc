@@ -23,15 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::CommandResult;
+using testing::EditJson;
 using testing::ReadFile;
 using testing::RunInProcess;
 using testing::WriteFile;
-
-void EditJson(const fs::path& path, const std::function<void(nlohmann::json&)>& edit) {
-  auto j = nlohmann::json::parse(ReadFile(path));
-  edit(j);
-  WriteFile(path, j.dump());
-}
 
 void MakeFifo(const fs::path& path) {
   fs::remove(path);
@@ -60,10 +55,10 @@ struct HardeningCase {
   std::vector<std::string> extra_args = {};
 };
 
-const char* const kDemo = "demos/000002/";
+const char* const kDemoFolder = "demos/000002/";
 
 std::vector<HardeningCase> HardeningCases() {
-  const std::string demo = kDemo;
+  const std::string demo = kDemoFolder;
   return {
       // 1. Symmetries that overflow or are no rotations.
       {"DiscreteSymmetryOfHugeNumbers",
@@ -272,7 +267,7 @@ TEST_F(BundleHardeningAccepts, HiddenFoldersUnderDemosAreSkipped) {
 
 // A tiny number in poses.csv underflows to what it rounds to, as in JSON.
 TEST_F(BundleHardeningAccepts, UnderflowingCsvNumberIsItsValue) {
-  ReplaceLine(bundle_ / kDemo / "poses.csv", "2,0,2,", "2,0,2,0.95,1 1e-320 0 0 -1 0 0 0 -1,0 200 1500,-1");
+  ReplaceLine(bundle_ / kDemoFolder / "poses.csv", "2,0,2,", "2,0,2,0.95,1 1e-320 0 0 -1 0 0 0 -1,0 200 1500,-1");
   const CommandResult r = Import({"--poses", "csv"});
   EXPECT_EQ(r.code, 0) << r.err;
 }

@@ -23,12 +23,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::CommandResult;
+using testing::EditJson;
 using testing::ReadFile;
 using testing::RunInProcess;
 using testing::WriteFile;
 
 /// Everything a user could observe in a project file.
-std::string Fingerprint(const std::string& db_path) {
+std::string ImportFingerprint(const std::string& db_path) {
   if (!fs::exists(db_path)) return "<no file>";
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   std::ostringstream s;
@@ -78,11 +79,11 @@ TEST_F(ImportTest, ImportsDomainDemosAndWorldFramePoses) {
 
 TEST_F(ImportTest, ReimportChangesNothingAndNewDemosAreAdded) {
   ASSERT_EQ(Import().code, 0);
-  const std::string before = Fingerprint(db_);
+  const std::string before = ImportFingerprint(db_);
   const CommandResult again = Import();
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("0 demos added, 0 replaced, 2 unchanged"), std::string::npos) << again.out;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(ImportFingerprint(db_), before);
   testing::WriteMiniBundle(dir_ / "bigger", 3);
   const CommandResult more = RunInProcess({"import", (dir_ / "bigger").string(), "--db", db_});
   ASSERT_EQ(more.code, 0) << more.err;
@@ -91,7 +92,7 @@ TEST_F(ImportTest, ReimportChangesNothingAndNewDemosAreAdded) {
 
 TEST_F(ImportTest, ChangedDemoIsRefusedUnlessReplace) {
   ASSERT_EQ(Import().code, 0);
-  const std::string before = Fingerprint(db_);
+  const std::string before = ImportFingerprint(db_);
   auto demo = nlohmann::json::parse(ReadFile(bundle_ / "demos/000002/demo.json"));
   demo["task"] = "changed";
   WriteFile(bundle_ / "demos/000002/demo.json", demo.dump());
@@ -99,7 +100,7 @@ TEST_F(ImportTest, ChangedDemoIsRefusedUnlessReplace) {
   EXPECT_EQ(refused.code, 1);
   EXPECT_NE(refused.err.find("demos/000002"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("--replace"), std::string::npos) << refused.err;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(ImportFingerprint(db_), before);
   const CommandResult replaced = Import({"--replace"});
   ASSERT_EQ(replaced.code, 0) << replaced.err;
   EXPECT_NE(replaced.out.find("1 replaced"), std::string::npos) << replaced.out;
@@ -173,12 +174,6 @@ struct BadInputCase {
   std::vector<std::string> expected;  // substrings of the error line
   std::vector<std::string> extra_args = {};
 };
-
-void EditJson(const fs::path& path, const std::function<void(nlohmann::json&)>& edit) {
-  auto j = nlohmann::json::parse(ReadFile(path));
-  edit(j);
-  WriteFile(path, j.dump());
-}
 
 void ReplaceInFile(const fs::path& path, const std::string& from, const std::string& to) {
   std::string text = ReadFile(path);
@@ -413,7 +408,7 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   const fs::path good = dir_ / "good";
   testing::WriteMiniBundle(good, 1);
   ASSERT_EQ(RunInProcess({"import", good.string(), "--db", db_}).code, 0);
-  const std::string before = Fingerprint(db_);
+  const std::string before = ImportFingerprint(db_);
   const std::string bytes_before = ReadFile(db_);
 
   GetParam().damage(bundle_);
@@ -424,7 +419,7 @@ TEST_P(BadInputTest, FailsWithOneClearLineAndLeavesTheProjectAsItWas) {
   ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   for (const auto& part : GetParam().expected) EXPECT_NE(r.err.find(part), std::string::npos) << "want \"" << part << "\" in: " << r.err;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(ImportFingerprint(db_), before);
   EXPECT_TRUE(ReadFile(db_) == bytes_before) << "the project file's bytes changed";
 
   // And into a project file that does not exist yet: none is created.

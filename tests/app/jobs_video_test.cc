@@ -37,7 +37,7 @@ void ExpectSameFiles(const fs::path& expected_root, const fs::path& root) {
   }
 }
 
-size_t Lines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
+size_t LineCountOf(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
 
 class JobsVideo : public ::testing::Test {
  protected:
@@ -73,7 +73,7 @@ TEST_F(JobsVideo, OneJobAndTwoWriteTheSameBytes) {
         {"export", "video", "--all", "--out-dir", out.string(), "--db", db, "--jobs", std::to_string(jobs)}, dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     // One line per video, in the project's order, whatever order they were made in.
-    ASSERT_EQ(Lines(r.err), 3u) << r.err;
+    ASSERT_EQ(LineCountOf(r.err), 3u) << r.err;
     EXPECT_LT(r.err.find("000001.mp4"), r.err.find("000002.mp4"));
     EXPECT_LT(r.err.find("000002.mp4"), r.err.find("000003.mp4"));
     wrote[jobs] = r.err;
@@ -90,7 +90,7 @@ TEST_F(JobsVideo, AFailingDemoLeavesNoVideo) {
     const CommandResult r =
         RunExecutable({"export", "video", "--all", "--out-dir", out.string(), "--db", db, "--jobs", jobs}, dir_);
     EXPECT_EQ(r.code, 1) << jobs << " jobs";
-    EXPECT_EQ(Lines(r.err), 1u) << r.err;
+    EXPECT_EQ(LineCountOf(r.err), 1u) << r.err;
     EXPECT_THAT(r.err, HasSubstr("export video: video "));
     EXPECT_THAT(r.err, HasSubstr("of demo 000002 is missing"));
     // Neither demo 000001's nor 000003's video, whole as they were, nor any temporary.

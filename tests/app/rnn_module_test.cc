@@ -45,7 +45,7 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
-size_t CountLines(const std::string& text) {
+size_t LinesIn(const std::string& text) {
   size_t lines = 0;
   for (char c : text) lines += c == '\n';
   return lines;
@@ -92,7 +92,7 @@ TEST_F(RnnModuleTest, WithoutTheModuleReasonFailsWithOneLineNamingItAndLeavesThe
 
   const CommandResult r = RunExecutable(Args({"reason", "--all", "--method", "rnn"}), "", dir_);
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_EQ(CountLines(r.err), 1u) << r.err;
+  EXPECT_EQ(LinesIn(r.err), 1u) << r.err;
   EXPECT_EQ(r.err.rfind("error: rnn: cannot load the LibTorch module " + missing + ": ", 0), 0u) << r.err;
   // dlerror()'s reason follows the path.
   EXPECT_NE(r.err.find("No such file or directory"), std::string::npos) << r.err;

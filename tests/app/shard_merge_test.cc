@@ -4,6 +4,7 @@
 // gives; the shard option's and merge's refusals (one line, exit 1 or 2, the
 // project left as it was).
 #include "app/cli.h"
+#include "common/files.h"
 #include "common/run_motive.h"
 #include "kitchen_project.h"
 #include "store/database.h"
@@ -30,7 +31,7 @@ using testing::ReadFile;
 using testing::RunInProcess;
 using testing::ShellQuote;
 
-int Lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+using testing::CountLines;
 
 /// Runs one SQL statement on a project file (the tests' way to make a shard that differs).
 void Exec(const std::string& db, const std::string& sql) {
@@ -205,7 +206,7 @@ void ExpectRefused(const std::string& out, const std::vector<std::string>& shard
   args.insert(args.end(), shards.begin(), shards.end());
   const CommandResult r = testing::RunInProcessOnDb(args, out);
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
   EXPECT_EQ(ReadFile(out), before) << "merge changed " << out;
 }

@@ -1,6 +1,7 @@
 // The text tables people read: every column has a header, every cell starts
 // where its header does, and counts agree with their nouns.
 #include "app/table.h"
+#include "common/files.h"
 #include "kitchen_project.h"
 
 #include <gtest/gtest.h>
@@ -14,12 +15,7 @@ namespace {
 
 using testing::CommandResult;
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using testing::SplitLines;
 
 /// Display column of each byte offset's character (UTF-8: count code points).
 size_t ColumnOf(const std::string& line, size_t byte) {
@@ -70,7 +66,7 @@ TEST(Table, EveryColumnHasAHeaderAndCellsStartUnderIt) {
   table.AddRow({"000003", "intended", "looks right — moved twice"});
   std::ostringstream out;
   table.Print(out);
-  const auto lines = Lines(out.str());
+  const auto lines = SplitLines(out.str());
   ASSERT_EQ(lines.size(), 4u);
   ExpectHeaderedColumns(lines, 0);
   EXPECT_EQ(ColumnOf(lines[3], lines[3].find("looks")), ColumnOf(lines[0], lines[0].find("note")));
@@ -91,7 +87,7 @@ TEST_F(TablesOnTheKitchen, FindNamesItsFlagsColumn) {
   ASSERT_EQ(Run({"segment", "nudge", "000001", "0", "--start", "+1"}).code, 0);
   const CommandResult r = Run({"find", "stale=1"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto lines = Lines(r.out);
+  const auto lines = SplitLines(r.out);
   ASSERT_GE(lines.size(), 3u) << r.out;
   EXPECT_NE(lines[0].find("flags"), std::string::npos) << lines[0];
   ExpectHeaderedColumns(lines, 0);
@@ -117,7 +113,7 @@ TEST_F(TablesOnTheKitchen, AgreementDisagreementsAlignLabelAndNote) {
   ASSERT_EQ(labelled, 2) << decisions.out.substr(0, 2000);
   const CommandResult r = Run({"agreement"});
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto lines = Lines(r.out);
+  const auto lines = SplitLines(r.out);
   size_t header = lines.size();
   for (size_t i = 0; i < lines.size(); ++i)
     if (lines[i].rfind("demo", 0) == 0) header = i;

@@ -29,7 +29,7 @@ using testing::RunInProcess;
 using testing::WriteFile;
 
 /// Everything a user could observe in a project file.
-std::string Fingerprint(const std::string& db_path) {
+std::string TrackerFingerprint(const std::string& db_path) {
   if (!fs::exists(db_path)) return "<no file>";
   auto db = Database::Open(db_path, Database::Mode::kReadOnly);
   std::ostringstream s;
@@ -47,7 +47,7 @@ std::string Fingerprint(const std::string& db_path) {
   return s.str();
 }
 
-std::string QueryText(const std::string& db_path, const std::string& sql) {
+std::string QueryFile(const std::string& db_path, const std::string& sql) {
   sqlite3* raw = nullptr;
   EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
   const std::string out = testing::QueryText(raw, sql);
@@ -136,11 +136,11 @@ TEST_F(TrackerOutput, SymmetriesAreImportedStoredAndShownByInfo) {
   EXPECT_NE(text.out.find("symmetries"), std::string::npos) << text.out;
 
   // Imported again: nothing changes.
-  const std::string before = Fingerprint(db_);
+  const std::string before = TrackerFingerprint(db_);
   const CommandResult again = Import();
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("0 demos added, 0 replaced, 2 unchanged"), std::string::npos) << again.out;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(TrackerFingerprint(db_), before);
 }
 
 TEST_F(TrackerOutput, AProjectImportedBeforeSymmetriesWereReadGetsThemFromTheSameFiles) {
@@ -193,8 +193,8 @@ TEST_F(TrackerOutput, GrossOutliersAreRejectedStoredAsRejectedAndInterpolatedOve
   EXPECT_EQ(counts.expected, 90);
   EXPECT_EQ(counts.observed, 86);  // 89 reported, 3 rejected
   EXPECT_EQ(db->CountPoses(db->ReadDemo("000001")->id).rejected, 0);
-  EXPECT_EQ(QueryText(db_, "SELECT COUNT(*) FROM pose_view WHERE status = 'rejected' AND demo = '000002'"), "3");
-  EXPECT_EQ(QueryText(db_, "SELECT rejected_poses FROM demo_view WHERE demo = '000002'"), "3");
+  EXPECT_EQ(QueryFile(db_, "SELECT COUNT(*) FROM pose_view WHERE status = 'rejected' AND demo = '000002'"), "3");
+  EXPECT_EQ(QueryFile(db_, "SELECT rejected_poses FROM demo_view WHERE demo = '000002'"), "3");
 
   const json info = Info();
   EXPECT_EQ(info["rejected_poses"], 3);
@@ -223,11 +223,11 @@ TEST_F(TrackerOutput, FilterParametersAreStoredAndAChangeIsRefusedUnlessReplace)
     EXPECT_EQ(stored["filter_enabled"], 1.0);
   }
   // The same files and the same parameters: nothing changes.
-  const std::string before = Fingerprint(db_);
+  const std::string before = TrackerFingerprint(db_);
   const CommandResult same = Import({"--set", "filter_max_speed=2.5", "--set", "filter_outlier_sigmas=8"});
   ASSERT_EQ(same.code, 0) << same.err;
   EXPECT_NE(same.out.find("2 unchanged"), std::string::npos) << same.out;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(TrackerFingerprint(db_), before);
 
   // Other parameters: refused, naming the difference, the project unchanged.
   const CommandResult other = Import({"--set", "filter_enabled=0"});
@@ -237,7 +237,7 @@ TEST_F(TrackerOutput, FilterParametersAreStoredAndAChangeIsRefusedUnlessReplace)
   EXPECT_NE(other.err.find("track filter parameters differ"), std::string::npos) << other.err;
   EXPECT_NE(other.err.find("filter_enabled 1 then, 0 now"), std::string::npos) << other.err;
   EXPECT_NE(other.err.find("--replace"), std::string::npos) << other.err;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(TrackerFingerprint(db_), before);
 
   // With --replace: the unfiltered observations, the outliers kept as poses.
   const CommandResult replaced = Import({"--set", "filter_enabled=0", "--replace", "--json"});
@@ -259,12 +259,12 @@ TEST_F(TrackerOutput, ADemoImportedWithoutFilteringIsRefusedUnlessReplace) {
   ASSERT_EQ(sqlite3_open(db_.c_str(), &raw), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(raw, "UPDATE demos SET track_filter = '{}'", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(raw);
-  const std::string before = Fingerprint(db_);
+  const std::string before = TrackerFingerprint(db_);
   const CommandResult r = Import();
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("imported without track filtering"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--replace"), std::string::npos) << r.err;
-  EXPECT_EQ(Fingerprint(db_), before);
+  EXPECT_EQ(TrackerFingerprint(db_), before);
   EXPECT_EQ(Import({"--replace"}).code, 0);
 }
 
@@ -272,7 +272,7 @@ TEST_F(TrackerOutput, BadFilterAssignmentsNameTheAssignmentAndChangeNothing) {
   const fs::path good = dir_ / "good";
   testing::WriteMiniBundle(good, 1);
   ASSERT_EQ(RunInProcess({"import", good.string(), "--db", db_}).code, 0);
-  const std::string before = Fingerprint(db_);
+  const std::string before = TrackerFingerprint(db_);
   struct Case {
     std::string assignment;
     int code;
@@ -295,7 +295,7 @@ TEST_F(TrackerOutput, BadFilterAssignmentsNameTheAssignmentAndChangeNothing) {
     // A usage error: its line, and the one that points to import's help.
     EXPECT_EQ(r.err.rfind("motive: --set " + c.assignment, 0), 0u) << r.err;
     EXPECT_NE(r.err.find("\nRun 'motive import --help' for usage.\n"), std::string::npos) << r.err;
-    EXPECT_EQ(Fingerprint(db_), before);
+    EXPECT_EQ(TrackerFingerprint(db_), before);
     const std::string fresh = (dir_ / "fresh.db").string();
     EXPECT_NE(RunInProcess({"import", bundle_.string(), "--db", fresh, "--set", c.assignment}).code, 0);
     EXPECT_FALSE(fs::exists(fresh));

@@ -41,7 +41,7 @@ std::string FileSizeLimit(int kib) {
 }
 
 /// The files of `dir`, by name, without the runner's own stdout/stderr.
-std::vector<std::string> FilesIn(const fs::path& dir) {
+std::vector<std::string> FileNamesIn(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
@@ -87,7 +87,7 @@ TEST_F(WriteFailure, AnImportIntoANewFileOnAFullDiskSaysSoAndLeavesNoFile) {
   EXPECT_NE(r.err.find("the file-size limit was reached"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("nothing was imported, and the new project file was removed"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("INSERT"), std::string::npos) << "no SQL in the message: " << r.err;
-  EXPECT_TRUE(FilesIn(target).empty()) << "left behind: " << ::testing::PrintToString(FilesIn(target));
+  EXPECT_TRUE(FileNamesIn(target).empty()) << "left behind: " << ::testing::PrintToString(FileNamesIn(target));
 }
 
 TEST_F(WriteFailure, AnImportIntoAProjectOnAFullDiskChangesNothing) {
@@ -174,7 +174,7 @@ TEST_F(WriteFailure, ExportsOnAFullDiskLeaveNoFile) {
     ExpectOneLine(r);
     EXPECT_NE(r.err.find("disk full while writing " + path), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
-    EXPECT_TRUE(FilesIn(out).empty()) << args.at(0) << " left " << ::testing::PrintToString(FilesIn(out));
+    EXPECT_TRUE(FileNamesIn(out).empty()) << args.at(0) << " left " << ::testing::PrintToString(FileNamesIn(out));
   }
 }
 
@@ -265,7 +265,7 @@ TEST_F(ReadOnlyProject, AFolderNobodyMayWriteIsRefusedToWritersAndReadAsItIs) {
   EXPECT_EQ(info.code, 0) << info.err;
   const CommandResult goal = Run({"goal", "000001", "--json"});
   EXPECT_EQ(goal.code, 0) << goal.err;
-  EXPECT_EQ(FilesIn(project_), std::vector<std::string>{"kitchen.db"});
+  EXPECT_EQ(FileNamesIn(project_), std::vector<std::string>{"kitchen.db"});
 }
 
 TEST_F(ReadOnlyProject, ANewProjectInAFolderNobodyMayWriteIsRefused) {
@@ -277,7 +277,7 @@ TEST_F(ReadOnlyProject, ANewProjectInAFolderNobodyMayWriteIsRefused) {
   EXPECT_NE(r.err.find(db + ": cannot create the project file: folder " + project_.string() + " is not writable"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(FilesIn(project_), std::vector<std::string>{"kitchen.db"});
+  EXPECT_EQ(FileNamesIn(project_), std::vector<std::string>{"kitchen.db"});
 }
 
 }  // namespace

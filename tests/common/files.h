@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace motive::testing {
 
@@ -39,5 +42,23 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 }
 
 inline nlohmann::json ReadJson(const std::filesystem::path& path) { return nlohmann::json::parse(ReadFile(path)); }
+
+/// The lines of `text`, without their line ends.
+inline std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// How many line ends `text` has.
+inline int CountLines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+/// Parses the JSON file at `path`, lets `edit` change it and writes it back (compact).
+inline void EditJson(const std::filesystem::path& path, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json j = nlohmann::json::parse(ReadFile(path));
+  edit(j);
+  WriteFile(path, j.dump());
+}
 
 }  // namespace motive::testing

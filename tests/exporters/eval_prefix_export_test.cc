@@ -22,7 +22,7 @@ GoalScores Scores(double value) {
   return s;
 }
 
-EvaluationResult Result(bool prefixes, double value = 0.5) {
+EvaluationResult PrefixResult(bool prefixes, double value = 0.5) {
   EvaluationResult r;
   r.splits = 2;
   for (const std::string& name : kMethods) {
@@ -50,8 +50,8 @@ EvaluationResult Result(bool prefixes, double value = 0.5) {
 }
 
 TEST(EvalPrefixExport, JsonHasThePrefixObjectOnlyWithPrefixes) {
-  EXPECT_FALSE(EvalJson(Result(false)).contains("prefix"));
-  const nlohmann::json j = EvalJson(Result(true));
+  EXPECT_FALSE(EvalJson(PrefixResult(false)).contains("prefix"));
+  const nlohmann::json j = EvalJson(PrefixResult(true));
   ASSERT_TRUE(j.contains("prefix"));
   const auto& p = j["prefix"];
   EXPECT_EQ(p["fractions"], nlohmann::json({0.25, 0.5, 1.0}));
@@ -67,14 +67,14 @@ TEST(EvalPrefixExport, JsonHasThePrefixObjectOnlyWithPrefixes) {
   EXPECT_EQ(p["recognized_segments"], 4);
   EXPECT_EQ(p["unrecognized_segments"], 0);
   // What FORMATS.md lists is unchanged.
-  EXPECT_EQ(j["methods"], EvalJson(Result(false))["methods"]);
+  EXPECT_EQ(j["methods"], EvalJson(PrefixResult(false))["methods"]);
 }
 
 TEST(EvalPrefixExport, CsvGainsAPrefixColumnOnlyWithPrefixes) {
-  const std::string plain = EvalCsv(Result(false));
+  const std::string plain = EvalCsv(PrefixResult(false));
   EXPECT_EQ(plain.substr(0, plain.find('\n')),
             "method,precision,recall,f1,f1_blk,success,precision_std,recall_std,f1_std,f1_blk_std,success_std");
-  std::istringstream in(EvalCsv(Result(true)));
+  std::istringstream in(EvalCsv(PrefixResult(true)));
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 1 + kMethods.size() * 4);
@@ -86,23 +86,23 @@ TEST(EvalPrefixExport, CsvGainsAPrefixColumnOnlyWithPrefixes) {
 }
 
 TEST(EvalPrefixExport, TableHasARowPerPrefixAndMethodAndOursMedian) {
-  EXPECT_EQ(EvalPrefixTable(Result(false)), "");
-  const std::string table = EvalPrefixTable(Result(true));
+  EXPECT_EQ(EvalPrefixTable(PrefixResult(false)), "");
+  const std::string table = EvalPrefixTable(PrefixResult(true));
   EXPECT_NE(table.find("prefix  method"), std::string::npos) << table;
   EXPECT_NE(table.find("0.25    Final State  0.25 ± 0.05  0.25 ± 0.05"), std::string::npos) << table;
   EXPECT_NE(table.find("1       Ours         0.50 ± 0.05  0.50 ± 0.05"), std::string::npos) << table;
   EXPECT_NE(table.find("Ours: median recognized_fraction 0.35 over 4 test decisions with a recognition"),
             std::string::npos)
       << table;
-  const std::string markdown = EvalPrefixMarkdown(Result(true));
+  const std::string markdown = EvalPrefixMarkdown(PrefixResult(true));
   EXPECT_NE(markdown.find("| 0.5 | DGM | 0.50 ± 0.05 | 0.50 ± 0.05 |"), std::string::npos) << markdown;
   // No recognition at all says why, and that ours then decides as on the full demo.
-  EvaluationResult none = Result(true);
+  EvaluationResult none = PrefixResult(true);
   none.methods.back().recognized_fractions.clear();
   EXPECT_NE(EvalPrefixNote(none).find("no test decision has a recognition"), std::string::npos);
 }
 
-void ExpectNoOverlap(const EvaluationResult& r, size_t texts, int rows, const std::string& what) {
+void ExpectNoPrefixOverlap(const EvaluationResult& r, size_t texts, int rows, const std::string& what) {
   std::vector<cv::Rect> boxes;
   const cv::Mat image = DrawEvalChart(r, &boxes);
   ASSERT_EQ(image.rows, rows) << what;
@@ -112,12 +112,12 @@ void ExpectNoOverlap(const EvaluationResult& r, size_t texts, int rows, const st
 }
 
 TEST(EvalPrefixExport, ChartGainsAPanelOfSuccessAgainstPrefixWithoutOverlaps) {
-  ExpectNoOverlap(Result(false), 31, 540, "without prefixes");
+  ExpectNoPrefixOverlap(PrefixResult(false), 31, 540, "without prefixes");
   // The bars' 31, the panel's title, 6 swatches and 6 names, 6 y ticks, 5 x ticks, the x and y labels.
   for (double value : {0.0, 0.5, 1.0})
-    ExpectNoOverlap(Result(true, value), 31 + 1 + 12 + 6 + 5 + 2, 920, "with prefixes");
+    ExpectNoPrefixOverlap(PrefixResult(true, value), 31 + 1 + 12 + 6 + 5 + 2, 920, "with prefixes");
   // Each method's line is drawn in its colour, at its success at the whole prefix (x = 1: the plot's right end).
-  const cv::Mat image = DrawEvalChart(Result(true, 1.0));
+  const cv::Mat image = DrawEvalChart(PrefixResult(true, 1.0));
   const cv::Scalar ours = MethodColour("ours");
   bool found = false;
   for (int y = 540; y < image.rows && !found; ++y) {

@@ -15,7 +15,7 @@ namespace {
 
 /// The BundleError's message of `read`; "accepted" when it throws none.
 template <class Read>
-std::string ErrorOf(const Read& read) {
+std::string ErrorOrAccepted(const Read& read) {
   try {
     read();
   } catch (const BundleError& e) {
@@ -25,11 +25,11 @@ std::string ErrorOf(const Read& read) {
 }
 
 std::string DomainError(const std::string& text) {
-  return ErrorOf([&] { (void)ParseDomainJson(text, "domain.json"); });
+  return ErrorOrAccepted([&] { (void)ParseDomainJson(text, "domain.json"); });
 }
 
 std::string DemoError(const std::string& text) {
-  return ErrorOf([&] { (void)ParseDemoJson(text, "demo.json", "000001"); });
+  return ErrorOrAccepted([&] { (void)ParseDemoJson(text, "demo.json", "000001"); });
 }
 
 bool StartsWith(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }

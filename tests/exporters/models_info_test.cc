@@ -21,7 +21,7 @@ using testing::ThreeObjects;
 
 const char* const kFile = "models/models_info.json";
 
-std::string ErrorOf(const std::string& text) {
+std::string ModelsInfoError(const std::string& text) {
   try {
     (void)ParseModelsInfo(text, kFile, ThreeObjects());
   } catch (const BundleError& e) {
@@ -106,7 +106,7 @@ TEST(ModelsInfo, EveryMalformedDeclarationNamesTheFileTheObjIdAndTheProblem) {
       {json::array({1, 2}), "models/models_info.json: expected an object of obj_id → model info, found array"},
   };
   for (const auto& [info, expected] : cases) {
-    const std::string error = ErrorOf(info.dump());
+    const std::string error = ModelsInfoError(info.dump());
     EXPECT_NE(error.find(expected), std::string::npos) << "want \"" << expected << "\" in: " << error;
     EXPECT_EQ(error.rfind(kFile, 0), 0u) << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;

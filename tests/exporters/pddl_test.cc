@@ -46,7 +46,7 @@ const std::vector<std::string> kRecognizedGoal = {"cooked(tomato_soup_can)", "in
 
 Domain OtherKitchen() { return ParseDomainJson(kOtherKitchenJson, "other/domain.json"); }
 
-PddlExportSource Source(const std::string& state_file = "") {
+PddlExportSource PddlSource(const std::string& state_file = "") {
   return {"000001", 3, "ours", "kitchen.db", "other/domain.json", state_file};
 }
 
@@ -67,7 +67,7 @@ bool Has(const std::vector<Literal>& atoms, const std::string& atom) {
 TEST(PddlExport, RoundTripPlanReachesTheGoalInTheOtherKitchen) {
   const Domain kitchen = OtherKitchen();
   const KitchenState state = ParseStateJson(kStateJson, "state.json", kitchen);
-  const PddlFiles files = MakePddlExport(kitchen, state, kRecognizedGoal, Source("state.json"));
+  const PddlFiles files = MakePddlExport(kitchen, state, kRecognizedGoal, PddlSource("state.json"));
   const fs::path dir = testing::MakeTempDir("pddl_roundtrip") / "out";
   WritePddlFiles(dir, files, false);
 
@@ -104,7 +104,7 @@ TEST(PddlExport, RoundTripPlanReachesTheGoalInTheOtherKitchen) {
 
 TEST(PddlExport, WrittenPddlParsesBackToTheSameModel) {
   const Domain kitchen = OtherKitchen();
-  const PddlFiles files = MakePddlExport(kitchen, DefaultKitchenState(kitchen), kRecognizedGoal, Source());
+  const PddlFiles files = MakePddlExport(kitchen, DefaultKitchenState(kitchen), kRecognizedGoal, PddlSource());
   const StripsDomain domain = ParsePddlDomain(files.domain_text, "domain.pddl");
   ASSERT_EQ(domain.actions.size(), files.domain.actions.size());
   for (size_t i = 0; i < domain.actions.size(); ++i) {
@@ -138,7 +138,7 @@ TEST(PddlExport, DefaultStatePutsEverythingInTheWorkspace) {
   EXPECT_EQ(DefaultRegion(kitchen), "counter");
   const KitchenState state = DefaultKitchenState(kitchen);
   for (const auto& object : kitchen.objects) EXPECT_EQ(state.region_of_object.at(object.name), "counter");
-  const PddlFiles files = MakePddlExport(kitchen, state, kRecognizedGoal, Source());
+  const PddlFiles files = MakePddlExport(kitchen, state, kRecognizedGoal, PddlSource());
   const StripsDomain domain = ParsePddlDomain(files.domain_text, "domain.pddl");
   const TaskPlanResult result = SolveTaskPlan(domain, ParsePddlProblem(files.problem_text, "problem.pddl", domain));
   ASSERT_EQ(result.status, TaskPlanStatus::kSolved);
@@ -152,7 +152,7 @@ TEST(PddlExport, DefaultStatePutsEverythingInTheWorkspace) {
 
 void ExpectExportError(const Domain& kitchen, const std::vector<std::string>& goal, const std::string& part) {
   try {
-    MakePddlExport(kitchen, DefaultKitchenState(kitchen), goal, Source());
+    MakePddlExport(kitchen, DefaultKitchenState(kitchen), goal, PddlSource());
     FAIL() << "accepted a goal the kitchen cannot express";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
@@ -193,7 +193,7 @@ TEST(PddlExport, StateFileErrorsNameTheKey) {
 
 TEST(PddlExport, RefusesToOverwriteWithoutForce) {
   const Domain kitchen = OtherKitchen();
-  const PddlFiles files = MakePddlExport(kitchen, DefaultKitchenState(kitchen), kRecognizedGoal, Source());
+  const PddlFiles files = MakePddlExport(kitchen, DefaultKitchenState(kitchen), kRecognizedGoal, PddlSource());
   const fs::path dir = testing::MakeTempDir("pddl_force");
   testing::WriteFile(dir / "problem.pddl", "old");
   EXPECT_THROW(WritePddlFiles(dir, files, false), std::runtime_error);

@@ -18,7 +18,7 @@ std::string Entry(double tx) {
          std::to_string(tx) + ", 0, 1000]}";
 }
 
-std::string ErrorOf(const std::string& text, int num_frames, const SceneCameraRules& rules) {
+std::string RulesError(const std::string& text, int num_frames, const SceneCameraRules& rules) {
   try {
     (void)ParseSceneCamera(text, "test/000001/scene_camera.json", num_frames, rules);
   } catch (const BundleError& e) {
@@ -36,10 +36,10 @@ SceneCameraRules Sparse(std::vector<bool>* listed = nullptr) {
 
 TEST(SceneCameraRules, BundleRulesRefuseSparseFrames) {
   const std::string text = R"({"1": )" + Entry(0) + R"(, "3": )" + Entry(0) + "}";
-  EXPECT_EQ(ErrorOf(text, 4, SceneCameraRules()),
+  EXPECT_EQ(RulesError(text, 4, SceneCameraRules()),
             "test/000001/scene_camera.json: frame \"0\" is missing (list frame \"0\" only for a static camera, or every "
             "frame)");
-  EXPECT_EQ(ErrorOf(text, 4, Sparse()), "");
+  EXPECT_EQ(RulesError(text, 4, Sparse()), "");
 }
 
 TEST(SceneCameraRules, AStaticCameraListedPerImageIsOneCamera) {
@@ -61,7 +61,7 @@ TEST(SceneCameraRules, AMovingCameraIsHeldBetweenListedFrames) {
 
 TEST(SceneCameraRules, TheTableFrameComesFromTheFileOrFromDemosJson) {
   const std::string bare = R"({"0": {)" + std::string(kK) + R"(}, "1": {)" + kK + "}}";
-  EXPECT_EQ(ErrorOf(bare, 2, Sparse()),
+  EXPECT_EQ(RulesError(bare, 2, Sparse()),
             "test/000001/scene_camera.json: frame \"0\": no cam_R_w2c/cam_t_w2c, so the camera's pose in the table "
             "frame is unknown (give the scene a static camera pose, cam_R_w2c and cam_t_w2c, in demos.json)");
   SceneCameraRules given = Sparse();
@@ -73,12 +73,12 @@ TEST(SceneCameraRules, TheTableFrameComesFromTheFileOrFromDemosJson) {
   ASSERT_EQ(camera.frames.size(), 1u);
   EXPECT_TRUE(camera.At(1).X_CW.isApprox(X_CW));
   const std::string own = R"({"0": )" + Entry(0) + R"(, "1": {)" + kK + "}}";
-  EXPECT_EQ(ErrorOf(own, 2, given),
+  EXPECT_EQ(RulesError(own, 2, given),
             "test/000001/scene_camera.json: frame \"0\": has cam_R_w2c/cam_t_w2c, and demos.json: scene \"1\" gives "
             "the scene a static camera pose too (give the camera pose in one place)");
   // Half a pose is named as such.
   const std::string half = R"({"0": {)" + std::string(kK) + R"(, "cam_t_w2c": [0, 0, 1000]}})";
-  EXPECT_EQ(ErrorOf(half, 1, Sparse()),
+  EXPECT_EQ(RulesError(half, 1, Sparse()),
             "test/000001/scene_camera.json: frame \"0\": missing required field \"cam_R_w2c\"");
 }
 

@@ -111,13 +111,13 @@ TEST(PlannerFailure, TheExactPlanarOptimumIsNotAFailureEvenWhenUnreachable) {
 // A hand-built planar scene: the cracker box (0.16 × 0.06) at (0.20, 0.40)
 // must reach storage (x ∈ [0.3, 0.9], y ≥ 0.55), with the bowl (0.16 × 0.16)
 // at (0.20, 0.52) right in front of it.
-struct PlanarScene {
+struct FailurePlanarScene {
   Domain domain = test::KitchenDomain();
   PlanningQuery query;
   Eigen::Isometry3d start = test::PoseAt(0.20, 0.40);
   Eigen::Isometry3d end = test::PoseAt(0.40, 0.70);
 
-  explicit PlanarScene(bool planar) {
+  explicit FailurePlanarScene(bool planar) {
     query.obj_id = test::kCrackerBox;
     query.moved_mesh = &domain.FindObjectById(test::kCrackerBox)->mesh;
     query.bounds_min = domain.table_min;
@@ -127,7 +127,7 @@ struct PlanarScene {
   }
 };
 
-Hypothesis PlanStorage(const PlanarScene& scene, const ReasoningParams& params, const CostOracle& plan) {
+Hypothesis PlanStorage(const FailurePlanarScene& scene, const ReasoningParams& params, const CostOracle& plan) {
   Hypothesis h;
   h.atom = "in_storage(cracker_box)";
   PlanHypothesis(h, scene.query, TaskGoalRegion(scene.domain, h.atom), scene.start, scene.end, 0.35, params, 1,
@@ -136,7 +136,7 @@ Hypothesis PlanStorage(const PlanarScene& scene, const ReasoningParams& params, 
 }
 
 TEST(ExactCost, BesideTheRrtCostOnAPlanarSceneAndNeverAbove) {
-  const PlanarScene scene(/*planar=*/true);
+  const FailurePlanarScene scene(/*planar=*/true);
   ReasoningParams params;
   const Hypothesis h = PlanStorage(scene, params, PlanOptimalPath);
   ASSERT_EQ(h.failed_queries, 0) << h.planner_status;
@@ -156,7 +156,7 @@ TEST(ExactCost, BesideTheRrtCostOnAPlanarSceneAndNeverAbove) {
 }
 
 TEST(ExactCost, NullForANonPlanarQuery) {
-  const PlanarScene scene(/*planar=*/false);
+  const FailurePlanarScene scene(/*planar=*/false);
   ReasoningParams params;
   params.planar = false;
   const Hypothesis h = PlanStorage(scene, params, test::ExactCostOracle{});
@@ -166,7 +166,7 @@ TEST(ExactCost, NullForANonPlanarQuery) {
 
 TEST(ExactCost, InfiniteWhereTheExactModelHasNoPath) {
   // A wall across the whole table between the box and storage.
-  PlanarScene scene(/*planar=*/true);
+  FailurePlanarScene scene(/*planar=*/true);
   const TriangleMesh wall = test::BoxMesh(1.2, 0.04, 0.2);
   scene.query.obstacles = {{90, &wall, test::PoseAt(0.6, 0.47)}};
   const Hypothesis h = PlanStorage(scene, ReasoningParams(), test::ExactCostOracle{});

@@ -18,13 +18,13 @@ using test::TrackFromKeyframes;
 
 /// The cracker box carried from the workspace to the storage over frames
 /// 10–40; the soup can stands in the workspace all along.
-struct Scene {
+struct EditScene {
   Domain domain = KitchenDomain();
   DemoTracks tracks;
   std::vector<Segment> segments = {MakeSegment(11, test::kCrackerBox, 10, 40),
                                    MakeSegment(12, test::kSoupCan, 50, 60)};
 
-  Scene() {
+  EditScene() {
     tracks.fps = 30.0;
     tracks.num_frames = 80;
     tracks.tracks = {CarryTrack(test::kCrackerBox, 80, PoseAt(0.45, 0.15), PoseAt(0.6, 0.68), 10, 40),
@@ -51,7 +51,7 @@ struct Scene {
 };
 
 TEST(SegmentEditsTest, IndexOfSegmentIsThePositionOrMinusOne) {
-  const Scene scene;
+  const EditScene scene;
   EXPECT_EQ(IndexOfSegment(scene.segments, 11), 0);
   EXPECT_EQ(IndexOfSegment(scene.segments, 12), 1);
   EXPECT_EQ(IndexOfSegment(scene.segments, 99), -1);
@@ -59,20 +59,20 @@ TEST(SegmentEditsTest, IndexOfSegmentIsThePositionOrMinusOne) {
 }
 
 TEST(SegmentEditsTest, SortedSegmentIdsMapsIndicesAndSkipsThoseOutside) {
-  const Scene scene;
+  const EditScene scene;
   EXPECT_EQ(SortedSegmentIds({1, 0, 5, -1}, scene.segments), (std::vector<int64_t>{11, 12}));
   EXPECT_TRUE(SortedSegmentIds({}, scene.segments).empty());
 }
 
 TEST(SegmentEditsTest, NothingIsStaleWhenTheEvidenceIsUnchanged) {
-  const Scene scene;
+  const EditScene scene;
   const PriorRun run = scene.CurrentRun();
   ASSERT_EQ(run.decisions[0].task_predicates, std::vector<std::string>{"in_storage(cracker_box)"});
   EXPECT_TRUE(StaleSegments(scene.domain, scene.tracks, scene.segments, {run}, {}).empty());
 }
 
 TEST(SegmentEditsTest, ChangedSegmentsAndThoseWhoseEvidenceChangedAreStale) {
-  const Scene scene;
+  const EditScene scene;
   PriorRun run = scene.CurrentRun();
   // The changed segment itself.
   EXPECT_EQ(StaleSegments(scene.domain, scene.tracks, scene.segments, {run}, {12}), (std::vector<int64_t>{12}));
@@ -95,14 +95,14 @@ TEST(SegmentEditsTest, ChangedSegmentsAndThoseWhoseEvidenceChangedAreStale) {
 }
 
 TEST(SegmentEditsTest, DecisionsOfDeletedSegmentsAreSkipped) {
-  const Scene scene;
+  const EditScene scene;
   const PriorRun run = scene.CurrentRun();
   const std::vector<Segment> without_can = {scene.segments[0]};
   EXPECT_TRUE(StaleSegments(scene.domain, scene.tracks, without_can, {run}, {12}).empty());
 }
 
 TEST(SegmentEditsTest, StillObjectWarningNamesTheObjectAndTheFrames) {
-  const Scene scene;
+  const EditScene scene;
   EXPECT_FALSE(StillObjectWarning(scene.domain, scene.tracks, scene.segments[0]).has_value());
   const auto still = StillObjectWarning(scene.domain, scene.tracks, scene.segments[1]);
   ASSERT_TRUE(still.has_value());

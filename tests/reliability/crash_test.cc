@@ -19,7 +19,7 @@ using nlohmann::json;
 using testing::Cat;
 using testing::ChildResult;
 
-const std::vector<std::string> kFast = {"--set", "planner_iterations=300", "--jobs", "2"};
+const std::vector<std::string> kFastTwoJobs = {"--set", "planner_iterations=300", "--jobs", "2"};
 
 /// What a complete import and reason leave, from an uninterrupted run.
 struct Reference {
@@ -36,7 +36,7 @@ class CrashSafety : public ::testing::Test {
     testing::WriteSmallKitchen(bundle_);
     const std::string db = (dir_ / "reference.db").string();
     ASSERT_EQ(testing::RunInProcess({"import", bundle_, "--poses", "csv", "--db", db}).code, 0);
-    const auto reasoned = testing::RunInProcess(Cat({"reason", "--all", "--db", db}, kFast));
+    const auto reasoned = testing::RunInProcess(Cat({"reason", "--all", "--db", db}, kFastTwoJobs));
     ASSERT_EQ(reasoned.code, 0) << reasoned.err;
     auto store = Database::Open(db, Database::Mode::kReadOnly);
     for (const auto& demo : store->ReadAllDemos()) {
@@ -137,7 +137,7 @@ TEST_F(CrashSafety, EveryKillLeavesAHealthyProjectAndTheNextCommandCompletes) {
     if (kind == "import") {
       args = {"import", bundle_, "--poses", "csv", "--db", db};
     } else if (kind == "reason") {
-      args = Cat({"reason", "--all", "--db", db}, kFast);
+      args = Cat({"reason", "--all", "--db", db}, kFastTwoJobs);
     } else {
       // Move the first segment's end back and forth by 3 frames.
       auto store = Database::Open(db, Database::Mode::kReadOnly);
@@ -191,7 +191,7 @@ TEST_F(CrashSafety, EveryKillLeavesAHealthyProjectAndTheNextCommandCompletes) {
   // final edit.
   const auto final_import = testing::RunInProcess({"import", bundle_, "--poses", "csv", "--db", db});
   ASSERT_EQ(final_import.code, 0) << final_import.err;
-  const auto final_reason = testing::RunInProcess(Cat({"reason", "--all", "--db", db}, kFast));
+  const auto final_reason = testing::RunInProcess(Cat({"reason", "--all", "--db", db}, kFastTwoJobs));
   ASSERT_EQ(final_reason.code, 0) << final_reason.err;
   CheckAfterKill(db, "final");
   const std::string reference = (dir_ / "reference.db").string();
@@ -205,7 +205,7 @@ TEST_F(CrashSafety, EveryKillLeavesAHealthyProjectAndTheNextCommandCompletes) {
       ASSERT_EQ(edit.code, 0) << edit.err;
     }
   }
-  ASSERT_EQ(testing::RunInProcess(Cat({"reason", "--all", "--db", reference}, kFast)).code, 0);
+  ASSERT_EQ(testing::RunInProcess(Cat({"reason", "--all", "--db", reference}, kFastTwoJobs)).code, 0);
   auto run_of = [](const std::string& path) {
     auto store = Database::Open(path, Database::Mode::kReadOnly);
     return std::to_string(store->ReadLatestRun("ours")->id);

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 using testing::Cat;
 using testing::RunInProcess;
 
-const std::vector<std::string> kFast = {"--set", "planner_iterations=300", "--jobs", "1"};
+const std::vector<std::string> kFastOneJob = {"--set", "planner_iterations=300", "--jobs", "1"};
 
 class ReasonInterleaving : public ::testing::Test {
  protected:
@@ -79,10 +79,10 @@ TEST_F(ReasonInterleaving, AnEditBetweenReadAndWriteIsReadAgainAndTheRunEqualsEd
 
   const std::string serial = Project("edit_serial.db");
   Run(Cat(edit, {serial}));
-  Run(Cat({"reason", "--all", "--db", serial}, kFast));
+  Run(Cat({"reason", "--all", "--db", serial}, kFastOneJob));
   EXPECT_EQ(testing::ExportDecisions(db, "1", File("a.json")), testing::ExportDecisions(serial, "1", File("b.json")));
   // Nothing is stale: the run was computed on the edited segments.
-  const auto again = RunInProcess(Cat({"reason", "--all", "--json", "--db", db}, kFast));
+  const auto again = RunInProcess(Cat({"reason", "--all", "--json", "--db", db}, kFastOneJob));
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_EQ(nlohmann::json::parse(again.out)["segments_recomputed"], 0);
 }
@@ -104,7 +104,7 @@ TEST_F(ReasonInterleaving, ALabelBetweenReadAndWriteIsNoInputAndLandsBesideTheRu
 TEST_F(ReasonInterleaving, TheSameRunFinishedMeanwhileIsReusedAsIfItHadComeFirst) {
   const std::string db = Project("same.db");
   const ReasonReport report = Reason(db, "ours", [&](int attempt) {
-    if (attempt == 1) Run(Cat({"reason", "--all", "--db", db}, kFast));
+    if (attempt == 1) Run(Cat({"reason", "--all", "--db", db}, kFastOneJob));
   });
   EXPECT_EQ(report.attempts, 2);
   EXPECT_TRUE(report.reused_run);
@@ -126,7 +126,7 @@ TEST_F(ReasonInterleaving, SegmentsStoredMeanwhileForADemoWithoutAreTheOnesReaso
 
   const std::string serial = Project("unsegmented_serial.db", false);
   Run(Cat(segment, {serial}));
-  Run(Cat({"reason", "--all", "--db", serial}, kFast));
+  Run(Cat({"reason", "--all", "--db", serial}, kFastOneJob));
   EXPECT_EQ(testing::ExportDecisions(db, "1", File("a.json")), testing::ExportDecisions(serial, "1", File("b.json")));
 }
 
@@ -148,7 +148,7 @@ TEST_F(ReasonInterleaving, AReimportMeanwhileIsReadAgainUnderTheNewDemoIds) {
 
   const std::string serial = Project("reimport_serial.db");
   Run(Cat(reimport, {serial}));
-  Run(Cat({"reason", "--all", "--db", serial}, kFast));
+  Run(Cat({"reason", "--all", "--db", serial}, kFastOneJob));
   EXPECT_EQ(testing::ExportDecisions(db, "1", File("a.json")), testing::ExportDecisions(serial, "1", File("b.json")));
   auto store = Database::Open(db, Database::Mode::kReadOnly);
   EXPECT_TRUE(store->CheckIntegrity().empty());
@@ -165,7 +165,7 @@ TEST_F(ReasonInterleaving, ABaselineSeesAnEditMeanwhileToo) {
 
   const std::string serial = Project("baseline_serial.db");
   Run(Cat(edit, {serial}));
-  Run(Cat({"reason", "--all", "--method", "task-predicates", "--db", serial}, kFast));
+  Run(Cat({"reason", "--all", "--method", "task-predicates", "--db", serial}, kFastOneJob));
   EXPECT_EQ(testing::ExportDecisions(db, "1", File("a.json")), testing::ExportDecisions(serial, "1", File("b.json")));
 }
 

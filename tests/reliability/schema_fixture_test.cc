@@ -27,7 +27,7 @@ std::string CopyOf(const fs::path& fixture, const fs::path& dir) {
   return copy.string();
 }
 
-const std::vector<std::string> kFast = {"--set", "planner_iterations=200", "--jobs", "1"};
+const std::vector<std::string> kFasterOneJob = {"--set", "planner_iterations=200", "--jobs", "1"};
 
 /// The schema of a file: every table, index and view with its SQL.
 std::vector<std::string> SchemaOf(const std::string& path) {
@@ -98,7 +98,7 @@ TEST(SchemaFixtures, WriteTheCurrentVersionWhenAsked) {
       {"pose", "set", "000001", "cracker_box", "--frame", "10", "--xyz", "0.45,0.30,0.0", "--db", db});
   ASSERT_EQ(corrected.code, 0) << corrected.err;
   std::vector<std::string> reason = {"reason", "--all", "--db", db};
-  reason.insert(reason.end(), kFast.begin(), kFast.end());
+  reason.insert(reason.end(), kFasterOneJob.begin(), kFasterOneJob.end());
   const auto reasoned = testing::RunInProcess(reason);
   ASSERT_EQ(reasoned.code, 0) << reasoned.err;
   const auto labelled = testing::RunInProcess({"label", "000001", "0", "unintended", "--note", "fixture", "--db", db});

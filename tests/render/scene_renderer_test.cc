@@ -14,10 +14,10 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr int kWidth = 640;
-constexpr int kHeight = 480;
+constexpr int kSceneWidth = 640;
+constexpr int kSceneHeight = 480;
 
-TriangleMesh Box(const Eigen::Vector3d& size) { return test::BoxMesh(size, -0.5); }
+TriangleMesh CentredBox(const Eigen::Vector3d& size) { return test::BoxMesh(size, -0.5); }
 
 // OpenCV camera at `eye` looking at `target`, world z up.
 CameraFrame LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
@@ -40,7 +40,7 @@ Domain OneBoxDomain(int obj_id, const Eigen::Vector3d& size) {
   ObjectModel box;
   box.name = "box";
   box.obj_id = obj_id;
-  box.mesh = Box(size);
+  box.mesh = CentredBox(size);
   domain.objects.push_back(box);
   return domain;
 }
@@ -69,7 +69,7 @@ Eigen::Isometry3d BoxPose() {
 CameraFrame ObliqueCamera() { return LookAt({0.55, -0.45, 0.45}, {0.0, 0.0, 0.08}); }
 
 TEST(SceneRendererTest, SilhouetteOfABoxIsWhereItsProjectedCornersSay) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   RenderScene scene;
@@ -78,8 +78,8 @@ TEST(SceneRendererTest, SilhouetteOfABoxIsWhereItsProjectedCornersSay) {
   scene.objects.push_back({1, BoxPose(), cv::Scalar(255, 255, 255), 1.0});
   const cv::Mat image = renderer.Render(camera, scene);
   ASSERT_EQ(image.type(), CV_8UC3);
-  ASSERT_EQ(image.cols, kWidth);
-  ASSERT_EQ(image.rows, kHeight);
+  ASSERT_EQ(image.cols, kSceneWidth);
+  ASSERT_EQ(image.rows, kSceneHeight);
 
   cv::Mat gray, mask;
   cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
@@ -107,8 +107,8 @@ TEST(SceneRendererTest, SilhouetteOfABoxIsWhereItsProjectedCornersSay) {
   // Every pixel more than 2 px inside the projected outline is drawn, and
   // none more than 2 px outside it.
   int missing = 0, extra = 0;
-  for (int v = 0; v < kHeight; ++v)
-    for (int u = 0; u < kWidth; ++u) {
+  for (int v = 0; v < kSceneHeight; ++v)
+    for (int u = 0; u < kSceneWidth; ++u) {
       const double signed_distance =
           cv::pointPolygonTest(outline, cv::Point2f(static_cast<float>(u), static_cast<float>(v)), true);
       const bool drawn = mask.at<uchar>(v, u) != 0;
@@ -133,7 +133,7 @@ TEST(SceneRendererTest, ProjectToPixelMatchesTheCameraModel) {
 }
 
 TEST(SceneRendererTest, ObjectsAreDrawnInTheirPaletteColour) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(5, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   RenderScene scene;
@@ -147,7 +147,7 @@ TEST(SceneRendererTest, ObjectsAreDrawnInTheirPaletteColour) {
 }
 
 TEST(SceneRendererTest, TableAndRegionsAreDrawnBelowTheObjects) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   Domain domain = OneBoxDomain(1, kBoxSize);
   domain.regions.push_back({"storage", {{0.1, 0.1}, {0.4, 0.1}, {0.4, 0.4}, {0.1, 0.4}}});
   domain.regions.push_back({"stove_left", {{-0.4, 0.1}, {-0.1, 0.1}, {-0.25, 0.4}}});
@@ -167,7 +167,7 @@ TEST(SceneRendererTest, TableAndRegionsAreDrawnBelowTheObjects) {
 }
 
 TEST(SceneRendererTest, NonConvexRegionWithARepeatedClosingPointIsFilledExactly) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   Domain domain = OneBoxDomain(1, kBoxSize);
   // An L: the square [-0.4, 0.4]² without its top-right quarter, starting
   // where a triangle fan would cover the notch.
@@ -184,9 +184,9 @@ TEST(SceneRendererTest, NonConvexRegionWithARepeatedClosingPointIsFilledExactly)
 }
 
 TEST(SceneRendererTest, MeshWithAnOutOfRangeIndexIsAnError) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   TranslucentMesh hull;
-  hull.mesh_W = Box(kBoxSize);
+  hull.mesh_W = CentredBox(kBoxSize);
   hull.mesh_W.triangles.emplace_back(0, 1, 8);
   RenderScene scene;
   scene.hulls.push_back(hull);
@@ -194,10 +194,10 @@ TEST(SceneRendererTest, MeshWithAnOutOfRangeIndexIsAnError) {
 }
 
 TEST(SceneRendererTest, TranslucentHullBlendsWithWhatIsBehindIt) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const CameraFrame camera = ObliqueCamera();
   TranslucentMesh hull;
-  hull.mesh_W = Box(kBoxSize);
+  hull.mesh_W = CentredBox(kBoxSize);
   for (auto& v : hull.mesh_W.vertices) v = BoxPose() * v;
   hull.color = cv::Scalar(230, 0, 0);  // blue
   hull.alpha = 0.4;
@@ -218,11 +218,11 @@ TEST(SceneRendererTest, TranslucentHullBlendsWithWhatIsBehindIt) {
 // colour and coverage: laid over a background colour it is what Render
 // draws over that colour, and an opaque object covers wholly.
 TEST(SceneRendererTest, PremultipliedRenderIsWhatIsLaidOverTheBackground) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   TranslucentMesh hull;
-  hull.mesh_W = Box(kBoxSize);
+  hull.mesh_W = CentredBox(kBoxSize);
   for (auto& v : hull.mesh_W.vertices) v = BoxPose() * v;
   hull.color = cv::Scalar(230, 40, 0);
   hull.alpha = 0.4;
@@ -261,7 +261,7 @@ TEST(SceneRendererTest, PremultipliedRenderIsWhatIsLaidOverTheBackground) {
 }
 
 TEST(SceneRendererTest, TranslucentObjectLetsTheBackgroundThrough) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   RenderScene scene;
@@ -284,10 +284,10 @@ cv::Mat Pattern(int width, int height) {
 }
 
 TEST(SceneRendererTest, BackgroundImageShowsWhereNothingIsDrawn) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
-  const cv::Mat background = Pattern(kWidth, kHeight);
+  const cv::Mat background = Pattern(kSceneWidth, kSceneHeight);
   RenderScene scene;
   scene.domain = &domain;
   scene.draw_table = false;
@@ -302,28 +302,28 @@ TEST(SceneRendererTest, BackgroundImageShowsWhereNothingIsDrawn) {
   // The object changed pixels in its silhouette only: the image corners
   // and first and last rows (orientation) are the background, exactly.
   EXPECT_EQ(cv::countNonZero(changed.row(0)), 0);
-  EXPECT_EQ(cv::countNonZero(changed.row(kHeight - 1)), 0);
+  EXPECT_EQ(cv::countNonZero(changed.row(kSceneHeight - 1)), 0);
   EXPECT_EQ(cv::countNonZero(changed.col(0)), 0);
   const cv::Vec3b centre = At(image, Project(camera, BoxPose().translation()));
   EXPECT_GT(ColourCosine(centre, ObjectColor(1)), 0.99) << "the object is drawn over the background";
   const int object_pixels = cv::countNonZero(changed);
   EXPECT_GT(object_pixels, 1000);
-  EXPECT_LT(object_pixels, kWidth * kHeight / 4);
+  EXPECT_LT(object_pixels, kSceneWidth * kSceneHeight / 4);
 }
 
 TEST(SceneRendererTest, BackgroundOfAnotherSizeIsStretched) {
-  Renderer renderer({kWidth, kHeight});
-  cv::Mat background(kHeight / 2, kWidth / 2, CV_8UC3, cv::Scalar(10, 20, 30));
-  background.rowRange(0, kHeight / 4).setTo(cv::Scalar(200, 100, 50));  // top half
+  Renderer renderer({kSceneWidth, kSceneHeight});
+  cv::Mat background(kSceneHeight / 2, kSceneWidth / 2, CV_8UC3, cv::Scalar(10, 20, 30));
+  background.rowRange(0, kSceneHeight / 4).setTo(cv::Scalar(200, 100, 50));  // top half
   RenderScene scene;
   scene.background = &background;
   const cv::Mat image = renderer.Render(LookAt({0, -1, 1}, {0, 0, 0}), scene);
-  EXPECT_EQ(image.at<cv::Vec3b>(kHeight / 4, kWidth / 2), cv::Vec3b(200, 100, 50));
-  EXPECT_EQ(image.at<cv::Vec3b>(3 * kHeight / 4, kWidth / 2), cv::Vec3b(10, 20, 30));
+  EXPECT_EQ(image.at<cv::Vec3b>(kSceneHeight / 4, kSceneWidth / 2), cv::Vec3b(200, 100, 50));
+  EXPECT_EQ(image.at<cv::Vec3b>(3 * kSceneHeight / 4, kSceneWidth / 2), cv::Vec3b(10, 20, 30));
 }
 
 TEST(SceneRendererTest, PolylineIsABandOfTheRequestedWidthAlongTheProjectedPoints) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const CameraFrame camera = ObliqueCamera();
   Polyline3 line;
   line.points_W = {{-0.15, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.15, 0.05}};
@@ -348,7 +348,7 @@ TEST(SceneRendererTest, PolylineIsABandOfTheRequestedWidthAlongTheProjectedPoint
 }
 
 TEST(SceneRendererTest, PolylineAlphaBlendsAndDepthTestHidesItBehindObjects) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   // A line through the box's centre: inside the box, hence hidden by it.
@@ -380,7 +380,7 @@ TEST(SceneRendererTest, PolylineAlphaBlendsAndDepthTestHidesItBehindObjects) {
 }
 
 TEST(SceneRendererTest, PolylinePassingBehindTheCameraKeepsItsVisiblePart) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const CameraFrame camera = ObliqueCamera();
   const Eigen::Isometry3d X_WC = camera.X_CW.inverse();
   Polyline3 line;
@@ -395,7 +395,7 @@ TEST(SceneRendererTest, PolylinePassingBehindTheCameraKeepsItsVisiblePart) {
 }
 
 TEST(SceneRendererTest, MarkerIsADiscAtTheProjectedPoint) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const CameraFrame camera = ObliqueCamera();
   Marker3 marker;
   marker.p_W = Eigen::Vector3d(0.05, 0.02, 0.1);
@@ -411,7 +411,7 @@ TEST(SceneRendererTest, MarkerIsADiscAtTheProjectedPoint) {
 }
 
 TEST(SceneRendererTest, ChangedMeshIsUploadedAgain) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   Domain domain = OneBoxDomain(1, kBoxSize);
   const CameraFrame camera = ObliqueCamera();
   RenderScene scene;
@@ -425,13 +425,13 @@ TEST(SceneRendererTest, ChangedMeshIsUploadedAgain) {
   };
   const int before = drawn_pixels();
   EXPECT_EQ(drawn_pixels(), before);
-  domain.objects[0].mesh = Box(0.5 * kBoxSize);
+  domain.objects[0].mesh = CentredBox(0.5 * kBoxSize);
   const int after = drawn_pixels();
   EXPECT_NEAR(after, before / 4.0, before * 0.05);
 }
 
 TEST(SceneRendererTest, UnknownObjectIsAnErrorNamingIt) {
-  Renderer renderer({kWidth, kHeight});
+  Renderer renderer({kSceneWidth, kSceneHeight});
   const Domain domain = OneBoxDomain(1, kBoxSize);
   RenderScene scene;
   scene.domain = &domain;
@@ -494,7 +494,7 @@ TEST(EglContextTest, OneRendererPerThreadRendersConcurrently) {
   RenderScene scene;
   scene.domain = &domain;
   scene.objects.push_back({1, BoxPose()});
-  const cv::Mat expected = Renderer({kWidth, kHeight}).Render(camera, scene);
+  const cv::Mat expected = Renderer({kSceneWidth, kSceneHeight}).Render(camera, scene);
 
   std::vector<cv::Mat> results(2);
   std::vector<std::string> errors(2);
@@ -502,7 +502,7 @@ TEST(EglContextTest, OneRendererPerThreadRendersConcurrently) {
   for (int t = 0; t < 2; ++t)
     threads.emplace_back([&, t] {
       try {
-        Renderer renderer({kWidth, kHeight});
+        Renderer renderer({kSceneWidth, kSceneHeight});
         for (int frame = 0; frame < 3; ++frame) renderer.Render(camera, scene, results[t]);
       } catch (const std::exception& error) {
         errors[t] = error.what();

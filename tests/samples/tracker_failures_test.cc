@@ -43,20 +43,20 @@ std::string DemoId(int number) {
   return id;
 }
 
-class TempFolder {
+class FailureTempFolder {
  public:
-  explicit TempFolder(const std::string& name)
+  explicit FailureTempFolder(const std::string& name)
       : path_(fs::temp_directory_path() / ("motive_tracker_failures_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
   }
-  ~TempFolder() { fs::remove_all(path_); }
+  ~FailureTempFolder() { fs::remove_all(path_); }
   const fs::path& path() const { return path_; }
 
  private:
   fs::path path_;
 };
 
-KitchenOptions SmallRun(const fs::path& out, int demos) {
+KitchenOptions SmallFailureRun(const fs::path& out, int demos) {
   KitchenOptions options;
   options.out_dir = out.string();
   options.max_demos = demos;
@@ -135,8 +135,8 @@ std::map<int, Eigen::Vector3d> DeclaredAxes(const fs::path& root) {
 TEST(TrackerFailureModes, DefaultsWriteTheCheckedInSampleByteForByte) {
   // samples/kitchen-mini was made with these options (its README), before
   // the failure modes existed; everything but the video must come out the same.
-  TempFolder folder("defaults");
-  KitchenOptions options = SmallRun(folder.path(), 4);
+  FailureTempFolder folder("defaults");
+  KitchenOptions options = SmallFailureRun(folder.path(), 4);
   options.demos_per_task = 1;
   options.width = 320;
   options.height = 240;
@@ -167,8 +167,8 @@ TEST(TrackerFailureModes, DefaultsWriteTheCheckedInSampleByteForByte) {
 }
 
 TEST(TrackerFailureModes, OutliersAreGrossErrorsInBurstsOfOneToThreeFrames) {
-  TempFolder folder("outliers");
-  KitchenOptions options = SmallRun(folder.path() / "outliers", 4);
+  FailureTempFolder folder("outliers");
+  KitchenOptions options = SmallFailureRun(folder.path() / "outliers", 4);
   options.dropout = 0.0;  // every row present, so that bursts show whole
   options.outliers = 0.1;
   GenerateKitchen(options);
@@ -236,8 +236,8 @@ TEST(TrackerFailureModes, OutliersAreGrossErrorsInBurstsOfOneToThreeFrames) {
 }
 
 TEST(TrackerFailureModes, OutlierErrorsStayWithinTheirRangeAndBurst) {
-  TempFolder folder("outlier_range");
-  KitchenOptions options = SmallRun(folder.path(), 2);
+  FailureTempFolder folder("outlier_range");
+  KitchenOptions options = SmallFailureRun(folder.path(), 2);
   options.dropout = 0.0;
   options.noise_mm = 0.0;  // the gross error alone
   options.outliers = 0.2;
@@ -272,8 +272,8 @@ TEST(TrackerFailureModes, OutlierErrorsStayWithinTheirRangeAndBurst) {
 }
 
 TEST(TrackerFailureModes, SymmetricSpinTurnsRoundObjectsAboutTheirDeclaredAxisOnly) {
-  TempFolder folder("spin");
-  KitchenOptions options = SmallRun(folder.path(), 2);
+  FailureTempFolder folder("spin");
+  KitchenOptions options = SmallFailureRun(folder.path(), 2);
   options.dropout = 0.0;
   options.symmetric_spin = true;
   GenerateKitchen(options);
@@ -344,8 +344,8 @@ TEST(TrackerFailureModes, ASymmetricTurnKeepsTheAxisWhereItIs) {
 }
 
 TEST(TrackerFailureModes, SymmetricSpinLeavesThePointsOfTheAxisInPlace) {
-  TempFolder folder("spin_axis");
-  KitchenOptions options = SmallRun(folder.path(), 1);
+  FailureTempFolder folder("spin_axis");
+  KitchenOptions options = SmallFailureRun(folder.path(), 1);
   options.dropout = 0.0;
   options.noise_mm = 0.0;
   options.symmetric_spin = true;
@@ -364,8 +364,8 @@ TEST(TrackerFailureModes, SymmetricSpinLeavesThePointsOfTheAxisInPlace) {
 }
 
 TEST(TrackerFailureModes, CarriedObjectsDropOutMoreOftenThanResting) {
-  TempFolder folder("carried");
-  KitchenOptions options = SmallRun(folder.path() / "carried", 4);
+  FailureTempFolder folder("carried");
+  KitchenOptions options = SmallFailureRun(folder.path() / "carried", 4);
   options.dropout = 0.05;
   options.carried_dropout_factor = 10.0;
   GenerateKitchen(options);
@@ -407,8 +407,8 @@ TEST(TrackerFailureModes, CarriedObjectsDropOutMoreOftenThanResting) {
 TEST(TrackerFailureModes, CorrelatedNoiseHasTheRequestedLagOneAutocorrelation) {
   for (const double r : {0.0, 0.8}) {
     SCOPED_TRACE(r);
-    TempFolder folder("correlated");
-    KitchenOptions options = SmallRun(folder.path(), 2);
+    FailureTempFolder folder("correlated");
+    KitchenOptions options = SmallFailureRun(folder.path(), 2);
     options.dropout = 0.0;
     options.noise_correlation = r;
     GenerateKitchen(options);
@@ -444,8 +444,8 @@ TEST(TrackerFailureModes, CorrelatedNoiseHasTheRequestedLagOneAutocorrelation) {
 }
 
 TEST(TrackerFailureModes, RotationNoiseDegreesSetsTheRotationNoiseAlone) {
-  TempFolder folder("rotation_noise");
-  KitchenOptions options = SmallRun(folder.path(), 1);
+  FailureTempFolder folder("rotation_noise");
+  KitchenOptions options = SmallFailureRun(folder.path(), 1);
   options.dropout = 0.0;
   options.noise_mm = 0.0;
   options.rotation_noise_deg = 2.0;
@@ -489,8 +489,8 @@ bool TurnsOntoItself(const TriangleMesh& mesh, const Eigen::Vector3d& axis, cons
 }
 
 TEST(TrackerFailureModes, ModelsInfoDeclaresTheSymmetriesOfTheRoundObjects) {
-  TempFolder folder("models_info");
-  GenerateKitchen(SmallRun(folder.path(), 1));
+  FailureTempFolder folder("models_info");
+  GenerateKitchen(SmallFailureRun(folder.path(), 1));
   const nlohmann::json info = ReadJson(folder.path() / "models" / "models_info.json");
   const std::set<std::string> round = {"4", "13"};  // tomato_soup_can, bowl
   for (const auto& [id, model] : info.items()) {
@@ -521,9 +521,9 @@ TEST(TrackerFailureModes, ModelsInfoDeclaresTheSymmetriesOfTheRoundObjects) {
 }
 
 TEST(TrackerFailureModes, EveryFailureModeTogetherIsDeterministicAndTouchesOnlyPosesCsv) {
-  TempFolder a("all_a"), b("all_b"), plain("all_plain");
+  FailureTempFolder a("all_a"), b("all_b"), plain("all_plain");
   const auto all_on = [](const fs::path& out) {
-    KitchenOptions options = SmallRun(out, 2);
+    KitchenOptions options = SmallFailureRun(out, 2);
     options.outliers = 0.05;
     options.symmetric_spin = true;
     options.carried_dropout_factor = 5.0;
@@ -533,7 +533,7 @@ TEST(TrackerFailureModes, EveryFailureModeTogetherIsDeterministicAndTouchesOnlyP
   };
   GenerateKitchen(all_on(a.path()));
   GenerateKitchen(all_on(b.path()));
-  GenerateKitchen(SmallRun(plain.path(), 2));
+  GenerateKitchen(SmallFailureRun(plain.path(), 2));
   for (const auto& entry : fs::recursive_directory_iterator(a.path())) {
     if (!entry.is_regular_file()) continue;
     const fs::path relative = fs::relative(entry.path(), a.path());
@@ -578,7 +578,7 @@ TEST(TrackerFailureModes, RejectsOutOfRangeValuesNamingTheOption) {
       {"--rotation-noise-deg", [](KitchenOptions& o) { o.rotation_noise_deg = 31.0; }},
   };
   for (const auto& c : cases) {
-    KitchenOptions options = SmallRun(never, 1);
+    KitchenOptions options = SmallFailureRun(never, 1);
     c.set(options);
     try {
       GenerateKitchen(options);
@@ -597,7 +597,7 @@ TEST(TrackerFailureModes, RejectsOutOfRangeValuesNamingTheOption) {
 // skipped where it is missing).
 TEST(TrackerFailureModes, TheCommandRejectsOutOfRangeValuesInOneLine) {
   if (!fs::exists(MOTIVE_EXE)) GTEST_SKIP() << "no " << MOTIVE_EXE;
-  TempFolder folder("command");
+  FailureTempFolder folder("command");
   fs::create_directories(folder.path());
   const std::string out = (folder.path() / "kitchen").string();
   const std::vector<std::pair<std::string, std::string>> cases = {{"--outliers", "0.5"},
