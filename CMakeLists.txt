@@ -12,13 +12,14 @@ endif()
 
 option(MOTIVE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MOTIVE_BUILD_BENCH "Build the benchmarks" ON)
-# Each test executable compiles its sources eight to a translation unit
-# (CMake's unity build): the GoogleTest, JSON and Eigen templates they share
-# are parsed and instantiated once a batch rather than once a file, which
-# halves the tests' compile time (docs/performance.md, "Build and CI").
-# Test sources therefore keep their file-local names distinct within a test
-# folder; OFF builds one translation unit per file.
-option(MOTIVE_UNITY_TESTS "Compile each test executable's sources in batches of 8 (unity build)" ON)
+# The test executables and most libraries compile their sources eight to a
+# translation unit (CMake's unity build): the GoogleTest, JSON, Eigen and
+# OpenCV templates they share are parsed and instantiated once a batch
+# rather than once a file, which halves the tests' compile time
+# (docs/performance.md, "Build and CI"). Sources therefore keep their
+# file-local names distinct within a folder; OFF builds one translation unit
+# per file (the same program).
+option(MOTIVE_UNITY "Compile the tests' and libraries' sources in batches of 8 (unity build)" ON)
 option(MOTIVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIVE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 option(MOTIVE_WERROR "Treat warnings in motive's own targets as errors" ON)

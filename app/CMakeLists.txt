@@ -1,7 +1,7 @@
 # The motive command line and interactive shell: one command table for both.
 file(GLOB MOTIVE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER MOTIVE_APP_SOURCES EXCLUDE REGEX "main\\.cc$")
-motive_add_library(app
+motive_add_library(app UNITY
   SOURCES ${MOTIVE_APP_SOURCES}
   LINK motive_samples motive_exporters motive_store motive_render motive_reasoning
        CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
@@ -17,7 +17,9 @@ endif()
 include(GNUInstallDirs)
 set(MOTIVE_RNN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/motive)
 file(RELATIVE_PATH MOTIVE_RNN_MODULE_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${MOTIVE_RNN_INSTALL_DIR})
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rnn_module.cc PROPERTIES COMPILE_DEFINITIONS
+# (Its own translation unit: the definitions are its alone.)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/rnn_module.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+  COMPILE_DEFINITIONS
   "MOTIVE_RNN_MODULE_NAME=\"$<TARGET_FILE_NAME:motive_rnn>\";MOTIVE_RNN_MODULE_BUILD_PATH=\"$<TARGET_FILE:motive_rnn>\";MOTIVE_RNN_MODULE_FROM_BIN=\"${MOTIVE_RNN_MODULE_FROM_BIN}\"")
 add_executable(motive main.cc)
 target_link_libraries(motive PRIVATE motive_app)

@@ -26,9 +26,9 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fixed(double value, int digits = 3) { return FormatFixed(value, digits); }
+std::string EditFixed(double value, int digits = 3) { return FormatFixed(value, digits); }
 
-json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+json EditNumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 int ParseIndex(const std::string& text, const std::string& command) {
   size_t used = 0;
@@ -406,17 +406,17 @@ json RowJson(const SegmentRow& r) {
           {"run", r.run > 0 ? json(r.run) : json(nullptr)},
           {"object", r.object},     {"start_frame", r.start},    {"end_frame", r.end},
           {"origin", r.origin},     {"decision", r.decision == "-" ? json(nullptr) : json(r.decision)},
-          {"margin", NumberOrNull(r.margin)},
+          {"margin", EditNumberOrNull(r.margin)},
           {"stale", r.stale},       {"task_predicates", r.task_predicates},
           {"uncertain", std::isnan(r.uncertain) ? json(nullptr) : json(r.uncertain != 0.0)},
           {"unreliable", std::isnan(r.unreliable) ? json(nullptr) : json(r.unreliable != 0.0)},
-          {"recognized_fraction", NumberOrNull(r.recognized_fraction)},
+          {"recognized_fraction", EditNumberOrNull(r.recognized_fraction)},
           {"label", r.label == "-" ? json(nullptr) : json(r.label)}, {"note", r.note}};
 }
 
 std::vector<std::string> RowCells(const SegmentRow& r) {
   return {r.demo,     std::to_string(r.index), r.object, std::to_string(r.start) + "–" + std::to_string(r.end),
-          r.decision, Fixed(r.margin),         r.label,
+          r.decision, EditFixed(r.margin),         r.label,
           std::string(r.stale ? "stale" : "") + (r.stale && r.uncertain == 1.0 ? ", " : "") +
               (r.uncertain == 1.0 ? "uncertain" : "") +
               ((r.stale || r.uncertain == 1.0) && r.unreliable == 1.0 ? ", " : "") +
@@ -530,7 +530,7 @@ int RunAgreement(const AgreementOptions& o, CommandEnv& env) {
   }
   table.Print(out);
   out << "agreement: " << agreed << " of " << compared << " compared segments";
-  if (compared) out << " (" << Fixed(100.0 * agreed / compared, 1) << "%)";
+  if (compared) out << " (" << EditFixed(100.0 * agreed / compared, 1) << "%)";
   out << "; intended agrees with task, unintended with motion or none; unsure and undecided are not compared\n";
   if (!disagreements.empty()) {
     out << "\ndisagreements:\n";

@@ -20,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fixed(double value, int digits = 3) { return FormatFixed(value, digits, {"n/a", "∞", "−∞"}); }
+std::string ReasonFixed(double value, int digits = 3) { return FormatFixed(value, digits, {"n/a", "∞", "−∞"}); }
 
 std::string List(const std::vector<std::string>& items) {
   std::string out;
@@ -195,14 +195,14 @@ std::string RecognitionInWords(const SegmentDecision& d) {
   out << "; P(" << (task ? "task" : "motion") << " | ξ_{s→t}) =";
   for (int quarter = 0; quarter <= 4; ++quarter) {
     const int frame = r.start_frame + static_cast<int>(std::lround(quarter * (r.end_frame - r.start_frame) / 4.0));
-    out << (quarter == 0 ? " " : ", ") << Fixed(posterior[r.FrameIndexAtOrBefore(frame)], 2) << " at "
+    out << (quarter == 0 ? " " : ", ") << ReasonFixed(posterior[r.FrameIndexAtOrBefore(frame)], 2) << " at "
         << 25 * quarter << " %";
   }
   out << " (Eq. 2 on " << r.frames.size() << " prefixes; C*(ξ(t)→g) from the " << r.cost_source << ").";
   return out.str();
 }
 
-std::string Metres(double value) { return std::isfinite(value) ? Fixed(value) + " m" : "none"; }
+std::string Metres(double value) { return std::isfinite(value) ? ReasonFixed(value) + " m" : "none"; }
 
 // The exact planar optimum beside a planned hypothesis's C*(s→g), and how far
 // the planner's estimate is from it.
@@ -210,13 +210,13 @@ std::string ExactBeside(const Hypothesis& h) {
   if (!WasPlanned(h)) return "";
   const double exact = h.exact_cost_from_start, planned = h.cost_from_start;
   if (!std::isfinite(exact)) return " (exact planar optimum: none, the query is not planar or has no exact planar path)";
-  std::string text = " (exact planar optimum " + Fixed(exact) + " m";
+  std::string text = " (exact planar optimum " + ReasonFixed(exact) + " m";
   if (std::isfinite(planned)) {
     if (exact > 0.0) {
       const double percent = 100.0 * (planned - exact) / exact;  // below only by corner cutting (planning.h)
-      text += ", planner " + std::string(percent <= -0.05 ? "−" : "+") + Fixed(std::abs(percent), 1) + " %";
+      text += ", planner " + std::string(percent <= -0.05 ? "−" : "+") + ReasonFixed(std::abs(percent), 1) + " %";
     } else {
-      text += ", planner +" + Fixed(planned) + " m";
+      text += ", planner +" + ReasonFixed(planned) + " m";
     }
   }
   return text + ")";
@@ -230,7 +230,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
   const std::string object = domain.ObjectName(s.obj_id);
   const double fps = demo.info.fps > 0 ? demo.info.fps : 30.0;
   out << "Demo " << demo.info.id << ", segment " << d.segment_index << ": " << object << " moved over frames "
-      << s.start_frame << "–" << s.end_frame << " (" << Fixed((s.end_frame - s.start_frame + 1) / fps, 1) << " s, "
+      << s.start_frame << "–" << s.end_frame << " (" << ReasonFixed((s.end_frame - s.start_frame + 1) / fps, 1) << " s, "
       << (s.origin == SegmentOrigin::kEdited ? "edited by hand" : "found automatically") << ").\n";
   out << "Task predicates achieved: " << List(d.task_predicates) << ".\n";
   if (d.blocked.empty()) {
@@ -245,7 +245,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     }
   }
   out << "Observed path length C(ξ) = "
-      << (std::isfinite(d.observed_cost) ? Fixed(d.observed_cost) + " m" : std::string("not known (no observed path)"))
+      << (std::isfinite(d.observed_cost) ? ReasonFixed(d.observed_cost) + " m" : std::string("not known (no observed path)"))
       << ".\n";
   double best = -std::numeric_limits<double>::infinity();
   std::vector<double> scores;
@@ -257,11 +257,11 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
     const auto& h = d.hypotheses[i];
     out << "Hypothesis " << (h.kind == HypothesisKind::kTask ? "task " + h.atom : std::string("motion (clear the way)"))
         << ": C*(s→g) = " << Metres(h.cost_from_start) << ExactBeside(h) << ", C*(q→g) = "
-        << Metres(h.cost_from_end) << ", log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << Fixed(h.log_likelihood)
-        << ", log P(g) = " << Fixed(h.log_prior);
+        << Metres(h.cost_from_end) << ", log P(ξ|g) = β·(C*(s→g) − C(ξ) − C*(q→g)) = " << ReasonFixed(h.log_likelihood)
+        << ", log P(g) = " << ReasonFixed(h.log_prior);
     // A posterior from a failed query's estimate would read as certainty.
     if (std::isfinite(scores[i]) && normalizer > 0 && !d.unreliable)
-      out << ", posterior " << Fixed(std::exp(scores[i] - best) / normalizer);
+      out << ", posterior " << ReasonFixed(std::exp(scores[i] - best) / normalizer);
     out << " [" << h.planner_status << "]";
     if (h.failed_queries > 0)
       out << " — the planner did not solve " << (h.failed_queries == 1 ? "one of its queries" : "its two queries")
@@ -279,7 +279,7 @@ void ExplainInWords(std::ostream& out, const DemoRecord& demo, const std::vector
   if (d.unreliable)
     out << " (no margin: it rests on a failed planner query).\n";
   else
-    out << " (margin " << Fixed(d.margin) << ").\n";
+    out << " (margin " << ReasonFixed(d.margin) << ").\n";
   if (!d.reason.empty()) out << "Why: " << d.reason << "\n";
   if (d.recognition) out << RecognitionInWords(d) << "\n";
   if (d.unreliable)

@@ -493,7 +493,7 @@ EditOutcome ApplyPoseChange(Database& db, const DemoContext& c, int obj_id, cons
   return outcome;
 }
 
-std::string Metres(const Eigen::Vector3d& p) {
+std::string PointMetres(const Eigen::Vector3d& p) {
   return "(" + FormatFixed(p.x(), 3) + ", " + FormatFixed(p.y(), 3) + ", " + FormatFixed(p.z(), 3) + ") m";
 }
 
@@ -762,7 +762,7 @@ EditOutcome SetPose(Database& db, const std::string& demo, const std::string& ob
       if (at.pose)
         was = "was " + std::string(at.pose->status == static_cast<int>(PoseStatus::kInterpolated) ? "interpolated"
                                                                                                      : "observed") +
-              (at.pose->corrected ? ", by hand," : "") + " at " + Metres({at.pose->x, at.pose->y, at.pose->z});
+              (at.pose->corrected ? ", by hand," : "") + " at " + PointMetres({at.pose->x, at.pose->y, at.pose->z});
       const PoseRow row = RowOfSample(sample);
       if (at.pose && *at.pose == row)
         throw CommandError(command + ": " + DescribePoses(c, object) + " already has this pose at frame " +
@@ -771,7 +771,7 @@ EditOutcome SetPose(Database& db, const std::string& demo, const std::string& ob
       Eigen::Vector3d rpy = RpyDegreesFromRotation(sample.X_WO.linear());
       for (int k = 0; k < 3; ++k)
         if (std::abs(rpy[k]) < 0.05) rpy[k] = 0.0;  // no "-0.0"
-      return DescribePoses(c, object) + " frame " + std::to_string(frame) + ": pose set to " + Metres(xyz) +
+      return DescribePoses(c, object) + " frame " + std::to_string(frame) + ": pose set to " + PointMetres(xyz) +
              ", rpy (" + FormatFixed(rpy.x(), 1) + ", " + FormatFixed(rpy.y(), 1) + ", " + FormatFixed(rpy.z(), 1) +
              ")° (" + was + ")";
     });

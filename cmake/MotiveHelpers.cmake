@@ -9,11 +9,14 @@ function(motive_set_warnings target)
   endif()
 endfunction()
 
-# motive_add_library(NAME SOURCES a.cc b.cc LINK dep1 dep2 [PRIVATE_LINK ...])
+# motive_add_library(NAME [UNITY] SOURCES a.cc b.cc LINK dep1 dep2 [PRIVATE_LINK ...])
 # Creates the static library motive_NAME; headers are included as
-# "NAME/header.h" from the project root.
+# "NAME/header.h" from the project root. UNITY: with MOTIVE_UNITY, its
+# sources compile eight to a translation unit (the file-local names of the
+# module's sources are then kept distinct; a source that cannot share a
+# translation unit sets SKIP_UNITY_BUILD_INCLUSION).
 function(motive_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PRIVATE_LINK" ${ARGN})
+  cmake_parse_arguments(ARG "UNITY" "" "SOURCES;LINK;PRIVATE_LINK" ${ARGN})
   if(NOT ARG_SOURCES)
     # A module whose sources are still to come: header-only until then.
     add_library(motive_${name} INTERFACE)
@@ -25,6 +28,9 @@ function(motive_add_library name)
   target_include_directories(motive_${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
   target_link_libraries(motive_${name} PUBLIC ${ARG_LINK} PRIVATE ${ARG_PRIVATE_LINK})
   motive_set_warnings(motive_${name})
+  if(ARG_UNITY AND MOTIVE_UNITY)
+    set_target_properties(motive_${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
 endfunction()
 
 # motive_add_test(MODULE NAME SOURCES a_test.cc LINK deps)
@@ -47,7 +53,7 @@ const char* MotiveTestExe() { return "@PROJECT_BINARY_DIR@/app/motive"; }
   target_link_libraries(${target} PRIVATE ${ARG_LINK} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_options(${target} PRIVATE "SHELL:-include ${PROJECT_SOURCE_DIR}/tests/common/test_paths.h")
   motive_set_warnings(${target})
-  if(MOTIVE_UNITY_TESTS)
+  if(MOTIVE_UNITY)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   endif()
   gtest_discover_tests(${target} TEST_PREFIX "${module}/" DISCOVERY_TIMEOUT 60

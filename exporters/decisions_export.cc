@@ -20,7 +20,7 @@ std::string ObjectName(const Domain& domain, int obj_id) {
   return object ? object->name : std::to_string(obj_id);
 }
 
-std::string CsvField(const std::string& text) {
+std::string DecisionCsvField(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";
   for (char c : text) {
@@ -135,9 +135,9 @@ std::string DecisionsCsv(const json& decisions) {
   for (const auto& demo : decisions["demos"]) {
     const json& run = RunOfDemo(decisions, demo);
     const std::string prefix = std::to_string(run["id"].get<int64_t>()) + "," +
-                               CsvField(run["method"].get<std::string>()) + "," +
-                               CsvField(demo["demo"].get<std::string>()) + "," +
-                               CsvField(demo["task"].get<std::string>()) + "," + CsvField(Join(demo["goal"], ";"));
+                               DecisionCsvField(run["method"].get<std::string>()) + "," +
+                               DecisionCsvField(demo["demo"].get<std::string>()) + "," +
+                               DecisionCsvField(demo["task"].get<std::string>()) + "," + DecisionCsvField(Join(demo["goal"], ";"));
     if (demo["segments"].empty()) {
       csv << prefix << std::string(kSegmentColumns.size() - 5, ',') << no_hypothesis
           << std::string(kLaterSegmentColumns.size(), ',') << "\n";
@@ -146,11 +146,11 @@ std::string DecisionsCsv(const json& decisions) {
     for (const auto& s : demo["segments"]) {
       std::ostringstream segment;
       segment << prefix << "," << s["index"].get<int>() << "," << s["start_frame"].get<int>() << ","
-              << s["end_frame"].get<int>() << "," << CsvField(s["object"].get<std::string>()) << ","
-              << CsvField(s.value("origin", "")) << "," << CsvField(Join(s["task_predicates"], ";")) << ","
-              << CsvField(Join(s["blocked"], ";")) << "," << CsvField(Join(s["unblocks"], ";")) << ","
+              << s["end_frame"].get<int>() << "," << DecisionCsvField(s["object"].get<std::string>()) << ","
+              << DecisionCsvField(s.value("origin", "")) << "," << DecisionCsvField(Join(s["task_predicates"], ";")) << ","
+              << DecisionCsvField(Join(s["blocked"], ";")) << "," << DecisionCsvField(Join(s["unblocks"], ";")) << ","
               << CsvNumber(s["observed_cost"]) << "," << s["decision"].get<std::string>() << ","
-              << CsvField(Join(s["intended"], ";")) << "," << CsvNumber(s["margin"]) << "," << flag(s, "uncertain")
+              << DecisionCsvField(Join(s["intended"], ";")) << "," << CsvNumber(s["margin"]) << "," << flag(s, "uncertain")
               << "," << flag(s, "unreliable");
       const json recognition = s.value("recognition", json(nullptr));
       const json none(nullptr);
@@ -164,10 +164,10 @@ std::string DecisionsCsv(const json& decisions) {
       int k = 0;
       for (const auto& h : s["hypotheses"]) {
         csv << segment.str() << "," << k++ << "," << h["kind"].get<std::string>() << ","
-            << CsvField(h["atom"].is_string() ? h["atom"].get<std::string>() : std::string()) << ","
+            << DecisionCsvField(h["atom"].is_string() ? h["atom"].get<std::string>() : std::string()) << ","
             << CsvNumber(h["cost_from_start"]) << "," << CsvNumber(h.value("exact_cost_from_start", json(nullptr)))
             << "," << CsvNumber(h["cost_from_end"]) << "," << CsvNumber(h["log_likelihood"]) << ","
-            << CsvNumber(h.value("log_prior", json(nullptr))) << "," << CsvField(h.value("planner_status", ""))
+            << CsvNumber(h.value("log_prior", json(nullptr))) << "," << DecisionCsvField(h.value("planner_status", ""))
             << "," << h.value("planner_failed_queries", 0) << later << "\n";
       }
     }
@@ -180,10 +180,10 @@ std::string GoalsCsv(const json& decisions) {
   csv << "run,method,demo,task,goal,true_goal\n";
   for (const auto& demo : decisions["demos"]) {
     const json& run = RunOfDemo(decisions, demo);
-    csv << run["id"].get<int64_t>() << "," << CsvField(run["method"].get<std::string>()) << ","
-        << CsvField(demo["demo"].get<std::string>()) << "," << CsvField(demo["task"].get<std::string>()) << ","
-        << CsvField(Join(demo["goal"], ";")) << ","
-        << CsvField(demo.contains("true_goal") ? Join(demo["true_goal"], ";") : std::string()) << "\n";
+    csv << run["id"].get<int64_t>() << "," << DecisionCsvField(run["method"].get<std::string>()) << ","
+        << DecisionCsvField(demo["demo"].get<std::string>()) << "," << DecisionCsvField(demo["task"].get<std::string>()) << ","
+        << DecisionCsvField(Join(demo["goal"], ";")) << ","
+        << DecisionCsvField(demo.contains("true_goal") ? Join(demo["true_goal"], ";") : std::string()) << "\n";
   }
   return csv.str();
 }

@@ -130,7 +130,7 @@ json EvalJson(const EvaluationResult& r) {
     }
     prefix["methods"][m.method] = std::move(per_fraction);
     if (m.decides_on_prefixes) {
-      const std::optional<double> median = Median(m.recognized_fractions);
+      const std::optional<double> median = MedianOf(m.recognized_fractions);
       prefix[m.method + "_median_recognized_fraction"] = median ? json(*median) : json(nullptr);
       prefix["recognized_segments"] = m.recognized_fractions.size();
       prefix["unrecognized_segments"] = m.unrecognized_segments;
@@ -212,7 +212,7 @@ std::string EvalPrefixNote(const EvaluationResult& r) {
   std::ostringstream out;
   for (const MethodEvaluation& m : r.methods) {
     if (!m.decides_on_prefixes) continue;
-    const std::optional<double> median = Median(m.recognized_fractions);
+    const std::optional<double> median = MedianOf(m.recognized_fractions);
     const size_t n = m.recognized_fractions.size();
     if (median) {
       out << MethodDisplayName(m.method) << ": median recognized_fraction " << Fixed(*median) << " over " << n

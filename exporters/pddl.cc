@@ -17,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void Fail(const std::string& file, const std::string& what) {
+[[noreturn]] void PddlFail(const std::string& file, const std::string& what) {
   throw std::invalid_argument(file + ": " + what);
 }
 
@@ -52,12 +52,12 @@ std::string RegionOfPoint(const Domain& kitchen, const Eigen::Vector2d& xy, cons
   for (const auto& region : kitchen.regions)
     if (PointInPolygon(region.polygon, xy)) containing.push_back(region.name);
   if (containing.size() > 1)
-    Fail(file, context + ": (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) + ") lies in regions " +
+    PddlFail(file, context + ": (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) + ") lies in regions " +
                    containing[0] + " and " + containing[1] + "; name the region instead (\"region\": ...)");
   if (containing.size() == 1) return containing[0];
   const bool on_table = (xy.array() >= kitchen.table_min.array()).all() && (xy.array() <= kitchen.table_max.array()).all();
   if (!on_table)
-    Fail(file, context + ": (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) + ") is off the table");
+    PddlFail(file, context + ": (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) + ") is off the table");
   return std::string(kOffRegions);
 }
 
@@ -84,21 +84,21 @@ KitchenState ParseStateJson(const std::string& text, const std::string& file, co
   try {
     root = json::parse(text);
   } catch (const json::exception& e) {
-    Fail(file, std::string("JSON does not parse: ") + e.what());
+    PddlFail(file, std::string("JSON does not parse: ") + e.what());
   }
-  if (!root.is_object()) Fail(file, "expected a JSON object at the top level");
+  if (!root.is_object()) PddlFail(file, "expected a JSON object at the top level");
   for (const auto& [key, value] : root.items())
     if (key != "format" && key != "objects" && key != "atoms" && key != "default_region")
-      Fail(file, "unknown key \"" + key + "\" (expected format, objects, atoms, default_region)");
+      PddlFail(file, "unknown key \"" + key + "\" (expected format, objects, atoms, default_region)");
   if (!root.contains("format") || root["format"] != "motive.state/1")
-    Fail(file, "\"format\" must be \"motive.state/1\"");
+    PddlFail(file, "\"format\" must be \"motive.state/1\"");
 
   std::string default_region;
   if (root.contains("default_region")) {
-    if (!root["default_region"].is_string()) Fail(file, "default_region must be a region name");
+    if (!root["default_region"].is_string()) PddlFail(file, "default_region must be a region name");
     default_region = root["default_region"].get<std::string>();
     if (default_region != kOffRegions && kitchen.FindRegion(default_region) == nullptr)
-      Fail(file, "default_region: unknown region \"" + default_region + "\"");
+      PddlFail(file, "default_region: unknown region \"" + default_region + "\"");
   } else {
     default_region = DefaultRegion(kitchen);
   }
@@ -107,44 +107,44 @@ KitchenState ParseStateJson(const std::string& text, const std::string& file, co
 
   if (root.contains("objects")) {
     const json& objects = root["objects"];
-    if (!objects.is_object()) Fail(file, "objects must be an object of name → placement");
+    if (!objects.is_object()) PddlFail(file, "objects must be an object of name → placement");
     for (const auto& [name, placement] : objects.items()) {
       const std::string context = "objects." + name;
       if (kitchen.FindObject(name) == nullptr)
-        Fail(file, context + ": unknown object (not in the kitchen's domain.json)");
+        PddlFail(file, context + ": unknown object (not in the kitchen's domain.json)");
       if (!placement.is_object() || placement.size() != 1 || !(placement.contains("region") || placement.contains("xy")))
-        Fail(file, context + ": expected {\"region\": NAME} or {\"xy\": [x, y]}");
+        PddlFail(file, context + ": expected {\"region\": NAME} or {\"xy\": [x, y]}");
       if (placement.contains("region")) {
-        if (!placement["region"].is_string()) Fail(file, context + ".region must be a region name");
+        if (!placement["region"].is_string()) PddlFail(file, context + ".region must be a region name");
         const std::string region = placement["region"].get<std::string>();
         if (region != kOffRegions && kitchen.FindRegion(region) == nullptr)
-          Fail(file, context + ".region: unknown region \"" + region + "\"");
+          PddlFail(file, context + ".region: unknown region \"" + region + "\"");
         state.region_of_object[name] = region;
       } else {
         const json& xy = placement["xy"];
         if (!xy.is_array() || xy.size() != 2 || !xy[0].is_number() || !xy[1].is_number())
-          Fail(file, context + ".xy must be [x, y] in metres (table frame)");
+          PddlFail(file, context + ".xy must be [x, y] in metres (table frame)");
         const Eigen::Vector2d point(xy[0].get<double>(), xy[1].get<double>());
-        if (!point.allFinite()) Fail(file, context + ".xy is not finite");
+        if (!point.allFinite()) PddlFail(file, context + ".xy is not finite");
         state.region_of_object[name] = RegionOfPoint(kitchen, point, file, context + ".xy");
       }
     }
   }
   if (root.contains("atoms")) {
     const json& atoms = root["atoms"];
-    if (!atoms.is_array()) Fail(file, "atoms must be an array of atoms such as \"in(tomato_soup_can,bowl)\"");
+    if (!atoms.is_array()) PddlFail(file, "atoms must be an array of atoms such as \"in(tomato_soup_can,bowl)\"");
     for (size_t i = 0; i < atoms.size(); ++i) {
       const std::string context = "atoms[" + std::to_string(i) + "]";
-      if (!atoms[i].is_string()) Fail(file, context + " must be a string");
+      if (!atoms[i].is_string()) PddlFail(file, context + " must be a string");
       const std::string atom = atoms[i].get<std::string>();
       try {
         ValidateAtom(kitchen, atom);
       } catch (const std::invalid_argument& e) {
-        Fail(file, context + ": " + e.what());
+        PddlFail(file, context + ": " + e.what());
       }
       const std::string predicate = ParseAtom(atom).name;
       if (predicate != kInPredicate && predicate != kCookedPredicate)
-        Fail(file, context + ": " + atom + " is not in(X,C) or cooked(X); region atoms follow from the placements");
+        PddlFail(file, context + ": " + atom + " is not in(X,C) or cooked(X); region atoms follow from the placements");
       state.latched_atoms.push_back(atom);
     }
     state.latched_atoms = SortedUnique(std::move(state.latched_atoms));

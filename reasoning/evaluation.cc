@@ -150,7 +150,7 @@ EvaluationResult Evaluate(const std::vector<const DemoCase*>& demos, const Evalu
   return result;
 }
 
-std::optional<double> Median(const std::vector<double>& values) {
+std::optional<double> MedianOf(const std::vector<double>& values) {
   if (values.empty()) return std::nullopt;
   const size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);

@@ -97,7 +97,7 @@ EvaluationResult Evaluate(const std::vector<const DemoCase*>& demos, const Evalu
 
 /// The median of sorted `values` (the mean of the middle two for an even
 /// count); nullopt for none.
-std::optional<double> Median(const std::vector<double>& values);
+std::optional<double> MedianOf(const std::vector<double>& values);
 
 /// What a watcher knows of `tracks` had each segment's motion been seen only
 /// up to `fraction` (in [0, 1]) of its frames: for every segment [s, e], with

@@ -22,7 +22,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kInfinite = std::numeric_limits<double>::infinity();
 
 std::string RegionAt(const Domain& domain, const Eigen::Vector3d& position) {
   for (const Region& region : domain.regions)
@@ -30,7 +30,7 @@ std::string RegionAt(const Domain& domain, const Eigen::Vector3d& position) {
   return "";
 }
 
-std::string Number(double value) {
+std::string MarginText(double value) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3) << value;
   return out.str();
@@ -180,7 +180,7 @@ SegmentDecision RedecideByEq2(const SegmentDecision& planned, const ReasoningPar
     return d;
   }
   const double motion_score = motion->log_likelihood + motion->log_prior;
-  double best_task_score = -kInfinity;
+  double best_task_score = -kInfinite;
   const Hypothesis* best = region.front();
   for (const Hypothesis* h : region) {
     if (h->log_likelihood + h->log_prior > best_task_score) {
@@ -202,13 +202,13 @@ SegmentDecision RedecideByEq2(const SegmentDecision& planned, const ReasoningPar
   const bool task_wins = best_task_score >= motion_score;
   d.decision = task_wins ? "task" : "motion";
   d.margin = task_wins ? best_task_score - motion_score : motion_score - best_task_score;
-  d.reason = std::string("With β = ") + Number(params.beta) + " and prior log-odds " +
-             Number(params.task_log_odds) + ", the path of " + Number(d.observed_cost) +
+  d.reason = std::string("With β = ") + MarginText(params.beta) + " and prior log-odds " +
+             MarginText(params.task_log_odds) + ", the path of " + MarginText(d.observed_cost) +
              " m is better explained by " +
-             (task_wins ? best->atom + " (log P = " + Number(best->log_likelihood) +
-                              ") than by clearing the way (log P = " + Number(motion->log_likelihood) + ")."
-                        : "clearing the way (log P = " + Number(motion->log_likelihood) + ") than by " +
-                              best->atom + " (log P = " + Number(best->log_likelihood) + ").");
+             (task_wins ? best->atom + " (log P = " + MarginText(best->log_likelihood) +
+                              ") than by clearing the way (log P = " + MarginText(motion->log_likelihood) + ")."
+                        : "clearing the way (log P = " + MarginText(motion->log_likelihood) + ") than by " +
+                              best->atom + " (log P = " + MarginText(best->log_likelihood) + ").");
   return d;
 }
 
@@ -232,7 +232,7 @@ const std::vector<double>& OursTaskLogOddsGrid() {
 }
 
 const std::vector<double>& NoMotionThresholdGrid() {
-  static const std::vector<double> grid = {-1.0, -kInfinity, -8.0, -4.0, -2.0, -0.5, -0.25, -0.1, 0.0};
+  static const std::vector<double> grid = {-1.0, -kInfinite, -8.0, -4.0, -2.0, -0.5, -0.25, -0.1, 0.0};
   return grid;
 }
 
@@ -284,7 +284,7 @@ SegmentDecision PlainDecision(const DemoCase& demo, int index, std::vector<std::
   d.unblocks = demo.blocking[i].unblocks;
   d.intended = SortedUnique(std::move(intended));
   d.decision = d.intended.empty() ? "none" : "task";
-  d.margin = kInfinity;
+  d.margin = kInfinite;
   d.reason = reason;
   return d;
 }
@@ -369,7 +369,7 @@ class DgmMethod : public GoalMethod {
         const std::string key = DgmStateKey(demo, i, atom);
         const double p = Probability(key);
         if (p > 0.5) intended.push_back(atom);
-        reason += (reason.empty() ? "" : " ") + std::string("P(") + atom + " in goal | " + key + ") = " + Number(p) + ".";
+        reason += (reason.empty() ? "" : " ") + std::string("P(") + atom + " in goal | " + key + ") = " + MarginText(p) + ".";
       }
       decisions.push_back(PlainDecision(demo, i, intended, reason));
     }
@@ -433,7 +433,7 @@ class OursNoMotionMethod : public PlannedMethod {
     const json j = json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.contains("threshold"))
       throw std::invalid_argument("ours-no-motion: stored parameters have no threshold");
-    threshold_ = j["threshold"].is_string() ? -kInfinity : j["threshold"].get<double>();
+    threshold_ = j["threshold"].is_string() ? -kInfinite : j["threshold"].get<double>();
   }
 
   MethodOutput Run(const DemoCase& demo) const override {
@@ -468,8 +468,8 @@ class OursNoMotionMethod : public PlannedMethod {
           reason += (reason.empty() ? "" : " ") +
                     (failed ? "Unreliable: the planner did not solve a query of " + atom + " (" + h.planner_status +
                                   "), so it stands."
-                            : std::string("log P(ξ|") + atom + ") = " + Number(h.log_likelihood) +
-                                  (keep ? " ≥ " : " < ") + "threshold " + Number(threshold_) + ".");
+                            : std::string("log P(ξ|") + atom + ") = " + MarginText(h.log_likelihood) +
+                                  (keep ? " ≥ " : " < ") + "threshold " + MarginText(threshold_) + ".");
           d.hypotheses.push_back(std::move(h));
         }
       }

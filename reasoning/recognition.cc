@@ -18,7 +18,7 @@ namespace motive {
 
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kInfiniteCost = std::numeric_limits<double>::infinity();
 
 // The posteriors of one frame from each curve's log-likelihood and prior:
 // normalized with log-sum-exp; a hypothesis with log P = −∞ gets 0. Without
@@ -31,7 +31,7 @@ std::vector<double> Posteriors(const std::vector<double>& log_likelihood, const 
     any_finite = any_finite || std::isfinite(score[i]);
   }
   if (!any_finite) score = log_prior;
-  double top = -kInfinity;
+  double top = -kInfiniteCost;
   for (double s : score) top = std::max(top, s);
   std::vector<double> posterior(score.size(), 0.0);
   if (!std::isfinite(top)) return posterior;
@@ -80,7 +80,7 @@ class ExactPlanarCostToGo::Field {
     for (const Polygon2& obstacle : scene_.obstacles)
       for (const auto& v : obstacle)
         if (InBounds(v) && Free(v)) nodes_.push_back(v);
-    to_goal_.assign(nodes_.size(), kInfinity);
+    to_goal_.assign(nodes_.size(), kInfiniteCost);
     std::vector<bool> done(nodes_.size(), false);
     using Entry = std::pair<double, size_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> frontier;
@@ -124,7 +124,7 @@ class ExactPlanarCostToGo::Field {
 
   // The straight distance from u to the nearest goal point it sees.
   double Direct(const Eigen::Vector2d& u) const {
-    double best = kInfinity;
+    double best = kInfiniteCost;
     const auto consider = [&](const Eigen::Vector2d& c, bool checked) {
       const double d = (c - u).norm();
       if (d < best && (checked || (InGoal(c) && InBounds(c) && Free(c))) && Visible(u, c)) best = d;
@@ -388,7 +388,7 @@ SegmentDecision DecideAtFraction(const SegmentDecision& decision, double fractio
                   static_cast<int>(std::lround(f * (recognition.end_frame - recognition.start_frame)));
   const size_t k = recognition.FrameIndexAtOrBefore(cut);
   SegmentDecision d = decision;
-  double motion_score = -kInfinity, best_task_score = -kInfinity;
+  double motion_score = -kInfiniteCost, best_task_score = -kInfiniteCost;
   for (const RecognitionCurve& curve : recognition.curves) {
     const double score = curve.log_likelihood[k] + decision.hypotheses[static_cast<size_t>(curve.hypothesis)].log_prior;
     if (curve.kind == HypothesisKind::kMotion) motion_score = std::max(motion_score, score);

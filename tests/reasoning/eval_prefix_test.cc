@@ -233,10 +233,10 @@ TEST(EvalPrefixTest, EvaluateRefusesBadPrefixes) {
 }
 
 TEST(EvalPrefixTest, MedianOfSortedValues) {
-  EXPECT_FALSE(Median({}).has_value());
-  EXPECT_DOUBLE_EQ(*Median({0.3}), 0.3);
-  EXPECT_DOUBLE_EQ(*Median({0.1, 0.3}), 0.2);
-  EXPECT_DOUBLE_EQ(*Median({0.1, 0.2, 0.9}), 0.2);
+  EXPECT_FALSE(MedianOf({}).has_value());
+  EXPECT_DOUBLE_EQ(*MedianOf({0.3}), 0.3);
+  EXPECT_DOUBLE_EQ(*MedianOf({0.1, 0.3}), 0.2);
+  EXPECT_DOUBLE_EQ(*MedianOf({0.1, 0.2, 0.9}), 0.2);
 }
 
 }  // namespace
