@@ -5,6 +5,7 @@
 // and positions. Internal to PlanOptimalPath: namespace motive::planning.
 #pragma once
 
+#include "reasoning/grid_neighbors.h"
 #include "reasoning/planning_goal.h"
 #include "reasoning/planning_scene.h"
 
@@ -48,6 +49,14 @@ class SeededRRTstar : public og::RRTstar {
  public:
   SeededRRTstar(const ob::SpaceInformationPtr& si, uint64_t seed) : RRTstar(si) {
     rng_.setLocalSeed(OmplSeed(seed));
+  }
+
+  /// Before setup(): keeps the tree in a GridNeighbors over the space's
+  /// bounds instead of OMPL's default GNAT (same neighbours, faster).
+  void UseGridNeighbors(int dimension, const Eigen::Vector3d& low, const Eigen::Vector3d& high) {
+    nn_ = std::make_shared<GridNeighbors<Motion*>>(dimension, low, high, [](Motion* const& motion) {
+      return static_cast<const double*>(motion->state->as<ob::RealVectorStateSpace::StateType>()->values);
+    });
   }
 };
 

@@ -145,6 +145,7 @@ PlanResult Plan(const PlanningQuery& query, const PlannerOptions& options, const
   auto planner = std::make_shared<SeededRRTstar>(si, StreamSeed(options.seed, Stream::kPlanner));
   planner->setGoalBias(options.goal_bias);
   if (options.range > 0.0) planner->setRange(options.range);
+  planner->UseGridNeighbors(space.dimension, space.low, space.high);
   planner->setProblemDefinition(problem);
   planner->setup();
 

@@ -26,8 +26,8 @@ Scene::Scene(const PlanningQuery& query, const PlannerOptions& options, const st
     if (ignored[i] || placed.mesh->empty()) continue;
     Obstacle obstacle{MeshCollisionModel(*placed.mesh), placed.X_WO, {}, {}};
     obstacle.bounds = obstacle.model.WorldBounds(placed.X_WO);
-    obstacle.near_positions =
-        planar::MinkowskiSum(FootprintOfMesh(*placed.mesh, placed.X_WO), reflected_footprint);
+    obstacle.near_positions = planar::PreparedConvex(
+        planar::MinkowskiSum(FootprintOfMesh(*placed.mesh, placed.X_WO), reflected_footprint));
     obstacles_.push_back(std::move(obstacle));
   }
   if (query.goal.kind == GoalRegion::Kind::kClearOfHulls) {
@@ -35,6 +35,7 @@ Scene::Scene(const PlanningQuery& query, const PlannerOptions& options, const st
       if (hull.empty()) continue;
       hulls_.emplace_back(hull);
       hull_near_positions_.push_back(planar::MinkowskiSum(FootprintOfHull(hull), reflected_footprint));
+      hull_near_prepared_.emplace_back(hull_near_positions_.back());
     }
   }
 }
@@ -62,8 +63,7 @@ bool Scene::MotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) cons
     }
     double t_low = 0.0;
     double t_high = 0.0;
-    if (!planar::ClipSegmentToConvex(a.head<2>(), b.head<2>(), obstacle.near_positions, -kFootprintSlack,
-                                     &t_low, &t_high)) {
+    if (!obstacle.near_positions.ClipSegment(a.head<2>(), b.head<2>(), -kFootprintSlack, &t_low, &t_high)) {
       continue;
     }
     if (t_high >= 1.0 && !Exempt(b) && CollidesWith(obstacle, b, false)) return false;  // fails fastest
@@ -88,7 +88,7 @@ bool Scene::Satisfies(const Eigen::Vector3d& p) const {
   }
   const Eigen::Isometry3d X_WO = PoseAt(p);
   for (size_t i = 0; i < hulls_.size(); ++i) {
-    if (!planar::ConvexContainsStrictly(hull_near_positions_[i], p.head<2>(), -kFootprintSlack)) continue;
+    if (!hull_near_prepared_[i].ContainsStrictly(p.head<2>(), -kFootprintSlack)) continue;
     if (hulls_[i].Intersects(moved_, X_WO)) return false;
   }
   return true;
@@ -125,7 +125,7 @@ double Scene::GoalDistance(const Eigen::Vector3d& p) const {
 
 std::vector<Polygon2> Scene::ObstacleNearPositions() const {
   std::vector<Polygon2> polygons;
-  for (const Obstacle& obstacle : obstacles_) polygons.push_back(obstacle.near_positions);
+  for (const Obstacle& obstacle : obstacles_) polygons.push_back(obstacle.near_positions.polygon());
   return polygons;
 }
 
@@ -134,7 +134,7 @@ bool Scene::CollidesWith(const Obstacle& obstacle, const Eigen::Vector3d& p, boo
       p.z() + moved_box_max_.z() < obstacle.bounds.min().z()) {
     return false;
   }
-  if (!planar::ConvexContainsStrictly(obstacle.near_positions, p.head<2>(), -kFootprintSlack)) return false;
+  if (!obstacle.near_positions.ContainsStrictly(p.head<2>(), -kFootprintSlack)) return false;
   const Eigen::Isometry3d X_WO = PoseAt(p);
   return full ? moved_.Intersects(X_WO, obstacle.model, obstacle.X_WB)
               : moved_.SurfacesIntersect(X_WO, obstacle.model, obstacle.X_WB);

@@ -8,6 +8,7 @@
 #include "reasoning/collision.h"
 #include "reasoning/geometry_types.h"
 #include "reasoning/planning.h"
+#include "reasoning/polygon2.h"
 #include "reasoning/types.h"
 
 #include <algorithm>
@@ -78,7 +79,7 @@ class Scene {
     MeshCollisionModel model;
     Eigen::Isometry3d X_WB;
     Eigen::AlignedBox3d bounds;
-    Polygon2 near_positions;  ///< origin x-y where the footprints overlap (C-obstacle)
+    planar::PreparedConvex near_positions;  ///< origin x-y where the footprints overlap (C-obstacle)
   };
 
   bool CollidesWith(const Obstacle& obstacle, const Eigen::Vector3d& p, bool full) const;
@@ -94,6 +95,7 @@ class Scene {
   std::vector<Obstacle> obstacles_;
   std::vector<ConvexCollisionModel> hulls_;
   std::vector<Polygon2> hull_near_positions_;
+  std::vector<planar::PreparedConvex> hull_near_prepared_;  ///< the same, for the tests
 };
 
 /// The search space of positions of the object's origin.

@@ -125,6 +125,98 @@ bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, con
   return true;
 }
 
+namespace {
+
+// Beyond the rounding of the edge tests (coordinates of order one metre,
+// errors of order 1e-15 m) by nine orders of magnitude.
+constexpr double kClearSlack = 1e-6;
+
+}  // namespace
+
+PreparedConvex::PreparedConvex(Polygon2 convex) : polygon_(std::move(convex)) {
+  const size_t n = polygon_.size();
+  if (n < 3) return;
+  for (size_t i = 0; i < n; ++i) {
+    Edge edge;
+    edge.from = polygon_[i];
+    // As ConvexContainsStrictly and ClipSegmentToConvex compute them.
+    edge.along = polygon_[(i + 1) % n] - polygon_[i];
+    edge.length = edge.along.norm();
+    if (edge.length > 0.0) edge.inward = Eigen::Vector2d(-edge.along.y() / edge.length, edge.along.x() / edge.length);
+    edges_.push_back(edge);
+    box_min_ = i == 0 ? polygon_[i] : box_min_.cwiseMin(polygon_[i]);
+    box_max_ = i == 0 ? polygon_[i] : box_max_.cwiseMax(polygon_[i]);
+  }
+  if (!((box_max_ - box_min_).array() > 0.0).all() || !box_max_.allFinite() || !box_min_.allFinite()) return;
+  // Strictly convex and counter-clockwise: every turn from one (non-empty)
+  // edge to the next is to the left and less than a half turn, and the turns
+  // add up to one full turn.
+  std::vector<const Edge*> real;
+  for (const Edge& edge : edges_)
+    if (edge.length > 0.0) real.push_back(&edge);
+  if (real.size() < 3) return;
+  double turning = 0.0;
+  double sharpest_cos = 1.0;
+  for (size_t i = 0; i < real.size(); ++i) {
+    const Eigen::Vector2d& u = real[i]->inward;
+    const Eigen::Vector2d& v = real[(i + 1) % real.size()]->inward;
+    const double cross = u.x() * v.y() - u.y() * v.x();
+    const double dot = u.dot(v);
+    if (!(cross > 0.0) || !(dot > -1.0 + 1e-9)) return;
+    turning += std::atan2(cross, dot);
+    sharpest_cos = std::min(sharpest_cos, dot);
+  }
+  if (std::abs(turning - 2.0 * 3.14159265358979323846) > 1e-6) return;
+  // A corner between normals u and v moves by sqrt(2 / (1 + u·v)) per unit of growth.
+  miter_ = std::sqrt(2.0 / (1.0 + sharpest_cos));
+  box_test_ = true;
+}
+
+bool PreparedConvex::Clear(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) const {
+  if (!box_test_) return false;
+  const double grow = std::max(0.0, -margin) * miter_ + kClearSlack;
+  return lo.x() > box_max_.x() + grow || hi.x() < box_min_.x() - grow || lo.y() > box_max_.y() + grow ||
+         hi.y() < box_min_.y() - grow;
+}
+
+bool PreparedConvex::ContainsStrictly(const Eigen::Vector2d& p, double margin) const {
+  if (edges_.empty()) return false;
+  if (Clear(p, p, margin)) return false;
+  for (const Edge& edge : edges_) {
+    if (edge.length <= 0.0) continue;
+    if (Cross(edge.along, p - edge.from) / edge.length <= margin) return false;
+  }
+  return true;
+}
+
+bool PreparedConvex::ClipSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin, double* t_low,
+                                 double* t_high) const {
+  if (edges_.empty()) return false;
+  if (Clear(a.cwiseMin(b), a.cwiseMax(b), margin)) return false;
+  double low = 0.0;
+  double high = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (const Edge& edge : edges_) {
+    if (edge.length <= 0.0) continue;
+    const double at_a = edge.inward.dot(a - edge.from) - margin;
+    const double rate = edge.inward.dot(d);
+    if (std::abs(rate) < 1e-300) {
+      if (at_a < 0.0) return false;
+      continue;
+    }
+    const double t = -at_a / rate;
+    if (rate > 0.0) {
+      low = std::max(low, t);
+    } else {
+      high = std::min(high, t);
+    }
+    if (low > high) return false;
+  }
+  *t_low = low;
+  *t_high = high;
+  return true;
+}
+
 Polygon2 Negated(const Polygon2& polygon) {
   Polygon2 negated;
   negated.reserve(polygon.size());

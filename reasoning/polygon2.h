@@ -51,6 +51,53 @@ bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, do
 bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polygon2& convex,
                          double margin, double* t_low, double* t_high);
 
+/// A convex polygon prepared for many ConvexContainsStrictly and
+/// ClipSegmentToConvex tests (collision checks and visibility tests ask
+/// about the same C-obstacles thousands of times): its edges and inward
+/// normals computed once, exactly as those functions compute them, so the
+/// answers are theirs bit for bit; and its bounding box, by which a point or
+/// segment clear of it (by more than the margin's mitred growth and a
+/// micrometre) is answered without the edges. The box test is used only for
+/// a polygon found strictly convex and counter-clockwise (the only kind the
+/// functions define); any other is tested edge by edge, as they would.
+class PreparedConvex {
+ public:
+  PreparedConvex() = default;
+  explicit PreparedConvex(Polygon2 convex);
+
+  const Polygon2& polygon() const { return polygon_; }
+  /// Whether the bounding-box test is used (strictly convex, counter-clockwise).
+  bool box_test() const { return box_test_; }
+
+  /// ConvexContainsStrictly(polygon(), p, margin).
+  bool ContainsStrictly(const Eigen::Vector2d& p, double margin) const;
+
+  /// ClipSegmentToConvex(a, b, polygon(), margin, t_low, t_high).
+  bool ClipSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin, double* t_low,
+                   double* t_high) const;
+
+ private:
+  /// Whether the box [lo, hi] lies clear of the polygon shrunk by `margin`
+  /// (grown, if negative) by more than the slack: then no test can pass.
+  bool Clear(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double margin) const;
+
+  struct Edge {
+    Eigen::Vector2d from;
+    Eigen::Vector2d along;   ///< to the next vertex
+    double length = 0.0;     ///< 0: skipped, as the functions skip it
+    Eigen::Vector2d inward;  ///< unit normal into the polygon
+  };
+  Polygon2 polygon_;
+  std::vector<Edge> edges_;
+  Eigen::Vector2d box_min_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d box_max_ = Eigen::Vector2d::Zero();
+  /// How far the polygon grown by a unit margin (edge lines moved out by 1,
+  /// corners mitred) reaches beyond the polygon at most: 1/cos(half the
+  /// sharpest turn).
+  double miter_ = 1.0;
+  bool box_test_ = false;
+};
+
 /// The point reflection -P of a polygon (counter-clockwise stays counter-clockwise).
 Polygon2 Negated(const Polygon2& polygon);
 

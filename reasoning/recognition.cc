@@ -52,7 +52,7 @@ std::vector<double> Posteriors(const std::vector<double>& log_likelihood, const 
 // The scene's bounds must not depend on p: p inside them.
 class ExactPlanarCostToGo::Field {
  public:
-  explicit Field(PlanarScene scene) : scene_(std::move(scene)) {
+  explicit Field(PlanarScene scene) : scene_(std::move(scene)), obstacles_(PreparedObstacles(scene_)) {
     for (const Polygon2& polygon : scene_.goal_polygons)
       for (size_t i = 0; i < polygon.size(); ++i) goal_edges_.push_back({polygon[i], polygon[(i + 1) % polygon.size()]});
     std::vector<Edge> other_edges;
@@ -136,11 +136,12 @@ class ExactPlanarCostToGo::Field {
   }
 
   bool InBounds(const Eigen::Vector2d& p) const { return PlanarInBounds(scene_, p); }
-  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(scene_, p); }
+  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(obstacles_, p); }
   bool InGoal(const Eigen::Vector2d& p) const { return PlanarInGoal(scene_, p); }
-  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(scene_, a, b); }
+  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(obstacles_, a, b); }
 
   PlanarScene scene_;
+  std::vector<planar::PreparedConvex> obstacles_;  // scene_.obstacles, prepared
   std::vector<Edge> goal_edges_;
   std::vector<Eigen::Vector2d> fixed_goal_points_;  // candidates in the goal, in bounds and free
   std::vector<Eigen::Vector2d> nodes_;

@@ -35,9 +35,15 @@ bool CrossesInterior(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const P
   return planar::ClipSegmentToConvex(a, b, convex, kEpsilon, &t_low, &t_high) && t_high - t_low > 1e-12;
 }
 
+bool CrossesInterior(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const planar::PreparedConvex& convex) {
+  double t_low = 0.0;
+  double t_high = 0.0;
+  return convex.ClipSegment(a, b, kEpsilon, &t_low, &t_high) && t_high - t_low > 1e-12;
+}
+
 class Solver {
  public:
-  explicit Solver(const PlanarScene& scene) : scene_(scene) {}
+  explicit Solver(const PlanarScene& scene) : scene_(scene), obstacles_(PreparedObstacles(scene)) {}
 
   ExactPlanarPath Solve() {
     ExactPlanarPath result;
@@ -111,9 +117,9 @@ class Solver {
 
  private:
   bool InBounds(const Eigen::Vector2d& p) const { return PlanarInBounds(scene_, p); }
-  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(scene_, p); }
+  bool Free(const Eigen::Vector2d& p) const { return PlanarFree(obstacles_, p); }
   bool InGoal(const Eigen::Vector2d& p) const { return PlanarInGoal(scene_, p); }
-  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(scene_, a, b); }
+  bool Visible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return PlanarVisible(obstacles_, a, b); }
 
   // The goal region's boundary vertices that do not depend on where the
   // path comes from: the goal polygons' own vertices and the points where
@@ -152,6 +158,7 @@ class Solver {
   }
 
   const PlanarScene& scene_;
+  const std::vector<planar::PreparedConvex> obstacles_;
   std::vector<Segment2> goal_edges_;
 };
 
@@ -181,6 +188,23 @@ bool PlanarInGoal(const PlanarScene& scene, const Eigen::Vector2d& p) {
 
 bool PlanarVisible(const PlanarScene& scene, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   for (const Polygon2& obstacle : scene.obstacles)
+    if (CrossesInterior(a, b, obstacle)) return false;
+  return true;
+}
+
+std::vector<planar::PreparedConvex> PreparedObstacles(const PlanarScene& scene) {
+  return std::vector<planar::PreparedConvex>(scene.obstacles.begin(), scene.obstacles.end());
+}
+
+bool PlanarFree(const std::vector<planar::PreparedConvex>& obstacles, const Eigen::Vector2d& p) {
+  for (const planar::PreparedConvex& obstacle : obstacles)
+    if (obstacle.ContainsStrictly(p, kEpsilon)) return false;
+  return true;
+}
+
+bool PlanarVisible(const std::vector<planar::PreparedConvex>& obstacles, const Eigen::Vector2d& a,
+                   const Eigen::Vector2d& b) {
+  for (const planar::PreparedConvex& obstacle : obstacles)
     if (CrossesInterior(a, b, obstacle)) return false;
   return true;
 }

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "reasoning/planning.h"
+#include "reasoning/polygon2.h"
 
 #include <vector>
 
@@ -53,6 +54,14 @@ bool PlanarInBounds(const PlanarScene& scene, const Eigen::Vector2d& p);
 bool PlanarFree(const PlanarScene& scene, const Eigen::Vector2d& p);
 bool PlanarInGoal(const PlanarScene& scene, const Eigen::Vector2d& p);
 bool PlanarVisible(const PlanarScene& scene, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
+/// The scene's C-obstacles prepared for many tests, and PlanarFree and
+/// PlanarVisible against them: the same answers, faster
+/// (planar::PreparedConvex).
+std::vector<planar::PreparedConvex> PreparedObstacles(const PlanarScene& scene);
+bool PlanarFree(const std::vector<planar::PreparedConvex>& obstacles, const Eigen::Vector2d& p);
+bool PlanarVisible(const std::vector<planar::PreparedConvex>& obstacles, const Eigen::Vector2d& a,
+                   const Eigen::Vector2d& b);
 
 /// The exact shortest path from the scene's start to its goal region.
 ExactPlanarPath ExactShortestPath(const PlanarScene& scene);
