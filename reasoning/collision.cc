@@ -4,8 +4,10 @@
 
 #include <fcl/fcl.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 namespace motive {
@@ -60,6 +62,20 @@ struct MeshCollisionModel::Impl {
   TriangleMesh mesh;
   std::shared_ptr<Bvh> bvh;
   Eigen::AlignedBox3d local_bounds;
+  /// Each edge of the triangles once (vertex indices), made on first use.
+  std::once_flag edges_made;
+  std::vector<std::pair<int, int>> edges;
+
+  const std::vector<std::pair<int, int>>& Edges() {
+    std::call_once(edges_made, [this] {
+      for (const auto& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) edges.emplace_back(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+      }
+      std::sort(edges.begin(), edges.end());
+      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    });
+    return edges;
+  }
 };
 
 MeshCollisionModel::MeshCollisionModel(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
@@ -121,11 +137,48 @@ bool MeshCollisionModel::Intersects(const Eigen::Isometry3d& X_WA, const MeshCol
          ContainsPoint(X_WA, X_WB * other.impl_->mesh.vertices.front());
 }
 
+namespace {
+
+// Depth (metres) beyond which Intersects answers without FCL: a mesh whose
+// box lies this far outside one face plane of the hull cannot touch it, and
+// one with a vertex this far inside every face plane overlaps it. Some
+// hundred times FCL's own GJK tolerance (1e-6), far below any gap in a table
+// scene; nearer than this FCL decides, as before.
+constexpr double kDecisiveDepth = 1e-4;
+
+}  // namespace
+
 struct ConvexCollisionModel::Impl {
   ConvexHull3 hull;
   std::shared_ptr<fcl::Convexd> convex;
   Eigen::AlignedBox3d bounds;
+  /// The faces' planes, unit normal·x = offset, outward, made on the first
+  /// Intersects (many models are asked once or never); planes_ok when the
+  /// hull bounds a solid with every face turned away from its centre. (A
+  /// ConvexHull3 is convex by contract, as FCL's Convex assumes too.)
+  std::once_flag planes_made;
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  bool planes_ok = false;
+
+  void MakePlanes() {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& v : hull.vertices) centre += v;
+    centre /= static_cast<double>(hull.vertices.size());
+    planes_ok = true;
+    for (const auto& t : hull.triangles) {
+      const Eigen::Vector3d& a = hull.vertices[t[0]];
+      const Eigen::Vector3d normal = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a);
+      const double norm = normal.norm();
+      if (!(norm > 1e-12)) continue;  // a sliver: the other faces bound the solid
+      normals.push_back(normal / norm);
+      offsets.push_back(normals.back().dot(a));
+      if (!(normals.back().dot(centre) - offsets.back() < -kDecisiveDepth)) planes_ok = false;
+    }
+    if (normals.size() < 4) planes_ok = false;
+  }
 };
+
 
 ConvexCollisionModel::ConvexCollisionModel(const ConvexHull3& hull) : impl_(std::make_unique<Impl>()) {
   if (hull.empty() || hull.triangles.empty()) {
@@ -153,6 +206,59 @@ bool ConvexCollisionModel::ContainsPoint(const Eigen::Vector3d& p_W, double tole
 
 bool ConvexCollisionModel::Intersects(const MeshCollisionModel& mesh, const Eigen::Isometry3d& X_WO) const {
   if (!BoxesOverlap(impl_->bounds, mesh.WorldBounds(X_WO))) return false;
+  std::call_once(impl_->planes_made, [this] { impl_->MakePlanes(); });
+  if (impl_->planes_ok) {
+    // Clear answers without FCL (building its bounding volume of the hull at
+    // the mesh's pose is most of a call's cost). Apart: the mesh's box, at
+    // its pose, lies wholly beyond a face plane; then no triangle touches the
+    // solid, and FCL's answer would be the containment test below.
+    const Eigen::AlignedBox3d& local = mesh.LocalBounds();
+    const Eigen::Vector3d center = X_WO * local.center();
+    const Eigen::Vector3d half = 0.5 * local.sizes();
+    for (size_t f = 0; f < impl_->normals.size(); ++f) {
+      const Eigen::Vector3d& n = impl_->normals[f];
+      const double reach = (X_WO.linear().transpose() * n).cwiseAbs().dot(half);
+      if (n.dot(center) - reach - impl_->offsets[f] > kDecisiveDepth) {
+        return mesh.ContainsPoint(X_WO, impl_->hull.vertices.front());
+      }
+    }
+    // Overlapping: a vertex of the mesh lies deep inside the solid (so does
+    // a corner of its triangles, which FCL's triangle tests find), or an edge
+    // of the mesh runs deep through it (a tall object's side across a low
+    // hull).
+    const auto& vertices = mesh.mesh().vertices;
+    thread_local std::vector<Eigen::Vector3d> world_vertices;
+    world_vertices.resize(vertices.size());
+    for (size_t i = 0; i < vertices.size(); ++i) {
+      const Eigen::Vector3d p = X_WO * vertices[i];
+      world_vertices[i] = p;
+      bool inside = true;
+      for (size_t f = 0; f < impl_->normals.size() && inside; ++f) {
+        inside = impl_->normals[f].dot(p) - impl_->offsets[f] < -kDecisiveDepth;
+      }
+      if (inside) return true;
+    }
+    for (const auto& [i, j] : mesh.impl_->Edges()) {
+      const Eigen::Vector3d& p = world_vertices[i];
+      const Eigen::Vector3d d = world_vertices[j] - p;
+      double low = 0.0;
+      double high = 1.0;
+      for (size_t f = 0; f < impl_->normals.size() && low <= high; ++f) {
+        // Deep inside this face's plane: normal·(p + t d) − offset <= −depth.
+        const double at_p = impl_->normals[f].dot(p) - impl_->offsets[f] + kDecisiveDepth;
+        const double rate = impl_->normals[f].dot(d);
+        if (rate == 0.0) {
+          if (at_p > 0.0) high = -1.0;
+        } else if (rate > 0.0) {
+          high = std::min(high, -at_p / rate);
+        } else {
+          low = std::max(low, -at_p / rate);
+        }
+      }
+      // A point strictly within the interval, clear of the rounding at its ends.
+      if (high - low > 1e-9) return true;
+    }
+  }
   // FCL tests each triangle against the convex solid, so a mesh lying wholly
   // inside the hull is found too.
   fcl::CollisionRequestd request;
