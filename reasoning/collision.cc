@@ -278,14 +278,13 @@ namespace {
 template <class Model, class Geometry>
 class RecentModels {
  public:
-  const Model& Get(const Geometry& geometry) {
+  std::shared_ptr<const Model> Get(const Geometry& geometry) {
     for (const auto& entry : entries_)
-      if (entry && Same(Content(*entry), geometry)) return *entry;
-    auto& slot = entries_[next_];
+      if (entry && Same(Content(*entry), geometry)) return entry;
+    std::shared_ptr<const Model> model = std::make_shared<Model>(geometry);
+    entries_[next_] = model;
     next_ = (next_ + 1) % entries_.size();
-    slot.reset();
-    slot = std::make_unique<Model>(geometry);
-    return *slot;
+    return model;
   }
 
  private:
@@ -295,21 +294,28 @@ class RecentModels {
     return a.vertices.size() == b.vertices.size() && a.triangles.size() == b.triangles.size() &&
            a.vertices == b.vertices && a.triangles == b.triangles;
   }
-  std::array<std::unique_ptr<Model>, 16> entries_;
+  std::array<std::shared_ptr<const Model>, 64> entries_;
   size_t next_ = 0;
 };
 
 }  // namespace
 
+std::shared_ptr<const MeshCollisionModel> SharedMeshModel(const TriangleMesh& mesh) {
+  thread_local RecentModels<MeshCollisionModel, TriangleMesh> meshes;
+  return meshes.Get(mesh);
+}
+
+std::shared_ptr<const ConvexCollisionModel> SharedConvexModel(const ConvexHull3& hull) {
+  thread_local RecentModels<ConvexCollisionModel, ConvexHull3> hulls;
+  return hulls.Get(hull);
+}
+
 bool MeshIntersectsHull(const TriangleMesh& mesh, const Eigen::Isometry3d& X_WO, const ConvexHull3& hull) {
   // Callers ask about a few meshes and hulls at many poses (AssessUncertainty shifts the object in four
   // directions against every later swept hull, FindBlocking tries each later hull): building the BVH and
-  // FCL's convex (with its topology check) was a third of `reason`'s time. The models of the last 16 meshes
-  // and hulls are kept per thread.
-  thread_local RecentModels<MeshCollisionModel, TriangleMesh> meshes;
-  thread_local RecentModels<ConvexCollisionModel, ConvexHull3> hulls;
-  const MeshCollisionModel& mesh_model = meshes.Get(mesh);
-  return hulls.Get(hull).Intersects(mesh_model, X_WO);
+  // FCL's convex (with its topology check) was a third of `reason`'s time. The models are shared per thread.
+  const std::shared_ptr<const MeshCollisionModel> mesh_model = SharedMeshModel(mesh);
+  return SharedConvexModel(hull)->Intersects(*mesh_model, X_WO);
 }
 
 bool MeshesIntersect(const TriangleMesh& a, const Eigen::Isometry3d& X_WA, const TriangleMesh& b,

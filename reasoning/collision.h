@@ -82,4 +82,14 @@ class ConvexCollisionModel {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The collision model of `mesh` (of `hull`), shared with the earlier
+/// callers on this thread that asked for the same vertices and triangles:
+/// each thread keeps the last 64 meshes' and 64 hulls' models (planning
+/// queries, goal tests and blocking tests build models of the same few
+/// objects and swept hulls over and over). Found by content, so a model is
+/// always the one a fresh build would give; the caller's pointer keeps it
+/// alive after the thread has forgotten it. Throws as the constructors do.
+std::shared_ptr<const MeshCollisionModel> SharedMeshModel(const TriangleMesh& mesh);
+std::shared_ptr<const ConvexCollisionModel> SharedConvexModel(const ConvexHull3& hull);
+
 }  // namespace motive

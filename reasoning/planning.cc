@@ -221,9 +221,9 @@ bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO) {
   if (!query.moved_mesh || query.moved_mesh->empty()) {
     throw std::invalid_argument("GoalSatisfied: the moved object has no mesh");
   }
-  const MeshCollisionModel moved(*query.moved_mesh);
+  const std::shared_ptr<const MeshCollisionModel> moved = SharedMeshModel(*query.moved_mesh);
   for (const ConvexHull3& hull : query.goal.hulls) {
-    if (!hull.empty() && ConvexCollisionModel(hull).Intersects(moved, X_WO)) return false;
+    if (!hull.empty() && SharedConvexModel(hull)->Intersects(*moved, X_WO)) return false;
   }
   return true;
 }

@@ -12,20 +12,20 @@ namespace motive::planning {
 
 Scene::Scene(const PlanningQuery& query, const PlannerOptions& options, const std::vector<bool>& ignored)
     : query_(query),
-      moved_(*query.moved_mesh),
+      moved_(SharedMeshModel(*query.moved_mesh)),
       R_WO_(query.X_WO_start.linear()),
       start_(query.X_WO_start.translation()),
       resolution_(options.collision_resolution) {
   const Eigen::Isometry3d X_WO_at_origin = PoseAt(Eigen::Vector3d::Zero());
-  const Eigen::AlignedBox3d box = moved_.WorldBounds(X_WO_at_origin);
+  const Eigen::AlignedBox3d box = moved_->WorldBounds(X_WO_at_origin);
   moved_box_min_ = box.min();
   moved_box_max_ = box.max();
   const Polygon2 reflected_footprint = planar::Negated(FootprintOfMesh(*query.moved_mesh, X_WO_at_origin));
   for (size_t i = 0; i < query.obstacles.size(); ++i) {
     const PlacedMesh& placed = query.obstacles[i];
     if (ignored[i] || placed.mesh->empty()) continue;
-    Obstacle obstacle{MeshCollisionModel(*placed.mesh), placed.X_WO, {}, {}};
-    obstacle.bounds = obstacle.model.WorldBounds(placed.X_WO);
+    Obstacle obstacle{SharedMeshModel(*placed.mesh), placed.X_WO, {}, {}};
+    obstacle.bounds = obstacle.model->WorldBounds(placed.X_WO);
     obstacle.near_positions = planar::PreparedConvex(
         planar::MinkowskiSum(FootprintOfMesh(*placed.mesh, placed.X_WO), reflected_footprint));
     obstacles_.push_back(std::move(obstacle));
@@ -33,7 +33,7 @@ Scene::Scene(const PlanningQuery& query, const PlannerOptions& options, const st
   if (query.goal.kind == GoalRegion::Kind::kClearOfHulls) {
     for (const ConvexHull3& hull : query.goal.hulls) {
       if (hull.empty()) continue;
-      hulls_.emplace_back(hull);
+      hulls_.push_back(SharedConvexModel(hull));
       hull_near_positions_.push_back(planar::MinkowskiSum(FootprintOfHull(hull), reflected_footprint));
       hull_near_prepared_.emplace_back(hull_near_positions_.back());
     }
@@ -89,7 +89,7 @@ bool Scene::Satisfies(const Eigen::Vector3d& p) const {
   const Eigen::Isometry3d X_WO = PoseAt(p);
   for (size_t i = 0; i < hulls_.size(); ++i) {
     if (!hull_near_prepared_[i].ContainsStrictly(p.head<2>(), -kFootprintSlack)) continue;
-    if (hulls_[i].Intersects(moved_, X_WO)) return false;
+    if (hulls_[i]->Intersects(*moved_, X_WO)) return false;
   }
   return true;
 }
@@ -107,10 +107,10 @@ double Scene::GoalDistance(const Eigen::Vector3d& p) const {
   // overlaps, plus a millimetre so that the value stays positive.
   double depth = 0.0;
   const Eigen::Isometry3d X_WO = PoseAt(p);
-  for (const ConvexCollisionModel& hull : hulls_) {
-    if (!hull.Intersects(moved_, X_WO)) continue;
+  for (const auto& hull : hulls_) {
+    if (!hull->Intersects(*moved_, X_WO)) continue;
     double exit = kInfinity;
-    const ConvexHull3& h = hull.hull();
+    const ConvexHull3& h = hull->hull();
     for (const auto& t : h.triangles) {
       const Eigen::Vector3d& a = h.vertices[t[0]];
       Eigen::Vector3d normal = (h.vertices[t[1]] - a).cross(h.vertices[t[2]] - a);
@@ -136,8 +136,8 @@ bool Scene::CollidesWith(const Obstacle& obstacle, const Eigen::Vector3d& p, boo
   }
   if (!obstacle.near_positions.ContainsStrictly(p.head<2>(), -kFootprintSlack)) return false;
   const Eigen::Isometry3d X_WO = PoseAt(p);
-  return full ? moved_.Intersects(X_WO, obstacle.model, obstacle.X_WB)
-              : moved_.SurfacesIntersect(X_WO, obstacle.model, obstacle.X_WB);
+  return full ? moved_->Intersects(X_WO, *obstacle.model, obstacle.X_WB)
+              : moved_->SurfacesIntersect(X_WO, *obstacle.model, obstacle.X_WB);
 }
 
 Eigen::Vector3d Space::ToPosition(const ob::State* state) const {

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace ompl::base {
@@ -76,7 +77,7 @@ class Scene {
   static constexpr double kFootprintSlack = 1e-7;
 
   struct Obstacle {
-    MeshCollisionModel model;
+    std::shared_ptr<const MeshCollisionModel> model;
     Eigen::Isometry3d X_WB;
     Eigen::AlignedBox3d bounds;
     planar::PreparedConvex near_positions;  ///< origin x-y where the footprints overlap (C-obstacle)
@@ -85,7 +86,7 @@ class Scene {
   bool CollidesWith(const Obstacle& obstacle, const Eigen::Vector3d& p, bool full) const;
 
   const PlanningQuery& query_;
-  MeshCollisionModel moved_;
+  std::shared_ptr<const MeshCollisionModel> moved_;  ///< models from SharedMeshModel, SharedConvexModel
   Eigen::Matrix3d R_WO_;
   Eigen::Vector3d start_;
   Eigen::Vector3d moved_box_min_;  ///< of the moved object's world box, relative to its origin
@@ -93,7 +94,7 @@ class Scene {
   double resolution_;
   double start_exemption_radius_ = 0.0;
   std::vector<Obstacle> obstacles_;
-  std::vector<ConvexCollisionModel> hulls_;
+  std::vector<std::shared_ptr<const ConvexCollisionModel>> hulls_;
   std::vector<Polygon2> hull_near_positions_;
   std::vector<planar::PreparedConvex> hull_near_prepared_;  ///< the same, for the tests
 };

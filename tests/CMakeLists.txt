@@ -20,9 +20,10 @@ foreach(module reasoning rnn store render exporters samples app e2e reliability)
     # motive's own libav-based ones.
     target_link_libraries(test_${module}_all PRIVATE opencv_imgcodecs opencv_videoio)
     if(module STREQUAL "reasoning")
-      # grid_neighbors_test.cc checks the planner's neighbour structure against OMPL's GNAT.
+      # grid_neighbors_test.cc checks the planner's neighbour structure against OMPL's GNAT,
+      # collision_decisive_test.cc the collision shortcuts against FCL alone.
       target_include_directories(test_${module}_all SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-      target_link_libraries(test_${module}_all PRIVATE ${OMPL_LIBRARIES})
+      target_link_libraries(test_${module}_all PRIVATE ${OMPL_LIBRARIES} fcl)
     endif()
     if(module STREQUAL "app" OR module STREQUAL "e2e" OR module STREQUAL "reliability")
       add_dependencies(test_${module}_all motive)
