@@ -20,7 +20,7 @@ void SilenceOmplInformation() {
 bool RegionGoal::isSatisfied(const ob::State* state, double* distance) const {
   const Eigen::Vector3d p = space_.ToPosition(state);
   const bool satisfied = scene_.Satisfies(p);
-  if (distance) *distance = satisfied ? 0.0 : scene_.GoalDistance(p);
+  if (distance) *distance = satisfied ? 0.0 : scene_.OutsideGoalDistance(p);
   return satisfied;
 }
 

@@ -94,8 +94,7 @@ bool Scene::Satisfies(const Eigen::Vector3d& p) const {
   return true;
 }
 
-double Scene::GoalDistance(const Eigen::Vector3d& p) const {
-  if (Satisfies(p)) return 0.0;
+double Scene::OutsideGoalDistance(const Eigen::Vector3d& p) const {
   if (query_.goal.kind == GoalRegion::Kind::kInsidePolygons) {
     double distance = kInfinity;
     for (const Polygon2& polygon : query_.goal.polygons) {

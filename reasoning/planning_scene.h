@@ -55,7 +55,10 @@ class Scene {
   bool Satisfies(const Eigen::Vector3d& p) const;
 
   /// A distance-like measure of how far `p` is from the goal: 0 inside it.
-  double GoalDistance(const Eigen::Vector3d& p) const;
+  double GoalDistance(const Eigen::Vector3d& p) const { return Satisfies(p) ? 0.0 : OutsideGoalDistance(p); }
+
+  /// GoalDistance(p) for a `p` known not to satisfy the goal (Satisfies(p) false).
+  double OutsideGoalDistance(const Eigen::Vector3d& p) const;
 
   std::vector<Polygon2> ObstacleNearPositions() const;
   /// Per hull: the origin x-y where the object's footprint overlaps the hull's.

@@ -51,7 +51,7 @@ TEST(MeshIntersectsHull, AMeshOrHullChangedInPlaceIsAnsweredAfresh) {
   EXPECT_TRUE(MeshIntersectsHull(can, Translation(0.24, 0, 0), hull));
   can = MakeCylinderMesh(0.01, 0.12);  // thinner, further out: apart again
   EXPECT_FALSE(MeshIntersectsHull(can, Translation(0.32, 0, 0), hull));
-  for (int k = 0; k < 40; ++k) {  // more hulls than it keeps, each asked twice
+  for (int k = 0; k < 80; ++k) {  // more hulls than it keeps, each asked twice
     const double half = 0.105 + 0.01 * k;  // never touching the can (radius 0.01 at x = 0.3)
     const ConvexHull3 grown = ConvexHullOfPoints(MakeBoxMesh(2 * half, 0.2, 0.3).vertices);
     for (int twice = 0; twice < 2; ++twice) {
@@ -60,6 +60,36 @@ TEST(MeshIntersectsHull, AMeshOrHullChangedInPlaceIsAnsweredAfresh) {
                 half + 0.01 > 0.3) << k;
     }
   }
+}
+
+// The shared models: one per content; a mesh or hull changed in place gets a
+// model of its new content; a model outlives the thread's forgetting it.
+TEST(SharedMeshModel, SameContentSharesAModelChangedContentGetsAFreshOne) {
+  TriangleMesh box = MakeBoxMesh(0.1, 0.1, 0.1);
+  const TriangleMesh copy = box;
+  const std::shared_ptr<const MeshCollisionModel> first = SharedMeshModel(box);
+  EXPECT_EQ(SharedMeshModel(copy), first);
+  for (auto& v : box.vertices) v *= 2.0;  // 0.2 m now
+  const std::shared_ptr<const MeshCollisionModel> grown = SharedMeshModel(box);
+  EXPECT_NE(grown, first);
+  const MeshCollisionModel other(MakeBoxMesh(0.1, 0.1, 0.1));
+  const Eigen::Isometry3d X_WB = Translation(0.14, 0, 0);  // touches the 0.2 m box only
+  EXPECT_TRUE(grown->Intersects(Eigen::Isometry3d::Identity(), other, X_WB));
+  EXPECT_FALSE(first->Intersects(Eigen::Isometry3d::Identity(), other, X_WB));
+  for (int k = 0; k < 100; ++k) SharedMeshModel(MakeBoxMesh(0.01 * (k + 1), 0.1, 0.1));  // pushes both out
+  EXPECT_FALSE(first->Intersects(Eigen::Isometry3d::Identity(), other, X_WB));
+  EXPECT_EQ(first->mesh().vertices, copy.vertices);
+  EXPECT_NE(SharedMeshModel(copy), first);  // forgotten: built afresh
+  EXPECT_THROW(SharedMeshModel(TriangleMesh{}), std::invalid_argument);
+
+  ConvexHull3 hull = ConvexHullOfPoints(MakeBoxMesh(0.2, 0.2, 0.2).vertices);
+  const std::shared_ptr<const ConvexCollisionModel> hull_model = SharedConvexModel(hull);
+  EXPECT_EQ(SharedConvexModel(hull), hull_model);
+  const MeshCollisionModel can(MakeCylinderMesh(0.02, 0.1));
+  EXPECT_FALSE(hull_model->Intersects(can, Translation(0.15, 0, 0)));
+  for (auto& v : hull.vertices) v.x() *= 2.0;  // reaches x = 0.2 now
+  EXPECT_TRUE(SharedConvexModel(hull)->Intersects(can, Translation(0.15, 0, 0)));
+  EXPECT_THROW(SharedConvexModel(ConvexHull3{}), std::invalid_argument);
 }
 
 TEST(MeshCollisionModel, ContainsPointByParity) {
