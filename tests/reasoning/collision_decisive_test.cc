@@ -22,7 +22,7 @@ using testing::Translation;
 // between the mesh's OBBRSS tree and the convex, then the containment test.
 class FclOnly {
  public:
-  FclOnly(const TriangleMesh& mesh, const ConvexHull3& hull) : mesh_(mesh), hull_(hull) {
+  FclOnly(const TriangleMesh& mesh, const ConvexHull3& hull) : hull_(hull) {
     std::vector<fcl::Triangle> triangles;
     for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     bvh_ = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -45,7 +45,6 @@ class FclOnly {
   }
 
  private:
-  const TriangleMesh& mesh_;
   const ConvexHull3& hull_;
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_;
   std::shared_ptr<fcl::Convexd> convex_;
