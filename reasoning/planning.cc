@@ -145,6 +145,7 @@ PlanResult Plan(const PlanningQuery& query, const PlannerOptions& options, const
   auto planner = std::make_shared<SeededRRTstar>(si, StreamSeed(options.seed, Stream::kPlanner));
   planner->setGoalBias(options.goal_bias);
   if (options.range > 0.0) planner->setRange(options.range);
+  planner->UseGridNeighbors(space.dimension, space.low, space.high);
   planner->setProblemDefinition(problem);
   planner->setup();
 
@@ -220,9 +221,9 @@ bool GoalSatisfied(const PlanningQuery& query, const Eigen::Isometry3d& X_WO) {
   if (!query.moved_mesh || query.moved_mesh->empty()) {
     throw std::invalid_argument("GoalSatisfied: the moved object has no mesh");
   }
-  const MeshCollisionModel moved(*query.moved_mesh);
+  const std::shared_ptr<const MeshCollisionModel> moved = SharedMeshModel(*query.moved_mesh);
   for (const ConvexHull3& hull : query.goal.hulls) {
-    if (!hull.empty() && ConvexCollisionModel(hull).Intersects(moved, X_WO)) return false;
+    if (!hull.empty() && SharedConvexModel(hull)->Intersects(*moved, X_WO)) return false;
   }
   return true;
 }

@@ -8,10 +8,12 @@
 #include "reasoning/collision.h"
 #include "reasoning/geometry_types.h"
 #include "reasoning/planning.h"
+#include "reasoning/polygon2.h"
 #include "reasoning/types.h"
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace ompl::base {
@@ -53,7 +55,10 @@ class Scene {
   bool Satisfies(const Eigen::Vector3d& p) const;
 
   /// A distance-like measure of how far `p` is from the goal: 0 inside it.
-  double GoalDistance(const Eigen::Vector3d& p) const;
+  double GoalDistance(const Eigen::Vector3d& p) const { return Satisfies(p) ? 0.0 : OutsideGoalDistance(p); }
+
+  /// GoalDistance(p) for a `p` known not to satisfy the goal (Satisfies(p) false).
+  double OutsideGoalDistance(const Eigen::Vector3d& p) const;
 
   std::vector<Polygon2> ObstacleNearPositions() const;
   /// Per hull: the origin x-y where the object's footprint overlaps the hull's.
@@ -75,16 +80,16 @@ class Scene {
   static constexpr double kFootprintSlack = 1e-7;
 
   struct Obstacle {
-    MeshCollisionModel model;
+    std::shared_ptr<const MeshCollisionModel> model;
     Eigen::Isometry3d X_WB;
     Eigen::AlignedBox3d bounds;
-    Polygon2 near_positions;  ///< origin x-y where the footprints overlap (C-obstacle)
+    planar::PreparedConvex near_positions;  ///< origin x-y where the footprints overlap (C-obstacle)
   };
 
   bool CollidesWith(const Obstacle& obstacle, const Eigen::Vector3d& p, bool full) const;
 
   const PlanningQuery& query_;
-  MeshCollisionModel moved_;
+  std::shared_ptr<const MeshCollisionModel> moved_;  ///< models from SharedMeshModel, SharedConvexModel
   Eigen::Matrix3d R_WO_;
   Eigen::Vector3d start_;
   Eigen::Vector3d moved_box_min_;  ///< of the moved object's world box, relative to its origin
@@ -92,8 +97,9 @@ class Scene {
   double resolution_;
   double start_exemption_radius_ = 0.0;
   std::vector<Obstacle> obstacles_;
-  std::vector<ConvexCollisionModel> hulls_;
+  std::vector<std::shared_ptr<const ConvexCollisionModel>> hulls_;
   std::vector<Polygon2> hull_near_positions_;
+  std::vector<planar::PreparedConvex> hull_near_prepared_;  ///< the same, for the tests
 };
 
 /// The search space of positions of the object's origin.
