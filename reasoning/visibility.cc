@@ -10,7 +10,7 @@
 namespace motive {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kUnreachableCost = std::numeric_limits<double>::infinity();
 // Geometric slack, metres: far below any feature of a table scene, far above
 // rounding of coordinates of order one.
 constexpr double kEpsilon = 1e-9;
@@ -65,7 +65,7 @@ class Solver {
     const std::vector<Eigen::Vector2d> fixed_candidates = FixedGoalCandidates();
 
     // Dijkstra over the visibility graph.
-    std::vector<double> distance(nodes.size(), kInfinity);
+    std::vector<double> distance(nodes.size(), kUnreachableCost);
     std::vector<int> previous(nodes.size(), -1);
     std::vector<bool> done(nodes.size(), false);
     using Entry = std::pair<double, int>;
