@@ -4,6 +4,7 @@
 #include "app/progress.h"
 #include "app/table.h"
 #include "exporters/bundle_reader.h"
+#include "reasoning/parallel.h"
 #include "reasoning/symmetry.h"
 #include "reasoning/text_format.h"
 #include "reasoning/track_filter.h"
@@ -13,7 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -21,6 +24,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace motive {
 namespace {
@@ -39,6 +43,7 @@ struct ImportOptions {
   std::string split;   ///< BOP layout: the split folder, e.g. "test"
   std::string domain;  ///< BOP layout: domain.json
   std::string demos;   ///< BOP layout: demos.json (optional)
+  int jobs = 0;        ///< demos read and filtered in parallel; 0: all cores
 };
 
 /// The dataset's layout from --split, --domain and --demos: usage errors
@@ -146,6 +151,26 @@ bool SameSymmetries(const ObjectSymmetries& a, const ObjectSymmetries& b) {
   return true;
 }
 
+/// Filters one demo's tracks as import does (gross errors out, then short gaps interpolated), unless its bundle
+/// gives the statuses (`export bop`): those are kept. Fills the record's track filter JSON; returns the number of
+/// observations rejected.
+int FilterDemo(const Domain& domain, const TrackFilterParams& filter_params, const std::string& filter_json,
+               int max_gap, DemoBundle& demo) {
+  int rejected = 0;
+  if (demo.statuses_given) {
+    // A bundle of `export bop`: its poses keep the statuses they had (filtered, interpolated or
+    // corrected there), and no filter runs again over them.
+    for (const auto& track : demo.tracks.tracks) rejected += static_cast<int>(track.rejected.size());
+    demo.record.track_filter_json = demo.given_track_filter_json;
+  } else {
+    // Gross errors out first, so that interpolation covers their frames.
+    for (const auto& summary : FilterTracks(domain, demo.tracks, filter_params)) rejected += summary.rejected;
+    demo.record.track_filter_json = filter_json;
+    InterpolateShortGaps(demo.tracks, max_gap);
+  }
+  return rejected;
+}
+
 int RunImport(const ImportOptions& options, CommandEnv& env) {
   const fs::path root(options.dataset);
   const std::string root_name = options.dataset.empty() || options.dataset.back() == '/' ? options.dataset
@@ -189,30 +214,34 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
       }
     }
     if (layout.bop) notes += DefaultsNote(options, layout, ids);
+    // Demos are read, checked and filtered in parallel, each into its own slot; what they say is taken in id
+    // order, and the first demo in id order that fails is the one reported, as when they were read one by one.
     ProgressBar bar("reading", static_cast<int64_t>(ids.size()), env.progress);
+    demos.resize(ids.size());
+    rejected_of.assign(ids.size(), 0);
+    std::vector<std::exception_ptr> failure(ids.size());
+    std::atomic<size_t> first_failed{ids.size()};  // no demo after it needs reading
+    const int jobs =
+        options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    ParallelFor(ids.size(), jobs, [&](size_t k) {
+      if (k > first_failed.load()) return;
+      try {
+        demos[k] =
+            ReadDemoBundle(root, ids[k], domain_bundle.domain, source, results_file ? &results : nullptr, layout);
+        rejected_of[k] = FilterDemo(domain_bundle.domain, filter_params, filter_json, options.max_gap, demos[k]);
+      } catch (...) {
+        failure[k] = std::current_exception();
+        size_t seen = first_failed.load();
+        while (k < seen && !first_failed.compare_exchange_weak(seen, k)) {
+        }
+      }
+      bar.Advance();
+    });
+    if (first_failed.load() < ids.size()) std::rethrow_exception(failure[first_failed.load()]);
     size_t without_video = 0;
     std::string video_note;  // the first scene's, as the example
-    for (const auto& id : ids) {
-      demos.push_back(
-          ReadDemoBundle(root, id, domain_bundle.domain, source, results_file ? &results : nullptr, layout));
-      DemoBundle& demo = demos.back();
+    for (const DemoBundle& demo : demos)
       if (!demo.video_note.empty() && without_video++ == 0) video_note = demo.video_note;
-      int rejected = 0;
-      if (demo.statuses_given) {
-        // A bundle of `export bop`: its poses keep the statuses they had (filtered, interpolated or
-        // corrected there), and no filter runs again over them.
-        for (const auto& track : demo.tracks.tracks) rejected += static_cast<int>(track.rejected.size());
-        demo.record.track_filter_json = demo.given_track_filter_json;
-      } else {
-        // Gross errors out first, so that interpolation covers their frames.
-        for (const auto& summary : FilterTracks(domain_bundle.domain, demo.tracks, filter_params))
-          rejected += summary.rejected;
-        demo.record.track_filter_json = filter_json;
-        InterpolateShortGaps(demo.tracks, options.max_gap);
-      }
-      rejected_of.push_back(rejected);
-      bar.Advance();
-    }
     if (without_video == 1) notes += "note: " + root_name + video_note + "\n";
     if (without_video > 1)
       notes += "note: " + Counted(static_cast<long long>(without_video), "scene") + " imported without video, e.g. " +
@@ -644,6 +673,8 @@ void AddDatasetCommands(std::vector<CommandSpec>& table) {
           filter_help += line.str();
         }
         sub.add_option("--set", o.set, filter_help);
+        sub.add_option("--jobs", o.jobs, "demos read, checked and filtered in parallel (default: all cores)")
+            ->check(InRange(1, 256));
         sub.add_flag("--json", o.json_output, "print the summary as JSON");
       },
       RunImport));
