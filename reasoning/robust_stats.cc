@@ -7,7 +7,9 @@
 
 namespace motive {
 
-double Median(std::vector<double> values) {
+double Median(std::vector<double> values) { return MedianInPlace(values); }
+
+double MedianInPlace(std::vector<double>& values) {
   if (values.empty()) return 0.0;
   const size_t mid = values.size() / 2;
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
@@ -19,7 +21,9 @@ double Median(std::vector<double> values) {
   return m;
 }
 
-double Quantile(std::vector<double> values, double q) {
+double Quantile(std::vector<double> values, double q) { return QuantileInPlace(values, q); }
+
+double QuantileInPlace(std::vector<double>& values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
   const double position = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
@@ -30,13 +34,17 @@ double Quantile(std::vector<double> values, double q) {
 }
 
 Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::Vector3d m;
   std::vector<double> values;
   values.reserve(points.size());
+  return MedianPosition(points, values);
+}
+
+Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points, std::vector<double>& values) {
+  Eigen::Vector3d m;
   for (int axis = 0; axis < 3; ++axis) {
     values.clear();
     for (const auto& p : points) values.push_back(p(axis));
-    m(axis) = Median(values);
+    m(axis) = MedianInPlace(values);
   }
   return m;
 }

@@ -80,17 +80,18 @@ double SymmetricRotationAngle(const ObjectSymmetries& symmetries, const Eigen::M
                               const Eigen::Matrix3d& R_B) {
   if (IsSpherical(symmetries)) return 0.0;
   const Eigen::Matrix3d R_AB = R_A.transpose() * R_B;
+  const bool continuous = !symmetries.continuous.empty();
+  const Eigen::Vector3d a =
+      continuous ? UnitOr(symmetries.continuous.front().axis, Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::UnitZ();
+  // The members of DiscreteMembers, the identity first, without a copy of them (this runs for every pair of
+  // poses the track filter compares).
+  static const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
   double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Isometry3d& S : DiscreteMembers(symmetries)) {
+  for (size_t member = 0; member <= symmetries.discrete.size(); ++member) {
+    const Eigen::Isometry3d& S = member == 0 ? kIdentity : symmetries.discrete[member - 1];
     const Eigen::Matrix3d M = R_AB * S.linear();
-    double angle;
-    if (!symmetries.continuous.empty()) {
-      // min over θ of angle(M · Rot(a, θ)) is the swing that takes a to M·a.
-      const Eigen::Vector3d a = UnitOr(symmetries.continuous.front().axis, Eigen::Vector3d::UnitZ());
-      angle = AngleBetween(a, M * a);
-    } else {
-      angle = AngleOf(M);
-    }
+    // Continuous: min over θ of angle(M · Rot(a, θ)) is the swing that takes a to M·a.
+    const double angle = continuous ? AngleBetween(a, M * a) : AngleOf(M);
     best = std::min(best, angle);
   }
   return best;

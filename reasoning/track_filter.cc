@@ -58,30 +58,53 @@ constexpr double kChi2Median = 1.1774;
 
 bool IsObserved(const PoseSample& s) { return s.status == PoseStatus::kObserved; }
 
+/// The normalised quaternion coefficients of `R`, as RobustMeanRotation
+/// averages them: computed once a frame, not once for every fit the frame is in.
+Eigen::Vector4d UnitQuaternionCoeffs(const Eigen::Matrix3d& R) { return Eigen::Quaterniond(R).normalized().coeffs(); }
+
+/// Per frame of `track`: UnitQuaternionCoeffs of its observed rotations (zero elsewhere).
+std::vector<Eigen::Vector4d> ObservedCoeffs(const ObjectTrack& track) {
+  std::vector<Eigen::Vector4d> coeffs(track.samples.size(), Eigen::Vector4d::Zero());
+  for (size_t i = 0; i < track.samples.size(); ++i)
+    if (IsObserved(track.samples[i])) coeffs[i] = UnitQuaternionCoeffs(track.samples[i].X_WO.linear());
+  return coeffs;
+}
+
+/// Buffers the many small robust fits of a track reuse (they ran into the
+/// allocator more than into the arithmetic).
+struct FitScratch {
+  std::vector<Eigen::Vector4d> q;
+  std::vector<double> values, angles, sorted;
+};
+
 // A robust centre of `rotations` (modulo the symmetries) in time linear in
 // their number: the normalised per-component median of their quaternions
-// (signs aligned to the first), then the mean of the quaternions within
-// three median angles of it. Tracks are canonicalized first, so members of
-// one symmetry class do not average apart.
-Eigen::Matrix3d RobustMeanRotation(const ObjectSymmetries& symmetries, const std::vector<Eigen::Matrix3d>& rotations) {
-  std::vector<Eigen::Vector4d> q;
-  q.reserve(rotations.size());
-  for (const auto& R : rotations) {
-    Eigen::Vector4d c = Eigen::Quaterniond(R).normalized().coeffs();
+// (`coeffs`, UnitQuaternionCoeffs of each; signs aligned to the first), then
+// the mean of the quaternions within three median angles of it. Tracks are
+// canonicalized first, so members of one symmetry class do not average apart.
+Eigen::Matrix3d RobustMeanRotation(const ObjectSymmetries& symmetries, const std::vector<Eigen::Matrix3d>& rotations,
+                                   const std::vector<Eigen::Vector4d>& coeffs, FitScratch& scratch) {
+  std::vector<Eigen::Vector4d>& q = scratch.q;
+  q.clear();
+  for (const Eigen::Vector4d& unit : coeffs) {
+    Eigen::Vector4d c = unit;
     if (!q.empty() && c.dot(q.front()) < 0) c = -c;
     q.push_back(c);
   }
   Eigen::Vector4d median;
-  std::vector<double> values(q.size());
+  std::vector<double>& values = scratch.values;
   for (int k = 0; k < 4; ++k) {
-    for (size_t i = 0; i < q.size(); ++i) values[i] = q[i](k);
-    median(k) = Median(values);
+    values.clear();
+    for (size_t i = 0; i < q.size(); ++i) values.push_back(q[i](k));
+    median(k) = MedianInPlace(values);
   }
   if (median.norm() < 1e-9) return rotations.front();
   const Eigen::Matrix3d R_median = Eigen::Quaterniond(median.normalized()).toRotationMatrix();
-  std::vector<double> angles(rotations.size());
+  std::vector<double>& angles = scratch.angles;
+  angles.resize(rotations.size());
   for (size_t i = 0; i < rotations.size(); ++i) angles[i] = SymmetricRotationAngle(symmetries, R_median, rotations[i]);
-  const double keep = 3.0 * Median(angles) + 1e-9;
+  scratch.sorted.assign(angles.begin(), angles.end());
+  const double keep = 3.0 * MedianInPlace(scratch.sorted) + 1e-9;
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   for (size_t i = 0; i < q.size(); ++i)
     if (angles[i] <= keep) sum += q[i];
@@ -96,18 +119,19 @@ double RotationMedianFactor(const ObjectSymmetries& symmetries) {
 // Theil-Sen line through (t_j, p_j) evaluated at t = 0, per axis: robust to
 // up to about 29 % of the points being gross errors.
 Eigen::Vector3d TheilSenAtZero(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
-                               Eigen::Vector3d* slope_out) {
+                               Eigen::Vector3d* slope_out, FitScratch& scratch) {
   Eigen::Vector3d value, slope;
-  std::vector<double> slopes, intercepts;
+  std::vector<double>& slopes = scratch.values;
+  std::vector<double>& intercepts = scratch.sorted;
   for (int axis = 0; axis < 3; ++axis) {
     slopes.clear();
     for (size_t j = 0; j < t.size(); ++j)
       for (size_t k = j + 1; k < t.size(); ++k)
         if (t[k] != t[j]) slopes.push_back((p[k](axis) - p[j](axis)) / (t[k] - t[j]));
-    slope(axis) = Median(slopes);
+    slope(axis) = MedianInPlace(slopes);
     intercepts.clear();
     for (size_t j = 0; j < t.size(); ++j) intercepts.push_back(p[j](axis) - slope(axis) * t[j]);
-    value(axis) = Median(intercepts);
+    value(axis) = MedianInPlace(intercepts);
   }
   if (slope_out) *slope_out = slope;
   return value;
@@ -149,31 +173,39 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     double rotation_reach = 0.0;   // 95th percentile of those angles
   };
   std::vector<Window> windows;
+  const std::vector<Eigen::Vector4d> observed_coeffs = ObservedCoeffs(track);
+  FitScratch scratch;
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Matrix3d> rotations;
-  std::vector<double> residuals, distances, angles;
+  std::vector<Eigen::Vector4d> coeffs;
+  std::vector<double> residuals, distances, angles, sorted;
   for (int first = 0; first < n; first += stride) {
     const int last = std::min(n - 1, first + width - 1);
     points.clear();
     rotations.clear();
+    coeffs.clear();
     for (int f = first; f <= last; ++f)
       if (IsObserved(track.samples[static_cast<size_t>(f)])) {
         points.push_back(track.samples[static_cast<size_t>(f)].X_WO.translation());
         rotations.push_back(track.samples[static_cast<size_t>(f)].X_WO.linear());
+        coeffs.push_back(observed_coeffs[static_cast<size_t>(f)]);
       }
     if (static_cast<int>(points.size()) >= min_count) {
-      const Eigen::Vector3d centre = MedianPosition(points);
+      const Eigen::Vector3d centre = MedianPosition(points, residuals);
       residuals.clear();
       distances.clear();
       for (const auto& p : points) {
         for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(p(axis) - centre(axis)));
         distances.push_back((p - centre).norm());
       }
-      const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations);
+      const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations, coeffs, scratch);
       angles.clear();
       for (const auto& R : rotations) angles.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
-      windows.push_back({first, last, kMadToSigma * Median(residuals), Quantile(distances, 0.95), Median(angles),
-                         Quantile(angles, 0.95)});
+      const double spread = kMadToSigma * MedianInPlace(residuals);
+      const double reach = QuantileInPlace(distances, 0.95);
+      sorted.assign(angles.begin(), angles.end());
+      const double rotation_spread = MedianInPlace(sorted);
+      windows.push_back({first, last, spread, reach, rotation_spread, QuantileInPlace(angles, 0.95)});
     }
     if (last == n - 1) break;
   }
@@ -201,6 +233,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     if (w.reach > limit || w.rotation_reach > rotation_limit) continue;
     points.clear();
     rotations.clear();
+    coeffs.clear();
     for (int f = w.first; f <= w.last; ++f) {
       // Every frame of a rest window rests, observed or not (an estimator
       // run on every Nth frame leaves the others to interpolation).
@@ -209,12 +242,13 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
       if (!IsObserved(s)) continue;
       points.push_back(s.X_WO.translation());
       rotations.push_back(s.X_WO.linear());
+      coeffs.push_back(observed_coeffs[static_cast<size_t>(f)]);
       observed_at_rest[static_cast<size_t>(f)] = true;
     }
-    const Eigen::Vector3d centre = MedianPosition(points);
+    const Eigen::Vector3d centre = MedianPosition(points, residuals);
     for (const auto& p : points)
       for (int axis = 0; axis < 3; ++axis) position_residuals.push_back(std::abs(p(axis) - centre(axis)));
-    const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations);
+    const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations, coeffs, scratch);
     for (const auto& R : rotations) rotation_residuals.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
   }
   for (bool rest : observed_at_rest) noise.rest_frames += rest ? 1 : 0;
@@ -286,38 +320,45 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
     // every frame against what the previous passes kept.
     const int h = params.fit_half_window;
     const double rotation_factor = RotationMedianFactor(symmetries);
+    // The samples do not change until every test has run: their quaternions are taken once.
+    const std::vector<Eigen::Vector4d> observed_coeffs = ObservedCoeffs(track);
+    FitScratch scratch;
+    std::vector<double> t, neighbour_residuals, neighbour_angles;
+    std::vector<Eigen::Vector3d> p;
+    std::vector<Eigen::Matrix3d> R;
+    std::vector<Eigen::Vector4d> coeffs;
     for (int pass = 0; pass < 2; ++pass) {
       std::vector<std::string> found(static_cast<size_t>(n));
-      std::vector<double> t;
-      std::vector<Eigen::Vector3d> p;
-      std::vector<Eigen::Matrix3d> R;
       for (int f = 0; f < n; ++f) {
         if (!usable(f)) continue;
         t.clear();
         p.clear();
         R.clear();
+        coeffs.clear();
+        const auto take = [&](int g) {
+          t.push_back(g - f);
+          p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
+          R.push_back(track.samples[static_cast<size_t>(g)].X_WO.linear());
+          coeffs.push_back(observed_coeffs[static_cast<size_t>(g)]);
+        };
         int taken = 0;
         for (int g = f - 1; g >= std::max(0, f - 3 * h) && taken < h; --g)
           if (usable(g)) {
-            t.push_back(g - f);
-            p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
-            R.push_back(track.samples[static_cast<size_t>(g)].X_WO.linear());
+            take(g);
             ++taken;
           }
         taken = 0;
         for (int g = f + 1; g <= std::min(n - 1, f + 3 * h) && taken < h; ++g)
           if (usable(g)) {
-            t.push_back(g - f);
-            p.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
-            R.push_back(track.samples[static_cast<size_t>(g)].X_WO.linear());
+            take(g);
             ++taken;
           }
         if (t.size() < 4) continue;
         Eigen::Vector3d slope;
-        const Eigen::Vector3d predicted = TheilSenAtZero(t, p, &slope);
-        std::vector<double> neighbour_residuals;
+        const Eigen::Vector3d predicted = TheilSenAtZero(t, p, &slope, scratch);
+        neighbour_residuals.clear();
         for (size_t j = 0; j < t.size(); ++j) neighbour_residuals.push_back((p[j] - predicted - slope * t[j]).norm());
-        const double local_sigma = Median(neighbour_residuals) / kChi3Median;
+        const double local_sigma = MedianInPlace(neighbour_residuals) / kChi3Median;
         const double residual = (track.samples[static_cast<size_t>(f)].X_WO.translation() - predicted).norm();
         const double threshold =
             std::max(params.outlier_min_distance, params.outlier_sigmas * std::max(sigma_p, local_sigma));
@@ -326,10 +367,10 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
                                           Metres(threshold) + ")";
           continue;
         }
-        const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, R);
-        std::vector<double> neighbour_angles;
+        const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, R, coeffs, scratch);
+        neighbour_angles.clear();
         for (const auto& Rj : R) neighbour_angles.push_back(SymmetricRotationAngle(symmetries, R_centre, Rj));
-        const double local_rotation_sigma = Median(neighbour_angles) / rotation_factor;
+        const double local_rotation_sigma = MedianInPlace(neighbour_angles) / rotation_factor;
         const double angle =
             SymmetricRotationAngle(symmetries, R_centre, track.samples[static_cast<size_t>(f)].X_WO.linear());
         const double rotation_threshold = std::max(params.outlier_min_rotation,
@@ -361,7 +402,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
         residuals.clear();
         for (const auto& q : points)
           for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(q(axis) - centre(axis)));
-        return kMadToSigma * Median(residuals);
+        return kMadToSigma * MedianInPlace(residuals);
       };
       for (int f = 0; f < n; ++f) {
         if (!usable(f)) continue;
@@ -372,14 +413,15 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
         for (int g = f + 1; g <= std::min(n - 1, f + reach); ++g)
           if (usable(g)) after.push_back(track.samples[static_cast<size_t>(g)].X_WO.translation());
         if (2 * static_cast<int>(before.size()) < reach || 2 * static_cast<int>(after.size()) < reach) continue;
-        const Eigen::Vector3d centre_before = MedianPosition(before), centre_after = MedianPosition(after);
+        const Eigen::Vector3d centre_before = MedianPosition(before, residuals);
+        const Eigen::Vector3d centre_after = MedianPosition(after, residuals);
         if (robust_spread(before, centre_before) > 2.0 * sigma_p || robust_spread(after, centre_after) > 2.0 * sigma_p)
           continue;  // a side moves
         if ((centre_before - centre_after).norm() > std::max(0.5 * params.outlier_min_distance, 3.0 * sigma_p))
           continue;  // the object moved from one place to another
         both = before;
         both.insert(both.end(), after.begin(), after.end());
-        const Eigen::Vector3d centre = MedianPosition(both);
+        const Eigen::Vector3d centre = MedianPosition(both, residuals);
         const double residual = (track.samples[static_cast<size_t>(f)].X_WO.translation() - centre).norm();
         const double threshold = std::max(params.outlier_min_distance, params.outlier_sigmas * sigma_p);
         if (residual > threshold)
