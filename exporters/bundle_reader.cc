@@ -2,6 +2,7 @@
 
 #include "exporters/png_io.h"
 #include "exporters/sha256.h"
+#include "exporters/strict_json.h"
 #include "exporters/video_reader.h"
 #include "reasoning/atoms.h"
 #include "reasoning/polygon2.h"
@@ -313,32 +314,43 @@ std::string String(const json& value, const std::string& file, const std::string
   return value.get<std::string>();
 }
 
-Eigen::Matrix3d Rotation(const std::vector<double>& r, const std::string& file, const std::string& context,
-                         const std::string& key) {
-  Eigen::Matrix3d R;
-  R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+/// Why the row-major 3×3 `r` is no rotation within 1e-3 ("is not a rotation: entry 4 is 2, beyond ±1"), or
+/// empty when it is one; `*R` is its matrix.
+std::string RotationProblem(const double* r, Eigen::Matrix3d* R) {
+  *R << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
   // A rotation's entries lie in [-1, 1]: refused first, so that RᵀR of 1e300s
   // cannot overflow into Inf − Inf = NaN, which no comparison would catch.
   for (size_t i = 0; i < 9; ++i)
     if (!(std::abs(r[i]) <= 1 + 1e-3))
-      Fail(file, Prefix(context) + key + " is not a rotation: entry " + std::to_string(i) + " is " +
-                     FormatNumber(r[i]) + ", beyond ±1");
-  const double error = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (!(error <= 1e-3))
-    Fail(file, Prefix(context) + key + " is not a rotation: |RᵀR − I| = " + std::to_string(error) +
-                   " exceeds 1e-3");
-  if (!(R.determinant() > 0)) Fail(file, Prefix(context) + key + " is a reflection (determinant < 0), not a rotation");
-  // Re-orthonormalize within tolerance so later maths sees an exact rotation.
+      return "is not a rotation: entry " + std::to_string(i) + " is " + FormatNumber(r[i]) + ", beyond ±1";
+  const double error = (R->transpose() * *R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(error <= 1e-3)) return "is not a rotation: |RᵀR − I| = " + std::to_string(error) + " exceeds 1e-3";
+  if (!(R->determinant() > 0)) return "is a reflection (determinant < 0), not a rotation";
+  return {};
+}
+
+/// A rotation within tolerance (RotationProblem's), re-orthonormalized so that later maths sees an exact one.
+Eigen::Matrix3d Orthonormalized(const Eigen::Matrix3d& R) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
-Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const std::vector<double>& t_mm) {
+Eigen::Matrix3d Rotation(const std::vector<double>& r, const std::string& file, const std::string& context,
+                         const std::string& key) {
+  Eigen::Matrix3d R;
+  const std::string problem = RotationProblem(r.data(), &R);
+  if (!problem.empty()) Fail(file, Prefix(context) + key + " " + problem);
+  return Orthonormalized(R);
+}
+
+Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const double* t_mm) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
   X.translation() = Eigen::Vector3d(t_mm[0], t_mm[1], t_mm[2]) * 1e-3;
   return X;
 }
+
+Eigen::Isometry3d Pose(const Eigen::Matrix3d& R, const std::vector<double>& t_mm) { return Pose(R, t_mm.data()); }
 
 /// Parses a frame key "17" of a BOP scene file; must be within [0, num_frames).
 int FrameKey(const std::string& key, int num_frames, const std::string& file) {
@@ -721,7 +733,92 @@ DemoCamera ParseSceneCamera(const std::string& text, const std::string& file, in
   return camera;
 }
 
-CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, int num_frames, const Domain& domain) {
+namespace {
+
+/// `count` numbers into `out`, as the array `[n, n, ...]` each finite (Numbers() accepts it).
+bool StrictNumbers(StrictJsonReader& in, size_t count, double* out) {
+  if (!in.Consume('[')) return false;
+  StrictJsonNumber number;
+  for (size_t i = 0; i < count; ++i) {
+    if ((i > 0 && !in.Consume(',')) || !in.Number(&number) || !std::isfinite(number.value)) return false;
+    out[i] = number.value;
+  }
+  return in.Consume(']');
+}
+
+}  // namespace
+
+namespace detail {
+
+std::optional<CameraFramePoses> ParseSceneGtStrict(const std::string& text, int num_frames, const Domain& domain) {
+  if (num_frames < 0) return std::nullopt;
+  StrictJsonReader in(text);
+  CameraFramePoses poses(static_cast<size_t>(num_frames));
+  std::vector<bool> frame_seen(static_cast<size_t>(num_frames), false);
+  if (!in.Consume('{')) return std::nullopt;
+  bool first_frame = true;
+  while (!in.Consume('}')) {
+    std::string_view key;
+    if ((!first_frame && !in.Consume(',')) || !in.String(&key) || !in.Consume(':') || !in.Consume('['))
+      return std::nullopt;
+    first_frame = false;
+    // FrameKey's rule: canonical decimal, at most 9 digits, within the demo; a key given once.
+    if (key.empty() || key.size() > 9 || (key[0] == '0' && key.size() > 1)) return std::nullopt;
+    long frame = 0;
+    for (const char c : key) {
+      if (c < '0' || c > '9') return std::nullopt;
+      frame = 10 * frame + (c - '0');
+    }
+    if (frame >= num_frames || frame_seen[static_cast<size_t>(frame)]) return std::nullopt;
+    frame_seen[static_cast<size_t>(frame)] = true;
+    std::map<int, Eigen::Isometry3d>& listed = poses[static_cast<size_t>(frame)];
+    bool first_entry = true;
+    while (!in.Consume(']')) {
+      if ((!first_entry && !in.Consume(',')) || !in.Consume('{')) return std::nullopt;
+      first_entry = false;
+      // The three fields, each once, in any order; no other.
+      bool has_id = false, has_R = false, has_t = false;
+      int obj_id = 0;
+      double r[9], t[3];
+      bool first_field = true;
+      while (!in.Consume('}')) {
+        std::string_view field;
+        if ((!first_field && !in.Consume(',')) || !in.String(&field) || !in.Consume(':')) return std::nullopt;
+        first_field = false;
+        if (field == "obj_id" && !has_id) {
+          StrictJsonNumber id;
+          if (!in.Number(&id) || !id.integer || !id.fits_int64 || id.as_int64 < 1 ||
+              id.as_int64 > std::numeric_limits<int>::max())
+            return std::nullopt;
+          obj_id = static_cast<int>(id.as_int64);
+          has_id = true;
+        } else if (field == "cam_R_m2c" && !has_R) {
+          if (!StrictNumbers(in, 9, r)) return std::nullopt;
+          has_R = true;
+        } else if (field == "cam_t_m2c" && !has_t) {
+          if (!StrictNumbers(in, 3, t)) return std::nullopt;
+          has_t = true;
+        } else {
+          return std::nullopt;
+        }
+      }
+      // ParseSceneGt's checks, in its order.
+      if (!has_id || domain.FindObjectById(obj_id) == nullptr || !has_R || !has_t) return std::nullopt;
+      if (t[0] == -1 && t[1] == -1 && t[2] == -1) continue;  // BOP: not observed
+      for (const double v : t)
+        if (!(std::abs(v) <= kMaxCoordinateMm)) return std::nullopt;
+      if (listed.count(obj_id)) return std::nullopt;
+      Eigen::Matrix3d R;
+      if (!RotationProblem(r, &R).empty()) return std::nullopt;
+      listed[obj_id] = Pose(Orthonormalized(R), t);
+    }
+  }
+  if (!in.AtEnd()) return std::nullopt;
+  return poses;
+}
+
+CameraFramePoses ParseSceneGtDocument(const std::string& text, const std::string& file, int num_frames,
+                                      const Domain& domain) {
   const json root = ParseJson(text, file);
   if (!root.is_object()) Fail(file, "expected an object of frame → [poses]");
   CameraFramePoses poses(static_cast<size_t>(num_frames));
@@ -748,6 +845,15 @@ CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, 
     }
   }
   return poses;
+}
+
+}  // namespace detail
+
+CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, int num_frames, const Domain& domain) {
+  // Most files are well formed: read without a JSON document. Anything the strict reader refuses is read again
+  // with the document, whose checks name what is wrong.
+  if (auto poses = detail::ParseSceneGtStrict(text, num_frames, domain)) return std::move(*poses);
+  return detail::ParseSceneGtDocument(text, file, num_frames, domain);
 }
 
 namespace {

@@ -70,6 +70,17 @@ using FrameScores = std::vector<std::map<int, double>>;
 CameraFramePoses ParseSceneGt(const std::string& text, const std::string& file, int num_frames,
                               const Domain& domain);
 
+namespace detail {
+/// ParseSceneGt's two readers, for tests that compare them. The strict one
+/// reads a well-formed, valid file without a JSON document (strict_json.h):
+/// the same poses, bit for bit, as the document reader, or nullopt for
+/// anything it does not take (escapes, other fields, any problem), which
+/// ParseSceneGt then hands to the document reader and its messages.
+std::optional<CameraFramePoses> ParseSceneGtStrict(const std::string& text, int num_frames, const Domain& domain);
+CameraFramePoses ParseSceneGtDocument(const std::string& text, const std::string& file, int num_frames,
+                                      const Domain& domain);
+}  // namespace detail
+
 /// poses.csv (BOP19 results); the highest score per (im_id, obj_id) wins.
 CameraFramePoses ParsePosesCsv(const std::string& text, const std::string& file, int num_frames,
                                const Domain& domain, long scene_id, FrameScores* scores);
