@@ -130,6 +130,8 @@ std::string ReadText(const fs::path& path, const std::string& file) {
     Fail(file, "not a regular file");
   }
   std::string text;
+  // Its size now, so that the text is not copied as it grows (it may still grow or shrink while it is read).
+  if (info.st_size > 0) text.reserve(static_cast<size_t>(info.st_size));
   char buffer[1 << 16];
   while (true) {
     const ssize_t n = ::read(fd, buffer, sizeof(buffer));

@@ -42,8 +42,8 @@ Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points) {
 Eigen::Vector3d MedianPosition(const std::vector<Eigen::Vector3d>& points, std::vector<double>& values) {
   Eigen::Vector3d m;
   for (int axis = 0; axis < 3; ++axis) {
-    values.clear();
-    for (const auto& p : points) values.push_back(p(axis));
+    values.resize(points.size());
+    for (size_t i = 0; i < points.size(); ++i) values[i] = points[i](axis);
     m(axis) = MedianInPlace(values);
   }
   return m;

@@ -94,8 +94,8 @@ Eigen::Matrix3d RobustMeanRotation(const ObjectSymmetries& symmetries, const std
   Eigen::Vector4d median;
   std::vector<double>& values = scratch.values;
   for (int k = 0; k < 4; ++k) {
-    values.clear();
-    for (size_t i = 0; i < q.size(); ++i) values.push_back(q[i](k));
+    values.resize(q.size());
+    for (size_t i = 0; i < q.size(); ++i) values[i] = q[i](k);
     median(k) = MedianInPlace(values);
   }
   if (median.norm() < 1e-9) return rotations.front();
@@ -123,14 +123,18 @@ Eigen::Vector3d TheilSenAtZero(const std::vector<double>& t, const std::vector<E
   Eigen::Vector3d value, slope;
   std::vector<double>& slopes = scratch.values;
   std::vector<double>& intercepts = scratch.sorted;
+  const size_t n = t.size();
   for (int axis = 0; axis < 3; ++axis) {
-    slopes.clear();
-    for (size_t j = 0; j < t.size(); ++j)
-      for (size_t k = j + 1; k < t.size(); ++k)
-        if (t[k] != t[j]) slopes.push_back((p[k](axis) - p[j](axis)) / (t[k] - t[j]));
+    // Written in place rather than pushed (the pushes cost more than the arithmetic).
+    slopes.resize(n * (n - 1) / 2);
+    size_t count = 0;
+    for (size_t j = 0; j < n; ++j)
+      for (size_t k = j + 1; k < n; ++k)
+        if (t[k] != t[j]) slopes[count++] = (p[k](axis) - p[j](axis)) / (t[k] - t[j]);
+    slopes.resize(count);
     slope(axis) = MedianInPlace(slopes);
-    intercepts.clear();
-    for (size_t j = 0; j < t.size(); ++j) intercepts.push_back(p[j](axis) - slope(axis) * t[j]);
+    intercepts.resize(n);
+    for (size_t j = 0; j < n; ++j) intercepts[j] = p[j](axis) - slope(axis) * t[j];
     value(axis) = MedianInPlace(intercepts);
   }
   if (slope_out) *slope_out = slope;
@@ -399,9 +403,9 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
       std::vector<Eigen::Vector3d> before, after, both;
       std::vector<double> residuals;
       const auto robust_spread = [&](const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& centre) {
-        residuals.clear();
-        for (const auto& q : points)
-          for (int axis = 0; axis < 3; ++axis) residuals.push_back(std::abs(q(axis) - centre(axis)));
+        residuals.resize(3 * points.size());
+        for (size_t i = 0; i < points.size(); ++i)
+          for (int axis = 0; axis < 3; ++axis) residuals[3 * i + axis] = std::abs(points[i](axis) - centre(axis));
         return kMadToSigma * MedianInPlace(residuals);
       };
       for (int f = 0; f < n; ++f) {
