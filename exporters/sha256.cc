@@ -1,10 +1,16 @@
 #include "exporters/sha256.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#if defined(__x86_64__)
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
 
 namespace motive {
 namespace {
@@ -21,12 +27,76 @@ constexpr uint32_t kRound[64] = {
 
 inline uint32_t Rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
+#if defined(__x86_64__)
+// The x86 SHA extensions (SHA-NI): the same compression, about 5× faster than the portable rounds. Import
+// hashes every file it reads. The layout of Intel's reference (state as ABEF/CDGH, four rounds a step).
+bool HasShaExtensions() {
+  unsigned int a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d)) return false;
+  const bool ssse3 = (c >> 9) & 1, sse41 = (c >> 19) & 1;
+  if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
+  return ssse3 && sse41 && ((b >> 29) & 1);
+}
+
+__attribute__((target("sha,sse4.1,ssse3"))) void ShaNiBlocks(uint32_t state[8], const unsigned char* data,
+                                                              size_t blocks) {
+  const __m128i kByteSwap = _mm_set_epi64x(0x0c0d0e0f08090a0bULL, 0x0405060700010203ULL);
+  __m128i tmp = _mm_shuffle_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[0])), 0xB1);  // CDAB
+  __m128i state1 = _mm_shuffle_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&state[4])), 0x1B);  // EFGH
+  __m128i state0 = _mm_alignr_epi8(tmp, state1, 8);   // ABEF
+  state1 = _mm_blend_epi16(state1, tmp, 0xF0);        // CDGH
+  for (; blocks > 0; --blocks, data += 64) {
+    const __m128i abef = state0, cdgh = state1;
+    __m128i m[4];
+    for (int i = 0; i < 4; ++i)
+      m[i] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 16 * i)), kByteSwap);
+    // Step i: rounds 4i..4i+3 on message words m[i % 4]; the schedule makes the words of steps i+1 and i+3.
+    for (int i = 0; i < 16; ++i) {
+      __m128i& cur = m[i & 3];
+      __m128i& next = m[(i + 1) & 3];
+      __m128i& previous = m[(i + 3) & 3];
+      __m128i msg = _mm_add_epi32(cur, _mm_loadu_si128(reinterpret_cast<const __m128i*>(&kRound[4 * i])));
+      state1 = _mm_sha256rnds2_epu32(state1, state0, msg);
+      if (i >= 3 && i <= 14) {
+        next = _mm_add_epi32(next, _mm_alignr_epi8(cur, previous, 4));
+        next = _mm_sha256msg2_epu32(next, cur);
+      }
+      msg = _mm_shuffle_epi32(msg, 0x0E);
+      state0 = _mm_sha256rnds2_epu32(state0, state1, msg);
+      if (i >= 1 && i <= 12) previous = _mm_sha256msg1_epu32(previous, cur);
+    }
+    state0 = _mm_add_epi32(state0, abef);
+    state1 = _mm_add_epi32(state1, cdgh);
+  }
+  tmp = _mm_shuffle_epi32(state0, 0x1B);     // FEBA
+  state1 = _mm_shuffle_epi32(state1, 0xB1);  // DCHG
+  state0 = _mm_blend_epi16(tmp, state1, 0xF0);  // DCBA
+  state1 = _mm_alignr_epi8(state1, tmp, 8);     // HGFE
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[0]), state0);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&state[4]), state1);
+}
+
+const bool kShaExtensions = HasShaExtensions();
+#endif
+
 }  // namespace
 
 Sha256::Sha256()
     : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
 
-void Sha256::Block(const unsigned char* block) {
+void Sha256::Block(const unsigned char* block) { Blocks(block, 1); }
+
+void Sha256::Blocks(const unsigned char* data, size_t count) {
+#if defined(__x86_64__)
+  if (kShaExtensions) {
+    ShaNiBlocks(state_, data, count);
+    return;
+  }
+#endif
+  for (size_t i = 0; i < count; ++i) PortableBlock(data + 64 * i);
+}
+
+void Sha256::PortableBlock(const unsigned char* block) {
   uint32_t w[64];
   for (int i = 0; i < 16; ++i)
     w[i] = (uint32_t(block[4 * i]) << 24) | (uint32_t(block[4 * i + 1]) << 16) |
@@ -55,6 +125,14 @@ void Sha256::Update(const void* data, size_t bytes) {
   const auto* p = static_cast<const unsigned char*>(data);
   total_bytes_ += bytes;
   while (bytes > 0) {
+    if (buffered_ == 0 && bytes >= sizeof(buffer_)) {
+      // Whole blocks straight from the input.
+      const size_t blocks = bytes / sizeof(buffer_);
+      Blocks(p, blocks);
+      p += blocks * sizeof(buffer_);
+      bytes -= blocks * sizeof(buffer_);
+      continue;
+    }
     const size_t take = std::min(bytes, sizeof(buffer_) - buffered_);
     std::copy(p, p + take, buffer_ + buffered_);
     buffered_ += take;

@@ -18,6 +18,9 @@ class Sha256 {
 
  private:
   void Block(const unsigned char* block);
+  /// `count` 64-byte blocks: with the x86 SHA extensions where the CPU has them, else PortableBlock.
+  void Blocks(const unsigned char* data, size_t count);
+  void PortableBlock(const unsigned char* block);
   unsigned int state_[8];
   unsigned char buffer_[64];
   size_t buffered_ = 0;
