@@ -1,6 +1,8 @@
 #include "exporters/strict_json.h"
 
 #include <cerrno>
+#include <cfloat>
+#include <cstdint>
 #include <clocale>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +13,61 @@ namespace motive {
 namespace {
 
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+/// The number [begin, end) (JSON's grammar, checked) as strtod reads it, where that is one IEEE operation on
+/// exact operands (Clinger's fast path): at most 15 significant digits m and a decimal exponent k within
+/// ±22 make m and 10^|k| exact doubles, and m × 10^k or m / 10^-k, correctly rounded, is the correctly
+/// rounded value strtod returns. False (nothing written) otherwise.
+bool ExactlyRepresentedDecimal(const char* begin, const char* end, double* value) {
+  static constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                            1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+#if FLT_EVAL_METHOD != 0
+  return false;  // excess precision (x87) would round twice
+#endif
+  const char* p = begin;
+  const bool negative = *p == '-';
+  if (negative) ++p;
+  uint64_t mantissa = 0;
+  int digits = 0;       // significant digits taken into the mantissa (leading zeros are not)
+  int exponent = 0;     // of ten, for the digits after the point
+  bool fraction = false;
+  for (; p < end && (IsDigit(*p) || *p == '.'); ++p) {
+    if (*p == '.') {
+      fraction = true;
+      continue;
+    }
+    if (mantissa == 0 && *p == '0') {
+      if (fraction) --exponent;
+      continue;
+    }
+    if (++digits > 15) return false;
+    mantissa = 10 * mantissa + static_cast<uint64_t>(*p - '0');
+    if (fraction) --exponent;
+  }
+  if (p < end) {  // e or E, then an optional sign and digits
+    ++p;
+    const bool negative_exponent = *p == '-';
+    if (*p == '+' || *p == '-') ++p;
+    int given = 0;
+    for (; p < end; ++p) {
+      if (given > 1000) return false;
+      given = 10 * given + (*p - '0');
+    }
+    exponent += negative_exponent ? -given : given;
+  }
+  double result;
+  if (mantissa == 0) {
+    result = 0.0;
+  } else if (exponent >= 0 && exponent <= 22) {
+    result = static_cast<double>(mantissa) * kPowersOfTen[exponent];
+  } else if (exponent < 0 && exponent >= -22) {
+    result = static_cast<double>(mantissa) / kPowersOfTen[-exponent];
+  } else {
+    return false;
+  }
+  *value = negative ? -result : result;
+  return true;
+}
 
 }  // namespace
 
@@ -108,7 +165,11 @@ bool StrictJsonReader::Number(StrictJsonNumber* out) {
       return true;
     }
   }
-  // A fraction, an exponent, or an integer out of range: nlohmann's float.
+  // A fraction, an exponent, or an integer out of range: nlohmann's float, strtod's correctly rounded double.
+  if (ExactlyRepresentedDecimal(start, q, &out->value)) {
+    p_ = q;
+    return true;
+  }
   errno = 0;
   const double value = std::strtod(token, &parsed_end);
   if (parsed_end != token + length) return false;

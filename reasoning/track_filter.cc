@@ -484,7 +484,8 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
     }
     std::sort(track.rejected.begin(), track.rejected.end(),
               [](const RejectedPose& a, const RejectedPose& b) { return a.frame < b.frame; });
-    summary.noise = EstimateTrackNoise(track, tracks.fps, symmetries);
+    // With nothing rejected the samples are the ones first_noise measured: the same noise, not measured again.
+    summary.noise = summary.rejected == 0 ? first_noise : EstimateTrackNoise(track, tracks.fps, symmetries);
     summaries.push_back(std::move(summary));
   }
   return summaries;
