@@ -757,6 +757,13 @@ std::optional<CameraFramePoses> ParseSceneGtStrict(const std::string& text, int 
   StrictJsonReader in(text);
   CameraFramePoses poses(static_cast<size_t>(num_frames));
   std::vector<bool> frame_seen(static_cast<size_t>(num_frames), false);
+  // Per object, the last rotation read and what it became: an object at rest lists the same numbers frame
+  // after frame, and the check and the orthonormalization are pure functions of them.
+  struct LastRotation {
+    double r[9];
+    Eigen::Matrix3d R;
+  };
+  std::map<int, LastRotation> last;
   if (!in.Consume('{')) return std::nullopt;
   bool first_frame = true;
   while (!in.Consume('}')) {
@@ -810,9 +817,15 @@ std::optional<CameraFramePoses> ParseSceneGtStrict(const std::string& text, int 
       for (const double v : t)
         if (!(std::abs(v) <= kMaxCoordinateMm)) return std::nullopt;
       if (listed.count(obj_id)) return std::nullopt;
-      Eigen::Matrix3d R;
-      if (!RotationProblem(r, &R).empty()) return std::nullopt;
-      listed[obj_id] = Pose(Orthonormalized(R), t);
+      const auto previous = last.find(obj_id);
+      if (previous == last.end() || std::memcmp(previous->second.r, r, sizeof r) != 0) {
+        Eigen::Matrix3d R;
+        if (!RotationProblem(r, &R).empty()) return std::nullopt;
+        LastRotation& entry = last[obj_id];
+        std::memcpy(entry.r, r, sizeof r);
+        entry.R = Orthonormalized(R);
+      }
+      listed[obj_id] = Pose(last[obj_id].R, t);
     }
   }
   if (!in.AtEnd()) return std::nullopt;

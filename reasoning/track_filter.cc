@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -65,9 +66,35 @@ Eigen::Vector4d UnitQuaternionCoeffs(const Eigen::Matrix3d& R) { return Eigen::Q
 /// Per frame of `track`: UnitQuaternionCoeffs of its observed rotations (zero elsewhere).
 std::vector<Eigen::Vector4d> ObservedCoeffs(const ObjectTrack& track) {
   std::vector<Eigen::Vector4d> coeffs(track.samples.size(), Eigen::Vector4d::Zero());
-  for (size_t i = 0; i < track.samples.size(); ++i)
-    if (IsObserved(track.samples[i])) coeffs[i] = UnitQuaternionCoeffs(track.samples[i].X_WO.linear());
+  // The last observed rotation and its coefficients: at rest, the same bits come again.
+  bool has_previous = false;
+  Eigen::Matrix3d previous;
+  Eigen::Vector4d previous_coeffs;
+  for (size_t i = 0; i < track.samples.size(); ++i) {
+    if (!IsObserved(track.samples[i])) continue;
+    const Eigen::Matrix3d R = track.samples[i].X_WO.linear();
+    if (!has_previous || std::memcmp(previous.data(), R.data(), sizeof(double) * 9) != 0) {
+      previous = R;
+      previous_coeffs = UnitQuaternionCoeffs(R);
+      has_previous = true;
+    }
+    coeffs[i] = previous_coeffs;
+  }
   return coeffs;
+}
+
+/// Appends SymmetricRotationAngle(symmetries, R_from, R) for every R of `rotations` to `angles`. A rotation
+/// the same, bit for bit, as the one before it (an object at rest in ground truth) has the angle before it:
+/// the function is pure, so this is the value it would compute, found without computing it.
+void AppendAngles(const ObjectSymmetries& symmetries, const Eigen::Matrix3d& R_from,
+                  const std::vector<Eigen::Matrix3d>& rotations, std::vector<double>& angles) {
+  for (size_t i = 0; i < rotations.size(); ++i) {
+    if (i > 0 && std::memcmp(rotations[i].data(), rotations[i - 1].data(), sizeof(double) * 9) == 0) {
+      angles.push_back(angles.back());
+      continue;
+    }
+    angles.push_back(SymmetricRotationAngle(symmetries, R_from, rotations[i]));
+  }
 }
 
 /// Buffers the many small robust fits of a track reuse (they ran into the
@@ -101,8 +128,8 @@ Eigen::Matrix3d RobustMeanRotation(const ObjectSymmetries& symmetries, const std
   if (median.norm() < 1e-9) return rotations.front();
   const Eigen::Matrix3d R_median = Eigen::Quaterniond(median.normalized()).toRotationMatrix();
   std::vector<double>& angles = scratch.angles;
-  angles.resize(rotations.size());
-  for (size_t i = 0; i < rotations.size(); ++i) angles[i] = SymmetricRotationAngle(symmetries, R_median, rotations[i]);
+  angles.clear();
+  AppendAngles(symmetries, R_median, rotations, angles);
   scratch.sorted.assign(angles.begin(), angles.end());
   const double keep = 3.0 * MedianInPlace(scratch.sorted) + 1e-9;
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
@@ -204,7 +231,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
       }
       const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations, coeffs, scratch);
       angles.clear();
-      for (const auto& R : rotations) angles.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
+      AppendAngles(symmetries, R_centre, rotations, angles);
       const double spread = kMadToSigma * MedianInPlace(residuals);
       const double reach = QuantileInPlace(distances, 0.95);
       sorted.assign(angles.begin(), angles.end());
@@ -253,7 +280,7 @@ TrackNoise EstimateTrackNoise(const ObjectTrack& track, double fps, const Object
     for (const auto& p : points)
       for (int axis = 0; axis < 3; ++axis) position_residuals.push_back(std::abs(p(axis) - centre(axis)));
     const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, rotations, coeffs, scratch);
-    for (const auto& R : rotations) rotation_residuals.push_back(SymmetricRotationAngle(symmetries, R_centre, R));
+    AppendAngles(symmetries, R_centre, rotations, rotation_residuals);
   }
   for (bool rest : observed_at_rest) noise.rest_frames += rest ? 1 : 0;
   if (noise.rest_frames < min_count) return noise;
@@ -373,7 +400,7 @@ std::vector<TrackFilterSummary> FilterTracks(const Domain& domain, DemoTracks& t
         }
         const Eigen::Matrix3d R_centre = RobustMeanRotation(symmetries, R, coeffs, scratch);
         neighbour_angles.clear();
-        for (const auto& Rj : R) neighbour_angles.push_back(SymmetricRotationAngle(symmetries, R_centre, Rj));
+        AppendAngles(symmetries, R_centre, R, neighbour_angles);
         const double local_rotation_sigma = MedianInPlace(neighbour_angles) / rotation_factor;
         const double angle =
             SymmetricRotationAngle(symmetries, R_centre, track.samples[static_cast<size_t>(f)].X_WO.linear());
