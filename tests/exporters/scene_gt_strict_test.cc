@@ -106,7 +106,8 @@ TEST(SceneGtStrictTest, AnythingElseGoesToTheDocumentReaderAndItsMessage) {
                                    ", \"cam_t_m2c\": [1e999, 2, 3]}]}",
        "is not finite"},
       {"a number then a letter", "{\"0\": [{\"obj_id\": 2x}]}", "JSON does not parse"},
-      {"a reflection", "{\"0\": [{\"obj_id\": 2, \"cam_R_m2c\": [1, 0, 0, 0, 1, 0, 0, 0, -1], \"cam_t_m2c\": [1, 2, 3]}]}",
+      {"a reflection",
+       "{\"0\": [{\"obj_id\": 2, \"cam_R_m2c\": [1, 0, 0, 0, 1, 0, 0, 0, -1], \"cam_t_m2c\": [1, 2, 3]}]}",
        "is a reflection"},
       {"an array at the top", "[]", "expected an object"},
   };
