@@ -94,20 +94,30 @@ bool ConvexContainsStrictly(const Polygon2& convex, const Eigen::Vector2d& p, do
   return true;
 }
 
-bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polygon2& convex,
-                         double margin, double* t_low, double* t_high) {
-  if (convex.size() < 3) return false;
+namespace {
+
+/// One edge of a polygon as the clipping sees it.
+struct ClipEdge {
+  Eigen::Vector2d from;
+  double length = 0.0;     ///< 0: skipped
+  Eigen::Vector2d inward;  ///< unit normal into the polygon (when length > 0)
+};
+
+/// The part [t_low, t_high] of a→b inside the polygon of `n` edges (`edge_at(i)`, a ClipEdge) shrunk by
+/// `margin`: the one loop of ClipSegmentToConvex and PreparedConvex::ClipSegment, so that both compute
+/// the same expressions and give the same bits.
+template <class EdgeAt>
+bool ClipToEdges(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double margin, size_t n, const EdgeAt& edge_at,
+                 double* t_low, double* t_high) {
   double low = 0.0;
   double high = 1.0;
   const Eigen::Vector2d d = b - a;
-  for (size_t i = 0; i < convex.size(); ++i) {
-    const Eigen::Vector2d edge = convex[(i + 1) % convex.size()] - convex[i];
-    const double length = edge.norm();
-    if (length <= 0.0) continue;
-    const Eigen::Vector2d inward(-edge.y() / length, edge.x() / length);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& edge = edge_at(i);
+    if (edge.length <= 0.0) continue;
     // Inside the shrunk polygon: inward·(a + t d − v) >= margin.
-    const double at_a = inward.dot(a - convex[i]) - margin;
-    const double rate = inward.dot(d);
+    const double at_a = edge.inward.dot(a - edge.from) - margin;
+    const double rate = edge.inward.dot(d);
     if (std::abs(rate) < 1e-300) {
       if (at_a < 0.0) return false;
       continue;
@@ -123,6 +133,22 @@ bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, con
   *t_low = low;
   *t_high = high;
   return true;
+}
+
+}  // namespace
+
+bool ClipSegmentToConvex(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Polygon2& convex,
+                         double margin, double* t_low, double* t_high) {
+  if (convex.size() < 3) return false;
+  const auto edge_at = [&convex](size_t i) {
+    ClipEdge edge;
+    edge.from = convex[i];
+    const Eigen::Vector2d along = convex[(i + 1) % convex.size()] - convex[i];
+    edge.length = along.norm();
+    if (edge.length > 0.0) edge.inward = Eigen::Vector2d(-along.y() / edge.length, along.x() / edge.length);
+    return edge;
+  };
+  return ClipToEdges(a, b, margin, convex.size(), edge_at, t_low, t_high);
 }
 
 namespace {
@@ -193,28 +219,8 @@ bool PreparedConvex::ClipSegment(const Eigen::Vector2d& a, const Eigen::Vector2d
                                  double* t_high) const {
   if (edges_.empty()) return false;
   if (Clear(a.cwiseMin(b), a.cwiseMax(b), margin)) return false;
-  double low = 0.0;
-  double high = 1.0;
-  const Eigen::Vector2d d = b - a;
-  for (const Edge& edge : edges_) {
-    if (edge.length <= 0.0) continue;
-    const double at_a = edge.inward.dot(a - edge.from) - margin;
-    const double rate = edge.inward.dot(d);
-    if (std::abs(rate) < 1e-300) {
-      if (at_a < 0.0) return false;
-      continue;
-    }
-    const double t = -at_a / rate;
-    if (rate > 0.0) {
-      low = std::max(low, t);
-    } else {
-      high = std::min(high, t);
-    }
-    if (low > high) return false;
-  }
-  *t_low = low;
-  *t_high = high;
-  return true;
+  return ClipToEdges(a, b, margin, edges_.size(), [this](size_t i) -> const Edge& { return edges_[i]; }, t_low,
+                     t_high);
 }
 
 Polygon2 Negated(const Polygon2& polygon) {
