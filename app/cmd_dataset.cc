@@ -24,7 +24,6 @@
 #include <ostream>
 #include <set>
 #include <sstream>
-#include <thread>
 
 namespace motive {
 namespace {
@@ -221,8 +220,7 @@ int RunImport(const ImportOptions& options, CommandEnv& env) {
     rejected_of.assign(ids.size(), 0);
     std::vector<std::exception_ptr> failure(ids.size());
     std::atomic<size_t> first_failed{ids.size()};  // no demo after it needs reading
-    const int jobs =
-        options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = JobsOrAllCores(options.jobs);
     ParallelFor(ids.size(), jobs, [&](size_t k) {
       if (k > first_failed.load()) return;
       try {

@@ -20,7 +20,6 @@
 #include <iomanip>
 #include <set>
 #include <sstream>
-#include <thread>
 
 namespace motive {
 namespace {
@@ -101,7 +100,7 @@ int RunEval(const EvalOptions& o, CommandEnv& env) {
   MethodConfig config = MethodConfig::Defaults("ours");
   config.seed = o.seed;
   config.Apply(o.set);
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = JobsOrAllCores(o.jobs);
 
   // Which demos take part: a task and a ground-truth goal, and not too many missing poses.
   std::vector<DemoRecord> demos;

@@ -15,7 +15,6 @@
 #include <optional>
 #include <ostream>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 namespace motive {
@@ -219,7 +218,7 @@ int RunExportVideo(const VideoOptions& o, CommandEnv& env) {
   options.codec = o.codec;
   options.crf = o.crf;
   if (o.all) {
-    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = JobsOrAllCores(o.jobs);
     ExportAllVideos(o, *db, demos, outputs, options, jobs, env);
     return 0;
   }

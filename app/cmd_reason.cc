@@ -5,6 +5,7 @@
 #include "app/pipeline.h"
 #include "exporters/decisions_export.h"
 #include "reasoning/atoms.h"
+#include "reasoning/parallel.h"
 #include "reasoning/text_format.h"
 
 #include <nlohmann/json.hpp>
@@ -13,7 +14,6 @@
 #include <iomanip>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 namespace motive {
 namespace {
@@ -104,7 +104,7 @@ int RunReason(const ReasonOptions& options, CommandEnv& env) {
   config.seed = options.seed;
   config.train_tasks = options.train_tasks;
   config.Apply(options.set);
-  const int jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = JobsOrAllCores(options.jobs);
   const ReasonReport report = RunMethod(*db, demos, config, jobs, env.progress && !options.json_output);
   if (!report.note.empty()) *env.err << report.note << "\n";
   if (report.attempts > 1)

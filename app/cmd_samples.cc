@@ -1,12 +1,12 @@
 // samples: generate the mockup-kitchen dataset.
 #include "app/cli.h"
 #include "app/progress.h"
+#include "reasoning/parallel.h"
 #include "samples/kitchen.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <ostream>
-#include <thread>
 
 namespace motive {
 namespace {
@@ -25,7 +25,7 @@ int RunKitchen(const KitchenCommandOptions& o, CommandEnv& env) {
   const int total = o.kitchen.max_demos > 0 ? std::min(o.kitchen.max_demos, 24 * o.kitchen.demos_per_task)
                                             : 24 * o.kitchen.demos_per_task;
   KitchenOptions kitchen = o.kitchen;
-  kitchen.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  kitchen.jobs = JobsOrAllCores(o.jobs);
   ProgressBar bar("generating", total, env.progress);
   KitchenSummary summary;
   try {

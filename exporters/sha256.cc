@@ -81,14 +81,15 @@ const bool kShaExtensions = HasShaExtensions();
 
 }  // namespace
 
-Sha256::Sha256()
-    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+Sha256::Sha256(Rounds rounds)
+    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19},
+      portable_(rounds == Rounds::kPortable) {}
 
 void Sha256::Block(const unsigned char* block) { Blocks(block, 1); }
 
 void Sha256::Blocks(const unsigned char* data, size_t count) {
 #if defined(__x86_64__)
-  if (kShaExtensions) {
+  if (kShaExtensions && !portable_) {
     ShaNiBlocks(state_, data, count);
     return;
   }

@@ -10,7 +10,10 @@ namespace motive {
 /// Incremental SHA-256.
 class Sha256 {
  public:
-  Sha256();
+  /// Which compression runs: the fastest the CPU has (the x86 SHA extensions where present), or the
+  /// portable rounds (for tests: the same digests either way).
+  enum class Rounds { kFastest, kPortable };
+  explicit Sha256(Rounds rounds = Rounds::kFastest);
   void Update(const void* data, size_t bytes);
   void Update(std::string_view text) { Update(text.data(), text.size()); }
   /// The digest as 64 lowercase hex digits; the object is spent afterwards.
@@ -25,6 +28,7 @@ class Sha256 {
   unsigned char buffer_[64];
   size_t buffered_ = 0;
   unsigned long long total_bytes_ = 0;
+  bool portable_ = false;
 };
 
 std::string Sha256Hex(std::string_view bytes);

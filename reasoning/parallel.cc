@@ -31,4 +31,8 @@ void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& body) {
   if (error) std::rethrow_exception(error);
 }
 
+int JobsOrAllCores(int jobs) {
+  return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 }  // namespace motive

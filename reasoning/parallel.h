@@ -13,4 +13,8 @@ namespace motive {
 /// rethrown on the calling thread.
 void ParallelFor(size_t n, int jobs, const std::function<void(size_t)>& body);
 
+/// `jobs` when it is positive, else the machine's cores (at least one): the
+/// default of every command's --jobs.
+int JobsOrAllCores(int jobs);
+
 }  // namespace motive
